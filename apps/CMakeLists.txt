@@ -1,0 +1,12 @@
+# The volchange CLI: one file per subcommand (cmd_*.cpp), each registering itself with the dispatcher.
+file(GLOB VOLCHANGE_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/volchange/cmd_*.cpp)
+add_executable(volchange volchange/main.cpp volchange/command_line.cpp ${VOLCHANGE_COMMAND_SOURCES})
+target_link_libraries(volchange PRIVATE volchange::common Boost::program_options nlohmann_json::nlohmann_json)
+foreach(lib filters registration plugins)
+  if(TARGET volchange_${lib})
+    target_link_libraries(volchange PRIVATE volchange::${lib})
+  endif()
+endforeach()
+target_compile_definitions(volchange PRIVATE VOLCHANGE_VERSION="${PROJECT_VERSION}")
+volchange_warnings(volchange)
+install(TARGETS volchange RUNTIME DESTINATION bin)

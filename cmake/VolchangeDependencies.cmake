@@ -1,0 +1,26 @@
+# Every third-party package volchange uses, found once, all from Debian 12.
+# Debian's VTK config (pulled in by PCL) wants MPI::MPI_C: find MPI first.
+find_package(MPI QUIET COMPONENTS C)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search octree filters features registration sample_consensus)
+find_package(octomap REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GDAL REQUIRED)
+find_package(Threads REQUIRED)
+find_package(GTest)
+
+# PCL's variables as one interface target (the installed package gets them from volchangeTargets), so that only the targets that need PCL see its flags.
+if(NOT VOLCHANGE_FROM_PACKAGE AND NOT TARGET volchange_pcl)
+  add_library(volchange_pcl INTERFACE)
+  target_include_directories(volchange_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(volchange_pcl INTERFACE ${PCL_LIBRARIES})
+  target_compile_definitions(volchange_pcl INTERFACE ${PCL_DEFINITIONS})
+endif()
+if(NOT VOLCHANGE_FROM_PACKAGE AND NOT TARGET volchange_octomap)
+  add_library(volchange_octomap INTERFACE)
+  target_include_directories(volchange_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(volchange_octomap INTERFACE ${OCTOMAP_LIBRARIES})
+endif()

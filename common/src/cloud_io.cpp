@@ -1,0 +1,108 @@
+#include <volchange/common/cloud_io.h>
+
+#include <volchange/common/atomic_file.h>
+#include <volchange/common/error.h>
+#include <volchange/common/las_io.h>
+#include <volchange/common/pcd_io.h>
+#include <volchange/common/ply_io.h>
+#include <volchange/common/xyz_io.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <fstream>
+
+namespace volchange {
+
+const char* cloudFormatName(CloudFormat format) {
+  switch (format) {
+    case CloudFormat::Ply: return "ply";
+    case CloudFormat::Las: return "las";
+    case CloudFormat::Laz: return "laz";
+    case CloudFormat::Pcd: return "pcd";
+    case CloudFormat::Xyz: return "xyz";
+    case CloudFormat::Unknown: break;
+  }
+  return "unknown";
+}
+
+namespace {
+std::string lowerExtension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+}  // namespace
+
+CloudFormat formatFromExtension(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == "ply") return CloudFormat::Ply;
+  if (ext == "las") return CloudFormat::Las;
+  if (ext == "laz") return CloudFormat::Laz;
+  if (ext == "pcd") return CloudFormat::Pcd;
+  if (ext == "xyz" || ext == "txt" || ext == "csv" || ext == "asc" || ext == "pts") return CloudFormat::Xyz;
+  return CloudFormat::Unknown;
+}
+
+CloudFormat detectFormat(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (in) {
+    char head[64] = {};
+    in.read(head, sizeof head);
+    const auto n = static_cast<std::size_t>(in.gcount());
+    const std::string s(head, n);
+    if (s.rfind("ply", 0) == 0 && n > 3 && (s[3] == '\n' || s[3] == '\r')) return CloudFormat::Ply;
+    if (s.rfind("LASF", 0) == 0)
+      // LAZ is LAS with a compressed point record: bit 7 (or 6) of the point format byte is set.
+      return formatFromExtension(path) == CloudFormat::Laz ? CloudFormat::Laz : CloudFormat::Las;
+    if (s.rfind("# .PCD", 0) == 0 || s.rfind("VERSION", 0) == 0) return CloudFormat::Pcd;
+  }
+  return formatFromExtension(path);
+}
+
+PointCloud readCloud(const std::string& path, const ReadOptions& options) {
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  }
+  switch (detectFormat(path)) {
+    case CloudFormat::Ply: return readPly(path, options);
+    case CloudFormat::Las: return readLas(path, options);
+    case CloudFormat::Laz:
+      throw FileError(path, "", "LAZ (compressed LAS) is not supported yet; decompress it to .las first");
+    case CloudFormat::Pcd: return readPcd(path, options);
+    case CloudFormat::Xyz: return readXyz(path, options);
+    case CloudFormat::Unknown: break;
+  }
+  throw FileError(path, "", "unknown point-cloud format: expected .ply, .las, .pcd, .xyz, .txt, .csv or .asc");
+}
+
+void writeCloud(const std::string& path, const PointCloud& cloud, const WriteOptions& options) {
+  switch (formatFromExtension(path)) {
+    case CloudFormat::Ply:
+      writeFileAtomically(path, [&](std::ostream& out) { writePly(out, cloud, options); });
+      return;
+    case CloudFormat::Las:
+      writeFileAtomically(path, [&](std::ostream& out) { writeLas(out, cloud, options); });
+      return;
+    case CloudFormat::Laz: throw FileError(path, "", "writing LAZ is not supported yet; write .las");
+    case CloudFormat::Pcd: {
+      AtomicFile file(path);
+      writePcd(file.tempPath(), cloud, options);
+      file.commit();
+      return;
+    }
+    case CloudFormat::Xyz: {
+      const char sep = lowerExtension(path) == "csv" ? ',' : ' ';
+      writeFileAtomically(path, [&](std::ostream& out) { writeXyz(out, cloud, sep); });
+      return;
+    }
+    case CloudFormat::Unknown: break;
+  }
+  throw FileError(path, "", "cannot tell the output format from the extension: use .ply, .las, .pcd, .xyz, .txt or .csv");
+}
+
+}  // namespace volchange

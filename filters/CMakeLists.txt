@@ -1,0 +1,1 @@
+# filters: targets are added here as the components land.

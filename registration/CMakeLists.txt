@@ -1,0 +1,1 @@
+# registration: targets are added here as the components land.

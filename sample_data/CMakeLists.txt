@@ -1,0 +1,1 @@
+# sample_data: targets are added here as the components land.
