@@ -1,6 +1,7 @@
-# The volchange CLI: one file per subcommand (cmd_*.cpp), each registering itself with the dispatcher.
-file(GLOB VOLCHANGE_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/volchange/cmd_*.cpp)
-add_executable(volchange volchange/main.cpp volchange/command_line.cpp ${VOLCHANGE_COMMAND_SOURCES})
+# The volchange CLI: one file per subcommand (cmd_*.cpp), each registering itself with the dispatcher,
+# and the pieces only the CLI needs beside them.
+file(GLOB VOLCHANGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/volchange/*.cpp)
+add_executable(volchange ${VOLCHANGE_CLI_SOURCES})
 target_link_libraries(volchange PRIVATE volchange::common Boost::program_options nlohmann_json::nlohmann_json)
 foreach(lib filters registration plugins)
   if(TARGET volchange_${lib})

@@ -1,1 +1,8 @@
-# filters: targets are added here as the components land.
+# Stage 2 and 3 of the method: change detection on the octree, and volumes from the changed voxels.
+file(GLOB_RECURSE FILTERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(FILTERS_SOURCES)
+  volchange_add_library(filters
+    SOURCES ${FILTERS_SOURCES}
+    PUBLIC_DEPS volchange::common volchange_pcl volchange_octomap
+    PRIVATE_DEPS GDAL::GDAL Threads::Threads)
+endif()

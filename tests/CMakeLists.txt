@@ -1,4 +1,6 @@
-# One GoogleTest executable per library folder: tests/<folder>/*.cpp.
+# One GoogleTest executable per folder: tests/<folder>/*.cpp becomes test_<folder>. A folder with its
+# own CMakeLists.txt (calling volchange_add_test_suite with the libraries it needs) is added as it is;
+# any other folder is a suite linking volchange::common.
 include(GoogleTest)
 if(NOT GTest_FOUND)
   message(FATAL_ERROR "GoogleTest not found: run scripts/install-deps.sh (package libgtest-dev)")
@@ -12,11 +14,17 @@ target_compile_definitions(volchange_test_support PUBLIC
   VOLCHANGE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   VOLCHANGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-file(GLOB COMMON_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
-volchange_add_test_suite(test_common SOURCES ${COMMON_TEST_SOURCES} LIBS volchange::common volchange_test_support)
-
-file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-if(CLI_TEST_SOURCES)
-  volchange_add_test_suite(test_cli SOURCES ${CLI_TEST_SOURCES} LIBS volchange_test_support)
-  add_dependencies(test_cli volchange)
-endif()
+file(GLOB test_folders LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(folder ${test_folders})
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${folder} OR folder STREQUAL "support")
+    continue()
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    add_subdirectory(${folder})
+  else()
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+    if(sources)
+      volchange_add_test_suite(test_${folder} SOURCES ${sources} LIBS volchange::common volchange_test_support)
+    endif()
+  endif()
+endforeach()
