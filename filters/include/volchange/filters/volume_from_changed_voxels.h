@@ -1,0 +1,128 @@
+#pragma once
+/// \file
+/// Stage 3 of the method: removed and added volume from the finest changed voxels, V = sum s^2 * h_i
+/// over the ground cells of size s that the changed voxels project onto.
+///
+/// \code
+///   volchange::VolumeFromChangedVoxels volume;
+///   volume.setReferenceCloud(before);          // both clouds share one shift
+///   volume.setTargetCloud(after);
+///   volume.setChangedVoxels(finest_changed);   // from HierarchicalOctreeComparator
+///   volchange::VolumeFromChangedVoxels::Summary s = volume.compute();
+///   std::cout << s.BriefReport() << "\n";      // removed / added m^3
+///   volchange::writeHeightChangeGeoTiff("dh.tif", s, before.shift);
+/// \endcode
+///
+/// How a cell's height is measured (the rule, and why):
+/// - The column of a cell is examined only within the vertical extent of the changed voxels above the
+///   cell (lowest voxel bottom to highest voxel top, plus one voxel). A change that is not the top
+///   surface (a wall removed under a roof that stays) is then measured as what changed inside that
+///   extent, and an unchanged surface above or below it cannot add volume.
+/// - Inside that extent each date's surface height is the mean height of its "top" points: points that
+///   are not isolated (statistical outlier test on the k-nearest-neighbour distance), not on a vertical
+///   surface (walls have no ground area: a 2.5D volume must not see them as a surface at their height),
+///   and not lying more than a voxel below another such point within a voxel horizontally (the canopy
+///   over the ground, an overhang over a floor). The mean of top points is an area-weighted mean of the
+///   top surface over the cell, so a cell half covered by a removed roof counts half its height: the
+///   footprint edges sum right, where a maximum or a high percentile would count them full.
+/// - A date with no such points in the extent but points below it has its surface at the extent's
+///   bottom (nothing of it is inside). A date with no points at all there is a hole: its height is the
+///   mean of its measured heights in the neighbouring cells (up to Options::hole_fill_rings rings), or
+///   the cell is left out and counted in Summary::cells_left_out. A hole is never a drop to zero.
+/// - Only vertical walls under an overhang, with no top surface in the extent, fall back to the highest
+///   of their points: a 2.5D grid counts such a column as filled up to there (thin walls come out as
+///   thick as a cell; that is the limit of any projection to a ground grid).
+
+#include <volchange/common/point_cloud.h>
+#include <volchange/common/progress.h>
+#include <volchange/filters/changed_voxel.h>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace volchange {
+
+class VolumeFromChangedVoxels {
+ public:
+  struct Options {
+    /// Ground cell size s in m; 0 = chosen from the data: the smallest multiple of the voxels' leaf size
+    /// (so that cells follow the voxel lattice) whose cells hold at least min_points_per_cell points of
+    /// each date (median over the cells under the change). Smaller cells follow edges more closely but
+    /// have noisier heights and more holes.
+    double grid_size = 0.0;
+    /// Points of each date a cell should hold when grid_size is chosen automatically. 10 points give a
+    /// mean height with a third of the single-point noise; more costs resolution at footprint edges.
+    int min_points_per_cell = 10;
+    /// Rings of neighbouring cells a hole takes its height from. 0 leaves every hole out (conservative,
+    /// underestimates); large values bridge wide occlusions with heights from far away.
+    int hole_fill_rings = 2;
+    /// Points whose surface normal is within this angle (degrees) of horizontal are on vertical surfaces
+    /// and do not define a top surface. Larger values also drop steep slopes (a heap's flank at 35 deg is
+    /// kept by the default); smaller ones let noisy wall points raise the cells along a wall.
+    double vertical_surface_angle_deg = 20.0;
+    /// Neighbours for the normals and the outlier test. More neighbours smooth normals across edges.
+    int neighbours = 12;
+    /// A point whose mean distance to its neighbours exceeds the mean over its cloud by this many
+    /// standard deviations is an outlier. Smaller values also eat sparse but genuine surface points.
+    double outlier_std_ratio = 3.0;
+    ProgressCallback progress;  ///< volchange/common/progress.h; stages "volume: ..."
+
+    bool IsValid(std::string* error) const;
+  };
+
+  /// One ground cell under the change; heights are local (add the shift's z for global).
+  struct Cell {
+    int ix = 0, iy = 0;
+    double reference_height = 0, target_height = 0, height_change = 0;  ///< change = target - reference
+    bool reference_filled = false;  ///< the reference had a hole here: height from neighbouring cells
+    bool target_filled = false;     ///< likewise for the target
+  };
+
+  struct Summary {
+    double removed_m3 = 0.0, added_m3 = 0.0;  ///< both >= 0
+    double grid_size = 0.0;
+    bool grid_size_automatic = false;
+    Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< local x,y of cell (0,0)'s corner
+    int nx = 0, ny = 0;
+    std::vector<Cell> cells;  ///< the cells touched by changed voxels (sorted by iy, ix), left-out ones excluded
+    int cells_filled = 0;     ///< cells where one date's height came from neighbouring cells
+    int cells_left_out = 0;   ///< holes with no measured neighbour: not counted in the volumes
+    std::size_t changed_voxels = 0;
+    std::size_t reference_points_used = 0, target_points_used = 0;  ///< top points that set heights
+    std::size_t outliers_rejected = 0;
+    double seconds = 0.0;
+    std::string BriefReport() const;
+    std::string FullReport() const;
+  };
+
+  void setOptions(const Options& options) { options_ = options; }
+  const Options& options() const { return options_; }
+  /// Kept by reference until compute(); both clouds must share one shift.
+  void setReferenceCloud(const PointCloud& reference) { reference_ = &reference; }
+  void setTargetCloud(const PointCloud& target) { target_ = &target; }
+  /// The finest changed voxels (copied).
+  void setChangedVoxels(const ChangedVoxels& finest_changed_voxels) { voxels_ = finest_changed_voxels; }
+
+  /// Throws volchange::Error on invalid options, missing or differently shifted clouds.
+  Summary compute();
+
+ private:
+  Options options_;
+  const PointCloud* reference_ = nullptr;
+  const PointCloud* target_ = nullptr;
+  ChangedVoxels voxels_;
+};
+
+/// Per-cell height change as a float32 GeoTIFF (GDAL; nodata where no change; geotransform in global
+/// coordinates = local + shift) and as CSV (x,y,reference_height,target_height,height_change, global).
+void writeHeightChangeGeoTiff(const std::string& path, const VolumeFromChangedVoxels::Summary& s,
+                              const Eigen::Vector3d& shift);
+void writeHeightChangeCsv(const std::string& path, const VolumeFromChangedVoxels::Summary& s,
+                          const Eigen::Vector3d& shift);
+
+/// The nodata value of writeHeightChangeGeoTiff's band.
+constexpr float kHeightChangeNodata = -9999.0f;
+
+}  // namespace volchange
