@@ -1,0 +1,369 @@
+#include <volchange/filters/volume_from_changed_voxels.h>
+
+#include <volchange/common/error.h>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <unordered_map>
+
+namespace volchange {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+using CellKey = std::int64_t;
+CellKey keyOf(int ix, int iy) {
+  return (static_cast<std::int64_t>(ix) << 32) ^ static_cast<std::int64_t>(static_cast<std::uint32_t>(iy));
+}
+
+/// Vertical interval [lo, hi] of a column.
+struct Extent {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void extend(double a, double b) {
+    lo = std::min(lo, a);
+    hi = std::max(hi, b);
+  }
+  bool empty() const { return lo > hi; }
+};
+
+/// The ground lattice: cell (ix, iy) covers [x0 + ix s, x0 + (ix+1) s) x [y0 + iy s, ...).
+struct Lattice {
+  double x0 = 0, y0 = 0, s = 1;
+  int ix(double x) const { return static_cast<int>(std::floor((x - x0) / s)); }
+  int iy(double y) const { return static_cast<int>(std::floor((y - y0) / s)); }
+};
+
+/// The change extent of every cell a changed voxel overlaps (an open overlap: touching edges don't count).
+std::map<std::pair<int, int>, Extent> changeExtents(const ChangedVoxels& voxels, const Lattice& lattice) {
+  std::map<std::pair<int, int>, Extent> extents;  // ordered: deterministic iteration by (ix, iy)
+  const double eps = 1e-6 * lattice.s;
+  for (const auto& v : voxels) {
+    const double h = 0.5 * v.size;
+    const int ix0 = lattice.ix(v.center.x() - h + eps), ix1 = lattice.ix(v.center.x() + h - eps);
+    const int iy0 = lattice.iy(v.center.y() - h + eps), iy1 = lattice.iy(v.center.y() + h - eps);
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix) extents[{iy, ix}].extend(v.center.z() - h, v.center.z() + h);
+  }
+  return extents;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+/// The smallest multiple of the leaf size whose cells hold min_points points of each date inside the
+/// change extent (median over the cells under the change). Walls and outliers are counted too: this
+/// only sizes the grid, it does not measure heights.
+double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vector2d& lattice_origin,
+                      const PointCloud& reference, const PointCloud& target, int min_points) {
+  constexpr int kMaxMultiple = 64;
+  for (int k = 1; k <= kMaxMultiple; k *= 2) {
+    const Lattice lattice{lattice_origin.x(), lattice_origin.y(), k * leaf};
+    const auto extents = changeExtents(voxels, lattice);
+    std::unordered_map<CellKey, std::pair<int, const Extent*>> counts[2];
+    for (const auto& [ij, e] : extents) {
+      counts[0][keyOf(ij.second, ij.first)] = {0, &e};
+      counts[1][keyOf(ij.second, ij.first)] = {0, &e};
+    }
+    const PointCloud* clouds[2] = {&reference, &target};
+    for (int d = 0; d < 2; ++d) {
+      for (const auto& p : clouds[d]->points) {
+        auto it = counts[d].find(keyOf(lattice.ix(p.x()), lattice.iy(p.y())));
+        if (it == counts[d].end()) continue;
+        const Extent& e = *it->second.second;
+        if (p.z() >= e.lo - leaf && p.z() <= e.hi + leaf) ++it->second.first;
+      }
+    }
+    std::vector<double> fewest;
+    fewest.reserve(extents.size());
+    for (const auto& [key, c] : counts[0]) fewest.push_back(std::min(c.first, counts[1].at(key).first));
+    if (median(fewest) >= min_points || k == kMaxMultiple) return lattice.s;
+  }
+  return leaf * kMaxMultiple;
+}
+
+/// One date's points around the change with what the height rule needs to know about each.
+class DateSurface {
+ public:
+  DateSurface(const PointCloud& cloud, const Lattice& lattice, const std::unordered_map<CellKey, double>& gather_top,
+              const VolumeFromChangedVoxels::Options& options, double leaf)
+      : cloud_(cloud), lattice_(lattice), leaf_(leaf) {
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const auto& p = cloud.points[i];
+      const CellKey key = keyOf(lattice.ix(p.x()), lattice.iy(p.y()));
+      const auto it = gather_top.find(key);
+      if (it == gather_top.end() || p.z() > it->second) continue;
+      buckets_[key].push_back(static_cast<std::uint32_t>(index_.size()));
+      index_.push_back(i);
+    }
+    classify(options);
+  }
+
+  std::size_t outliers() const { return std::count(outlier_.begin(), outlier_.end(), true); }
+
+  enum class Found { Surface, Hole };
+  struct Height {
+    Found found = Found::Hole;
+    double z = 0.0;
+    std::size_t top_points = 0;
+  };
+
+  /// The date's surface height in cell (ix, iy) inside [lo, hi]; below it when nothing is inside.
+  Height measure(int ix, int iy, double lo, double hi) const {
+    Height h = topWithin(ix, iy, lo, hi);
+    if (h.found == Found::Hole) h = topWithin(ix, iy, -std::numeric_limits<double>::infinity(), lo);
+    return h;
+  }
+
+ private:
+  void classify(const VolumeFromChangedVoxels::Options& options) {
+    const std::size_t n = index_.size();
+    outlier_.assign(n, false);
+    vertical_.assign(n, false);
+    if (n == 0) return;
+    pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
+    pts->resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto& p = cloud_.points[index_[j]];
+      (*pts)[j] = pcl::PointXYZ(p.x(), p.y(), p.z());
+    }
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setSortedResults(true);
+    tree.setInputCloud(pts);
+    const int k = std::min<int>(options.neighbours + 1, static_cast<int>(n));
+    std::vector<int> nn(k);
+    std::vector<float> d2(k);
+    std::vector<double> mean_distance(n, 0.0);
+    const double min_nz = std::sin(options.vertical_surface_angle_deg * kPi / 180.0);
+    for (std::size_t j = 0; j < n; ++j) {
+      const int found = tree.nearestKSearch((*pts)[j], k, nn, d2);
+      double sum = 0.0;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int a = 0; a < found; ++a) {
+        sum += std::sqrt(static_cast<double>(d2[a]));
+        mean += (*pts)[nn[a]].getVector3fMap().cast<double>();
+      }
+      mean_distance[j] = found > 1 ? sum / (found - 1) : std::numeric_limits<double>::infinity();
+      if (found < 3) continue;  // no plane through fewer than 3 points: not a wall
+      mean /= found;
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (int a = 0; a < found; ++a) {
+        const Eigen::Vector3d q = (*pts)[nn[a]].getVector3fMap().cast<double>() - mean;
+        cov += q * q.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      vertical_[j] = std::abs(eig.eigenvectors().col(0).z()) < min_nz;
+    }
+    double sum = 0.0, sum2 = 0.0;
+    std::size_t finite = 0;
+    for (double d : mean_distance)
+      if (std::isfinite(d)) sum += d, sum2 += d * d, ++finite;
+    if (finite == 0) return;
+    const double mu = sum / finite, sigma = std::sqrt(std::max(0.0, sum2 / finite - mu * mu));
+    const double limit = mu + options.outlier_std_ratio * sigma;
+    for (std::size_t j = 0; j < n; ++j) outlier_[j] = !(mean_distance[j] <= limit);
+  }
+
+  const std::vector<std::uint32_t>* bucket(int ix, int iy) const {
+    const auto it = buckets_.find(keyOf(ix, iy));
+    return it == buckets_.end() ? nullptr : &it->second;
+  }
+
+  double z(std::uint32_t j) const { return cloud_.points[index_[j]].z(); }
+
+  /// Mean height of the top points of the surface (non-vertical) points in (lo, hi]; the high end of
+  /// the wall points when the extent holds walls only; a hole when it holds nothing.
+  Height topWithin(int ix, int iy, double lo, double hi) const {
+    Height h;
+    const auto* own = bucket(ix, iy);
+    if (!own) return h;
+    auto inside = [&](std::uint32_t j) { return !outlier_[j] && z(j) > lo && z(j) <= hi; };
+    std::vector<std::uint32_t> surface, wall;
+    for (std::uint32_t j : *own)
+      if (inside(j)) (vertical_[j] ? wall : surface).push_back(j);
+    if (surface.empty() && wall.empty()) return h;
+    h.found = Found::Surface;
+    if (surface.empty()) {
+      std::vector<double> zs;
+      for (std::uint32_t j : wall) zs.push_back(z(j));
+      std::sort(zs.begin(), zs.end());
+      h.z = zs[static_cast<std::size_t>(0.9 * (zs.size() - 1))];
+      h.top_points = zs.size();
+      return h;
+    }
+    // Shadowing: a surface point more than a leaf below another surface point within a leaf
+    // horizontally is under something (canopy, overhang) and is not the top surface of the cell.
+    std::vector<std::uint32_t> shadowers;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (const auto* b = bucket(ix + dx, iy + dy))
+          for (std::uint32_t j : *b)
+            if (inside(j) && !vertical_[j]) shadowers.push_back(j);
+    const double r2 = leaf_ * leaf_;
+    double sum = 0.0;
+    for (std::uint32_t j : surface) {
+      const auto& p = cloud_.points[index_[j]];
+      bool top = true;
+      for (std::uint32_t q : shadowers) {
+        const auto& o = cloud_.points[index_[q]];
+        const double dx = o.x() - p.x(), dy = o.y() - p.y();
+        if (o.z() > p.z() + leaf_ && dx * dx + dy * dy < r2) {
+          top = false;
+          break;
+        }
+      }
+      if (top) sum += p.z(), ++h.top_points;
+    }
+    if (h.top_points == 0) {  // every point is under something in a neighbouring cell: the cell's own surface
+      for (std::uint32_t j : surface) sum += z(j);
+      h.top_points = surface.size();
+    }
+    h.z = sum / static_cast<double>(h.top_points);
+    return h;
+  }
+
+  const PointCloud& cloud_;
+  Lattice lattice_;
+  double leaf_;
+  std::vector<std::size_t> index_;  // gathered point -> cloud index
+  std::unordered_map<CellKey, std::vector<std::uint32_t>> buckets_;
+  std::vector<bool> outlier_, vertical_;
+};
+
+}  // namespace
+
+VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
+  const auto start = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options_.IsValid(&why)) throw Error("VolumeFromChangedVoxels: invalid options: " + why);
+  if (!reference_ || !target_) throw Error("VolumeFromChangedVoxels: the reference and target clouds must be set");
+  if ((reference_->shift - target_->shift).cwiseAbs().maxCoeff() > 1e-6)
+    throw Error("VolumeFromChangedVoxels: the reference and target clouds have different shifts; read the target "
+                "with the reference's shift");
+  Summary summary;
+  summary.changed_voxels = voxels_.size();
+  summary.grid_size = options_.grid_size;
+  if (voxels_.empty()) {
+    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return summary;
+  }
+  double leaf = std::numeric_limits<double>::infinity();
+  const ChangedVoxel* finest = nullptr;
+  for (const auto& v : voxels_) {
+    if (!(v.size > 0.0) || !v.center.allFinite())
+      throw Error("VolumeFromChangedVoxels: a changed voxel has a non-positive size or a non-finite centre");
+    if (v.size < leaf) leaf = v.size, finest = &v;
+  }
+  // The lattice passes through a finest voxel's corner, so cells that are multiples of the leaf size
+  // follow the voxel lattice and a voxel never straddles two cells.
+  const Eigen::Vector2d lattice_origin = finest->center.head<2>() - Eigen::Vector2d::Constant(0.5 * leaf);
+  reportProgress(options_.progress, "volume: grid", 0.0);
+  if (summary.grid_size <= 0.0) {
+    summary.grid_size =
+        chooseGridSize(voxels_, leaf, lattice_origin, *reference_, *target_, options_.min_points_per_cell);
+    summary.grid_size_automatic = true;
+  }
+  const Lattice lattice{lattice_origin.x(), lattice_origin.y(), summary.grid_size};
+  const auto extents = changeExtents(voxels_, lattice);
+
+  // Every cell a hole may take its height from is gathered, up to the top of the change extents it serves.
+  const int reach = options_.hole_fill_rings + 1;
+  std::unordered_map<CellKey, double> gather_top;
+  for (const auto& [ij, e] : extents)
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx) {
+        auto [it, fresh] = gather_top.emplace(keyOf(ij.second + dx, ij.first + dy), e.hi);
+        if (!fresh) it->second = std::max(it->second, e.hi);
+      }
+  for (auto& [key, top] : gather_top) top += 3.0 * leaf;  // neighbours for normals above the extent
+  reportProgress(options_.progress, "volume: surfaces", 0.1);
+  const DateSurface reference(*reference_, lattice, gather_top, options_, leaf);
+  reportProgress(options_.progress, "volume: surfaces", 0.4);
+  const DateSurface target(*target_, lattice, gather_top, options_, leaf);
+  summary.outliers_rejected = reference.outliers() + target.outliers();
+  reportProgress(options_.progress, "volume: heights", 0.7);
+
+  int min_ix = std::numeric_limits<int>::max(), min_iy = min_ix, max_ix = std::numeric_limits<int>::min(),
+      max_iy = max_ix;
+  std::size_t done = 0;
+  for (const auto& [ij, e] : extents) {
+    const auto [iy, ix] = ij;
+    const double lo = e.lo - leaf, hi = e.hi + leaf;
+    Cell cell;
+    cell.ix = ix;
+    cell.iy = iy;
+    bool left_out = false;
+    auto heightOf = [&](const DateSurface& date, double& height, bool& filled, std::size_t& used) {
+      const auto h = date.measure(ix, iy, lo, hi);
+      if (h.found == DateSurface::Found::Surface) {
+        height = h.z;
+        used += h.top_points;
+        return;
+      }
+      for (int ring = 1; ring <= options_.hole_fill_rings; ++ring) {
+        double sum = 0.0;
+        int n = 0;
+        for (int dy = -ring; dy <= ring; ++dy)
+          for (int dx = -ring; dx <= ring; ++dx) {
+            if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
+            const auto nh = date.measure(ix + dx, iy + dy, lo, hi);
+            if (nh.found == DateSurface::Found::Surface) sum += nh.z, ++n;
+          }
+        if (n > 0) {
+          height = sum / n;
+          filled = true;
+          return;
+        }
+      }
+      left_out = true;
+    };
+    heightOf(reference, cell.reference_height, cell.reference_filled, summary.reference_points_used);
+    heightOf(target, cell.target_height, cell.target_filled, summary.target_points_used);
+    if (left_out) {
+      ++summary.cells_left_out;
+    } else {
+      cell.height_change = cell.target_height - cell.reference_height;
+      summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
+      summary.cells.push_back(cell);
+      min_ix = std::min(min_ix, ix), max_ix = std::max(max_ix, ix);
+      min_iy = std::min(min_iy, iy), max_iy = std::max(max_iy, iy);
+    }
+    if (++done % 1024 == 0)
+      reportProgress(options_.progress, "volume: heights", 0.7 + 0.3 * done / static_cast<double>(extents.size()));
+  }
+
+  const double area = summary.grid_size * summary.grid_size;
+  for (auto& c : summary.cells) {
+    if (c.height_change < 0)
+      summary.removed_m3 -= area * c.height_change;
+    else
+      summary.added_m3 += area * c.height_change;
+  }
+  if (!summary.cells.empty()) {
+    for (auto& c : summary.cells) c.ix -= min_ix, c.iy -= min_iy;
+    summary.origin = lattice_origin + summary.grid_size * Eigen::Vector2d(min_ix, min_iy);
+    summary.nx = max_ix - min_ix + 1;
+    summary.ny = max_iy - min_iy + 1;
+  }
+  reportProgress(options_.progress, "volume: heights", 1.0);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace volchange
