@@ -1,0 +1,96 @@
+#include "clouds/local_planes.h"
+
+#include "clouds/parallel_for.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <cstdio>
+#include <string>
+
+namespace volchange::registration::detail {
+
+LocalPlane fitPlane(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices) {
+  LocalPlane plane;
+  if (indices.size() < 3) return plane;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i : indices) c += points[i].cast<double>();
+  c /= double(indices.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : indices) {
+    const Eigen::Vector3d d = points[i].cast<double>() - c;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d l = eig.eigenvalues().cwiseMax(0.0);
+  const double sum = l.sum();
+  plane.centroid = c;
+  // A line (second eigenvalue ~ 0) has no plane.
+  if (!(sum > 0.0) || l(1) <= 1e-12 * sum) return plane;
+  plane.normal = eig.eigenvectors().col(0);
+  plane.variation = l(0) / sum;
+  plane.valid = true;
+  return plane;
+}
+
+LocalPlanes fitLocalPlanes(const std::vector<Eigen::Vector3f>& points, const PointSearch& search, int k,
+                           const Eigen::Vector3f& viewpoint) {
+  LocalPlanes out;
+  out.normals.assign(points.size(), Eigen::Vector3f::UnitZ());
+  out.variation.assign(points.size(), 1.0f);
+  parallelFor(points.size(), [&](std::size_t i) {
+    std::vector<int> idx;
+    std::vector<float> sq;
+    search.nearestK(points[i], k, idx, sq);
+    const LocalPlane plane = fitPlane(points, idx);
+    if (!plane.valid) return;
+    Eigen::Vector3f n = plane.normal.cast<float>();
+    if (n.dot(viewpoint - points[i]) < 0.0f) n = -n;
+    out.normals[i] = n;
+    out.variation[i] = float(plane.variation);
+  });
+  return out;
+}
+
+std::string ConstraintStrength::describe() const {
+  const bool rotation = weakest.head<3>().norm() > weakest.tail<3>().norm();
+  const Eigen::Vector3d d = (rotation ? weakest.head<3>() : weakest.tail<3>()).normalized();
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s (%.2f, %.2f, %.2f)", rotation ? "rotation about" : "translation along",
+                d.x(), d.y(), d.z());
+  return buf;
+}
+
+ConstraintStrength constraintStrength(const std::vector<Eigen::Vector3f>& points,
+                                      const std::vector<Eigen::Vector3f>& normals,
+                                      const std::vector<double>& weights) {
+  ConstraintStrength s;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double wsum = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    c += weights[i] * points[i].cast<double>();
+    wsum += weights[i];
+  }
+  if (wsum <= 0.0) return s;
+  c /= wsum;
+  double r2 = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) r2 += weights[i] * (points[i].cast<double>() - c).squaredNorm();
+  const double radius = std::sqrt(r2 / wsum);
+  if (!(radius > 0.0)) return s;
+  Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (weights[i] <= 0.0) continue;
+    const Eigen::Vector3d n = normals[i].cast<double>();
+    Eigen::Matrix<double, 6, 1> j;
+    j.head<3>() = ((points[i].cast<double>() - c) / radius).cross(n);
+    j.tail<3>() = n;
+    h += weights[i] * j * j.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(h);
+  const double top = eig.eigenvalues()(5);
+  if (!(top > 0.0)) return s;
+  s.ratio = std::max(0.0, eig.eigenvalues()(0)) / top;
+  s.weakest = eig.eigenvectors().col(0);
+  return s;
+}
+
+}  // namespace volchange::registration::detail

@@ -1,0 +1,50 @@
+#pragma once
+// Planes fitted to small neighbourhoods: the normals the coarse features and the fine fit use, and the
+// per-point planes the accuracy report measures against.
+
+#include "clouds/point_search.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace volchange::registration::detail {
+
+struct LocalPlane {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  /// Surface variation lambda_min / (lambda_0 + lambda_1 + lambda_2): 0 on a perfect plane, 1/3 for
+  /// isotropic scatter (vegetation, noise).
+  double variation = 1.0;
+  bool valid = false;  ///< at least three neighbours not all on one line
+};
+
+/// Least-squares plane (PCA, in double, about the centroid) through points[indices].
+LocalPlane fitPlane(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices);
+
+struct LocalPlanes {
+  std::vector<Eigen::Vector3f> normals;
+  std::vector<float> variation;  ///< see LocalPlane::variation; 1 where no plane could be fitted
+};
+
+/// A plane through the \p k nearest neighbours of every point, normals turned towards \p viewpoint so
+/// that both dates orient a surface alike (features depend on the sign).
+LocalPlanes fitLocalPlanes(const std::vector<Eigen::Vector3f>& points, const PointSearch& search, int k,
+                           const Eigen::Vector3f& viewpoint);
+
+/// How well point-to-plane residuals on these (point, normal) pairs pin down a rigid motion: the ratio
+/// of the weakest to the strongest eigenvalue of the 6x6 information matrix, with rotations scaled by
+/// the cloud's radius so that both blocks are in metres. Near 0 means a direction the surfaces cannot
+/// see (a single plane: sliding along it; a cylinder: turning about its axis).
+struct ConstraintStrength {
+  double ratio = 0.0;
+  Eigen::Matrix<double, 6, 1> weakest = Eigen::Matrix<double, 6, 1>::Zero();  ///< (rotation, translation)
+  /// Human-readable name of the weakest direction, e.g. "translation along (0.71, 0.71, 0.00)".
+  std::string describe() const;
+};
+ConstraintStrength constraintStrength(const std::vector<Eigen::Vector3f>& points,
+                                      const std::vector<Eigen::Vector3f>& normals,
+                                      const std::vector<double>& weights);
+
+}  // namespace volchange::registration::detail
