@@ -99,6 +99,15 @@ const char* paramTypeName(vc_param_type type) {
   return "unknown";
 }
 
+const char* logLevelName(vc_log_level level) {
+  switch (level) {
+    case VC_LOG_INFO: return "info";
+    case VC_LOG_WARNING: return "warning";
+    case VC_LOG_ERROR: return "error";
+  }
+  return "log";
+}
+
 const ParamInfo* ActionInfo::param(const std::string& n) const {
   for (const auto& p : params)
     if (p.name == n) return &p;

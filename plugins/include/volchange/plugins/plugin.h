@@ -60,6 +60,8 @@ struct PluginInfo {
 
 /// "int", "double", "bool", "string".
 const char* paramTypeName(vc_param_type type);
+/// "info", "warning", "error".
+const char* logLevelName(vc_log_level level);
 
 struct RunOptions {
   /// Parameters by name, as text; the ones not given take the declared default.
