@@ -1,0 +1,117 @@
+#pragma once
+/// \file
+/// The fine stage: point-to-plane ICP whose every step is a robust (Tukey or Huber) weighted least
+/// squares, so that the points of a changed part of the scene, far from any reference plane, weigh
+/// nothing, and whose correspondences can be restricted to stable space by a predicate (the change
+/// detector's verdict).
+///
+/// \code
+///   volchange::registration::RobustPointToPlaneIcp icp;
+///   icp.setReference(reference_points);                // builds planes once, reused by every align()
+///   auto r = icp.align(target_points, coarse.transform, [&](const Eigen::Vector3d& p) {
+///     return changed_space.contains(p);               // excluded from the fit
+///   });
+///   std::cout << r.summary.BriefReport() << "\n";
+/// \endcode
+
+#include <volchange/common/progress.h>
+#include <volchange/registration/similarity_transform.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace volchange::registration {
+
+enum class RobustLoss {
+  /// Redescending: residuals beyond ~4.7 sigma weigh exactly nothing. The right loss when a large share
+  /// of the scene has changed, but it needs a start within the basin (the coarse stage gives that).
+  Tukey,
+  /// Convex: large residuals still pull, linearly. Converges from further away, but changed space
+  /// biases the answer in proportion to its share.
+  Huber,
+};
+
+class RobustPointToPlaneIcp {
+ public:
+  struct Options {
+    TransformModel model = TransformModel::Rigid;
+    RobustLoss loss = RobustLoss::Tukey;
+    /// Reference planes: the reference is thinned to voxel centroids so that about this many remain.
+    /// Centroids average the surface noise away; more of them follow finer detail, at more memory.
+    std::size_t reference_points = 250000;
+    /// Target samples in the fit. Precision grows as sqrt(count): 40k samples at 2 cm noise pin the
+    /// translation to ~0.1 mm, far under what the surfaces themselves allow.
+    std::size_t target_points = 40000;
+    /// Neighbours per reference plane.
+    int plane_neighbours = 12;
+    /// Reference planes rougher than this surface variation (vegetation, edges) are not used.
+    double max_surface_variation = 0.05;
+    /// Correspondences further apart than this at the start are ignored (m); 0 takes 3 reference voxels.
+    /// The coarse stage's working voxel is a good value: its error is about one voxel.
+    double initial_max_distance = 0.0;
+    int max_iterations = 60;
+    /// Converged when a step moves every sample by less than this (m).
+    double tolerance = 1.0e-5;
+    /// The robust scale never goes under this (m), so that a noise-free synthetic cloud still converges.
+    double min_sigma = 1.0e-4;
+    /// Refuse when the weakest motion is constrained this much less than the strongest (see
+    /// ConstraintStrength): a planar or cylindrical stable scene cannot fix all six degrees of freedom.
+    double min_constraint_ratio = 2.0e-3;
+    ProgressCallback progress;
+
+    bool IsValid(std::string* error) const;
+  };
+
+  struct Summary {
+    int iterations = 0;
+    bool converged = false;
+    std::size_t samples = 0;          ///< target samples offered
+    std::size_t used = 0;             ///< with non-zero weight in the last step
+    std::size_t excluded = 0;         ///< rejected by the stable-space predicate
+    double sigma = 0.0;               ///< robust residual scale (1.4826 MAD), m
+    double rms = 0.0;                 ///< RMS point-to-plane residual of the used samples, m
+    double constraint_ratio = 0.0;    ///< see Options::min_constraint_ratio
+    double reference_voxel = 0.0;     ///< voxel of the reference planes, m
+    double seconds = 0.0;
+    std::string BriefReport() const;
+    std::string FullReport() const;
+  };
+
+  struct Result {
+    SimilarityTransform transform;
+    Summary summary;
+  };
+
+  /// True for a reference-frame position that must not take part in the fit (changed space).
+  using Exclusion = std::function<bool(const Eigen::Vector3d&)>;
+
+  RobustPointToPlaneIcp();
+  ~RobustPointToPlaneIcp();
+
+  Options& options() { return options_; }
+  void setOptions(const Options& options) { options_ = options; }
+
+  /// Thins the reference and fits its planes. Throws volchange::Error on a cloud too small to have planes.
+  void setReference(const std::vector<Eigen::Vector3f>& reference);
+  /// How well the reference's own planes constrain a rigid motion (see ConstraintStrength); the caller
+  /// can refuse a degenerate scene before any fit.
+  double referenceConstraintRatio(std::string* weakest_direction = nullptr) const;
+
+  /// Refines \p initial (target -> reference). \p exclude is evaluated on the reference planes once and
+  /// on the moved target samples at every step. Throws volchange::Error when too few samples find a
+  /// plane, or the used surfaces leave a motion unconstrained.
+  Result align(const std::vector<Eigen::Vector3f>& target, const SimilarityTransform& initial,
+               const Exclusion& exclude = {}) const;
+
+ private:
+  struct Reference;
+  Options options_;
+  std::unique_ptr<Reference> reference_;
+};
+
+}  // namespace volchange::registration

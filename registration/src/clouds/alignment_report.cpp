@@ -1,0 +1,77 @@
+#include <volchange/registration/alignment_report.h>
+
+#include <volchange/common/atomic_file.h>
+#include <volchange/common/error.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <iomanip>
+
+namespace volchange::registration {
+
+namespace {
+
+nlohmann::json rows(const Eigen::Matrix4d& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) out.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  return out;
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+void writeTransformJson(const std::string& path, const AlignmentResult& r) {
+  const Eigen::Vector3d e = r.transform.eulerAnglesDegrees();
+  nlohmann::json j;
+  j["model"] = transformModelName(r.model);
+  j["matrix"] = rows(r.global().matrix());
+  j["origin"] = vec(r.origin);
+  j["local_matrix"] = rows(r.transform.matrix());
+  j["translation"] = vec(r.transform.translation);
+  j["rotation_degrees"] = {{"roll", e.x()}, {"pitch", e.y()}, {"yaw", e.z()}, {"angle", r.transform.rotationAngleDegrees()}};
+  j["scale"] = r.transform.scale;
+  j["rms_stable_m"] = r.rms;
+  j["sigma_m"] = r.sigma;
+  j["fraction_used"] = r.fraction_used;
+  j["fraction_in_changed_space"] = r.changed_fraction;
+  j["iterations"] = {{"coarse", r.coarse.iterations}, {"fine", r.fine_iterations}, {"rounds", r.rounds}};
+  j["converged"] = r.converged;
+  if (r.coarse.voxel > 0.0)
+    j["coarse"] = {{"voxel_m", r.coarse.voxel},
+                   {"matches", r.coarse.correspondences},
+                   {"agreeing_matches", r.coarse.consensus},
+                   {"overlap", r.coarse.overlap}};
+  j["seconds"] = r.seconds;
+  writeFileAtomically(path, [&](std::ostream& out) { out << std::setprecision(17) << j.dump(2) << "\n"; });
+}
+
+SimilarityTransform readTransformJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw FileError(path, "", "cannot open");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw FileError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.contains("matrix") || !j["matrix"].is_array() || j["matrix"].size() != 4)
+    throw FileError(path, "matrix", "expected a 4x4 array");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    const auto& row = j["matrix"][r];
+    if (!row.is_array() || row.size() != 4) throw FileError(path, "matrix row " + std::to_string(r), "expected 4 numbers");
+    for (int c = 0; c < 4; ++c) {
+      if (!row[c].is_number()) throw FileError(path, "matrix row " + std::to_string(r), "expected 4 numbers");
+      m(r, c) = row[c].get<double>();
+    }
+  }
+  try {
+    return SimilarityTransform::fromMatrix(m);
+  } catch (const Error& e) {
+    throw FileError(path, "matrix", e.what());
+  }
+}
+
+}  // namespace volchange::registration

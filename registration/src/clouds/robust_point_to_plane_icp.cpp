@@ -1,0 +1,270 @@
+#include <volchange/registration/robust_point_to_plane_icp.h>
+
+#include "clouds/local_planes.h"
+#include "clouds/parallel_for.h"
+#include "clouds/point_search.h"
+#include "clouds/voxel_sampling.h"
+
+#include <volchange/common/error.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace volchange::registration {
+
+namespace {
+constexpr std::size_t kMinPlanes = 50;
+constexpr double kTukeyC = 4.685;  // 95 % efficiency under Gaussian noise
+constexpr double kHuberK = 1.345;  // likewise
+constexpr double kMadToSigma = 1.4826;
+}  // namespace
+
+struct RobustPointToPlaneIcp::Reference {
+  double voxel = 0.0;
+  std::vector<Eigen::Vector3f> anchors;  // voxel centroids: what the nearest-neighbour search runs on
+  std::vector<Eigen::Vector3d> centres;  // plane through each anchor's neighbourhood: point ...
+  std::vector<Eigen::Vector3d> normals;  // ... and normal
+  std::vector<std::uint8_t> planar;      // smooth enough to measure against
+  std::unique_ptr<detail::PointSearch> search;
+};
+
+RobustPointToPlaneIcp::RobustPointToPlaneIcp() = default;
+RobustPointToPlaneIcp::~RobustPointToPlaneIcp() = default;
+
+bool RobustPointToPlaneIcp::Options::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (reference_points < kMinPlanes) return fail("reference_points must be at least " + std::to_string(kMinPlanes));
+  if (target_points < kMinPlanes) return fail("target_points must be at least " + std::to_string(kMinPlanes));
+  if (plane_neighbours < 3) return fail("plane_neighbours must be at least 3");
+  if (!(max_surface_variation > 0.0 && max_surface_variation <= 1.0 / 3.0))
+    return fail("max_surface_variation must be in (0, 1/3]");
+  if (!(initial_max_distance >= 0.0)) return fail("initial_max_distance must be >= 0");
+  if (max_iterations < 1) return fail("max_iterations must be at least 1");
+  if (!(tolerance > 0.0)) return fail("tolerance must be positive");
+  if (!(min_sigma > 0.0)) return fail("min_sigma must be positive");
+  if (!(min_constraint_ratio >= 0.0 && min_constraint_ratio < 1.0)) return fail("min_constraint_ratio must be in [0, 1)");
+  return true;
+}
+
+void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& reference) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw Error("fine alignment: " + why);
+  if (reference.size() < kMinPlanes)
+    throw Error("fine alignment: the reference has fewer than " + std::to_string(kMinPlanes) + " points");
+  auto ref = std::make_unique<Reference>();
+  const double spacing = detail::medianSpacing(reference);
+  // Two spacings or more per voxel: each centroid averages a few samples, so the planes are less noisy
+  // than the points measured against them.
+  ref->voxel = detail::voxelForCount(reference, options_.reference_points, std::max(2.0 * spacing, 1e-4));
+  ref->anchors = detail::voxelCentroids(reference, ref->voxel);
+  ref->search = std::make_unique<detail::PointSearch>(ref->anchors);
+  const std::size_t n = ref->anchors.size();
+  ref->centres.resize(n);
+  ref->normals.resize(n);
+  ref->planar.assign(n, 0);
+  detail::parallelFor(n, [&](std::size_t i) {
+    std::vector<int> idx;
+    std::vector<float> sq;
+    ref->search->nearestK(ref->anchors[i], options_.plane_neighbours, idx, sq);
+    const detail::LocalPlane plane = detail::fitPlane(ref->anchors, idx);
+    ref->centres[i] = plane.valid ? plane.centroid : ref->anchors[i].cast<double>();
+    ref->normals[i] = plane.normal;
+    ref->planar[i] = plane.valid && plane.variation <= options_.max_surface_variation;
+  });
+  if (std::count(ref->planar.begin(), ref->planar.end(), 1) < std::ptrdiff_t(kMinPlanes))
+    throw Error("fine alignment: the reference has almost no smooth surface to measure against");
+  reference_ = std::move(ref);
+}
+
+double RobustPointToPlaneIcp::referenceConstraintRatio(std::string* weakest_direction) const {
+  if (!reference_) throw Error("fine alignment: setReference() was not called");
+  std::vector<Eigen::Vector3f> normals(reference_->normals.size());
+  std::vector<double> w(normals.size());
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    normals[i] = reference_->normals[i].cast<float>();
+    w[i] = reference_->planar[i];
+  }
+  const auto s = detail::constraintStrength(reference_->anchors, normals, w);
+  if (weakest_direction) *weakest_direction = s.describe();
+  return s.ratio;
+}
+
+RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eigen::Vector3f>& target,
+                                                           const SimilarityTransform& initial,
+                                                           const Exclusion& exclude) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (!reference_) throw Error("fine alignment: setReference() was not called");
+  const Reference& ref = *reference_;
+  if (target.size() < kMinPlanes)
+    throw Error("fine alignment: the target has fewer than " + std::to_string(kMinPlanes) + " points");
+  Result result;
+  Summary& s = result.summary;
+  s.reference_voxel = ref.voxel;
+
+  std::vector<std::uint8_t> usable = ref.planar;
+  if (exclude)
+    detail::parallelFor(usable.size(), [&](std::size_t i) {
+      if (usable[i] && exclude(ref.centres[i])) usable[i] = 0;
+    });
+  const double target_spacing = detail::medianSpacing(target);
+  const double sample_voxel = detail::voxelForCount(target, options_.target_points, std::max(target_spacing, 1e-4));
+  std::vector<Eigen::Vector3d> samples;
+  for (std::size_t i : detail::voxelRepresentatives(target, sample_voxel)) samples.push_back(target[i].cast<double>());
+  s.samples = samples.size();
+
+  const bool with_scale = options_.model == TransformModel::Similarity;
+  const int dof = with_scale ? 7 : 6;
+  SimilarityTransform t = initial;
+  double max_distance = options_.initial_max_distance > 0.0 ? options_.initial_max_distance : 3.0 * ref.voxel;
+  std::vector<double> residual(samples.size()), weight(samples.size());
+  std::vector<Eigen::Vector3d> moved(samples.size()), normal(samples.size());
+  std::vector<std::uint8_t> state(samples.size());  // 0 no plane, 1 matched, 2 excluded
+
+  auto match = [&](const SimilarityTransform& tr) {
+    detail::parallelFor(samples.size(), [&](std::size_t i) {
+      moved[i] = tr(samples[i]);
+      state[i] = 0;
+      float sq = 0.0f;
+      const int j = ref.search->nearest(moved[i].cast<float>(), &sq);
+      if (j < 0 || double(sq) > max_distance * max_distance || !usable[j]) return;
+      if (exclude && exclude(moved[i])) {
+        state[i] = 2;
+        return;
+      }
+      normal[i] = ref.normals[j];
+      residual[i] = normal[i].dot(moved[i] - ref.centres[j]);
+      state[i] = 1;
+    });
+  };
+  auto robustScale = [&] {
+    std::vector<double> a;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (state[i] == 1) a.push_back(std::abs(residual[i]));
+    if (a.size() < kMinPlanes) return -1.0;
+    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+    return std::max(options_.min_sigma, kMadToSigma * a[a.size() / 2]);
+  };
+  auto weigh = [&](double sigma) {
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      weight[i] = 0.0;
+      if (state[i] != 1) continue;
+      const double r = std::abs(residual[i]);
+      if (options_.loss == RobustLoss::Tukey) {
+        const double c = kTukeyC * sigma;
+        if (r < c) weight[i] = std::pow(1.0 - (r / c) * (r / c), 2);
+      } else {
+        const double k = kHuberK * sigma;
+        weight[i] = r <= k ? 1.0 : k / r;
+      }
+      used += weight[i] > 0.0;
+    }
+    return used;
+  };
+  auto fail_few = [&] {
+    std::ostringstream m;
+    m << "fine alignment: fewer than " << kMinPlanes << " target samples lie near a stable reference surface "
+      << "(within " << max_distance << " m): the start is too far off or the clouds do not overlap";
+    return Error(m.str());
+  };
+
+  for (s.iterations = 0; s.iterations < options_.max_iterations;) {
+    reportProgress(options_.progress, "fine alignment", double(s.iterations) / options_.max_iterations);
+    match(t);
+    const double sigma = robustScale();
+    if (sigma < 0.0) throw fail_few();
+    if (weigh(sigma) < kMinPlanes) throw fail_few();
+    // Normal equations about the weighted centroid, where rotation, scale and translation decouple best.
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    double wsum = 0.0;
+    for (std::size_t i = 0; i < samples.size(); ++i) g += weight[i] * moved[i], wsum += weight[i];
+    g /= wsum;
+    Eigen::Matrix<double, 7, 7> h = Eigen::Matrix<double, 7, 7>::Zero();
+    Eigen::Matrix<double, 7, 1> b = Eigen::Matrix<double, 7, 1>::Zero();
+    double radius2 = 0.0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (weight[i] <= 0.0) continue;
+      const Eigen::Vector3d d = moved[i] - g;
+      Eigen::Matrix<double, 7, 1> j;
+      j << d.cross(normal[i]), normal[i], normal[i].dot(d);
+      h += weight[i] * j * j.transpose();
+      b += weight[i] * residual[i] * j;
+      radius2 = std::max(radius2, d.squaredNorm());
+    }
+    const Eigen::VectorXd delta = -h.topLeftCorner(dof, dof).ldlt().solve(b.head(dof));
+    if (!delta.allFinite()) break;  // singular: the constraint check below names the cause
+    SimilarityTransform step;
+    const Eigen::Vector3d omega = delta.head<3>();
+    if (omega.norm() > 0.0) step.rotation = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
+    step.scale = with_scale ? 1.0 + delta(6) : 1.0;
+    step.translation = g + delta.segment<3>(3) - step.scale * (step.rotation * g);
+    t = step * t;
+    ++s.iterations;
+    max_distance = std::min(max_distance, 2.0 * ref.voxel + kTukeyC * sigma);
+    const double motion = delta.segment<3>(3).norm() +
+                          (omega.norm() + (with_scale ? std::abs(delta(6)) : 0.0)) * std::sqrt(radius2);
+    if (motion < options_.tolerance) {
+      s.converged = true;
+      break;
+    }
+  }
+
+  // Report on the final transform, with the weights the final residuals give.
+  match(t);
+  s.sigma = robustScale();
+  if (s.sigma < 0.0 || weigh(s.sigma) < kMinPlanes) throw fail_few();
+  double ss = 0.0;
+  std::vector<Eigen::Vector3f> used_points, used_normals;
+  std::vector<double> used_weights;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    s.excluded += state[i] == 2;
+    if (weight[i] <= 0.0) continue;
+    ++s.used;
+    ss += residual[i] * residual[i];
+    used_points.push_back(moved[i].cast<float>());
+    used_normals.push_back(normal[i].cast<float>());
+    used_weights.push_back(weight[i]);
+  }
+  s.rms = std::sqrt(ss / double(s.used));
+  const detail::ConstraintStrength strength = detail::constraintStrength(used_points, used_normals, used_weights);
+  s.constraint_ratio = strength.ratio;
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (strength.ratio < options_.min_constraint_ratio)
+    throw Error("fine alignment: degenerate geometry: the stable surfaces do not constrain the " +
+                strength.describe() + " (constraint ratio " + std::to_string(strength.ratio) + ", at least " +
+                std::to_string(options_.min_constraint_ratio) + " needed); a planar or single-surface scene "
+                "cannot be aligned");
+  result.transform = t;
+  reportProgress(options_.progress, "fine alignment", 1.0);
+  return result;
+}
+
+std::string RobustPointToPlaneIcp::Summary::BriefReport() const {
+  std::ostringstream s;
+  s << "fine: " << iterations << " iterations" << (converged ? "" : " (not converged)") << ", " << used << "/"
+    << samples << " samples used, rms " << rms << " m, sigma " << sigma << " m, " << seconds << " s";
+  return s.str();
+}
+
+std::string RobustPointToPlaneIcp::Summary::FullReport() const {
+  std::ostringstream s;
+  s << "Fine alignment (robust point-to-plane ICP)\n"
+    << "  iterations          " << iterations << (converged ? " (converged)" : " (iteration limit)") << "\n"
+    << "  target samples      " << samples << ", used " << used << ", in changed space " << excluded << "\n"
+    << "  reference voxel     " << reference_voxel << " m\n"
+    << "  robust sigma        " << sigma << " m\n"
+    << "  rms (used samples)  " << rms << " m\n"
+    << "  constraint ratio    " << constraint_ratio << "\n"
+    << "  time                " << seconds << " s\n";
+  return s.str();
+}
+
+}  // namespace volchange::registration
