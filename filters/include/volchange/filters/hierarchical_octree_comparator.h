@@ -1,0 +1,188 @@
+#pragma once
+/// \file
+/// Volumetric change between two survey dates on an OctoMap octree, coarse depth to fine depth.
+///
+/// \code
+///   volchange::HierarchicalOctreeComparator comparator;
+///   volchange::HierarchicalOctreeComparator::Options options;   // data-driven defaults
+///   options.progress = volchange::terminalProgress();
+///   comparator.setOptions(options);
+///   comparator.setReferenceCloud(date1);                         // kept by reference
+///   comparator.setTargetCloud(date2);
+///   const auto summary = comparator.compute();
+///   std::cout << summary.FullReport();
+///   for (const volchange::ChangedVoxel& v : comparator.finestChangedVoxels()) ...;
+///   comparator.referenceChanged();                               // one 0/1 per reference point
+/// \endcode
+///
+/// The method, step by step (each step documents its rule beside the option that controls it):
+///  1. The bounding cube of both clouds is the root (depth 0); points are quantised to the sub-voxels of
+///     the finest depth, counted per date and inserted as one entry per occupied sub-voxel into a
+///     ChangeOcTree (change_octree.h); inner nodes hold the sums.
+///  2. Every occupied node at the coarse depth is scored; a node's children are examined at the next
+///     depth only if the node was changed; down to the finest depth. The score of a node: its cube split
+///     into N sub-voxels, the density vector of each date d = points / sub-voxel volume (the target's
+///     counts scaled by the dates' density ratio, see Summary::density_ratio), D = sum (d2 - d1)^2.
+///  3. Point level: a point of one date that lies in or next to a finest changed voxel is changed when
+///     the other date has no point within the surface distance of it AND the other date shows that the
+///     space is now free (missing data is not change, see Options::surface_distance and the free-space
+///     rule below).
+///  4. The finest voxels holding changed points are grouped in 26-connected components; components of
+///     fewer than min_component voxels are dropped with their points.
+///
+/// Free-space evidence (step 3). Photogrammetric clouds have holes where a date saw nothing, so "date B
+/// has no point here" alone is not change. Date B observed the place of a point p of date A as free when
+///  - B saw a surface below p (a point of B lower than p.z - surface distance in the column of p or the 8
+///    columns around it: a demolished roof reveals the slab under it, rubble covers ground that was seen),
+///  - and B's column of p holds no surface above p (fewer than 2 points of B higher than p.z + surface
+///    distance: a hole in a facade has the same facade above it, a hole in a roof has nothing below it),
+///  - and B's surface does not continue around p at p's height on both sides (points of B within the
+///    bracket radius on both sides along x or along y, at p's height: a hole at the top of a wall is
+///    bracketed by the wall on its left and right, a demolished storey is not).
+/// Columns are the finest voxels' footprints.
+
+#include <volchange/common/point_cloud.h>
+#include <volchange/common/progress.h>
+#include <volchange/filters/changed_voxel.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace volchange {
+
+class ChangeOcTree;
+
+class HierarchicalOctreeComparator {
+ public:
+  struct Options {
+    /// First depth at which every occupied node is scored. Coarser = fewer nodes to score but a small
+    /// change must then stand out of a larger node. Clamped to the finest depth.
+    int coarse_depth = 7;
+    /// Finest depth (root = bounding cube = 0, at most 15 minus the sub-voxel levels). 0 = automatic:
+    /// the largest depth at which the occupied sub-voxels of each date hold a median of at least
+    /// kAutoDepthMedianPoints points, so that a sub-voxel emptied by change differs from its Poisson
+    /// count noise by two standard deviations. Finer = sharper voxels but noisier density vectors.
+    int depth = 0;
+    /// Finest voxel edge in metres; when > 0 it overrides depth (the cube grows to leaf_size * 2^depth).
+    double leaf_size = 0.0;
+    /// Sub-voxels per node in the density vectors: 1 (the node itself), 8 (2x2x2, its children) or 64
+    /// (4x4x4, its grandchildren). More = more sensitive to a change of shape inside a node, but each
+    /// sub-voxel holds fewer points (noisier) and the tree is built deeper (memory).
+    int subvoxels = 8;
+    /// Change threshold on the score D at the finest depth, 1/m^6; 0 = automatic. A fixed threshold is
+    /// scaled to coarser depths by (finest edge / edge)^4, the scaling of a surface's Poisson count noise
+    /// in D (counts grow with the area, e^2; the score divides by the squared volume, e^6). Automatic: a
+    /// node is changed when D exceeds kAutoThresholdFactor times its own expected D under "no change"
+    /// (Poisson counts: E[D] = sum (n1 + r^2 n2) / v^2, r the density ratio), so that dense and sparse
+    /// nodes, fine and coarse depths, are held to the same significance; DepthSummary::threshold then
+    /// reports the median over the examined nodes.
+    double threshold = 0.0;
+    /// Connected components (26-neighbourhood) of fewer finest voxels than this are dropped: isolated
+    /// specks are outliers and noise. Larger = fewer false alarms, but small true changes go.
+    int min_component = 3;
+    /// Distance in metres under which a point has a counterpart in the other date (noise, sampling and
+    /// registration residual). 0 = automatic: kSurfaceDistanceFactor times the median distance from a
+    /// sample of reference points to their nearest target point (dominated by stable surfaces).
+    double surface_distance = 0.0;
+    /// Half-width, in finest voxels, of the window in which the other date's surface must continue on
+    /// both sides of a point for the point to sit in a bracketed hole. 0 disables the bracket test.
+    int bracket_voxels = 2;
+    /// Worker threads, 0 = hardware concurrency. Results are identical whatever the number.
+    int threads = 0;
+    ProgressCallback progress;
+
+    bool IsValid(std::string* error) const;
+  };
+
+  static constexpr double kAutoDepthMedianPoints = 4.0;
+  static constexpr double kAutoThresholdFactor = 3.0;
+  static constexpr double kSurfaceDistanceFactor = 3.0;
+
+  struct DepthSummary {
+    int depth = 0;
+    double leaf_size = 0.0;        ///< node edge at this depth, m
+    double threshold = 0.0;        ///< threshold on D at this depth (automatic: median over nodes), 1/m^6
+    std::size_t nodes_occupied = 0;
+    std::size_t nodes_examined = 0;
+    std::size_t nodes_changed = 0;
+    double seconds = 0.0;
+  };
+
+  struct Summary {
+    std::size_t reference_points = 0;
+    std::size_t target_points = 0;
+    std::size_t reference_changed = 0;
+    std::size_t target_changed = 0;
+    int depth = 0;                  ///< finest depth used
+    int coarse_depth = 0;           ///< coarse depth used
+    int subvoxels = 0;
+    double leaf_size = 0.0;         ///< finest voxel edge, m
+    Eigen::Vector3d cube_min = Eigen::Vector3d::Zero();  ///< local frame
+    double cube_size = 0.0;
+    double density_ratio = 1.0;     ///< reference density / target density on space both dates hold
+    double surface_distance = 0.0;  ///< m
+    std::size_t tree_nodes = 0;
+    std::size_t finest_changed_voxels = 0;
+    std::size_t components_kept = 0;
+    std::size_t components_dropped = 0;
+    /// Points without a counterpart in the other date that were kept unchanged for lack of evidence
+    /// that the other date saw the space free (holes, occlusions).
+    std::size_t points_without_free_space_evidence = 0;
+    std::vector<DepthSummary> depths;
+    double seconds = 0.0;
+
+    std::string BriefReport() const;
+    std::string FullReport() const;
+  };
+
+  HierarchicalOctreeComparator();
+  ~HierarchicalOctreeComparator();
+  HierarchicalOctreeComparator(const HierarchicalOctreeComparator&) = delete;
+  HierarchicalOctreeComparator& operator=(const HierarchicalOctreeComparator&) = delete;
+
+  /// Throws volchange::Error when the options are not valid.
+  void setOptions(const Options& options);
+  const Options& options() const { return options_; }
+  /// Kept by reference until compute(). The target is compared in the reference's shift.
+  void setReferenceCloud(const PointCloud& reference);
+  void setTargetCloud(const PointCloud& target);
+
+  /// Runs the comparison. Throws volchange::Error on empty or non-finite input, Cancelled when the
+  /// progress callback asks to stop.
+  Summary compute();
+
+  /// The nodes found changed at \p depth (between coarse and finest depth; empty elsewhere).
+  const ChangedVoxels& changedVoxels(int depth) const;
+  /// The finest voxels holding changed points, after the connected-component filter: what the volume
+  /// estimator takes.
+  const ChangedVoxels& finestChangedVoxels() const { return finest_; }
+  /// One 0/1 per point, in input order.
+  const std::vector<std::uint8_t>& referenceChanged() const { return reference_changed_; }
+  const std::vector<std::uint8_t>& targetChanged() const { return target_changed_; }
+  /// Per point, the score D of the deepest examined node holding it (0 where none was examined).
+  const std::vector<float>& referenceScores() const { return reference_scores_; }
+  const std::vector<float>& targetScores() const { return target_scores_; }
+
+  /// The octree of the last compute() (nullptr before).
+  const ChangeOcTree* octree() const { return tree_.get(); }
+  /// Saves the octree as an OctoMap .ot file (type "ChangeOcTree"; OctoMap coordinates = local
+  /// coordinates - Summary::cube_min). Written atomically; throws FileError on failure.
+  void writeOctoMap(const std::string& path) const;
+
+ private:
+  Options options_;
+  const PointCloud* reference_ = nullptr;
+  const PointCloud* target_ = nullptr;
+  std::unique_ptr<ChangeOcTree> tree_;
+  std::vector<ChangedVoxels> per_depth_;
+  ChangedVoxels finest_;
+  std::vector<std::uint8_t> reference_changed_, target_changed_;
+  std::vector<float> reference_scores_, target_scores_;
+};
+
+}  // namespace volchange

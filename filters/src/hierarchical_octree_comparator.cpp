@@ -1,0 +1,577 @@
+#include <volchange/filters/hierarchical_octree_comparator.h>
+
+#include <volchange/common/atomic_file.h>
+#include <volchange/common/error.h>
+#include <volchange/filters/change_octree.h>
+
+#include "morton_code.h"
+#include "parallel_for.h"
+#include "point_columns.h"
+#include "radix_sort.h"
+#include "voxel_components.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ostream>
+
+namespace volchange {
+
+using detail::KeyedIndex;
+using detail::kMaxKeyDepth;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr std::size_t kChunk = 4096;
+constexpr octomap::key_type kCubeKeyOffset = 32768;  // OctoMap's key of coordinate 0
+
+int subvoxelLevels(int subvoxels) { return subvoxels == 64 ? 2 : subvoxels == 8 ? 1 : 0; }
+
+/// Both clouds' points in the reference's local frame.
+struct LocalPoints {
+  const std::vector<Eigen::Vector3f>* reference = nullptr;
+  const std::vector<Eigen::Vector3f>* target = nullptr;
+  std::vector<Eigen::Vector3f> shifted_target;  // filled when the shifts differ
+};
+
+void requireFinite(const std::vector<Eigen::Vector3f>& points, const char* which) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!points[i].allFinite())
+      throw Error(std::string(which) + " cloud: point " + std::to_string(i) + " has a non-finite coordinate");
+}
+
+/// Points quantised to the depth-15 voxels of the cube, sorted by Morton code (ties in input order).
+std::vector<KeyedIndex> sortedCodes(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& cube_min,
+                                    double cube_size, int threads) {
+  std::vector<KeyedIndex> records(points.size());
+  const double inverse_cell = static_cast<double>(1 << kMaxKeyDepth) / cube_size;
+  const double max_key = (1 << kMaxKeyDepth) - 1;
+  detail::parallelFor(points.size(), 1 << 16, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Eigen::Vector3d k =
+          ((points[i].cast<double>() - cube_min) * inverse_cell).array().floor().max(0.0).min(max_key);
+      records[i] = {detail::mortonEncode(static_cast<std::uint32_t>(k.x()), static_cast<std::uint32_t>(k.y()),
+                                         static_cast<std::uint32_t>(k.z())),
+                    static_cast<std::uint32_t>(i)};
+    }
+  });
+  detail::radixSort(records, 3 * kMaxKeyDepth);
+  return records;
+}
+
+/// Median number of points in the occupied voxels of \p depth.
+double medianOccupiedCount(const std::vector<KeyedIndex>& sorted, int depth) {
+  std::vector<std::uint32_t> counts;
+  for (std::size_t i = 0; i < sorted.size();) {
+    const std::uint64_t c = detail::codeAtDepth(sorted[i].key, depth);
+    std::size_t j = i + 1;
+    while (j < sorted.size() && detail::codeAtDepth(sorted[j].key, depth) == c) ++j;
+    counts.push_back(static_cast<std::uint32_t>(j - i));
+    i = j;
+  }
+  if (counts.empty()) return 0.0;
+  auto mid = counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2);
+  std::nth_element(counts.begin(), mid, counts.end());
+  return *mid;
+}
+
+/// [begin, end) of the points of node \p code at \p depth in a sorted code array.
+std::pair<std::size_t, std::size_t> pointRange(const std::vector<KeyedIndex>& sorted, std::uint64_t code, int depth) {
+  const int shift = 3 * (kMaxKeyDepth - depth);
+  const std::uint64_t lo = code << shift, hi = (code + 1) << shift;
+  const auto cmp = [](const KeyedIndex& r, std::uint64_t v) { return r.key < v; };
+  const auto b = std::lower_bound(sorted.begin(), sorted.end(), lo, cmp);
+  const auto e = std::lower_bound(b, sorted.end(), hi, cmp);
+  return {static_cast<std::size_t>(b - sorted.begin()), static_cast<std::size_t>(e - sorted.begin())};
+}
+
+struct Cell {
+  std::uint64_t code;
+  std::uint32_t reference, target;
+};
+
+/// Occupied voxels of \p depth with both dates' counts, in Morton order.
+std::vector<Cell> mergeCells(const std::vector<KeyedIndex>& ref, const std::vector<KeyedIndex>& tgt, int depth) {
+  std::vector<Cell> cells;
+  std::size_t i = 0, j = 0;
+  while (i < ref.size() || j < tgt.size()) {
+    const std::uint64_t ci = i < ref.size() ? detail::codeAtDepth(ref[i].key, depth) : UINT64_MAX;
+    const std::uint64_t cj = j < tgt.size() ? detail::codeAtDepth(tgt[j].key, depth) : UINT64_MAX;
+    Cell cell{std::min(ci, cj), 0, 0};
+    while (i < ref.size() && detail::codeAtDepth(ref[i].key, depth) == cell.code) ++i, ++cell.reference;
+    while (j < tgt.size() && detail::codeAtDepth(tgt[j].key, depth) == cell.code) ++j, ++cell.target;
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
+/// A node of our depth d with its Morton code at d.
+struct NodeRef {
+  ChangeOcTreeNode* node;
+  std::uint64_t code;
+};
+
+ChangeNodeData sumCounts(ChangeOcTree& tree, ChangeOcTreeNode* node) {
+  if (!tree.nodeHasChildren(node)) return node->getValue();
+  ChangeNodeData total = node->getValue();
+  total.reference_points = total.target_points = 0;
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(node, i)) continue;
+    const ChangeNodeData c = sumCounts(tree, tree.getNodeChild(node, i));
+    total.reference_points += c.reference_points;
+    total.target_points += c.target_points;
+  }
+  node->setValue(total);
+  return total;
+}
+
+void appendChildren(const ChangeOcTree& tree, const NodeRef& n, std::vector<NodeRef>& out) {
+  if (!tree.nodeHasChildren(n.node)) return;
+  for (unsigned i = 0; i < 8; ++i)
+    if (tree.nodeChildExists(n.node, i)) out.push_back({const_cast<ChangeOcTreeNode*>(tree.getNodeChild(n.node, i)), n.code * 8 + i});
+}
+
+std::vector<NodeRef> nodesAtDepth(const ChangeOcTree& tree, const NodeRef& cube_root, int depth) {
+  std::vector<NodeRef> level{cube_root};
+  for (int d = 0; d < depth; ++d) {
+    std::vector<NodeRef> next;
+    for (const NodeRef& n : level) appendChildren(tree, n, next);
+    level.swap(next);
+  }
+  return level;
+}
+
+/// Sub-voxel counts of a node, \p levels below it (absent descendants count zero).
+void gatherSubvoxels(const ChangeOcTree& tree, const ChangeOcTreeNode* node, int levels,
+                     std::vector<ChangeNodeData>& out) {
+  if (levels == 0) {
+    out.push_back(node->getValue());
+    return;
+  }
+  for (unsigned i = 0; i < 8; ++i) {
+    if (tree.nodeChildExists(node, i)) gatherSubvoxels(tree, tree.getNodeChild(node, i), levels - 1, out);
+  }
+}
+
+struct NodeScore {
+  double score = 0.0;     // D, 1/m^6
+  double expected = 0.0;  // E[D] under no change (Poisson counts)
+};
+
+NodeScore scoreNode(const ChangeOcTree& tree, const ChangeOcTreeNode* node, int levels, double ratio,
+                    double inverse_volume, std::vector<ChangeNodeData>& scratch) {
+  scratch.clear();
+  gatherSubvoxels(tree, node, levels, scratch);
+  NodeScore s;
+  for (const ChangeNodeData& c : scratch) {
+    const double diff = ratio * c.target_points - static_cast<double>(c.reference_points);
+    s.score += diff * diff;
+    s.expected += c.reference_points + ratio * ratio * c.target_points;
+  }
+  const double iv2 = inverse_volume * inverse_volume;
+  s.score *= iv2;
+  s.expected *= iv2;
+  return s;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+bool HierarchicalOctreeComparator::Options::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (subvoxels != 1 && subvoxels != 8 && subvoxels != 64)
+    return fail("subvoxels must be 1, 8 or 64 (got " + std::to_string(subvoxels) + ")");
+  const int max_depth = kMaxKeyDepth - subvoxelLevels(subvoxels);
+  if (depth < 0 || depth > max_depth)
+    return fail("depth must be 0 (automatic) or 1.." + std::to_string(max_depth) + " with " +
+                std::to_string(subvoxels) + " sub-voxels (got " + std::to_string(depth) + ")");
+  if (coarse_depth < 1 || coarse_depth > max_depth)
+    return fail("coarse_depth must be in 1.." + std::to_string(max_depth) + " (got " + std::to_string(coarse_depth) + ")");
+  if (!(leaf_size >= 0.0) || !std::isfinite(leaf_size)) return fail("leaf_size must be >= 0 (0 = from depth)");
+  if (!(threshold >= 0.0) || !std::isfinite(threshold)) return fail("threshold must be >= 0 (0 = automatic)");
+  if (!(surface_distance >= 0.0) || !std::isfinite(surface_distance))
+    return fail("surface_distance must be >= 0 (0 = automatic)");
+  if (min_component < 1) return fail("min_component must be >= 1 voxel");
+  if (bracket_voxels < 0) return fail("bracket_voxels must be >= 0");
+  if (threads < 0) return fail("threads must be >= 0 (0 = all cores)");
+  return true;
+}
+
+HierarchicalOctreeComparator::HierarchicalOctreeComparator() = default;
+HierarchicalOctreeComparator::~HierarchicalOctreeComparator() = default;
+
+void HierarchicalOctreeComparator::setOptions(const Options& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error("HierarchicalOctreeComparator: " + why);
+  options_ = options;
+}
+
+void HierarchicalOctreeComparator::setReferenceCloud(const PointCloud& reference) { reference_ = &reference; }
+void HierarchicalOctreeComparator::setTargetCloud(const PointCloud& target) { target_ = &target; }
+
+const ChangedVoxels& HierarchicalOctreeComparator::changedVoxels(int depth) const {
+  static const ChangedVoxels kNone;
+  return depth >= 0 && depth < static_cast<int>(per_depth_.size()) ? per_depth_[static_cast<std::size_t>(depth)] : kNone;
+}
+
+HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
+  const auto t_start = Clock::now();
+  if (!reference_ || !target_) throw Error("HierarchicalOctreeComparator: set both clouds before compute()");
+  if (reference_->empty()) throw Error("HierarchicalOctreeComparator: the reference cloud is empty");
+  if (target_->empty()) throw Error("HierarchicalOctreeComparator: the target cloud is empty");
+  const Options& opt = options_;
+  const int threads = detail::resolveThreads(opt.threads);
+  const int levels = subvoxelLevels(opt.subvoxels);
+
+  LocalPoints local;
+  local.reference = &reference_->points;
+  local.target = &target_->points;
+  if (target_->shift != reference_->shift) {
+    const Eigen::Vector3d delta = target_->shift - reference_->shift;
+    local.shifted_target.resize(target_->size());
+    for (std::size_t i = 0; i < target_->size(); ++i)
+      local.shifted_target[i] = (target_->points[i].cast<double>() + delta).cast<float>();
+    local.target = &local.shifted_target;
+  }
+  const auto& ref_pts = *local.reference;
+  const auto& tgt_pts = *local.target;
+  requireFinite(ref_pts, "reference");
+  requireFinite(tgt_pts, "target");
+
+  Summary summary;
+  summary.reference_points = ref_pts.size();
+  summary.target_points = tgt_pts.size();
+  summary.subvoxels = opt.subvoxels;
+
+  // The cube.
+  Eigen::Vector3f lo = ref_pts.front(), hi = ref_pts.front();
+  for (const auto* pts : {&ref_pts, &tgt_pts})
+    for (const auto& p : *pts) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  const Eigen::Vector3d center = 0.5 * (lo.cast<double>() + hi.cast<double>());
+  // A margin so that no point sits on the far faces, where float rounding could push it out.
+  const double extent = std::max((hi - lo).cast<double>().maxCoeff() * (1.0 + 1e-4), 1e-3);
+  int depth = opt.depth;
+  double cube_size = extent;
+  if (opt.leaf_size > 0.0) {
+    depth = std::max(1, static_cast<int>(std::ceil(std::log2(extent / opt.leaf_size))));
+    if (depth + levels > kMaxKeyDepth)
+      throw Error("HierarchicalOctreeComparator: leaf_size " + std::to_string(opt.leaf_size) + " m needs depth " +
+                  std::to_string(depth) + " over a " + std::to_string(extent) + " m site; at most " +
+                  std::to_string(kMaxKeyDepth - levels) + " is possible: choose a larger leaf");
+    cube_size = opt.leaf_size * std::ldexp(1.0, depth);
+  }
+  const Eigen::Vector3d cube_min = center - Eigen::Vector3d::Constant(0.5 * cube_size);
+  summary.cube_min = cube_min;
+  summary.cube_size = cube_size;
+  reportProgress(opt.progress, "octree", 0.0);
+
+  // Quantise and sort both dates (one thread each when there are two).
+  std::vector<KeyedIndex> ref_sorted, tgt_sorted;
+  {
+    const int inner = std::max(1, threads / 2);
+    if (threads >= 2) {
+      std::thread worker([&] { tgt_sorted = sortedCodes(tgt_pts, cube_min, cube_size, inner); });
+      ref_sorted = sortedCodes(ref_pts, cube_min, cube_size, inner);
+      worker.join();
+    } else {
+      ref_sorted = sortedCodes(ref_pts, cube_min, cube_size, 1);
+      tgt_sorted = sortedCodes(tgt_pts, cube_min, cube_size, 1);
+    }
+  }
+  reportProgress(opt.progress, "octree", 0.3);
+
+  if (depth == 0) {
+    depth = 1;
+    for (int f = kMaxKeyDepth; f > levels; --f) {
+      if (std::min(medianOccupiedCount(ref_sorted, f), medianOccupiedCount(tgt_sorted, f)) >= kAutoDepthMedianPoints) {
+        depth = f - levels;
+        break;
+      }
+    }
+  }
+  const int finest = depth + levels;  // the tree's leaf depth
+  const int coarse = std::min(opt.coarse_depth, depth);
+  summary.depth = depth;
+  summary.coarse_depth = coarse;
+  const double leaf = cube_size / std::ldexp(1.0, depth);
+  summary.leaf_size = leaf;
+
+  // The tree: one entry per occupied sub-voxel, in Morton order so that consecutive entries share
+  // their path down to where their codes first differ.
+  const std::vector<Cell> cells = mergeCells(ref_sorted, tgt_sorted, finest);
+  tree_ = std::make_unique<ChangeOcTree>(cube_size / std::ldexp(1.0, finest));
+  ChangeOcTree& tree = *tree_;
+  std::array<ChangeOcTreeNode*, 17> path{};
+  path[0] = tree.ensureRoot();
+  const unsigned tree_depth = tree.getTreeDepth();  // 16
+  const unsigned root_level = tree_depth - static_cast<unsigned>(finest);
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const detail::VoxelKey k = detail::mortonDecode(cells[c].code);
+    const octomap::OcTreeKey key(static_cast<octomap::key_type>(kCubeKeyOffset + k.x),
+                                 static_cast<octomap::key_type>(kCubeKeyOffset + k.y),
+                                 static_cast<octomap::key_type>(kCubeKeyOffset + k.z));
+    unsigned start = 0;
+    if (c > 0) {
+      const std::uint64_t diff = cells[c].code ^ cells[c - 1].code;
+      const unsigned digit = static_cast<unsigned>((63 - __builtin_clzll(diff)) / 3);
+      start = tree_depth - 1 - digit;
+    }
+    for (unsigned t = start; t < tree_depth; ++t)
+      path[t + 1] = tree.createNodeChild(path[t], octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - t)));
+    ChangeNodeData leaf_data;
+    leaf_data.reference_points = cells[c].reference;
+    leaf_data.target_points = cells[c].target;
+    path[tree_depth]->setValue(leaf_data);
+  }
+  sumCounts(tree, path[0]);
+  const NodeRef cube_root{path[root_level], 0};
+  summary.tree_nodes = tree.size();
+  reportProgress(opt.progress, "octree", 1.0);
+
+  // The dates' density ratio, on nodes both dates fill: a survey with half the points everywhere is
+  // not a change. The median of the per-node ratios ignores the nodes that did change.
+  {
+    const int ratio_depth = std::clamp(depth - 3, 1, depth);
+    std::vector<double> ratios;
+    for (const NodeRef& n : nodesAtDepth(tree, cube_root, ratio_depth)) {
+      const ChangeNodeData& v = n.node->getValue();
+      if (std::min(v.reference_points, v.target_points) >= 20)
+        ratios.push_back(static_cast<double>(v.reference_points) / v.target_points);
+    }
+    summary.density_ratio = ratios.size() >= 8 ? median(ratios)
+                                                : static_cast<double>(ref_pts.size()) / static_cast<double>(tgt_pts.size());
+  }
+  const double ratio = summary.density_ratio;
+
+  // Coarse to fine.
+  per_depth_.assign(static_cast<std::size_t>(depth) + 1, {});
+  std::vector<std::vector<NodeRef>> examined(static_cast<std::size_t>(depth) + 1);
+  examined[static_cast<std::size_t>(coarse)] = nodesAtDepth(tree, cube_root, coarse);
+  std::vector<NodeRef> level_nodes = examined[static_cast<std::size_t>(coarse)];
+  for (int d = coarse; d <= depth; ++d) {
+    const auto t_depth = Clock::now();
+    DepthSummary ds;
+    ds.depth = d;
+    ds.leaf_size = cube_size / std::ldexp(1.0, d);
+    const double sub_edge = ds.leaf_size / std::ldexp(1.0, levels);
+    const double inverse_volume = 1.0 / (sub_edge * sub_edge * sub_edge);
+    ds.nodes_occupied = d == coarse ? level_nodes.size() : nodesAtDepth(tree, cube_root, d).size();
+    std::vector<NodeRef>& nodes = examined[static_cast<std::size_t>(d)];
+    if (d > coarse) nodes = level_nodes;
+    ds.nodes_examined = nodes.size();
+
+    // A fixed threshold follows the Poisson noise floor of a surface across depths; the automatic one
+    // is each node's own expected score under "no change", so dense and sparse nodes are held to the
+    // same significance.
+    const double fixed_threshold = opt.threshold > 0.0 ? opt.threshold * std::pow(leaf / ds.leaf_size, 4.0) : 0.0;
+    std::vector<std::uint8_t> changed(nodes.size(), 0);
+    std::vector<double> thresholds(nodes.size(), fixed_threshold);
+    detail::parallelFor(nodes.size(), kChunk, threads, [&](std::size_t b, std::size_t e) {
+      std::vector<ChangeNodeData> scratch;
+      for (std::size_t i = b; i < e; ++i) {
+        const NodeScore s = scoreNode(tree, nodes[i].node, levels, ratio, inverse_volume, scratch);
+        if (fixed_threshold == 0.0) thresholds[i] = kAutoThresholdFactor * s.expected;
+        ChangeNodeData v = nodes[i].node->getValue();
+        v.score = static_cast<float>(s.score);
+        changed[i] = s.score > thresholds[i];
+        v.state = changed[i] ? ChangeNodeData::Changed : ChangeNodeData::Unchanged;
+        nodes[i].node->setValue(v);
+      }
+    });
+    ds.threshold = fixed_threshold > 0.0 ? fixed_threshold : median(thresholds);
+    std::vector<NodeRef> next;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      if (!changed[i]) continue;
+      ++ds.nodes_changed;
+      const ChangeNodeData& v = nodes[i].node->getValue();
+      const detail::VoxelKey k = detail::mortonDecode(nodes[i].code);
+      ChangedVoxel cv;
+      cv.center = cube_min + (Eigen::Vector3d(k.x, k.y, k.z) + Eigen::Vector3d::Constant(0.5)) * ds.leaf_size;
+      cv.size = ds.leaf_size;
+      cv.score = v.score;
+      cv.depth = static_cast<std::uint8_t>(d);
+      cv.sign = ratio * v.target_points > v.reference_points ? 1 : -1;
+      per_depth_[static_cast<std::size_t>(d)].push_back(cv);
+      if (d < depth) appendChildren(tree, nodes[i], next);
+    }
+    level_nodes.swap(next);
+    ds.seconds = secondsSince(t_depth);
+    summary.depths.push_back(ds);
+    reportProgress(opt.progress, "compare", static_cast<double>(d - coarse + 1) / (depth - coarse + 1));
+  }
+
+  // Per-point scores: the deepest examined node wins (depths are visited coarse to fine).
+  reference_scores_.assign(ref_pts.size(), 0.0f);
+  target_scores_.assign(tgt_pts.size(), 0.0f);
+  for (int d = coarse; d <= depth; ++d) {
+    const auto& nodes = examined[static_cast<std::size_t>(d)];
+    detail::parallelFor(nodes.size(), kChunk, threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        const float s = nodes[i].node->getValue().score;
+        for (auto [sorted, scores] : {std::pair{&ref_sorted, &reference_scores_}, std::pair{&tgt_sorted, &target_scores_}}) {
+          const auto [pb, pe] = pointRange(*sorted, nodes[i].code, d);
+          for (std::size_t j = pb; j < pe; ++j) (*scores)[(*sorted)[j].index] = s;
+        }
+      }
+    });
+  }
+
+  // Point level: candidates in or next to the finest changed voxels.
+  const std::int32_t cells_per_axis = 1 << depth;
+  const auto& finest_changed = per_depth_[static_cast<std::size_t>(depth)];
+  std::vector<std::uint64_t> candidates;
+  candidates.reserve(finest_changed.size() * 27);
+  for (const ChangedVoxel& v : finest_changed) {
+    const Eigen::Vector3d k = ((v.center - cube_min) / leaf).array().floor();
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const Eigen::Vector3i n = k.cast<int>() + Eigen::Vector3i(dx, dy, dz);
+          if ((n.array() < 0).any() || (n.array() >= cells_per_axis).any()) continue;
+          candidates.push_back(detail::mortonEncode(static_cast<std::uint32_t>(n.x()), static_cast<std::uint32_t>(n.y()),
+                                                    static_cast<std::uint32_t>(n.z())));
+        }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+
+  const Eigen::Vector3f origin = cube_min.cast<float>();
+  reportProgress(opt.progress, "points", 0.0);
+  std::unique_ptr<detail::PointColumns> ref_columns, tgt_columns;
+  {
+    std::thread worker;
+    if (threads >= 2)
+      worker = std::thread([&] { tgt_columns = std::make_unique<detail::PointColumns>(tgt_pts, origin, float(leaf), cells_per_axis); });
+    ref_columns = std::make_unique<detail::PointColumns>(ref_pts, origin, float(leaf), cells_per_axis);
+    if (worker.joinable()) worker.join();
+    else tgt_columns = std::make_unique<detail::PointColumns>(tgt_pts, origin, float(leaf), cells_per_axis);
+  }
+
+  double surface_distance = opt.surface_distance;
+  if (surface_distance <= 0.0) {
+    const std::size_t samples = std::min<std::size_t>(ref_pts.size(), 20000);
+    const std::size_t stride = ref_pts.size() / samples;
+    std::vector<double> distances(samples);
+    detail::parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) distances[i] = tgt_columns->nearestDistance(ref_pts[i * stride], float(leaf));
+    });
+    surface_distance = std::max(kSurfaceDistanceFactor * median(std::move(distances)), 1e-6 * cube_size);
+  }
+  summary.surface_distance = surface_distance;
+  const float r = static_cast<float>(surface_distance);
+
+  reference_changed_.assign(ref_pts.size(), 0);
+  target_changed_.assign(tgt_pts.size(), 0);
+  std::vector<std::uint64_t> without_evidence(candidates.size(), 0);
+  const auto bracketed = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
+    if (opt.bracket_voxels == 0) return false;
+    const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
+    const auto side = [&](int sx, int sy) {
+      for (int i = 1; i <= opt.bracket_voxels; ++i)
+        if (other.anyInHeightRange(cx + sx * i, cy + sy * i, p.z() - r, p.z() + r)) return true;
+      return false;
+    };
+    return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
+  };
+  struct DateView {
+    const std::vector<KeyedIndex>* sorted;
+    const std::vector<Eigen::Vector3f>* points;
+    const detail::PointColumns* other;
+    std::vector<std::uint8_t>* changed;
+  };
+  const DateView dates[2] = {{&ref_sorted, &ref_pts, tgt_columns.get(), &reference_changed_},
+                             {&tgt_sorted, &tgt_pts, ref_columns.get(), &target_changed_}};
+  detail::parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t c = b; c < e; ++c) {
+      for (const DateView& date : dates) {
+        const auto [pb, pe] = pointRange(*date.sorted, candidates[c], depth);
+        for (std::size_t j = pb; j < pe; ++j) {
+          const std::uint32_t idx = (*date.sorted)[j].index;
+          const Eigen::Vector3f& p = (*date.points)[idx];
+          if (date.other->hasPointWithin(p, r)) continue;
+          const bool free_space = date.other->anyBelow(p, p.z() - r, 0) && date.other->countAbove(p, p.z() + r, 2) < 2 &&
+                                  !bracketed(*date.other, p);
+          if (free_space) (*date.changed)[idx] = 1;
+          else ++without_evidence[c];
+        }
+      }
+    }
+  });
+  for (auto n : without_evidence) summary.points_without_free_space_evidence += n;
+  reportProgress(opt.progress, "points", 0.7);
+
+  // The finest voxels holding changed points, then their connected components.
+  std::vector<std::uint64_t> changed_codes;
+  for (const DateView& date : dates)
+    for (const KeyedIndex& rec : *date.sorted)
+      if ((*date.changed)[rec.index]) {
+        const std::uint64_t code = detail::codeAtDepth(rec.key, depth);
+        if (changed_codes.empty() || changed_codes.back() != code) changed_codes.push_back(code);
+      }
+  std::sort(changed_codes.begin(), changed_codes.end());
+  changed_codes.erase(std::unique(changed_codes.begin(), changed_codes.end()), changed_codes.end());
+  const std::vector<std::uint32_t> component = detail::connectedComponents26(changed_codes);
+  const std::uint32_t components = component.empty() ? 0 : *std::max_element(component.begin(), component.end()) + 1;
+  std::vector<std::uint32_t> component_size(components, 0);
+  for (auto id : component) ++component_size[id];
+  for (auto n : component_size) (n >= static_cast<std::uint32_t>(opt.min_component) ? summary.components_kept : summary.components_dropped)++;
+
+  finest_.clear();
+  for (std::size_t v = 0; v < changed_codes.size(); ++v) {
+    const bool keep = component_size[component[v]] >= static_cast<std::uint32_t>(opt.min_component);
+    std::size_t removed = 0, added = 0;
+    for (const DateView& date : dates) {
+      const auto [pb, pe] = pointRange(*date.sorted, changed_codes[v], depth);
+      for (std::size_t j = pb; j < pe; ++j) {
+        auto& flag = (*date.changed)[(*date.sorted)[j].index];
+        if (!flag) continue;
+        if (!keep) flag = 0;
+        else (date.sorted == &ref_sorted ? removed : added)++;
+      }
+    }
+    if (!keep) continue;
+    const detail::VoxelKey k = detail::mortonDecode(changed_codes[v]);
+    ChangedVoxel cv;
+    cv.center = cube_min + (Eigen::Vector3d(k.x, k.y, k.z) + Eigen::Vector3d::Constant(0.5)) * leaf;
+    cv.size = leaf;
+    const auto [pb, pe] = pointRange(ref_sorted, changed_codes[v], depth);
+    cv.score = pb < pe ? reference_scores_[ref_sorted[pb].index] : 0.0;
+    if (cv.score == 0.0) {
+      const auto [tb, te] = pointRange(tgt_sorted, changed_codes[v], depth);
+      if (tb < te) cv.score = target_scores_[tgt_sorted[tb].index];
+    }
+    cv.depth = static_cast<std::uint8_t>(depth);
+    cv.sign = ratio * added > removed ? 1 : -1;
+    finest_.push_back(cv);
+  }
+  summary.finest_changed_voxels = finest_.size();
+  for (auto f : reference_changed_) summary.reference_changed += f;
+  for (auto f : target_changed_) summary.target_changed += f;
+  reportProgress(opt.progress, "points", 1.0);
+  summary.seconds = secondsSince(t_start);
+  return summary;
+}
+
+void HierarchicalOctreeComparator::writeOctoMap(const std::string& path) const {
+  if (!tree_) throw FileError(path, "", "no octree to write: run compute() first");
+  writeFileAtomically(path, [&](std::ostream& out) {
+    if (!tree_->write(out)) throw FileError(path, "", "OctoMap could not write the tree");
+  });
+}
+
+}  // namespace volchange

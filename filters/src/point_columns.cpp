@@ -1,0 +1,115 @@
+#include "point_columns.h"
+
+#include "radix_sort.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace volchange::detail {
+
+PointColumns::PointColumns(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin, float cell,
+                           std::int32_t cells)
+    : origin_(origin), inverse_cell_(1.0f / cell), cells_(cells) {
+  std::vector<KeyedIndex> records(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::uint32_t cx = static_cast<std::uint32_t>(cellOf(points[i].x(), 0));
+    const std::uint32_t cy = static_cast<std::uint32_t>(cellOf(points[i].y(), 1));
+    records[i] = {(std::uint64_t{cx} << 16) | cy, static_cast<std::uint32_t>(i)};
+  }
+  radixSort(records, 32);
+  points_.resize(points.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (i == 0 || records[i].key != records[i - 1].key) {
+      column_keys_.push_back(static_cast<std::uint32_t>(records[i].key));
+      column_begin_.push_back(static_cast<std::uint32_t>(i));
+    }
+    points_[i] = points[records[i].index];
+  }
+  column_begin_.push_back(static_cast<std::uint32_t>(points_.size()));
+  // Ties in height keep input order (stable), so the layout is the same on every run.
+  for (std::size_t c = 0; c + 1 < column_begin_.size(); ++c)
+    std::stable_sort(points_.begin() + column_begin_[c], points_.begin() + column_begin_[c + 1],
+                     [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.z() < b.z(); });
+}
+
+std::int32_t PointColumns::cellOf(float coordinate, int axis) const {
+  const float c = std::floor((coordinate - origin_[axis]) * inverse_cell_);
+  return static_cast<std::int32_t>(std::clamp(c, 0.0f, static_cast<float>(cells_ - 1)));
+}
+
+std::pair<std::size_t, std::size_t> PointColumns::column(std::int32_t cx, std::int32_t cy) const {
+  if (cx < 0 || cy < 0 || cx >= cells_ || cy >= cells_) return {0, 0};
+  const std::uint32_t key = (static_cast<std::uint32_t>(cx) << 16) | static_cast<std::uint32_t>(cy);
+  const auto it = std::lower_bound(column_keys_.begin(), column_keys_.end(), key);
+  if (it == column_keys_.end() || *it != key) return {0, 0};
+  const std::size_t c = static_cast<std::size_t>(it - column_keys_.begin());
+  return {column_begin_[c], column_begin_[c + 1]};
+}
+
+namespace {
+const Eigen::Vector3f* lowerByHeight(const Eigen::Vector3f* begin, const Eigen::Vector3f* end, float z) {
+  return std::lower_bound(begin, end, z, [](const Eigen::Vector3f& p, float v) { return p.z() < v; });
+}
+}  // namespace
+
+float PointColumns::nearestDistance(const Eigen::Vector3f& p, float max_distance) const {
+  const int reach = static_cast<int>(std::ceil(max_distance * inverse_cell_));
+  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
+  float best2 = max_distance * max_distance;
+  for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
+    for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
+      const auto [b, e] = column(x, y);
+      if (b == e) continue;
+      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - max_distance);
+      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + max_distance; ++q) {
+        const float d2 = (*q - p).squaredNorm();
+        if (d2 < best2) best2 = d2;
+      }
+    }
+  }
+  return std::sqrt(best2);
+}
+
+bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const {
+  const int reach = static_cast<int>(std::ceil(radius * inverse_cell_));
+  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
+  const float r2 = radius * radius;
+  for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
+    for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
+      const auto [b, e] = column(x, y);
+      if (b == e) continue;
+      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - radius);
+      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q)
+        if ((*q - p).squaredNorm() <= r2) return true;
+    }
+  }
+  return false;
+}
+
+bool PointColumns::anyBelow(const Eigen::Vector3f& p, float z, int radius) const {
+  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
+  for (std::int32_t x = cx - radius; x <= cx + radius; ++x)
+    for (std::int32_t y = cy - radius; y <= cy + radius; ++y) {
+      const auto [b, e] = column(x, y);
+      if (b != e && points_[b].z() < z) return true;
+    }
+  return false;
+}
+
+int PointColumns::countAbove(const Eigen::Vector3f& p, float z, int limit) const {
+  const auto [b, e] = column(cellOf(p.x(), 0), cellOf(p.y(), 1));
+  if (b == e) return 0;
+  const Eigen::Vector3f* end = points_.data() + e;
+  const Eigen::Vector3f* first = std::upper_bound(points_.data() + b, end, z,
+                                                  [](float v, const Eigen::Vector3f& q) { return v < q.z(); });
+  return static_cast<int>(std::min<std::ptrdiff_t>(end - first, limit));
+}
+
+bool PointColumns::anyInHeightRange(std::int32_t cx, std::int32_t cy, float z_low, float z_high) const {
+  const auto [b, e] = column(cx, cy);
+  if (b == e) return false;
+  const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
+  return first != points_.data() + e && first->z() <= z_high;
+}
+
+}  // namespace volchange::detail

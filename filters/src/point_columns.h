@@ -1,0 +1,44 @@
+#pragma once
+// One date's points grouped by the vertical columns of the finest voxels and sorted by height in each:
+// the neighbour search and the free-space queries of the point-level step.
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace volchange::detail {
+
+class PointColumns {
+ public:
+  /// \p origin: the cube's minimum corner; \p cell: the finest voxel edge; \p cells: voxels per axis.
+  PointColumns(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin, float cell,
+               std::int32_t cells);
+
+  std::int32_t cellOf(float coordinate, int axis) const;
+
+  /// Whether some point lies within \p radius of \p p.
+  bool hasPointWithin(const Eigen::Vector3f& p, float radius) const;
+  /// Distance to the nearest point if it is closer than \p max_distance, else max_distance.
+  float nearestDistance(const Eigen::Vector3f& p, float max_distance) const;
+  /// Whether a point lower than \p z lies in the (2 * radius + 1)^2 columns centred on \p p's column.
+  bool anyBelow(const Eigen::Vector3f& p, float z, int radius) const;
+  /// Points of \p p's own column higher than \p z, counted up to \p limit.
+  int countAbove(const Eigen::Vector3f& p, float z, int limit) const;
+  /// Whether column (cx, cy) holds a point with height in [z_low, z_high].
+  bool anyInHeightRange(std::int32_t cx, std::int32_t cy, float z_low, float z_high) const;
+
+ private:
+  /// The [begin, end) range of column (cx, cy) in points_, empty when the column holds no point.
+  std::pair<std::size_t, std::size_t> column(std::int32_t cx, std::int32_t cy) const;
+
+  Eigen::Vector3f origin_;
+  float inverse_cell_;
+  std::int32_t cells_;
+  std::vector<std::uint32_t> column_keys_;   // sorted, cx << 16 | cy
+  std::vector<std::uint32_t> column_begin_;  // column_keys_.size() + 1 offsets into points_
+  std::vector<Eigen::Vector3f> points_;      // by column, then by height
+};
+
+}  // namespace volchange::detail
