@@ -34,8 +34,10 @@ void writeHeightChangeGeoTiff(const std::string& path, const VolumeFromChangedVo
     char** create_options = nullptr;
     create_options = CSLSetNameValue(create_options, "COMPRESS", "DEFLATE");
     create_options = CSLSetNameValue(create_options, "TILED", "YES");
+    CPLPushErrorHandler(CPLQuietErrorHandler);  // GDAL's message goes into the exception, not on stderr
     std::unique_ptr<GDALDataset, DatasetCloser> ds(
         driver->Create(file.tempPath().c_str(), s.nx, s.ny, 1, GDT_Float32, create_options));
+    CPLPopErrorHandler();
     CSLDestroy(create_options);
     if (!ds) throw FileError(path, "", std::string("GDAL cannot create the file: ") + CPLGetLastErrorMsg());
     // Row 0 is the northern edge: y runs downwards in the raster.

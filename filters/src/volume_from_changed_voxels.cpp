@@ -22,6 +22,8 @@ namespace volchange {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+/// Area samples per cell side: enough for sub-leaf weights, bounded for very coarse cells.
+constexpr int kMaxSamplesPerSide = 24;
 
 using CellKey = std::int64_t;
 CellKey keyOf(int ix, int iy) {
@@ -73,7 +75,7 @@ double median(std::vector<double> v) {
 double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vector2d& lattice_origin,
                       const PointCloud& reference, const PointCloud& target, int min_points) {
   constexpr int kMaxMultiple = 64;
-  for (int k = 1; k <= kMaxMultiple; k *= 2) {
+  for (int k = 1; k <= kMaxMultiple; ++k) {
     const Lattice lattice{lattice_origin.x(), lattice_origin.y(), k * leaf};
     const auto extents = changeExtents(voxels, lattice);
     std::unordered_map<CellKey, std::pair<int, const Extent*>> counts[2];
@@ -132,6 +134,24 @@ class DateSurface {
   }
 
  private:
+  /// Least-squares plane through the gathered points \p of: (unit normal, centroid).
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const std::vector<std::uint32_t>& of) const {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::uint32_t j : of) mean += cloud_.points[index_[j]].cast<double>();
+    mean /= static_cast<double>(of.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::uint32_t j : of) {
+      const Eigen::Vector3d q = cloud_.points[index_[j]].cast<double>() - mean;
+      cov += q * q.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    return {eig.eigenvectors().col(0), mean};
+  }
+
+  /// Outliers (statistical test on the mean neighbour distance), wall points (normal near horizontal),
+  /// and the points where a wall meets a floor or a roof: their normals tilt halfway, but they sit off the
+  /// plane of their non-wall neighbours by more than half a leaf. Counting those as surface would give
+  /// every footprint edge the weight of a strip of wall at the wall's foot and top, biasing edge cells.
   void classify(const VolumeFromChangedVoxels::Options& options) {
     const std::size_t n = index_.size();
     outlier_.assign(n, false);
@@ -147,6 +167,7 @@ class DateSurface {
     tree.setSortedResults(true);
     tree.setInputCloud(pts);
     const int k = std::min<int>(options.neighbours + 1, static_cast<int>(n));
+    std::vector<std::vector<std::uint32_t>> neighbours(n);
     std::vector<int> nn(k);
     std::vector<float> d2(k);
     std::vector<double> mean_distance(n, 0.0);
@@ -154,21 +175,12 @@ class DateSurface {
     for (std::size_t j = 0; j < n; ++j) {
       const int found = tree.nearestKSearch((*pts)[j], k, nn, d2);
       double sum = 0.0;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       for (int a = 0; a < found; ++a) {
         sum += std::sqrt(static_cast<double>(d2[a]));
-        mean += (*pts)[nn[a]].getVector3fMap().cast<double>();
+        neighbours[j].push_back(static_cast<std::uint32_t>(nn[a]));
       }
       mean_distance[j] = found > 1 ? sum / (found - 1) : std::numeric_limits<double>::infinity();
-      if (found < 3) continue;  // no plane through fewer than 3 points: not a wall
-      mean /= found;
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (int a = 0; a < found; ++a) {
-        const Eigen::Vector3d q = (*pts)[nn[a]].getVector3fMap().cast<double>() - mean;
-        cov += q * q.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-      vertical_[j] = std::abs(eig.eigenvectors().col(0).z()) < min_nz;
+      if (found >= 3) vertical_[j] = std::abs(plane(neighbours[j]).first.z()) < min_nz;
     }
     double sum = 0.0, sum2 = 0.0;
     std::size_t finite = 0;
@@ -178,6 +190,20 @@ class DateSurface {
     const double mu = sum / finite, sigma = std::sqrt(std::max(0.0, sum2 / finite - mu * mu));
     const double limit = mu + options.outlier_std_ratio * sigma;
     for (std::size_t j = 0; j < n; ++j) outlier_[j] = !(mean_distance[j] <= limit);
+
+    std::vector<bool> junction(n, false);
+    std::vector<std::uint32_t> support;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (vertical_[j] || outlier_[j]) continue;
+      support.clear();
+      for (std::uint32_t q : neighbours[j])
+        if (!vertical_[q] && !outlier_[q]) support.push_back(q);
+      if (support.size() < 3 || support.size() == neighbours[j].size()) continue;  // no wall nearby
+      const auto [normal, centroid] = plane(support);
+      const Eigen::Vector3d p = cloud_.points[index_[j]].cast<double>();
+      junction[j] = std::abs(normal.dot(p - centroid)) > 0.5 * leaf_;
+    }
+    for (std::size_t j = 0; j < n; ++j) vertical_[j] = vertical_[j] || junction[j];
   }
 
   const std::vector<std::uint32_t>* bucket(int ix, int iy) const {
@@ -187,8 +213,8 @@ class DateSurface {
 
   double z(std::uint32_t j) const { return cloud_.points[index_[j]].z(); }
 
-  /// Mean height of the top points of the surface (non-vertical) points in (lo, hi]; the high end of
-  /// the wall points when the extent holds walls only; a hole when it holds nothing.
+  /// Area-weighted mean height of the surface (non-vertical) points in (lo, hi]; the high end of the
+  /// wall points when the extent holds walls only; a hole when it holds nothing.
   Height topWithin(int ix, int iy, double lo, double hi) const {
     Height h;
     const auto* own = bucket(ix, iy);
@@ -207,34 +233,33 @@ class DateSurface {
       h.top_points = zs.size();
       return h;
     }
-    // Shadowing: a surface point more than a leaf below another surface point within a leaf
-    // horizontally is under something (canopy, overhang) and is not the top surface of the cell.
-    std::vector<std::uint32_t> shadowers;
+    // The cell's height is the mean of the surface over its area, each point standing for the area
+    // nearest to it (samples on a lattice finer than the leaf, each taking its nearest surface point,
+    // points of the neighbouring cells included). A plain mean of the points would give the points where
+    // walls meet the ground and the roof the weight of extra samples and pull every edge cell to half
+    // height; nearest-point areas give them only the thin strip along the wall they stand on.
+    std::vector<Eigen::Vector3d> near;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
         if (const auto* b = bucket(ix + dx, iy + dy))
           for (std::uint32_t j : *b)
-            if (inside(j) && !vertical_[j]) shadowers.push_back(j);
-    const double r2 = leaf_ * leaf_;
+            if (inside(j) && !vertical_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
+    const double s = lattice_.s;
+    const int m = std::clamp(static_cast<int>(std::ceil(2.0 * s / leaf_)), 2, kMaxSamplesPerSide);
+    const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
     double sum = 0.0;
-    for (std::uint32_t j : surface) {
-      const auto& p = cloud_.points[index_[j]];
-      bool top = true;
-      for (std::uint32_t q : shadowers) {
-        const auto& o = cloud_.points[index_[q]];
-        const double dx = o.x() - p.x(), dy = o.y() - p.y();
-        if (o.z() > p.z() + leaf_ && dx * dx + dy * dy < r2) {
-          top = false;
-          break;
+    for (int b = 0; b < m; ++b)
+      for (int a = 0; a < m; ++a) {
+        const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
+        double best = std::numeric_limits<double>::infinity(), best_z = 0.0;
+        for (const auto& q : near) {
+          const double d2 = (q.x() - x) * (q.x() - x) + (q.y() - y) * (q.y() - y);
+          if (d2 < best) best = d2, best_z = q.z();
         }
+        sum += best_z;
       }
-      if (top) sum += p.z(), ++h.top_points;
-    }
-    if (h.top_points == 0) {  // every point is under something in a neighbouring cell: the cell's own surface
-      for (std::uint32_t j : surface) sum += z(j);
-      h.top_points = surface.size();
-    }
-    h.z = sum / static_cast<double>(h.top_points);
+    h.z = sum / (m * m);
+    h.top_points = surface.size();
     return h;
   }
 
@@ -264,15 +289,16 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     return summary;
   }
   double leaf = std::numeric_limits<double>::infinity();
-  const ChangedVoxel* finest = nullptr;
   for (const auto& v : voxels_) {
     if (!(v.size > 0.0) || !v.center.allFinite())
       throw Error("VolumeFromChangedVoxels: a changed voxel has a non-positive size or a non-finite centre");
-    if (v.size < leaf) leaf = v.size, finest = &v;
+    leaf = std::min(leaf, v.size);
   }
-  // The lattice passes through a finest voxel's corner, so cells that are multiples of the leaf size
-  // follow the voxel lattice and a voxel never straddles two cells.
-  const Eigen::Vector2d lattice_origin = finest->center.head<2>() - Eigen::Vector2d::Constant(0.5 * leaf);
+  // The lattice passes through the lowest corner of the finest voxels (whatever their order), so cells
+  // that are multiples of the leaf size follow the voxel lattice and a voxel never straddles two cells.
+  Eigen::Vector2d lattice_origin = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  for (const auto& v : voxels_)
+    if (v.size == leaf) lattice_origin = lattice_origin.cwiseMin(v.center.head<2>() - Eigen::Vector2d::Constant(0.5 * leaf));
   reportProgress(options_.progress, "volume: grid", 0.0);
   if (summary.grid_size <= 0.0) {
     summary.grid_size =
