@@ -1,0 +1,61 @@
+#pragma once
+/// \file
+/// Bundle adjustment of an ImageBlock in Ceres: poses, tie points and per-camera self-calibration, with
+/// the images and cameras of earlier dates held constant (constant parameter blocks).
+///
+/// \code
+///   volchange::registration::BundleAdjustmentOptions opt;
+///   opt.refine_intrinsics = true;
+///   BundleAdjustmentSummary s = adjustBundle(block, opt);
+///   std::cout << s.BriefReport() << "\n";
+/// \endcode
+
+#include <volchange/registration/image_block.h>
+
+#include <string>
+
+namespace volchange::registration {
+
+struct BundleAdjustmentOptions {
+  /// Huber loss scale in working pixels: residuals beyond it count linearly, so a wrong tie point pulls
+  /// less. Smaller is more robust but slows convergence from a poor start.
+  double loss_scale_px = 1.0;
+  /// Self-calibration: off while a block is being built (too few images to separate the calibration
+  /// from the poses), on for the final adjustments.
+  bool refine_intrinsics = false;
+  bool refine_focal = true;
+  /// The principal point needs strongly convergent or rotated images; on a nadir block it trades off
+  /// against the pose and is better left fixed.
+  bool refine_principal_point = true;
+  bool refine_radial = true;      ///< k1 k2
+  bool refine_k3 = false;         ///< k3 only for wide-angle lenses: it overfits on others
+  bool refine_tangential = true;  ///< p1 p2
+  int max_iterations = 100;
+  /// Ceres threads. More is faster on large blocks, but the Schur complement is summed in an order that
+  /// depends on the threads, so results are bit-identical only at 1.
+  int num_threads = 1;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct BundleAdjustmentSummary {
+  int images = 0;        ///< registered images adjusted (free)
+  int fixed_images = 0;  ///< registered images held constant
+  int points = 0;
+  int observations = 0;
+  double initial_rmse_px = 0.0;
+  double final_rmse_px = 0.0;
+  double seconds = 0.0;
+  bool converged = false;
+  std::string solver_report;  ///< Ceres' FullReport
+
+  std::string BriefReport() const;
+  std::string FullReport() const;
+};
+
+/// Adjusts every registered image and every adjustable tie point of \p block. With no fixed image, the
+/// first registered image is held constant to remove the free network's rotation and translation (its
+/// scale is left to the solver's damping; the datum is set afterwards by the GPS similarity).
+BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOptions& options);
+
+}  // namespace volchange::registration

@@ -1,0 +1,137 @@
+#pragma once
+/// \file
+/// Progressive implicit registration of multi-date image blocks: date 1 by a free-network bundle
+/// adjustment put on the GPS by a robust similarity; each later date against the previous one held fixed,
+/// with tie points matched only between the new date and the previous one (and within the new date), so
+/// that every date lands in the first date's frame to the pixel, without ground control.
+///
+/// \code
+///   volchange::registration::ProgressiveImplicitRegistration reg;
+///   ProgressiveImplicitRegistration::Options opt;
+///   opt.progress = volchange::terminalProgress();
+///   reg.setOptions(opt);
+///   for (const DateInput& d : dates) {
+///     const DateSummary& s = reg.addDate(d);     // earlier dates are not touched
+///     std::cout << s.BriefReport() << "\n";
+///   }
+///   const ImageBlock& date2 = reg.date(1);       // poses, calibration, tie points of date 2
+/// \endcode
+
+#include <volchange/common/progress.h>
+#include <volchange/registration/feature_matching.h>
+#include <volchange/registration/image_block.h>
+#include <volchange/registration/image_features.h>
+#include <volchange/registration/incremental_reconstruction.h>
+#include <volchange/registration/pose_checks.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace volchange::registration {
+
+/// How dates are put in one frame. Progressive is the method; the others are there to compare with.
+enum class RegistrationStrategy {
+  Progressive,     ///< date i+1 against date i held fixed
+  JointAdjustment, ///< one bundle adjustment over all dates, re-solved when a date is added
+  IndependentGps,  ///< each date alone, put on its own GPS by a similarity
+};
+
+const char* strategyName(RegistrationStrategy strategy);
+
+/// One image of a new date.
+struct ImageInput {
+  std::string path;
+  std::string name;  ///< as written in the outputs; the file name when empty
+  PositionPrior prior;
+  /// Focal length in pixels of the original image (EXIF or the user's); the long side x
+  /// Options::default_focal_factor when unset.
+  std::optional<double> focal_px;
+};
+
+struct DateInput {
+  std::string name;
+  std::vector<ImageInput> images;
+};
+
+struct DateSummary {
+  std::string name;
+  int images_given = 0;
+  int images_registered = 0;
+  int tie_points = 0;
+  int cross_date_tie_points = 0;  ///< tie points with observations in this date and the previous one
+  int observations_rejected = 0;
+  int pairs_matched = 0;          ///< candidate pairs with enough verified matches
+  int pairs_tried = 0;
+  double reprojection_rmse_px = 0.0;  ///< working pixels
+  double seconds = 0.0;
+  int gps_inliers = 0;            ///< images the datum similarity kept (date 1, independent strategy)
+  double gps_rmse_m = 0.0;
+  PoseCheckResult checks;
+  /// Positions of the accepted cross-date tie points, for the change-aware checks of callers and tests.
+  std::vector<Eigen::Vector3d> cross_date_points;
+  std::string reconstruction;     ///< ReconstructionSummary::BriefReport
+  std::string adjustment;         ///< the final BundleAdjustmentSummary::FullReport
+
+  std::string BriefReport() const;
+  std::string FullReport() const;
+};
+
+class ProgressiveImplicitRegistration {
+ public:
+  struct Options {
+    RegistrationStrategy strategy = RegistrationStrategy::Progressive;
+    FeatureOptions features;
+    MatchingOptions matching;
+    ReconstructionOptions reconstruction;
+    PoseCheckOptions checks;
+    /// Each image is matched with this many nearest images of its date (by GPS). More pairs find more
+    /// tie points in oblique blocks, at a cost linear in this number.
+    int neighbours_within = 10;
+    /// ... and with this many nearest images of the previous date.
+    int neighbours_across = 10;
+    /// Initial focal length as a multiple of the long side when neither EXIF nor the user gives one
+    /// (1.2: a 45-degree lens, typical of UAV cameras); self-calibration refines it.
+    double default_focal_factor = 1.2;
+    /// Threads for feature extraction and matching (the results do not depend on it).
+    int num_threads = 2;
+    ProgressCallback progress;
+
+    bool IsValid(std::string* error) const;
+  };
+
+  void setOptions(const Options& options);
+  const Options& options() const { return options_; }
+
+  /// Extracts, matches and registers a new date, and returns its summary. Throws volchange::Error when
+  /// the date does not connect to the previous one (saying how many images did) or has no image.
+  const DateSummary& addDate(const DateInput& date);
+
+  /// Adds a date registered elsewhere (a COLMAP model, an earlier run) as the reference for the next
+  /// one: its images must be registered; features are extracted from image paths when missing.
+  void addRegisteredDate(const std::string& name, ImageBlock model);
+
+  int dateCount() const { return static_cast<int>(dates_.size()); }
+  const ImageBlock& date(int index) const { return dates_.at(index); }
+  const std::string& dateName(int index) const { return names_.at(index); }
+  const std::vector<DateSummary>& summaries() const { return summaries_; }
+
+ private:
+  ImageBlock makeNewDate(const DateInput& date, int date_index) const;
+  void extractFeatures(ImageBlock& block, const std::vector<int>& images) const;
+  void matchPairs(ImageBlock& block, const std::vector<std::pair<int, int>>& pairs, DateSummary* summary) const;
+  void registerAlone(ImageBlock& block, DateSummary* summary) const;
+  void registerAgainstFixed(ImageBlock& block, DateSummary* summary) const;
+  void registerJointly(ImageBlock& block, DateSummary* summary);
+
+  Options options_;
+  std::vector<ImageBlock> dates_;
+  std::vector<std::string> names_;
+  std::vector<DateSummary> summaries_;
+};
+
+/// The images of \p date in \p block, their cameras, and the tie points with at least two observations
+/// in them (observations in other dates' images dropped), renumbered as a block of its own.
+ImageBlock extractDate(const ImageBlock& block, int date);
+
+}  // namespace volchange::registration

@@ -1,0 +1,383 @@
+#include <volchange/registration/progressive_implicit_registration.h>
+
+#include <volchange/common/error.h>
+#include <volchange/registration/pair_selection.h>
+#include <volchange/registration/similarity_datum.h>
+#include <volchange/registration/tracks.h>
+
+#include "parallel_for.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+namespace volchange::registration {
+
+const char* strategyName(RegistrationStrategy strategy) {
+  switch (strategy) {
+    case RegistrationStrategy::Progressive: return "progressive";
+    case RegistrationStrategy::JointAdjustment: return "joint";
+    case RegistrationStrategy::IndependentGps: return "independent-gps";
+  }
+  return "unknown";
+}
+
+std::string DateSummary::BriefReport() const {
+  std::ostringstream s;
+  s << name << ": " << images_registered << "/" << images_given << " images registered, " << tie_points
+    << " tie points (" << cross_date_tie_points << " cross-date), " << observations_rejected
+    << " observations rejected, RMSE " << reprojection_rmse_px << " px, " << seconds << " s";
+  return s.str();
+}
+
+std::string DateSummary::FullReport() const {
+  std::ostringstream s;
+  s << BriefReport() << "\n  pairs: " << pairs_matched << " of " << pairs_tried << " matched\n  " << reconstruction << "\n";
+  if (gps_inliers > 0) s << "  datum: " << gps_inliers << " GPS positions kept, RMSE " << gps_rmse_m << " m\n";
+  s << "  pose checks: " << checks.checked << " checked, " << checks.re_estimated << " re-estimated, "
+    << checks.unregistered << " not registered\n";
+  for (const auto& m : checks.messages) s << "    " << m << "\n";
+  s << adjustment;
+  return s.str();
+}
+
+bool ProgressiveImplicitRegistration::Options::IsValid(std::string* error) const {
+  if (!features.IsValid(error) || !matching.IsValid(error) || !reconstruction.IsValid(error)) return false;
+  if (neighbours_within < 1 || neighbours_across < 1) {
+    *error = "neighbours_within and neighbours_across must be at least 1";
+    return false;
+  }
+  if (!(default_focal_factor > 0.0) || num_threads < 1) {
+    *error = "default_focal_factor must be positive and num_threads at least 1";
+    return false;
+  }
+  return true;
+}
+
+void ProgressiveImplicitRegistration::setOptions(const Options& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error("registration options: " + error);
+  options_ = options;
+  options_.reconstruction.progress = options.progress;
+}
+
+void ProgressiveImplicitRegistration::extractFeatures(ImageBlock& block, const std::vector<int>& images) const {
+  detail::parallelFor(
+      static_cast<int>(images.size()), options_.num_threads,
+      [&](int k) { block.images[images[k]].features = registration::extractFeatures(block.images[images[k]].path, options_.features); },
+      options_.progress, "feature extraction");
+}
+
+ImageBlock ProgressiveImplicitRegistration::makeNewDate(const DateInput& date, int date_index) const {
+  if (date.images.empty()) throw Error("date " + date.name + ": no image given");
+  ImageBlock block;
+  std::vector<int> all;
+  for (const auto& in : date.images) {
+    BlockImage im;
+    im.path = in.path;
+    im.name = in.name.empty() ? std::filesystem::path(in.path).filename().string() : in.name;
+    im.date = date_index;
+    im.prior = in.prior;
+    all.push_back(static_cast<int>(block.images.size()));
+    block.images.push_back(std::move(im));
+  }
+  extractFeatures(block, all);
+  // One camera per image size: a date flown with one camera self-calibrates one set of intrinsics.
+  std::map<std::pair<int, int>, int> camera_of_size;
+  for (std::size_t i = 0; i < block.images.size(); ++i) {
+    BlockImage& im = block.images[i];
+    const ImageFeatures& f = im.features;
+    const auto key = std::make_pair(f.original_width, f.original_height);
+    auto it = camera_of_size.find(key);
+    if (it == camera_of_size.end()) {
+      const double scale = f.scaleToOriginal();
+      const auto& focal = date.images[i].focal_px;
+      const double focal_working = focal ? *focal / scale : options_.default_focal_factor * std::max(f.width, f.height);
+      BlockCamera cam;
+      cam.intrinsics = CameraIntrinsics::fromFocal(f.width, f.height, focal_working, scale);
+      cam.date = date_index;
+      it = camera_of_size.emplace(key, static_cast<int>(block.cameras.size())).first;
+      block.cameras.push_back(cam);
+    }
+    im.camera = it->second;
+  }
+  return block;
+}
+
+void ProgressiveImplicitRegistration::matchPairs(ImageBlock& block, const std::vector<std::pair<int, int>>& pairs,
+                                                 DateSummary* summary) const {
+  std::vector<FeatureMatches> matches(pairs.size());
+  detail::parallelFor(
+      static_cast<int>(pairs.size()), options_.num_threads,
+      [&](int k) {
+        const ImageFeatures& a = block.images[pairs[k].first].features;
+        const ImageFeatures& b = block.images[pairs[k].second].features;
+        matches[k] = verifyMatches(a, b, matchDescriptors(a, b, options_.matching), options_.matching);
+      },
+      options_.progress, "matching");
+  block.pairs.clear();
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (!matches[k].empty()) block.pairs.push_back({pairs[k].first, pairs[k].second, std::move(matches[k])});
+  summary->pairs_tried += static_cast<int>(pairs.size());
+  summary->pairs_matched += static_cast<int>(block.pairs.size());
+}
+
+namespace {
+
+std::vector<Eigen::Vector3d> priorCentres(const ImageBlock& block, const std::vector<int>& images) {
+  std::vector<Eigen::Vector3d> c;
+  for (int i : images) c.push_back(block.images[i].prior.valid ? block.images[i].prior.centre : Eigen::Vector3d::Zero());
+  return c;
+}
+
+std::vector<int> imagesOfDate(const ImageBlock& block, int date) {
+  std::vector<int> out;
+  for (int i = 0; i < static_cast<int>(block.images.size()); ++i)
+    if (block.images[i].date == date) out.push_back(i);
+  return out;
+}
+
+void addPairs(const std::vector<std::pair<int, int>>& local, const std::vector<int>& map_a, const std::vector<int>& map_b,
+              std::vector<std::pair<int, int>>* out) {
+  for (const auto& [a, b] : local) out->emplace_back(map_a[a], map_b[b]);
+}
+
+// The free network onto the GPS: a robust similarity from the registered centres to their priors.
+void putOnGps(ImageBlock& block, DateSummary* summary) {
+  std::vector<Eigen::Vector3d> from, to;
+  std::vector<double> sigmas;
+  for (const auto& im : block.images)
+    if (im.registered && im.prior.valid) {
+      from.push_back(im.pose.centre());
+      to.push_back(im.prior.centre);
+      sigmas.push_back(im.prior.sigma_m);
+    }
+  if (from.size() < 3)
+    throw Error("date " + summary->name + ": only " + std::to_string(from.size()) +
+                " registered images have a GPS position; at least 3 are needed to place the block");
+  std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
+  const RobustSimilarity fit = estimateRobustSimilarity(from, to, 3.0 * sigmas[sigmas.size() / 2]);
+  if (!fit.valid) throw Error("date " + summary->name + ": the camera centres and the GPS positions do not agree");
+  applySimilarity(fit.transform, &block);
+  summary->gps_inliers = fit.inlier_count;
+  summary->gps_rmse_m = fit.inlier_rmse;
+}
+
+void finishSummary(const ImageBlock& block, int date, const ReconstructionSummary& rec, DateSummary* summary) {
+  summary->images_registered = block.registeredCount(date);
+  summary->observations_rejected += rec.observations_rejected;
+  summary->reconstruction = rec.BriefReport();
+  summary->adjustment = rec.final_adjustment.FullReport();
+  summary->cross_date_points.clear();
+  for (const auto& p : block.points) {
+    if (!p.triangulated) continue;
+    bool here = false, other = false;
+    for (const auto& o : p.observations) {
+      const auto& im = block.images[o.image];
+      if (!im.registered) continue;
+      (im.date == date ? here : other) = true;
+    }
+    if (here && other) summary->cross_date_points.push_back(p.position);
+  }
+  summary->cross_date_tie_points = static_cast<int>(summary->cross_date_points.size());
+}
+
+}  // namespace
+
+void ProgressiveImplicitRegistration::registerAlone(ImageBlock& block, DateSummary* summary) const {
+  std::vector<int> all(block.images.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  std::vector<std::pair<int, int>> pairs;
+  addPairs(nearestPairsWithin(priorCentres(block, all), options_.neighbours_within), all, all, &pairs);
+  matchPairs(block, pairs, summary);
+  buildTracks(block);
+  const ReconstructionSummary rec = reconstructIncrementally(block, options_.reconstruction);
+  if (rec.images_registered == 0)
+    throw Error("date " + summary->name + ": no image could be registered (" + std::to_string(summary->pairs_matched) +
+                " of " + std::to_string(summary->pairs_tried) + " candidate pairs matched)");
+  putOnGps(block, summary);
+  finishSummary(block, block.images.front().date, rec, summary);
+}
+
+void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, DateSummary* summary) const {
+  const ImageBlock& previous = dates_.back();
+  const int date = fresh.images.front().date;
+  ImageBlock block;
+  for (auto cam : previous.cameras) {
+    cam.fixed = true;
+    block.cameras.push_back(cam);
+  }
+  std::vector<int> old_images, new_images;
+  for (const auto& im : previous.images) {
+    if (!im.registered) continue;
+    old_images.push_back(static_cast<int>(block.images.size()));
+    block.images.push_back(im);
+    block.images.back().fixed = true;
+  }
+  const int camera_offset = static_cast<int>(block.cameras.size());
+  for (auto cam : fresh.cameras) block.cameras.push_back(cam);
+  for (auto& im : fresh.images) {
+    new_images.push_back(static_cast<int>(block.images.size()));
+    block.images.push_back(std::move(im));
+    block.images.back().camera += camera_offset;
+  }
+  std::vector<Eigen::Vector3d> old_centres;
+  for (int i : old_images) old_centres.push_back(block.images[i].pose.centre());
+  const auto new_centres = priorCentres(block, new_images);
+  std::vector<std::pair<int, int>> pairs;
+  addPairs(nearestPairsWithin(new_centres, options_.neighbours_within), new_images, new_images, &pairs);
+  addPairs(nearestPairsAcross(new_centres, old_centres, options_.neighbours_across), new_images, old_images, &pairs);
+  matchPairs(block, pairs, summary);
+  buildTracks(block);
+  ReconstructionSummary rec = reconstructIncrementally(block, options_.reconstruction);
+  summary->checks = checkPoses(block, options_.checks, options_.reconstruction);
+  if (summary->checks.re_estimated + summary->checks.unregistered > 0) {
+    refineBlock(block, options_.reconstruction, &rec);
+    const PoseCheckResult again = checkPoses(block, options_.checks, options_.reconstruction);
+    summary->checks.re_estimated += again.re_estimated;
+    summary->checks.unregistered += again.unregistered;
+    summary->checks.messages.insert(summary->checks.messages.end(), again.messages.begin(), again.messages.end());
+    if (again.unregistered + again.re_estimated > 0) block.removeObservationsOver(options_.reconstruction.final_max_error_px);
+  }
+  const int registered = block.registeredCount(date);
+  if (registered == 0)
+    throw Error("date " + summary->name + " does not connect to date " + names_.back() + ": 0 of " +
+                std::to_string(new_images.size()) + " images registered (" + std::to_string(summary->pairs_matched) +
+                " of " + std::to_string(summary->pairs_tried) + " candidate pairs matched)");
+  finishSummary(block, date, rec, summary);
+  fresh = std::move(block);
+}
+
+void ProgressiveImplicitRegistration::registerJointly(ImageBlock& fresh, DateSummary* summary) {
+  ImageBlock block;
+  for (const ImageBlock& d : dates_) {
+    const int cam_offset = static_cast<int>(block.cameras.size());
+    for (auto cam : d.cameras) block.cameras.push_back(cam);
+    for (auto im : d.images) {
+      im.registered = im.fixed = false;
+      im.camera += cam_offset;
+      im.note.clear();
+      block.images.push_back(std::move(im));
+    }
+  }
+  const int cam_offset = static_cast<int>(block.cameras.size());
+  for (auto cam : fresh.cameras) block.cameras.push_back(cam);
+  for (auto& im : fresh.images) {
+    im.camera += cam_offset;
+    block.images.push_back(std::move(im));
+  }
+  const int dates = static_cast<int>(dates_.size()) + 1;
+  std::vector<std::pair<int, int>> pairs;
+  for (int a = 0; a < dates; ++a) {
+    const auto ia = imagesOfDate(block, a);
+    addPairs(nearestPairsWithin(priorCentres(block, ia), options_.neighbours_within), ia, ia, &pairs);
+    for (int b = 0; b < a; ++b) {
+      const auto ib = imagesOfDate(block, b);
+      addPairs(nearestPairsAcross(priorCentres(block, ia), priorCentres(block, ib), options_.neighbours_across), ia, ib,
+               &pairs);
+    }
+  }
+  matchPairs(block, pairs, summary);
+  buildTracks(block);
+  const ReconstructionSummary rec = reconstructIncrementally(block, options_.reconstruction);
+  if (rec.images_registered == 0) throw Error("joint adjustment: no image could be registered");
+  putOnGps(block, summary);
+  finishSummary(block, dates - 1, rec, summary);
+  for (int d = 0; d + 1 < dates; ++d) dates_[d] = extractDate(block, d);
+  fresh = std::move(block);
+}
+
+const DateSummary& ProgressiveImplicitRegistration::addDate(const DateInput& date) {
+  const auto start = std::chrono::steady_clock::now();
+  DateSummary summary;
+  summary.name = date.name;
+  summary.images_given = static_cast<int>(date.images.size());
+  const int index = dateCount();
+  ImageBlock block = makeNewDate(date, index);
+  if (options_.strategy == RegistrationStrategy::JointAdjustment && index > 0) {
+    registerJointly(block, &summary);
+  } else if (options_.strategy == RegistrationStrategy::Progressive && index > 0) {
+    registerAgainstFixed(block, &summary);
+  } else {
+    registerAlone(block, &summary);
+  }
+  ImageBlock model = extractDate(block, index);
+  summary.tie_points = static_cast<int>(model.points.size());
+  summary.reprojection_rmse_px = model.reprojectionRmse();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  dates_.push_back(std::move(model));
+  names_.push_back(date.name);
+  summaries_.push_back(std::move(summary));
+  return summaries_.back();
+}
+
+void ProgressiveImplicitRegistration::addRegisteredDate(const std::string& name, ImageBlock model) {
+  std::vector<int> missing;
+  int registered = 0;
+  for (int i = 0; i < static_cast<int>(model.images.size()); ++i) {
+    auto& im = model.images[i];
+    im.date = dateCount();
+    registered += im.registered ? 1 : 0;
+    if (im.features.size() == 0) missing.push_back(i);
+  }
+  if (registered == 0) throw Error("date " + name + ": the given model has no registered image");
+  for (auto& cam : model.cameras) cam.date = dateCount();
+  extractFeatures(model, missing);
+  // The stored calibration is at the original size: bring it to the working size of the new features.
+  for (int i : missing) {
+    const auto& f = model.images[i].features;
+    CameraIntrinsics& c = model.cameras[model.images[i].camera].intrinsics;
+    if (c.width == f.width && c.height == f.height) continue;
+    const double s = static_cast<double>(c.width) / f.width;
+    c.params[CameraIntrinsics::kFocal] /= s;
+    c.params[CameraIntrinsics::kCx] = (c.params[CameraIntrinsics::kCx] + 0.5) / s - 0.5;
+    c.params[CameraIntrinsics::kCy] = (c.params[CameraIntrinsics::kCy] + 0.5) / s - 0.5;
+    c.width = f.width;
+    c.height = f.height;
+    c.scale_to_original = s * c.scale_to_original;
+  }
+  // A COLMAP model's tie points refer to its own keypoints, not to ours: the next date is tied through
+  // new matches, so they are not carried over.
+  model.points.clear();
+  model.pairs.clear();
+  DateSummary summary;
+  summary.name = name;
+  summary.images_given = static_cast<int>(model.images.size());
+  summary.images_registered = registered;
+  summary.reconstruction = "imported, held fixed";
+  dates_.push_back(std::move(model));
+  names_.push_back(name);
+  summaries_.push_back(std::move(summary));
+}
+
+ImageBlock extractDate(const ImageBlock& block, int date) {
+  ImageBlock out;
+  std::vector<int> image_map(block.images.size(), -1), camera_map(block.cameras.size(), -1);
+  for (std::size_t i = 0; i < block.images.size(); ++i) {
+    const BlockImage& im = block.images[i];
+    if (im.date != date) continue;
+    if (camera_map[im.camera] < 0) {
+      camera_map[im.camera] = static_cast<int>(out.cameras.size());
+      out.cameras.push_back(block.cameras[im.camera]);
+      out.cameras.back().fixed = false;
+    }
+    image_map[i] = static_cast<int>(out.images.size());
+    out.images.push_back(im);
+    out.images.back().camera = camera_map[im.camera];
+    out.images.back().fixed = false;
+  }
+  for (const auto& p : block.points) {
+    if (!p.triangulated) continue;
+    TiePoint q;
+    q.position = p.position;
+    q.triangulated = true;
+    for (const auto& o : p.observations)
+      if (image_map[o.image] >= 0 && block.images[o.image].registered) q.observations.push_back({image_map[o.image], o.feature});
+    if (q.observations.size() >= 2) out.points.push_back(std::move(q));
+  }
+  return out;
+}
+
+}  // namespace volchange::registration
