@@ -28,3 +28,5 @@ function(volchange_add_plugin name)
     C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   volchange_warnings(volchange_plugin_${name})
 endfunction()
+
+add_subdirectory(cloudcompare)
