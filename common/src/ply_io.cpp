@@ -307,10 +307,13 @@ void readAsciiVertices(FileReader& in, const PlyElement& e, const VertexLayout& 
     if (words.size() != e.properties.size())
       throw FileError(path, where, "vertex " + std::to_string(v) + ": expected " + std::to_string(e.properties.size()) +
                                        " values, found " + std::to_string(words.size()));
-    for (std::size_t i = 0; i < words.size(); ++i)
+    for (std::size_t i = 0; i < words.size(); ++i) {
       if (!parseNumber(words[i], values[i]))
         throw FileError(path, where, "vertex " + std::to_string(v) + ": '" + std::string(words[i].substr(0, 40)) +
                                          "' is not a number (property '" + e.properties[i].name + "')");
+      // A float property holds the float nearest the text, as the binary encodings would.
+      if (e.properties[i].type == FieldType::Float32) values[i] = static_cast<float>(values[i]);
+    }
     if (!builder.add({values[layout.xyz[0]], values[layout.xyz[1]], values[layout.xyz[2]]}, v)) continue;
     for (std::size_t i = 0; i < values.size(); ++i)
       if (layout.field_of[i] != kNoField) (*field_values[layout.field_of[i]])[kept] = values[i];
