@@ -127,4 +127,13 @@ void fromPcl(const pcl::PointCloud<PointT>& in, const Eigen::Vector3d& shift, Po
   }
 }
 
+// Compiled once in volchange_common for the point types volchange's filters and registration use.
+#define VOLCHANGE_PCL_CONVERSION_TYPES(X) \
+  X(pcl::PointXYZ) X(pcl::PointXYZI) X(pcl::PointXYZRGB) X(pcl::PointNormal) X(pcl::PointXYZRGBNormal)
+#define VOLCHANGE_PCL_CONVERSION_EXTERN(T)                                       \
+  extern template void toPcl<T>(const PointCloud&, pcl::PointCloud<T>&);         \
+  extern template void fromPcl<T>(const pcl::PointCloud<T>&, const Eigen::Vector3d&, PointCloud&);
+VOLCHANGE_PCL_CONVERSION_TYPES(VOLCHANGE_PCL_CONVERSION_EXTERN)
+#undef VOLCHANGE_PCL_CONVERSION_EXTERN
+
 }  // namespace volchange
