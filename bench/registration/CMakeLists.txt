@@ -1,0 +1,4 @@
+# Image registration against ground truth and Debian's COLMAP, on the Strecha sets of ../shared.
+add_executable(bench_registration_strecha bench_registration_strecha.cpp)
+target_link_libraries(bench_registration_strecha PRIVATE volchange::registration)
+volchange_warnings(bench_registration_strecha)

@@ -1,0 +1,4 @@
+file(GLOB REGISTRATION_IMAGES_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+volchange_add_test_suite(test_registration_images
+  SOURCES ${REGISTRATION_IMAGES_TESTS}
+  LIBS volchange::registration volchange_test_support ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

@@ -1,0 +1,157 @@
+// The core claim on synthetic data with known truth: progressive registration puts dates 2 and 3 on
+// date 1 to within a GSD, rejects tie points on what changed, and beats independent GPS georeferencing.
+
+#include "synthetic_survey.h"
+
+#include <volchange/registration/similarity_datum.h>
+
+#include <opencv2/calib3d.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace volchange::registration {
+namespace {
+
+using test::syntheticSurvey;
+
+ProgressiveImplicitRegistration::Options testOptions(RegistrationStrategy strategy) {
+  ProgressiveImplicitRegistration::Options o;
+  o.strategy = strategy;
+  o.num_threads = 2;
+  return o;
+}
+
+TEST(CameraModel, MatchesOpenCvProjectPoints) {
+  CameraIntrinsics c = CameraIntrinsics::fromFocal(640, 480, 555.0);
+  c.params = {555.0, 321.5, 238.25, -0.07, 0.02, 0.003, 4e-4, -3e-4};
+  const CameraPose pose = CameraPose::fromRotationAndCentre(
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()).toRotationMatrix(), Eigen::Vector3d(1, 2, -30));
+  std::vector<cv::Point3d> X = {{0.5, -2.0, 0.0}, {8.0, 6.0, 3.0}, {-9.0, 4.0, 1.0}};
+  std::vector<cv::Point2d> uv_cv;
+  const cv::Mat rvec = (cv::Mat_<double>(3, 1) << pose.params[0], pose.params[1], pose.params[2]);
+  const cv::Mat tvec = (cv::Mat_<double>(3, 1) << pose.params[3], pose.params[4], pose.params[5]);
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << 555.0, 0, 321.5, 0, 555.0, 238.25, 0, 0, 1);
+  const cv::Mat dist = (cv::Mat_<double>(5, 1) << -0.07, 0.02, 4e-4, -3e-4, 0.003);
+  cv::projectPoints(X, rvec, tvec, K, dist, uv_cv);
+  for (std::size_t k = 0; k < X.size(); ++k) {
+    Eigen::Vector2d uv;
+    ASSERT_TRUE(c.project(pose, Eigen::Vector3d(X[k].x, X[k].y, X[k].z), &uv));
+    EXPECT_NEAR(uv.x(), uv_cv[k].x, 1e-9);
+    EXPECT_NEAR(uv.y(), uv_cv[k].y, 1e-9);
+    const Eigen::Vector2d n = c.undistortToNormalized(uv);
+    const Eigen::Vector3d Xc = pose.toCamera(Eigen::Vector3d(X[k].x, X[k].y, X[k].z));
+    EXPECT_NEAR(n.x(), Xc.x() / Xc.z(), 1e-9);
+    EXPECT_NEAR(n.y(), Xc.y() / Xc.z(), 1e-9);
+  }
+}
+
+TEST(SimilarityDatum, GpsOutlierDoesNotTiltTheBlock) {
+  std::vector<Eigen::Vector3d> from, to;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.3, 1.0).normalized()).toRotationMatrix();
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Vector3d x((i % 4) * 10.0, (i / 4) * 9.0, 0.3 * (i % 3));
+    from.push_back(x);
+    to.push_back(2.5 * R * x + Eigen::Vector3d(500.0, 300.0, 40.0) + 0.02 * Eigen::Vector3d(std::sin(i), std::cos(3 * i), std::sin(5 * i)));
+  }
+  to[5].z() += 25.0;  // one GPS fix 25 m off
+  const RobustSimilarity fit = estimateRobustSimilarity(from, to, 0.5);
+  ASSERT_TRUE(fit.valid);
+  EXPECT_EQ(fit.inlier_count, 11);
+  EXPECT_FALSE(fit.inliers[5]);
+  EXPECT_NEAR(fit.transform.scale, 2.5, 1e-3);
+  EXPECT_LT(rotationAngleDegrees(fit.transform.rotation, R), 0.05);
+  const Similarity plain = estimateSimilarity(from, to);
+  EXPECT_GT(rotationAngleDegrees(plain.rotation, R), 0.5) << "a plain fit is tilted by the outlier";
+}
+
+struct StrategyResult {
+  std::vector<test::DateAccuracy> accuracy;
+  std::vector<DateSummary> summaries;
+  Similarity date1_to_truth;
+};
+
+StrategyResult runStrategy(const test::SyntheticSurvey& survey, RegistrationStrategy strategy) {
+  ProgressiveImplicitRegistration reg;
+  reg.setOptions(testOptions(strategy));
+  for (const auto& d : survey.dates) reg.addDate(d.input);
+  StrategyResult r;
+  r.accuracy = test::accuracyAfterDate1Similarity(reg, survey, &r.date1_to_truth);
+  r.summaries = reg.summaries();
+  return r;
+}
+
+class SyntheticThreeDates : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    progressive_ = new StrategyResult(runStrategy(syntheticSurvey(), RegistrationStrategy::Progressive));
+  }
+  static void TearDownTestSuite() { delete progressive_; }
+  static StrategyResult* progressive_;
+};
+StrategyResult* SyntheticThreeDates::progressive_ = nullptr;
+
+TEST_F(SyntheticThreeDates, EveryImageRegisteredWithinOneGsd) {
+  const auto& survey = syntheticSurvey();
+  const double gsd = syntheticGsd(survey.flight);
+  for (std::size_t d = 0; d < survey.dates.size(); ++d) {
+    const auto& s = progressive_->summaries[d];
+    const auto& a = progressive_->accuracy[d];
+    std::printf("%s\n", s.FullReport().c_str());
+    std::printf("date %zu: mean centre error %.4f m, max %.4f m (GSD %.4f m), median rotation error %.4f deg\n", d + 1,
+                a.mean_centre_error_m, a.max_centre_error_m, gsd, a.median_rotation_error_deg);
+    EXPECT_EQ(s.images_registered, s.images_given) << s.name;
+    EXPECT_LT(s.reprojection_rmse_px, 0.5) << s.name;
+    if (d > 0) {
+      EXPECT_LT(a.max_centre_error_m, gsd) << s.name;
+      EXPECT_GT(s.cross_date_tie_points, 100) << s.name;
+    }
+  }
+}
+
+TEST_F(SyntheticThreeDates, TiePointsOnChangedStructuresRejected) {
+  const auto& survey = syntheticSurvey();
+  const Similarity& s = progressive_->date1_to_truth;
+  SyntheticBox old_crate{survey.scene.crate_min, survey.scene.crate_max};
+  SyntheticBox new_crate{survey.scene.crate_min + survey.crate_offset_after_date1,
+                         survey.scene.crate_max + survey.crate_offset_after_date1};
+  for (std::size_t d = 1; d < survey.dates.size(); ++d) {
+    // What was demolished by this date that stood on the previous one.
+    SyntheticBox removed = SyntheticScene::removedPart(survey.scene, survey.removed_fraction[d]);
+    removed.max.x() = SyntheticScene::removedPart(survey.scene, survey.removed_fraction[d - 1]).min.x();
+    int on_removed = 0, on_crate = 0;
+    for (const auto& p : progressive_->summaries[d].cross_date_points) {
+      const Eigen::Vector3d x = s.apply(p);
+      on_removed += removed.contains(x, -0.25) ? 1 : 0;
+      on_crate += (d == 1 && (old_crate.contains(x, 0.25) || new_crate.contains(x, 0.25))) ? 1 : 0;
+    }
+    std::printf("date %zu: %d cross-date tie points, %d inside the removed part, %d on the moved crate, %d observations rejected\n",
+                d + 1, progressive_->summaries[d].cross_date_tie_points, on_removed, on_crate,
+                progressive_->summaries[d].observations_rejected);
+    EXPECT_EQ(on_removed, 0);
+    EXPECT_EQ(on_crate, 0);
+    EXPECT_GT(progressive_->summaries[d].observations_rejected, 0);
+  }
+}
+
+TEST_F(SyntheticThreeDates, ProgressiveBeatsJointAndIndependentGps) {
+  const auto& survey = syntheticSurvey();
+  const StrategyResult joint = runStrategy(survey, RegistrationStrategy::JointAdjustment);
+  const StrategyResult independent = runStrategy(survey, RegistrationStrategy::IndependentGps);
+  std::printf("\nmean camera-centre error after the date-1 similarity (m), median rotation error (deg)\n");
+  std::printf("%-6s %-22s %-22s %-22s\n", "date", "progressive", "joint", "independent-gps");
+  for (std::size_t d = 0; d < survey.dates.size(); ++d)
+    std::printf("%-6zu %8.4f m %7.4f deg %8.4f m %7.4f deg %8.4f m %7.4f deg\n", d + 1,
+                progressive_->accuracy[d].mean_centre_error_m, progressive_->accuracy[d].median_rotation_error_deg,
+                joint.accuracy[d].mean_centre_error_m, joint.accuracy[d].median_rotation_error_deg,
+                independent.accuracy[d].mean_centre_error_m, independent.accuracy[d].median_rotation_error_deg);
+  for (std::size_t d = 1; d < survey.dates.size(); ++d) {
+    const double p = progressive_->accuracy[d].mean_centre_error_m;
+    EXPECT_LE(p, 1.25 * joint.accuracy[d].mean_centre_error_m + 0.005) << "date " << d + 1;
+    EXPECT_LT(5.0 * p, independent.accuracy[d].mean_centre_error_m) << "date " << d + 1;
+  }
+}
+
+}  // namespace
+}  // namespace volchange::registration
