@@ -29,4 +29,19 @@ function(volchange_add_plugin name)
   volchange_warnings(volchange_plugin_${name})
 endfunction()
 
+# The plugins wrapping the library, built as its components land.
+if(TARGET volchange_filters)
+  # What `volchange detect` computes for a pair, shared by the detect plugin and qVolChange.
+  add_library(volchange_plugin_change STATIC change/pair_change.cpp change/voxel_cloud.cpp)
+  target_include_directories(volchange_plugin_change PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/change)
+  target_link_libraries(volchange_plugin_change PUBLIC volchange::filters)
+  volchange_warnings(volchange_plugin_change)
+
+  volchange_add_plugin(detect SOURCES change/detect_plugin.cpp LIBS volchange_plugin_change)
+  volchange_add_plugin(volume SOURCES volume/volume_plugin.cpp LIBS volchange_plugin_change)
+  foreach(p detect volume)
+    target_compile_definitions(volchange_plugin_${p} PRIVATE VOLCHANGE_VERSION="${PROJECT_VERSION}")
+  endforeach()
+endif()
+
 add_subdirectory(cloudcompare)

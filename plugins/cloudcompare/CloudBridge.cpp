@@ -77,28 +77,18 @@ Outcome compareClouds(ccPointCloud& reference, ccPointCloud& target, const Param
   const volchange::PointCloud ref = toVolchange(reference, shift);
   const volchange::PointCloud tgt = toVolchange(target, shift);
 
-  volchange::HierarchicalOctreeComparator comparator;
-  comparator.setOptions(parameters.detection);
-  comparator.setReferenceCloud(ref);
-  comparator.setTargetCloud(tgt);
+  const volchange::plugins::PairChange change = volchange::plugins::comparePair(ref, tgt, parameters);
   Outcome outcome;
-  outcome.detection = comparator.compute();
-
-  volchange::VolumeFromChangedVoxels volume;
-  volume.setOptions(parameters.volume);
-  volume.setReferenceCloud(ref);
-  volume.setTargetCloud(tgt);
-  volume.setChangedVoxels(comparator.finestChangedVoxels());
-  outcome.volume = volume.compute();
-  outcome.changed_voxels = comparator.finestChangedVoxels().size();
-
-  setField(reference, "changed", comparator.referenceChanged());
-  setField(reference, "change_score", comparator.referenceScores());
-  setField(target, "changed", comparator.targetChanged());
-  setField(target, "change_score", comparator.targetScores());
+  outcome.detection = change.detection;
+  outcome.volume = change.volume;
+  outcome.changed_voxels = change.voxels.size();
+  setField(reference, "changed", change.reference_changed);
+  setField(reference, "change_score", change.reference_scores);
+  setField(target, "changed", change.target_changed);
+  setField(target, "change_score", change.target_scores);
   showScore(reference);
   showScore(target);
-  outcome.voxel_cloud = voxelCloud(comparator.finestChangedVoxels(), reference, shift);
+  outcome.voxel_cloud = voxelCloud(change.voxels, reference, shift);
   return outcome;
 }
 

@@ -2,8 +2,7 @@
 // Between CloudCompare's clouds and volchange's: one frame for both dates, the comparison, and the results
 // back as scalar fields and a cloud of changed voxels. Shared by the menu action and the -VOLCHANGE command.
 
-#include <volchange/filters/hierarchical_octree_comparator.h>
-#include <volchange/filters/volume_from_changed_voxels.h>
+#include "pair_change.h"
 
 #include <QString>
 
@@ -12,10 +11,7 @@ class ccPointCloud;
 namespace qvolchange {
 
 /// What the dialog and the command line set; zeros mean "chosen from the data", as in `volchange detect`.
-struct Parameters {
-  volchange::HierarchicalOctreeComparator::Options detection;
-  volchange::VolumeFromChangedVoxels::Options volume;
-};
+using Parameters = volchange::plugins::PairChangeOptions;
 
 struct Outcome {
   volchange::HierarchicalOctreeComparator::Summary detection;

@@ -1,0 +1,31 @@
+#include "pair_change.h"
+
+#include <volchange/common/error.h>
+
+namespace volchange::plugins {
+
+PairChange comparePair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options) {
+  if ((reference.shift - target.shift).norm() != 0.0)
+    throw Error("the reference and the target must share one shift (re-express the target with setShift)");
+  PairChange r;
+  HierarchicalOctreeComparator comparator;
+  comparator.setOptions(options.detection);
+  comparator.setReferenceCloud(reference);
+  comparator.setTargetCloud(target);
+  r.detection = comparator.compute();
+  r.voxels = comparator.finestChangedVoxels();
+  r.reference_changed = comparator.referenceChanged();
+  r.target_changed = comparator.targetChanged();
+  r.reference_scores = comparator.referenceScores();
+  r.target_scores = comparator.targetScores();
+
+  VolumeFromChangedVoxels volume;
+  volume.setOptions(options.volume);
+  volume.setReferenceCloud(reference);
+  volume.setTargetCloud(target);
+  volume.setChangedVoxels(r.voxels);
+  r.volume = volume.compute();
+  return r;
+}
+
+}  // namespace volchange::plugins
