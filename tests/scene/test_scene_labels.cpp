@@ -1,0 +1,109 @@
+// The labels against an independent check: the other date's points, found by brute force.
+#include "nearest_points.h"
+
+#include <volchange/scene/demolition_scene.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace volchange::scene {
+namespace {
+
+/// The cloud with its date's misregistration undone: the true positions plus noise, global.
+PointCloud unregistered(const SurveyDate& d, const Eigen::Vector3d& origin) {
+  PointCloud c;
+  c.shift = origin;
+  const Eigen::Matrix3d r = d.registration_error.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = d.registration_error.topRightCorner<3, 1>();
+  for (std::size_t i = 0; i < d.cloud.size(); ++i)
+    c.points.push_back((r.transpose() * (d.cloud.global(i) - origin - t)).cast<float>());
+  return c;
+}
+
+struct Agreement {
+  std::size_t unchanged = 0, unchanged_near = 0;  // unchanged points with a point of the other date within r_near
+  std::size_t changed = 0, changed_far = 0;        // changed points with none within r_far
+};
+
+Agreement agreement(const PointCloud& from, const std::vector<std::uint8_t>& labels,
+                    const std::vector<std::uint8_t>& classes, const PointCloud& other, double r_near, double r_far) {
+  const test::NearestPoints nn(other, r_near);
+  Agreement a;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    if (classes[i] == static_cast<std::uint8_t>(PointClass::Vegetation) ||
+        classes[i] == static_cast<std::uint8_t>(PointClass::Outlier))
+      continue;
+    const double d = nn.nearest(from.global(i));
+    if (labels[i]) {
+      ++a.changed;
+      a.changed_far += d > r_far;
+    } else {
+      ++a.unchanged;
+      a.unchanged_near += d <= r_near;
+    }
+  }
+  return a;
+}
+
+class SceneLabels : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    SceneOptions o;
+    o.seed = 11;
+    o.scale = 0.6;
+    o.point_spacing = 0.1;
+    o.hole_fraction = 0.0;     // a hole would leave an unchanged point without neighbours
+    o.outlier_fraction = 0.0;
+    o.vegetation = false;
+    series_ = new Series(generateDemolitionSeries(o));
+  }
+  static void TearDownTestSuite() { delete series_; }
+  static Series* series_;
+};
+Series* SceneLabels::series_ = nullptr;
+
+TEST_F(SceneLabels, AgreeWithTheOtherDatesPoints) {
+  const Series& s = *series_;
+  const double sigma = s.options.noise_sigma;
+  for (const IntervalTruth& t : s.intervals) {
+    const SurveyDate& a = s.dates[t.from];
+    const SurveyDate& b = s.dates[t.to];
+    const PointCloud ca = unregistered(a, s.origin), cb = unregistered(b, s.origin);
+    // An unchanged point is within tau of the other date's surface, whose points scatter 3 sigma about it
+    // at a density of 70-100 a square metre: one lies within tau + 6 sigma + 0.2 m but for exp(-8.8).
+    const double r_near = t.tau + 6.0 * sigma + 0.2;
+    // Most changed points are far from the other surface (a removed roof is 3 m above what is left).
+    const double r_far = 0.25;
+    for (int side = 0; side < 2; ++side) {
+      const Agreement g = side == 0 ? agreement(ca, t.reference_changed, a.point_class, cb, r_near, r_far)
+                                    : agreement(cb, t.target_changed, b.point_class, ca, r_near, r_far);
+      const double near = double(g.unchanged_near) / g.unchanged, far = double(g.changed_far) / g.changed;
+      std::printf("interval %d %s: unchanged %zu (%.5f with a neighbour within %.2f m), changed %zu (%.4f with none within %.2f m)\n",
+                  t.from, side == 0 ? "reference" : "target", g.unchanged, near, r_near, g.changed, far, r_far);
+      EXPECT_GT(g.changed, 1000u);
+      EXPECT_GE(near, 0.999);
+      EXPECT_GE(far, 0.85);
+    }
+  }
+}
+
+TEST_F(SceneLabels, VegetationIsNeverChanged) {
+  SceneOptions o;
+  o.scale = 0.5;
+  o.point_spacing = 0.2;
+  o.dates = 3;
+  const Series s = generateDemolitionSeries(o);
+  for (const IntervalTruth& t : s.intervals) {
+    std::size_t vegetation = 0;
+    for (std::size_t i = 0; i < t.reference_changed.size(); ++i) {
+      if (s.dates[t.from].point_class[i] != static_cast<std::uint8_t>(PointClass::Vegetation)) continue;
+      ++vegetation;
+      EXPECT_EQ(t.reference_changed[i], 0) << "vegetation point " << i;
+    }
+    EXPECT_GT(vegetation, 500u);
+  }
+}
+
+}  // namespace
+}  // namespace volchange::scene
