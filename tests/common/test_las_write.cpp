@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 #include <random>
+#include <sys/resource.h>
 
 using namespace volchange;
 using namespace volchange::test;
@@ -366,17 +367,30 @@ TEST(LasWrite, ExtendedVlrsOfLas14AreKeptAfterThePoints) {
   expectSameFields(c, d);
 }
 
+// Timed in CPU seconds (user + system, page faults included): on the shared 2-core machine wall time
+// measures the scheduler as much as the reader. Every field of format 3 varies here, the worst case:
+// all 16 are materialised.
 TEST(LasReadSpeed, HalfAMillionPointsReadWellUnderAThirdOfASecond) {
   TempDir dir;
   PointCloud c = fullCloud(3, 2, 500000, 9);
   writeBytes(dir.file("big.las"), lasBytes(c));
-  double best = 1e9;
+  c = PointCloud();
+  const auto cpuSeconds = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  };
+  double best_cpu = 1e9, best_wall = 1e9;
   for (int run = 0; run < 3; ++run) {
+    const double cpu0 = cpuSeconds();
     const auto start = std::chrono::steady_clock::now();
     const PointCloud d = readLas(dir.file("big.las"), {});
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    best_wall = std::min(best_wall, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    best_cpu = std::min(best_cpu, cpuSeconds() - cpu0);
     ASSERT_EQ(d.size(), 500000u);
+    ASSERT_EQ(d.fields.size(), 16u);
   }
-  std::cout << "[ LAS     ] 500,000 points of format 3 read in " << best * 1e3 << " ms (best of 3)\n";
-  EXPECT_LT(best, 0.3);
+  std::cout << "[ LAS     ] 500,000 points of format 3 (16 fields) read in " << best_cpu * 1e3 << " ms CPU, "
+            << best_wall * 1e3 << " ms wall (best of 3)\n";
+  EXPECT_LT(best_cpu, 0.3);
 }

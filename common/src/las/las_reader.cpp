@@ -16,6 +16,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <sys/mman.h>
 
 namespace volchange {
 
@@ -55,6 +56,23 @@ class LasFile {
   std::ifstream in_;
   std::uint64_t size_ = 0;
 };
+
+/// Asks the kernel to back a large buffer that is not yet touched with huge pages: where a page fault
+/// is dear (virtual machines), faulting in 4 KiB pages costs more than decoding the points that fill them.
+void adviseHugePages(const void* data, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  const std::uintptr_t page = 4096;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
+  if (end > begin + (std::uintptr_t{2} << 20)) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+}
+
+template <typename T>
+void reserveLarge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  adviseHugePages(v.data(), n * sizeof(T));
+}
 
 const char* const kLazMessage = "LAZ (compressed LAS) is not supported yet; decompress it to .las first";
 
@@ -251,6 +269,7 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
   slots.insert(slots.end(), extra.begin(), extra.end());
 
   PointCloud cloud;
+  reserveLarge(cloud.points, static_cast<std::size_t>(count));
   CloudBuilder builder(cloud, path, options, "point", static_cast<std::size_t>(count));
   // A core attribute is materialised at its first value that differs from what the writer would put
   // in its place: all-zero flags and the like cost no memory, and a LAS -> LAS copy is unchanged.
@@ -258,7 +277,7 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
   std::vector<bool> materialised(slots.size());
   for (std::size_t s = 0; s < slots.size(); ++s) materialised[s] = !slots[s].omitted_when_default;
   for (std::size_t s = 0; s < slots.size(); ++s)
-    if (materialised[s]) values[s].reserve(static_cast<std::size_t>(count));
+    if (materialised[s]) reserveLarge(values[s], static_cast<std::size_t>(count));
 
   const std::size_t length = h.record_length;
   const std::size_t chunk_points =
@@ -291,7 +310,7 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
       if (!materialised[s]) {
         if (std::all_of(column.begin(), column.begin() + kept_here, [&](double v) { return v == fill; })) continue;
         materialised[s] = true;
-        values[s].reserve(static_cast<std::size_t>(count));
+        reserveLarge(values[s], static_cast<std::size_t>(count));
         values[s].assign(filled, fill);
       }
       values[s].insert(values[s].end(), column.begin(), column.begin() + kept_here);
