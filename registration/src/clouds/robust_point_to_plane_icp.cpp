@@ -132,13 +132,13 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     detail::parallelFor(samples.size(), [&](std::size_t i) {
       moved[i] = tr(samples[i]);
       state[i] = 0;
-      float sq = 0.0f;
-      const int j = ref.search->nearest(moved[i].cast<float>(), &sq);
-      if (j < 0 || double(sq) > max_distance * max_distance || !usable[j]) return;
       if (exclude && exclude(moved[i])) {
         state[i] = 2;
         return;
       }
+      float sq = 0.0f;
+      const int j = ref.search->nearest(moved[i].cast<float>(), &sq);
+      if (j < 0 || double(sq) > max_distance * max_distance || !usable[j]) return;
       normal[i] = ref.normals[j];
       residual[i] = normal[i].dot(moved[i] - ref.centres[j]);
       state[i] = 1;
