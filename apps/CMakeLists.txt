@@ -2,7 +2,8 @@
 # and the pieces only the CLI needs beside them.
 file(GLOB VOLCHANGE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/volchange/*.cpp)
 add_executable(volchange ${VOLCHANGE_CLI_SOURCES})
-target_link_libraries(volchange PRIVATE volchange::common Boost::program_options nlohmann_json::nlohmann_json)
+target_link_libraries(volchange PRIVATE volchange::common Boost::program_options nlohmann_json::nlohmann_json
+  opencv_core opencv_imgproc opencv_imgcodecs)  # opencv: the PNG renderings of `volchange series`
 foreach(lib filters registration plugins)
   if(TARGET volchange_${lib})
     target_link_libraries(volchange PRIVATE volchange::${lib})

@@ -1,0 +1,202 @@
+// `volchange series` as a user runs it, on a small generated series with analytic volumes: a building
+// loses its top storey, then the rest, while a heap of rubble appears beside it.
+
+#include "test_support.h"
+
+#include <volchange/common/cloud_io.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace volchange::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kSpacing = 0.2, kNoise = 0.02;
+const Eigen::Vector3d kOrigin(512000.0, 5403000.0, 120.0);
+
+class Sampler {
+ public:
+  explicit Sampler(std::uint32_t seed) : rng_(seed) {}
+  void rect(PointCloud& c, double x0, double y0, double x1, double y1, double z, double bx0 = 0, double by0 = 0,
+            double bx1 = 0, double by1 = 0) {
+    std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1);
+    for (long i = 0, n = std::lround((x1 - x0) * (y1 - y0) / (kSpacing * kSpacing)); i < n; ++i) {
+      const double x = ux(rng_), y = uy(rng_);
+      if (x > bx0 && x < bx1 && y > by0 && y < by1) continue;  // under a building: not seen
+      add(c, {x, y, z}, Eigen::Vector3d::UnitZ());
+    }
+  }
+  void box(PointCloud& c, double x0, double y0, double x1, double y1, double height) {
+    rect(c, x0, y0, x1, y1, height);
+    const double xs[5] = {x0, x1, x1, x0, x0}, ys[5] = {y0, y0, y1, y1, y0};
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d a(xs[k], ys[k]), b(xs[k + 1], ys[k + 1]);
+      const double length = (b - a).norm();
+      const Eigen::Vector3d normal((b - a).y() / length, -(b - a).x() / length, 0.0);
+      std::uniform_real_distribution<double> ut(0, 1), uz(0, height);
+      for (long i = 0, n = std::lround(length * height / (kSpacing * kSpacing)); i < n; ++i) {
+        const Eigen::Vector2d p = a + ut(rng_) * (b - a);
+        add(c, {p.x(), p.y(), uz(rng_)}, normal);
+      }
+    }
+  }
+  void cone(PointCloud& c, double cx, double cy, double r, double h) {
+    std::uniform_real_distribution<double> u(0, 1);
+    for (long i = 0, n = std::lround(M_PI * r * std::hypot(r, h) / (kSpacing * kSpacing)); i < n; ++i) {
+      const double rho = r * std::sqrt(u(rng_)), t = 2 * M_PI * u(rng_);
+      add(c, {cx + rho * std::cos(t), cy + rho * std::sin(t), h * (1 - rho / r)},
+          Eigen::Vector3d(h * std::cos(t), h * std::sin(t), r).normalized());
+    }
+  }
+
+ private:
+  void add(PointCloud& c, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+    std::normal_distribution<double> noise(0, kNoise);
+    c.points.push_back((p + noise(rng_) * n).cast<float>());
+  }
+  std::mt19937 rng_;
+};
+
+struct SmallSeries {
+  std::string manifest;
+  double removed[2] = {12.0 * 10.0 * 3.0, 12.0 * 10.0 * 6.0};
+  double added[2] = {0.0, M_PI * 4.0 * 4.0 * 2.0 / 3.0};
+};
+
+SmallSeries writeSmallSeries(const std::string& dir) {
+  SmallSeries s;
+  Sampler sampler(7);
+  const double bx0 = 14.3, by0 = 15.6, bx1 = 26.3, by1 = 25.6;  // 12 x 10 m
+  PointCloud dates[3];
+  for (auto& c : dates) c.shift = kOrigin;
+  sampler.rect(dates[0], 0, 0, 40, 40, 0.0, bx0, by0, bx1, by1);
+  sampler.box(dates[0], bx0, by0, bx1, by1, 9.0);
+  sampler.rect(dates[1], 0, 0, 40, 40, 0.0, bx0, by0, bx1, by1);
+  sampler.box(dates[1], bx0, by0, bx1, by1, 6.0);
+  sampler.rect(dates[2], 0, 0, 40, 40, 0.0, 2.0, 2.0, 10.0, 10.0);  // the heap hides the ground under it
+  sampler.cone(dates[2], 6.0, 6.0, 4.0, 2.0);
+  fs::create_directories(dir + "/clouds");
+  const char* names[3] = {"clouds/a.ply", "clouds/b.las", "clouds/c.ply"};
+  for (int i = 0; i < 3; ++i) writeCloud(dir + "/" + names[i], dates[i]);
+  s.manifest = dir + "/manifest.csv";
+  std::ofstream(s.manifest) << "date,path\n2022-05-02," << names[0] << "\n2022-05-16," << names[1]
+                            << "\n2022-06-10," << names[2] << "\n";
+  return s;
+}
+
+std::vector<std::vector<std::string>> readCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(readText(path));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> row;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(f);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// Width and height from a PNG's IHDR, 0 x 0 when it is not a PNG.
+std::pair<int, int> pngSize(const std::string& path) {
+  const std::string b = readText(path);
+  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0 || b.compare(12, 4, "IHDR") != 0) return {0, 0};
+  auto be = [&](int at) {
+    return (int(uint8_t(b[at])) << 24) | (int(uint8_t(b[at + 1])) << 16) | (int(uint8_t(b[at + 2])) << 8) | int(uint8_t(b[at + 3]));
+  };
+  return {be(16), be(20)};
+}
+
+TEST(CliSeries, VolumesMatchTheAnalyticSeriesAndEveryOutputIsThere) {
+  TempDir dir;
+  const SmallSeries s = writeSmallSeries(dir.path());
+  const std::string out = dir.file("out");
+  const RunResult r = runVolchange({"series", s.manifest, "-o", out, "--quiet", "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::cout << r.out;
+  EXPECT_NE(r.out.find("2022-05-16"), std::string::npos) << "the table is printed";
+
+  const auto rows = readCsv(out + "/volumes.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"from", "to", "days", "removed_m3", "added_m3", "cumulative_removed_m3",
+                                               "removed_m3_per_day"}));
+  EXPECT_EQ(rows[1][0], "2022-05-02");
+  EXPECT_EQ(rows[1][1], "2022-05-16");
+  EXPECT_EQ(rows[1][2], "14");
+  EXPECT_EQ(rows[2][2], "25");
+  double cumulative = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const double removed = std::stod(rows[i + 1][3]), added = std::stod(rows[i + 1][4]);
+    cumulative += removed;
+    EXPECT_NEAR(removed, s.removed[i], 0.05 * s.removed[i]) << "interval " << i + 1;
+    EXPECT_NEAR(added, s.added[i], 0.15 * s.added[i] + 0.01 * s.removed[i]) << "interval " << i + 1;
+    EXPECT_NEAR(std::stod(rows[i + 1][5]), cumulative, 0.01);
+    EXPECT_NEAR(std::stod(rows[i + 1][6]), removed / std::stod(rows[i + 1][2]), 1e-3);
+  }
+
+  const auto json = nlohmann::json::parse(readText(out + "/volumes.json"));
+  ASSERT_EQ(json.at("intervals").size(), 2u);
+  EXPECT_NEAR(json.at("totals").at("removed_m3").get<double>(), cumulative, 0.01);
+  EXPECT_EQ(json.at("totals").at("days").get<int>(), 39);
+
+  const std::string svg = readText(out + "/volumes.svg");
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("cumulative removed volume"), std::string::npos);
+  EXPECT_NE(svg.find("m&#179;/day"), std::string::npos);
+
+  for (const char* pair : {"2022-05-02_2022-05-16", "2022-05-16_2022-06-10"})
+    for (const char* f : {"removed.ply", "added.ply", "height_change.tif", "height_change.csv", "summary.json"})
+      EXPECT_TRUE(fs::exists(out + "/" + pair + "/" + f)) << pair << "/" << f;
+
+  const PointCloud changes = readCloud(out + "/changes_by_date.ply");
+  ASSERT_GT(changes.size(), 1000u);
+  EXPECT_NEAR(changes.shift.x(), kOrigin.x(), 1e3) << "global coordinates restored";
+  const ScalarField* interval = changes.field("scalar_change_interval");
+  ASSERT_NE(interval, nullptr);
+  for (const char* c : {"red", "green", "blue"}) EXPECT_NE(changes.field(c), nullptr) << c;
+  EXPECT_EQ(std::set<double>(interval->values.begin(), interval->values.end()), (std::set<double>{1.0, 2.0}));
+
+  for (const char* png : {"changes_top.png", "changes_oblique.png"}) {
+    const auto [w, h] = pngSize(out + "/" + png);
+    EXPECT_GT(w, 100) << png;
+    EXPECT_GT(h, 100) << png;
+    // An empty (all-white) frame of that size compresses to a few kB; drawn points do not.
+    EXPECT_GT(fs::file_size(out + "/" + png), 20000u) << png;
+  }
+}
+
+TEST(CliSeries, BadManifestLineIsAnErrorWithItsLineNumber) {
+  TempDir dir;
+  std::ofstream(dir.file("manifest.csv")) << "date,path\n2022-05-02,a.ply\n2022-13-40,b.ply\n";
+  const RunResult r = runVolchange({"series", dir.file("manifest.csv"), "-o", dir.file("out"), "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("line 3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2022-13-40"), std::string::npos) << r.err;
+}
+
+TEST(CliSeries, DatesMustIncreaseAndCloudsMustExist) {
+  TempDir dir;
+  std::ofstream(dir.file("m1.csv")) << "date,path\n2022-05-02,a.ply\n2022-05-01,b.ply\n";
+  RunResult r = runVolchange({"series", dir.file("m1.csv"), "-o", dir.file("out"), "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("increase"), std::string::npos) << r.err;
+  std::ofstream(dir.file("m2.csv")) << "date,path\n2022-05-02,missing-a.ply\n2022-05-09,missing-b.ply\n";
+  r = runVolchange({"series", dir.file("m2.csv"), "-o", dir.file("out"), "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("missing-a.ply"), std::string::npos) << r.err;
+  std::ofstream(dir.file("m3.csv")) << "when,file\n";
+  r = runVolchange({"series", dir.file("m3.csv"), "-o", dir.file("out"), "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("line 1"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace volchange::test
