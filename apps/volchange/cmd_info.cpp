@@ -21,10 +21,10 @@ nlohmann::json coordinates(const Eigen::Vector3d& v) {
   return a;
 }
 
-nlohmann::json describe(const PointCloud& cloud, CloudFormat format) {
+nlohmann::json describe(const std::string& path, const PointCloud& cloud) {
   nlohmann::json j;
-  j["file"] = cloud.source.path;
-  j["format"] = cloudFormatName(format);
+  j["file"] = path;
+  j["format"] = cloudFormatName(detectFormat(path));
   j["version"] = cloud.source.version;
   j["point_count"] = cloud.size();
   const Bounds b = cloud.bounds();
@@ -60,7 +60,7 @@ int runInfo(const std::vector<std::string>& args) {
     ReadOptions read;
     read.shift = ShiftPolicy::parse(vm["shift"].as<std::string>());
     const PointCloud cloud = readCloud(path, read);
-    std::cout << describe(cloud, detectFormat(path)).dump(2) << "\n";
+    std::cout << describe(path, cloud).dump(2) << "\n";
     return 0;
   });
 }

@@ -303,13 +303,13 @@ void readAsciiVertices(FileReader& in, const PlyElement& e, const VertexLayout& 
   for (std::uint64_t v = 0; v < e.count; ++v) {
     if (!in.readLine(line)) throw truncated(path, e, v);
     splitWords(line, words);
-    const std::string where = "line " + std::to_string(in.lineNumber());
+    auto where = [&] { return "line " + std::to_string(in.lineNumber()); };
     if (words.size() != e.properties.size())
-      throw FileError(path, where, "vertex " + std::to_string(v) + ": expected " + std::to_string(e.properties.size()) +
+      throw FileError(path, where(), "vertex " + std::to_string(v) + ": expected " + std::to_string(e.properties.size()) +
                                        " values, found " + std::to_string(words.size()));
     for (std::size_t i = 0; i < words.size(); ++i) {
       if (!parseNumber(words[i], values[i]))
-        throw FileError(path, where, "vertex " + std::to_string(v) + ": '" + std::string(words[i].substr(0, 40)) +
+        throw FileError(path, where(), "vertex " + std::to_string(v) + ": '" + std::string(words[i].substr(0, 40)) +
                                          "' is not a number (property '" + e.properties[i].name + "')");
       // A float property holds the float nearest the text, as the binary encodings would.
       if (e.properties[i].type == FieldType::Float32) values[i] = static_cast<float>(values[i]);
