@@ -9,6 +9,7 @@
 #include "test_las_fixtures.h"
 #include "test_support.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -114,10 +115,13 @@ void expectSameFields(const PointCloud& a, const PointCloud& b) {
 
 }  // namespace
 
-TEST(LasWrite, EveryFormatRoundTripsEveryFieldInEachVersionThatHasIt) {
+TEST(LasWrite, EveryFormatRoundTripsEveryFieldInEveryVersionThatHasIt) {
   TempDir dir;
   for (int format = 0; format <= 10; ++format) {
-    std::vector<int> minors = format <= 3 ? std::vector<int>{2, 4} : format <= 5 ? std::vector<int>{3, 4} : std::vector<int>{4};
+    std::vector<int> minors = format <= 1   ? std::vector<int>{0, 1, 2, 3, 4}
+                              : format <= 3 ? std::vector<int>{2, 3, 4}
+                              : format <= 5 ? std::vector<int>{3, 4}
+                                            : std::vector<int>{4};
     for (int minor : minors) {
       SCOPED_TRACE("format " + std::to_string(format) + ", LAS 1." + std::to_string(minor));
       const PointCloud c = fullCloud(format, minor, 300, 17u + static_cast<std::uint32_t>(format));
@@ -365,6 +369,73 @@ TEST(LasWrite, ExtendedVlrsOfLas14AreKeptAfterThePoints) {
   EXPECT_EQ(d.source.las->vlrs[1].data, layout->vlrs[1].data);
   EXPECT_TRUE(d.source.warnings.empty());
   expectSameFields(c, d);
+}
+
+TEST(LasWrite, AllDefaultCoreAttributesAreLeftOutAndWrittenBackAlike) {
+  TempDir dir;
+  PointCloud c = boxCloud(100);
+  c.addField("intensity", FieldType::UInt16).values.assign(100, 7.0);
+  c.addField("gps_time", FieldType::Float64);  // all zero, but format 1's own attribute: kept
+  const PointCloud d = roundTrip(c, dir);
+  const std::string first = readText(dir.file("rt.las"));
+  std::vector<std::string> names;
+  for (const ScalarField& f : d.fields) names.push_back(f.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"intensity", "gps_time"}));
+  // Written again from what was read: the same points, byte for byte (the header's date may differ).
+  roundTrip(d, dir);
+  const std::string second = readText(dir.file("rt.las"));
+  ASSERT_EQ(second.size(), first.size());
+  EXPECT_EQ(second.substr(227), first.substr(227));
+  EXPECT_EQ(peek<std::uint32_t>(second, header::kLegacyByReturn), 100u);  // all single returns
+}
+
+TEST(LasWrite, Las13WaveformRecordIsKeptAfterThePoints) {
+  TempDir dir;
+  PointCloud c = fullCloud(4, 3, 10, 4);
+  auto layout = std::make_shared<LasLayout>(*c.source.las);
+  layout->vlrs.push_back({"LASF_Spec", 100, "waveform packet descriptor", std::vector<std::uint8_t>(26, 9), false});
+  layout->vlrs.push_back({"LASF_Spec", 65535, "waveform data", std::vector<std::uint8_t>(1000, 5), true});
+  c.source.las = layout;
+  const PointCloud d = roundTrip(c, dir);
+  ASSERT_EQ(d.source.las->vlrs.size(), 2u);
+  EXPECT_EQ(d.source.las->vlrs[1].data, layout->vlrs[1].data);
+  const std::string bytes = readText(dir.file("rt.las"));
+  const std::uint64_t points_end = peek<std::uint32_t>(bytes, header::kOffsetToPoints) + 10 * 57;
+  EXPECT_EQ(peek<std::uint64_t>(bytes, 227), points_end);  // start of the waveform data record
+  EXPECT_EQ(peek<std::uint16_t>(bytes, 6) & 2, 2);          // global encoding: waveform data internal
+  expectSameFields(c, d);
+  // Written as format 1 the waveform fields have no slot: the descriptors and data are dropped.
+  PointCloud e = d;
+  auto as1 = std::make_shared<LasLayout>(*d.source.las);
+  as1->point_format = 1;
+  e.source.las = as1;
+  for (const char* n : {"wave_packet_descriptor_index", "waveform_data_offset", "waveform_packet_size",
+                        "return_point_waveform_location", "waveform_xt", "waveform_yt", "waveform_zt"})
+    e.fields.erase(std::find_if(e.fields.begin(), e.fields.end(), [&](const ScalarField& f) { return f.name == n; }));
+  const PointCloud f = roundTrip(e, dir);
+  EXPECT_TRUE(f.source.las->vlrs.empty());
+  EXPECT_EQ(f.source.las->point_format, 1);
+}
+
+TEST(LasCloudIo, ReadCloudAndWriteCloudGoThroughTheLasCodec) {
+  TempDir dir;
+  PointCloud c = fullCloud(7, 4, 50, 8);
+  writeCloud(dir.file("a.las"), c);
+  const PointCloud d = readCloud(dir.file("a.las"));
+  EXPECT_EQ(d.source.format, "las");
+  EXPECT_EQ(d.source.las->point_format, 7);
+  expectSameFields(c, d);
+  // A .laz name with LAS bytes inside is refused as LAZ, whatever the bytes.
+  std::filesystem::copy_file(dir.file("a.las"), dir.file("a.laz"));
+  EXPECT_THROW(readCloud(dir.file("a.laz")), FileError);
+}
+
+TEST(LasCloudIo, FailedWriteCloudLeavesNoFileBehind) {
+  TempDir dir;
+  PointCloud c = boxCloud(2);
+  c.points[1].x() = 500000.0f;  // 5e9 steps of 0.1 mm
+  EXPECT_THROW(writeCloud(dir.file("out.las"), c), Error);
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
 // Timed in CPU seconds (user + system, page faults included): on the shared 2-core machine wall time

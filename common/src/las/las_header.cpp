@@ -20,11 +20,12 @@ void store3(std::uint8_t* p, const Eigen::Vector3d& v) {
 
 Header decodeHeader(const std::uint8_t* b, std::size_t size) {
   Header h;
-  h.file_source_id = loadLE<std::uint16_t>(b + 4);
-  h.global_encoding = loadLE<std::uint16_t>(b + 6);
-  std::copy_n(b + 8, 16, h.project_guid.begin());
   h.version_major = b[24];
   h.version_minor = b[25];
+  // Reserved before LAS 1.1 (file source ID) and 1.2 (global encoding): whatever is there means nothing.
+  if (h.version_minor >= 1) h.file_source_id = loadLE<std::uint16_t>(b + 4);
+  if (h.version_minor >= 2) h.global_encoding = loadLE<std::uint16_t>(b + 6);
+  std::copy_n(b + 8, 16, h.project_guid.begin());
   h.system_identifier = loadText(b + 26, 32);
   h.generating_software = loadText(b + 58, 32);
   h.creation_day = loadLE<std::uint16_t>(b + 90);

@@ -182,6 +182,10 @@ void planVlrs(const LasLayout* source, Plan& plan) {
 }
 
 Plan planLayout(const PointCloud& c, const WriteOptions& options) {
+  for (const ScalarField& f : c.fields)
+    if (f.values.size() != c.size())
+      throw Error("LAS: field '" + f.name + "' has " + std::to_string(f.values.size()) + " values for " +
+                  std::to_string(c.size()) + " points");
   Plan plan;
   const LasLayout* source = c.source.las.get();
   if (source) {
@@ -267,7 +271,7 @@ las::Header makeHeader(const PointCloud& c, const Bounds& bounds, const Plan& pl
   h.version_minor = static_cast<std::uint8_t>(plan.minor);
   if (source) {
     h.file_source_id = source->file_source_id;
-    h.global_encoding = source->global_encoding;
+    h.global_encoding = source->global_encoding & 0x1f;  // bits 5-15 are reserved
     h.project_guid = source->project_guid;
     h.system_identifier = source->system_identifier;
   }

@@ -18,15 +18,20 @@
 /// return_point_waveform_location, waveform_xt, waveform_yt, waveform_zt. scan_angle keeps the file's
 /// unit, which its type tells: int8 is the legacy rank in whole degrees, int16 the LAS 1.4 angle in
 /// 0.006 degree steps. Classification keeps only its class bits in formats 0-5 (the flags are fields
-/// of their own). Each field of the extra-bytes VLR becomes a field of its own name (an array field
-/// "Colors" of three values becomes Colors_0, Colors_1, Colors_2); a field with a scale or an offset
-/// is read as float64 with both applied. The shift is chosen by ReadOptions.shift from the first point,
+/// of their own). The attributes every format has (intensity to point_source_id) are left out when
+/// every point holds the default a writer puts there (0, or 1 for return_number and
+/// number_of_returns): all-zero flags cost no memory, and LAS -> LAS writes the same bytes back. A
+/// format's own attributes (gps_time, RGB, NIR, waveform) and extra bytes are always kept.
+/// Each field of the extra-bytes VLR becomes a field of its own name (an array field "Colors" of three
+/// values becomes Colors_0, Colors_1, Colors_2); a field with a scale or an offset is read as float64
+/// with both applied. The shift is chosen by ReadOptions.shift from the first point,
 /// as every volchange reader does, so that the clouds of one project read alike whatever their format.
 /// A point block shorter than the header's point count is read as far as whole records go, with a
 /// warning; a file that holds none of the points it announces is refused.
 ///
 /// Writing. A cloud read from LAS (source.las set) is written with its version, point format, scale,
-/// offset and VLRs; the offset changes only when the coordinates no longer fit int32 at that scale.
+/// offset and VLRs; the offset changes only when the coordinates no longer fit int32 at that scale
+/// (it becomes the data's centre rounded to a power of ten a million scale steps wide).
 /// The format is promoted to the smallest one of the same family that also holds gps_time, RGB or
 /// NIR when the cloud has gained them (1 + RGB -> 3, 6 + NIR -> 8, ...), and the version raised to the
 /// least one that has that format. Any other cloud gets scale WriteOptions::las_scale, offset = its
