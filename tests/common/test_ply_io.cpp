@@ -308,3 +308,38 @@ TEST(PlyPerformance, HalfAMillionDoublePointsReadAndWriteInWellUnderAThirdOfASec
   EXPECT_LT(write_s, 0.3);
   EXPECT_LT(read_s, 0.3);
 }
+
+TEST(PlyRead, EveryTruncationAndEveryCorruptedHeaderByteIsAFileErrorOrAReadNeverACrash) {
+  TempDir dir;
+  std::string ply = "ply\nformat binary_little_endian 1.0\nelement face 2\nproperty list uchar int vertex_indices\n"
+                    "element vertex 3\nproperty double x\nproperty double y\nproperty double z\nproperty ushort i\n"
+                    "end_header\n";
+  const std::size_t header_size = ply.size();
+  for (int f = 0; f < 2; ++f) {
+    put<std::uint8_t>(ply, 3);
+    for (int k = 0; k < 3; ++k) put<std::int32_t>(ply, k);
+  }
+  for (int v = 0; v < 3; ++v) {
+    for (int k = 0; k < 3; ++k) put<double>(ply, 512300.0 + v + 0.25 * k);
+    put<std::uint16_t>(ply, static_cast<std::uint16_t>(v));
+  }
+  const std::string path = dir.file("t.ply");
+  writeBytes(path, ply);
+  ASSERT_EQ(readCloud(path).size(), 3u);
+  for (std::size_t n = 0; n < ply.size(); ++n) {
+    writeBytes(path, ply.substr(0, n));
+    EXPECT_THROW(readPly(path, {}), FileError) << "truncated to " << n << " bytes";
+  }
+  for (std::size_t at = 0; at < header_size; ++at) {
+    for (const char c : {'\0', '9', ' ', '\n', 'z'}) {
+      std::string bad = ply;
+      bad[at] = c;
+      writeBytes(path, bad);
+      try {
+        const PointCloud cloud = readPly(path, {});
+        EXPECT_LE(cloud.size(), 3u);
+      } catch (const FileError&) {
+      }
+    }
+  }
+}
