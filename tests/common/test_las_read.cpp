@@ -176,3 +176,30 @@ TEST(LasRead, LasToLasKeepsEveryVlrOfAFileWithHundreds) {
   EXPECT_EQ(d.source.version, "1.1");
   EXPECT_EQ(d.source.las->point_format, 1);
 }
+
+TEST(LasRead, EverySampleSurvivesLasToLasExactly) {
+  VOLCHANGE_REQUIRE_SHARED(dir, "las");
+  TempDir tmp;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    SCOPED_TRACE(entry.path().string());
+    const PointCloud a = readLas(entry.path().string(), {});
+    writeBytes(tmp.file("copy.las"), lasBytes(a));
+    const PointCloud b = readLas(tmp.file("copy.las"), {});
+    // Same scale and offset: the same integers, so the same doubles and the same floats.
+    ASSERT_EQ(b.size(), a.size());
+    EXPECT_EQ(b.shift, a.shift);
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(b.points[i], a.points[i]) << "point " << i;
+    ASSERT_EQ(b.fields.size(), a.fields.size());
+    for (const ScalarField& f : a.fields) {
+      const ScalarField* g = b.field(f.name);
+      ASSERT_TRUE(g) << f.name;
+      EXPECT_EQ(g->type, f.type) << f.name;
+      EXPECT_EQ(g->values, f.values) << f.name;
+    }
+    EXPECT_EQ(b.source.version, a.source.version);
+    EXPECT_EQ(b.source.las->point_format, a.source.las->point_format);
+    EXPECT_EQ(b.source.las->scale, a.source.las->scale);
+    EXPECT_EQ(b.source.las->offset, a.source.las->offset);
+    EXPECT_EQ(b.source.las->vlrs.size(), a.source.las->vlrs.size());
+  }
+}

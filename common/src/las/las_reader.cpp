@@ -237,48 +237,32 @@ std::string boundsText(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   return s.str();
 }
 
-}  // namespace
-
-PointCloud readLas(const std::string& path, const ReadOptions& options) {
-  LasFile file(path);
-  std::vector<std::string> warnings;
-  const Header h = readHeader(file, warnings);
-  const int format = h.pointFormat();
-
+std::shared_ptr<LasLayout> layoutOf(const Header& h) {
   auto layout = std::make_shared<LasLayout>();
   layout->version_major = h.version_major;
   layout->version_minor = h.version_minor;
-  layout->point_format = static_cast<std::uint8_t>(format);
+  layout->point_format = static_cast<std::uint8_t>(h.pointFormat());
   layout->scale = h.scale;
   layout->offset = h.offset;
   layout->file_source_id = h.file_source_id;
   layout->global_encoding = h.global_encoding;
   layout->project_guid = h.project_guid;
   layout->system_identifier = h.system_identifier;
+  return layout;
+}
 
-  {
-    std::vector<std::uint8_t> region(h.offset_to_points - h.header_size);
-    if (!region.empty()) file.read(h.header_size, region.data(), region.size(), "VLRs");
-    layout->vlrs = las::decodeVlrs(region.data(), region.size(), h.vlr_count, warnings);
-  }
-  refuseLaz(layout->vlrs, file);
-
-  const std::uint64_t count = pointCount(h, file, warnings);
-  std::vector<Slot> slots = las::standardSlots(format);
-  const std::vector<Slot> extra = extraBytesSlots(layout->vlrs, h, slots, *layout, warnings);
-  slots.insert(slots.end(), extra.begin(), extra.end());
-
-  PointCloud cloud;
-  reserveLarge(cloud.points, static_cast<std::size_t>(count));
-  CloudBuilder builder(cloud, path, options, "point", static_cast<std::size_t>(count));
+/// The point block, decoded chunk by chunk: points through \p builder, fields one column at a time.
+/// Returns the fields and the bounds of the points kept.
+std::vector<ScalarField> decodePoints(LasFile& file, const Header& h, std::uint64_t count,
+                                      const std::vector<Slot>& slots, CloudBuilder& builder, Bounds& bounds) {
   // A core attribute is materialised at its first value that differs from what the writer would put
   // in its place: all-zero flags and the like cost no memory, and a LAS -> LAS copy is unchanged.
   std::vector<std::vector<double>> values(slots.size());
   std::vector<bool> materialised(slots.size());
-  for (std::size_t s = 0; s < slots.size(); ++s) materialised[s] = !slots[s].omitted_when_default;
-  for (std::size_t s = 0; s < slots.size(); ++s)
+  for (std::size_t s = 0; s < slots.size(); ++s) {
+    materialised[s] = !slots[s].omitted_when_default;
     if (materialised[s]) reserveLarge(values[s], static_cast<std::size_t>(count));
-
+  }
   const std::size_t length = h.record_length;
   const std::size_t chunk_points =
       static_cast<std::size_t>(std::min<std::uint64_t>(count, std::max<std::size_t>(1, kChunkBytes / length)));
@@ -286,7 +270,6 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
   std::vector<double> column(chunk_points);
   std::vector<char> kept(chunk_points);
   std::size_t filled = 0;  // points kept so far
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
   for (std::uint64_t first = 0; first < count; first += chunk_points) {
     const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(chunk_points, count - first));
     file.read(h.offset_to_points + first * length, chunk.data(), n * length, "point " + std::to_string(first));
@@ -298,8 +281,7 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
       kept[i] = builder.add(p, first + i);
       if (!kept[i]) continue;
       ++kept_here;
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+      bounds.extend(p);
     }
     for (std::size_t s = 0; s < slots.size(); ++s) {
       las::loadColumn(slots[s], chunk.data(), length, n, column.data());
@@ -317,16 +299,47 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
     }
     filled += kept_here;
   }
-  readExtendedRecords(h, h.offset_to_points + count * length, file, layout->vlrs, warnings);
-
+  std::vector<ScalarField> fields;
   for (std::size_t s = 0; s < slots.size(); ++s)
-    if (materialised[s]) cloud.fields.push_back(ScalarField{slots[s].name, slots[s].field_type, std::move(values[s])});
+    if (materialised[s]) fields.push_back(ScalarField{slots[s].name, slots[s].field_type, std::move(values[s])});
+  return fields;
+}
 
-  // Header bounds are rounded by their writers: half a scale step of slack on each side.
-  const Eigen::Vector3d slack = h.scale.cwiseAbs() * 0.5;
-  if (!cloud.empty() && ((lo - h.min).minCoeff() < -slack.maxCoeff() || (h.max - hi).minCoeff() < -slack.maxCoeff()))
+void checkHeaderBounds(const Header& h, const Bounds& points, std::vector<std::string>& warnings) {
+  if (points.empty) return;
+  // Writers round the header bounds: half a scale step of slack on each side.
+  const Eigen::Array3d slack = h.scale.cwiseAbs().array() * 0.5;
+  if (((points.min - h.min).array() < -slack).any() || ((h.max - points.max).array() < -slack).any())
     warnings.push_back("the header bounds " + boundsText(h.min, h.max) + " do not contain the points, which span " +
-                       boundsText(lo, hi));
+                       boundsText(points.min, points.max));
+}
+
+}  // namespace
+
+PointCloud readLas(const std::string& path, const ReadOptions& options) {
+  LasFile file(path);
+  std::vector<std::string> warnings;
+  const Header h = readHeader(file, warnings);
+  std::shared_ptr<LasLayout> layout = layoutOf(h);
+  {
+    std::vector<std::uint8_t> region(h.offset_to_points - h.header_size);
+    if (!region.empty()) file.read(h.header_size, region.data(), region.size(), "VLRs");
+    layout->vlrs = las::decodeVlrs(region.data(), region.size(), h.vlr_count, warnings);
+  }
+  refuseLaz(layout->vlrs, file);
+
+  const std::uint64_t count = pointCount(h, file, warnings);
+  std::vector<Slot> slots = las::standardSlots(h.pointFormat());
+  const std::vector<Slot> extra = extraBytesSlots(layout->vlrs, h, slots, *layout, warnings);
+  slots.insert(slots.end(), extra.begin(), extra.end());
+
+  PointCloud cloud;
+  reserveLarge(cloud.points, static_cast<std::size_t>(count));
+  CloudBuilder builder(cloud, path, options, "point", static_cast<std::size_t>(count));
+  Bounds bounds;
+  cloud.fields = decodePoints(file, h, count, slots, builder, bounds);
+  readExtendedRecords(h, h.offset_to_points + count * h.record_length, file, layout->vlrs, warnings);
+  checkHeaderBounds(h, bounds, warnings);
 
   cloud.source.path = path;
   cloud.source.format = "las";
