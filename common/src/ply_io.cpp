@@ -59,6 +59,8 @@ constexpr std::array<std::pair<std::string_view, FieldType>, 18> kPlyTypes{{
     {"float64", FieldType::Float64}, {"int64", FieldType::Int64},   {"uint64", FieldType::UInt64},
 }};
 
+const std::string kTypeNames = "char, uchar, short, ushort, int, uint, float, double (or int8 ... float64)";
+
 bool plyTypeFromName(std::string_view name, FieldType& type) {
   for (const auto& [n, t] : kPlyTypes)
     if (n == name) {
@@ -154,14 +156,14 @@ PlyHeader parseHeader(FileReader& in) {
         p.is_list = true;
         if (!plyTypeFromName(w[2], p.count_type) || !plyTypeFromName(w[3], p.type))
           throw fail("unknown type in list property '" + std::string(w[4]) +
-                     "': expected char, uchar, short, ushort, int, uint, float, double (or int8 ... float64)");
+                     "': expected " + kTypeNames);
         if (p.count_type == FieldType::Float32 || p.count_type == FieldType::Float64)
           throw fail("list property '" + std::string(w[4]) + "' has a floating-point count type");
         p.name = std::string(w[4]);
       } else if (w.size() == 3) {
         if (!plyTypeFromName(w[1], p.type))
           throw fail("unknown property type '" + std::string(w[1]) + "' for '" + std::string(w[2]) +
-                     "': expected char, uchar, short, ushort, int, uint, float, double (or int8 ... float64)");
+                     "': expected " + kTypeNames);
         p.name = std::string(w[2]);
       } else {
         throw fail("expected 'property TYPE NAME' or 'property list COUNT_TYPE ITEM_TYPE NAME'");
@@ -179,7 +181,7 @@ PlyHeader parseHeader(FileReader& in) {
 struct VertexLayout {
   std::size_t element = 0;
   std::array<std::size_t, 3> xyz{};                 // property indices of x, y, z
-  std::vector<std::size_t> field_of;                // property index -> field index, or npos
+  std::vector<std::size_t> field_of;                // property index -> field index, or kNoField
   std::vector<std::size_t> offset;                  // property index -> byte offset in a binary row
   std::size_t row_bytes = 0;
 };
