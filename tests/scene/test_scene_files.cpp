@@ -99,6 +99,15 @@ TEST(SceneFiles, ProgramWritesWhatTheLibraryGenerates) {
   EXPECT_EQ(test::runProgram(VOLCHANGE_MAKE_SCENE, {"--out", dir.path(), "--frobnicate"}).exit_code, 2);
 }
 
+TEST(SceneFiles, CommittedSampleIsWhatItsCommandGenerates) {
+  // sample_data/README.md: volchange-make-scene --out sample_data/demolition --spacing 0.3
+  const std::string dir = test::sourcePath("sample_data/demolition");
+  ASSERT_TRUE(std::filesystem::exists(dir + "/manifest.csv")) << dir;
+  SceneOptions o;
+  o.point_spacing = 0.3;
+  expectSameSeries(generateDemolitionSeries(o), readSeries(dir), 1e-4);
+}
+
 TEST(SceneTransforms, DisplacementIsWithinItsBoundsAndInvertsExactly) {
   const Series s = smallSeries();
   PointCloud moved = s.dates[1].cloud;

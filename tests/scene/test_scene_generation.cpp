@@ -123,12 +123,14 @@ TEST(SceneGeneration, HolesRemovePointsAndChangeNoLabel) {
     EXPECT_GT(missing, 0.03) << "date " << d;
     EXPECT_LT(missing, 0.16) << "date " << d;
     // Labels of the surviving points are those of the hole-free series: missing data changed nothing.
-    if (d + 1 < h.dates.size())
-      for (std::size_t i = 0; i < match.size(); ++i)
+    for (std::size_t i = 0; i < match.size(); ++i) {
+      if (d + 1 < h.dates.size()) {
         ASSERT_EQ(h.intervals[d].reference_changed[i], f.intervals[d].reference_changed[match[i]]);
-    if (d > 0)
-      for (std::size_t i = 0; i < match.size(); ++i)
+      }
+      if (d > 0) {
         ASSERT_EQ(h.intervals[d - 1].target_changed[i], f.intervals[d - 1].target_changed[match[i]]);
+      }
+    }
   }
 }
 

@@ -46,11 +46,42 @@ OcclusionHoles::OcclusionHoles(const SurfaceSampler& sampler, const SiteLayout& 
     if (c.kept) add(c.point, radius);
     else if (!foot) break;  // nothing visible at all
   }
+  index();
+}
+
+void OcclusionHoles::index() {
+  if (holes_.empty()) return;
+  Eigen::Vector2d lo = holes_.front().centre.head<2>(), hi = lo;
+  double r_max = 0.0;
+  for (const Hole& h : holes_) {
+    lo = lo.cwiseMin(h.centre.head<2>() - Eigen::Vector2d::Constant(h.radius));
+    hi = hi.cwiseMax(h.centre.head<2>() + Eigen::Vector2d::Constant(h.radius));
+    r_max = std::max(r_max, h.radius);
+  }
+  grid_min_ = lo;
+  cell_ = std::max(2.0 * r_max, 1e-3);
+  nx_ = static_cast<int>((hi.x() - lo.x()) / cell_) + 1;
+  ny_ = static_cast<int>((hi.y() - lo.y()) / cell_) + 1;
+  cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
+  for (std::size_t k = 0; k < holes_.size(); ++k) {
+    const Hole& h = holes_[k];
+    const int i0 = static_cast<int>((h.centre.x() - h.radius - lo.x()) / cell_);
+    const int i1 = std::min(nx_ - 1, static_cast<int>((h.centre.x() + h.radius - lo.x()) / cell_));
+    const int j0 = static_cast<int>((h.centre.y() - h.radius - lo.y()) / cell_);
+    const int j1 = std::min(ny_ - 1, static_cast<int>((h.centre.y() + h.radius - lo.y()) / cell_));
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j) cells_[static_cast<std::size_t>(i) * ny_ + j].push_back(static_cast<std::uint32_t>(k));
+  }
 }
 
 bool OcclusionHoles::contains(const Eigen::Vector3d& p) const {
-  for (const Hole& h : holes_)
+  if (cells_.empty()) return false;
+  const double fx = (p.x() - grid_min_.x()) / cell_, fy = (p.y() - grid_min_.y()) / cell_;
+  if (fx < 0.0 || fy < 0.0 || fx >= nx_ || fy >= ny_) return false;
+  for (const std::uint32_t k : cells_[static_cast<std::size_t>(fx) * ny_ + static_cast<std::size_t>(fy)]) {
+    const Hole& h = holes_[k];
     if ((p - h.centre).squaredNorm() < h.radius * h.radius) return true;
+  }
   return false;
 }
 

@@ -25,7 +25,14 @@ class OcclusionHoles {
   const std::vector<Hole>& holes() const { return holes_; }
 
  private:
+  void index();
+
   std::vector<Hole> holes_;
+  // A 2D bucket grid over the holes' footprints: a point looks only at the holes of its cell.
+  Eigen::Vector2d grid_min_ = Eigen::Vector2d::Zero();
+  double cell_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<std::uint32_t>> cells_;
 };
 
 }  // namespace volchange::scene::detail

@@ -19,7 +19,7 @@ inline double distanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d&
 inline double distanceToRectangle(double px, double py, double x0, double y0, double x1, double y1) {
   const double dx = std::max({x0 - px, 0.0, px - x1});
   const double dy = std::max({y0 - py, 0.0, py - y1});
-  return std::hypot(dx, dy);
+  return std::sqrt(dx * dx + dy * dy);
 }
 
 }  // namespace volchange::scene::detail

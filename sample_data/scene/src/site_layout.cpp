@@ -33,21 +33,36 @@ double Heap::distanceToSurfaceFromInside(double rho, double z) const {
                   distanceToSegment(p, {top_radius, height}, {0.0, height}));
 }
 
-double Terrain::height(double x, double y) const {
-  const double dx = std::max({pad_min.x() - x, 0.0, x - pad_max.x()});
-  const double dy = std::max({pad_min.y() - y, 0.0, y - pad_max.y()});
-  const double t = std::min(1.0, std::hypot(dx, dy) / blend);
-  if (t <= 0.0) return 0.0;
+double Terrain::height(double x, double y) const { return height(x, y, nullptr); }
+
+double Terrain::height(double x, double y, Eigen::Vector2d* gradient) const {
+  if (gradient) gradient->setZero();
+  // Distance outside the pad and its direction: the blend weight w rises from 0 to 1 over `blend`.
+  const double dx = x < pad_min.x() ? x - pad_min.x() : (x > pad_max.x() ? x - pad_max.x() : 0.0);
+  const double dy = y < pad_min.y() ? y - pad_min.y() : (y > pad_max.y() ? y - pad_max.y() : 0.0);
+  const double d = std::sqrt(dx * dx + dy * dy);
+  if (d <= 0.0) return 0.0;
+  const double t = std::min(1.0, d / blend);
   const double w = t * t * (3.0 - 2.0 * t);
   const double s = scale;
-  const double u = s * (0.7 * std::sin(2.0 * M_PI * x / (41.0 * s) + 0.5) * std::cos(2.0 * M_PI * y / (33.0 * s) - 0.8) +
-                        0.35 * std::sin(2.0 * M_PI * (x - 0.6 * y) / (57.0 * s) + 1.3));
+  const double ka = 2.0 * M_PI / (41.0 * s), kb = 2.0 * M_PI / (33.0 * s), kc = 2.0 * M_PI / (57.0 * s);
+  double sa, ca, sb, cb, sc, cc;
+  sincos(ka * x + 0.5, &sa, &ca);
+  sincos(kb * y - 0.8, &sb, &cb);
+  sincos(kc * (x - 0.6 * y) + 1.3, &sc, &cc);
+  const double u = s * (0.7 * sa * cb + 0.35 * sc);
+  if (gradient) {
+    const Eigen::Vector2d du(s * (0.7 * ka * ca * cb + 0.35 * kc * cc), s * (-0.7 * kb * sa * sb - 0.21 * kc * cc));
+    const double dw = t < 1.0 ? 6.0 * t * (1.0 - t) / blend : 0.0;  // dw/dd
+    *gradient = w * du + u * dw * Eigen::Vector2d(dx / d, dy / d);
+  }
   return w * u;
 }
 
 Eigen::Vector2d Terrain::gradient(double x, double y) const {
-  const double h = 1e-3 * scale;
-  return {(height(x + h, y) - height(x - h, y)) / (2.0 * h), (height(x, y + h) - height(x, y - h)) / (2.0 * h)};
+  Eigen::Vector2d g;
+  height(x, y, &g);
+  return g;
 }
 
 Eigen::Vector3d Terrain::normal(double x, double y) const {

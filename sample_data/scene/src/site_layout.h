@@ -53,6 +53,8 @@ struct Terrain {
   double blend = 1.0;      ///< width of the transition from the pad to the undulation, m
   double scale = 1.0;      ///< the scene's scale (undulation wavelengths and amplitude)
   double height(double x, double y) const;
+  /// Height and its exact gradient, in one evaluation.
+  double height(double x, double y, Eigen::Vector2d* gradient) const;
   Eigen::Vector2d gradient(double x, double y) const;
   Eigen::Vector3d normal(double x, double y) const;
   /// Bound on |gradient| over the site, for the areal rejection sampler.

@@ -105,10 +105,10 @@ SurfaceSample SurfaceSampler::sample(const SurfacePiece& piece, RandomStream& rn
       const double x = rng.uniform(layout_.extent_min.x(), layout_.extent_max.x());
       const double y = rng.uniform(layout_.extent_min.y(), layout_.extent_max.y());
       const double accept = rng.uniform();
-      const Eigen::Vector2d g = terrain.gradient(x, y);
+      Eigen::Vector2d g;
+      s.point = Eigen::Vector3d(x, y, terrain.height(x, y, &g));
       const double slope_max = terrain.maxSlope();
       s.kept = accept * std::sqrt(1.0 + slope_max * slope_max) < std::sqrt(1.0 + g.squaredNorm());
-      s.point = Eigen::Vector3d(x, y, terrain.height(x, y));
       s.normal = Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized();
       break;
     }
@@ -174,7 +174,7 @@ bool SurfaceSampler::isVisible(const SurfacePiece& piece, const SurfaceSample& s
   const Eigen::Vector3d& p = s.point;
   switch (piece.kind) {
     case PieceKind::Ground:
-      if (surface_.topHeight(p.x(), p.y()) > p.z() + kEps) return false;
+      if (surface_.topHeight(p.x(), p.y(), p.z()) > p.z() + kEps) return false;
       if (vegetation_)
         for (const Tree& t : layout_.trees)
           if (t.shadesXY(p.x(), p.y())) return false;

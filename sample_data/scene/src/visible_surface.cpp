@@ -53,21 +53,28 @@ VisibleSurface::VisibleSurface(const Terrain& terrain, SiteState state)
   }
 }
 
-double VisibleSurface::topHeight(double x, double y) const {
-  double h = terrain_.height(x, y);
+double VisibleSurface::topHeight(double x, double y, double ground) const {
+  double h = ground;
   for (const Box& b : state_.boxes)
     if (b.max.z() > h && b.containsXY(x, y)) h = b.max.z();
-  for (const Heap& heap : state_.heaps) h = std::max(h, heap.heightAt(std::hypot(x - heap.centre.x(), y - heap.centre.y())));
+  for (const Heap& heap : state_.heaps) {
+    const double ex = x - heap.centre.x(), ey = y - heap.centre.y();
+    h = std::max(h, heap.heightAt(std::sqrt(ex * ex + ey * ey)));
+  }
   return h;
 }
 
 double VisibleSurface::distance(const Eigen::Vector3d& p, double cap) const {
-  return isInside(p) ? distanceFromInside(p, cap) : distanceFromOutside(p, cap);
+  const double ground = terrain_.height(p.x(), p.y());
+  return p.z() < topHeight(p.x(), p.y(), ground) ? distanceFromInside(p, cap) : distanceFromOutside(p, ground, cap);
 }
 
-double VisibleSurface::distanceFromOutside(const Eigen::Vector3d& p, double cap) const {
-  const Eigen::Vector2d g = terrain_.gradient(p.x(), p.y());
-  double best = std::max(0.0, p.z() - terrain_.height(p.x(), p.y())) / std::sqrt(1.0 + g.squaredNorm());
+double VisibleSurface::distanceFromOutside(const Eigen::Vector3d& p, double ground, double cap) const {
+  // On the ground (the most common case) the answer is 0; the slope only matters for a small gap.
+  double best = std::max(0.0, p.z() - ground);
+  if (best == 0.0) return 0.0;
+  if (best < cap * std::sqrt(1.0 + terrain_.maxSlope() * terrain_.maxSlope()))
+    best /= std::sqrt(1.0 + terrain_.gradient(p.x(), p.y()).squaredNorm());
   for (const Box& b : state_.boxes) best = std::min(best, distanceToBox(p, b));
   for (const Heap& h : state_.heaps)
     best = std::min(best, h.distanceToSolid(std::hypot(p.x() - h.centre.x(), p.y() - h.centre.y()), p.z()));

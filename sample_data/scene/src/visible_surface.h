@@ -22,7 +22,9 @@ class VisibleSurface {
   VisibleSurface(const Terrain& terrain, SiteState state);
 
   /// H(x, y): the highest solid at (x, y) (box footprints closed).
-  double topHeight(double x, double y) const;
+  double topHeight(double x, double y) const { return topHeight(x, y, terrain_.height(x, y)); }
+  /// The same when the ground height there is known (the terrain is the costly part).
+  double topHeight(double x, double y, double ground) const;
   bool isInside(const Eigen::Vector3d& p) const { return p.z() < topHeight(p.x(), p.y()); }
   /// min(distance from p to the visible surface, cap): exact below cap, cheaper for a small cap.
   double distance(const Eigen::Vector3d& p, double cap) const;
@@ -31,7 +33,7 @@ class VisibleSurface {
   const Terrain& terrain() const { return terrain_; }
 
  private:
-  double distanceFromOutside(const Eigen::Vector3d& p, double cap) const;
+  double distanceFromOutside(const Eigen::Vector3d& p, double ground, double cap) const;
   double distanceFromInside(const Eigen::Vector3d& p, double cap) const;
 
   Terrain terrain_;
