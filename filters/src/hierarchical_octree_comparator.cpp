@@ -450,16 +450,20 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
 
+  // Columns are the sub-voxels' footprints: fine enough that a column's points describe one surface
+  // piece, and still holding a few points of each date where a surface passes.
   const Eigen::Vector3f origin = cube_min.cast<float>();
+  const float column_size = static_cast<float>(cube_size / std::ldexp(1.0, finest));
+  const std::int32_t columns_per_axis = 1 << finest;
   reportProgress(opt.progress, "points", 0.0);
   std::unique_ptr<detail::PointColumns> ref_columns, tgt_columns;
   {
     std::thread worker;
     if (threads >= 2)
-      worker = std::thread([&] { tgt_columns = std::make_unique<detail::PointColumns>(tgt_pts, origin, float(leaf), cells_per_axis); });
-    ref_columns = std::make_unique<detail::PointColumns>(ref_pts, origin, float(leaf), cells_per_axis);
+      worker = std::thread([&] { tgt_columns = std::make_unique<detail::PointColumns>(tgt_pts, origin, column_size, columns_per_axis); });
+    ref_columns = std::make_unique<detail::PointColumns>(ref_pts, origin, column_size, columns_per_axis);
     if (worker.joinable()) worker.join();
-    else tgt_columns = std::make_unique<detail::PointColumns>(tgt_pts, origin, float(leaf), cells_per_axis);
+    else tgt_columns = std::make_unique<detail::PointColumns>(tgt_pts, origin, column_size, columns_per_axis);
   }
 
   double surface_distance = opt.surface_distance;
@@ -488,6 +492,18 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     };
     return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
   };
+  // The other date's surface moved away from p (rather than missing there): see the header.
+  const auto surfaceMoved = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
+    const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
+    detail::PointColumns::HeightCounts counts = other.countByHeight(cx, cy, p.z(), r);
+    if (counts.total() == 0) {
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          if (dx != 0 || dy != 0) counts += other.countByHeight(cx + dx, cy + dy, p.z(), r);
+    }
+    const bool above = counts.above >= kEvidencePoints, below = counts.below >= kEvidencePoints;
+    return counts.level == 0 && above != below && !bracketed(other, p);
+  };
   struct DateView {
     const std::vector<KeyedIndex>* sorted;
     const std::vector<Eigen::Vector3f>* points;
@@ -504,9 +520,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
           const std::uint32_t idx = (*date.sorted)[j].index;
           const Eigen::Vector3f& p = (*date.points)[idx];
           if (date.other->hasPointWithin(p, r)) continue;
-          const bool free_space = date.other->anyBelow(p, p.z() - r, 0) && date.other->countAbove(p, p.z() + r, 2) < 2 &&
-                                  !bracketed(*date.other, p);
-          if (free_space) (*date.changed)[idx] = 1;
+          if (surfaceMoved(*date.other, p)) (*date.changed)[idx] = 1;
           else ++without_evidence[c];
         }
       }

@@ -86,23 +86,18 @@ bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const 
   return false;
 }
 
-bool PointColumns::anyBelow(const Eigen::Vector3f& p, float z, int radius) const {
-  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
-  for (std::int32_t x = cx - radius; x <= cx + radius; ++x)
-    for (std::int32_t y = cy - radius; y <= cy + radius; ++y) {
-      const auto [b, e] = column(x, y);
-      if (b != e && points_[b].z() < z) return true;
-    }
-  return false;
-}
-
-int PointColumns::countAbove(const Eigen::Vector3f& p, float z, int limit) const {
-  const auto [b, e] = column(cellOf(p.x(), 0), cellOf(p.y(), 1));
-  if (b == e) return 0;
+PointColumns::HeightCounts PointColumns::countByHeight(std::int32_t cx, std::int32_t cy, float z, float band) const {
+  HeightCounts counts;
+  const auto [b, e] = column(cx, cy);
+  if (b == e) return counts;
+  const Eigen::Vector3f* begin = points_.data() + b;
   const Eigen::Vector3f* end = points_.data() + e;
-  const Eigen::Vector3f* first = std::upper_bound(points_.data() + b, end, z,
-                                                  [](float v, const Eigen::Vector3f& q) { return v < q.z(); });
-  return static_cast<int>(std::min<std::ptrdiff_t>(end - first, limit));
+  const Eigen::Vector3f* low = lowerByHeight(begin, end, z - band);
+  const Eigen::Vector3f* high = std::upper_bound(low, end, z + band, [](float v, const Eigen::Vector3f& q) { return v < q.z(); });
+  counts.below = static_cast<std::size_t>(low - begin);
+  counts.level = static_cast<std::size_t>(high - low);
+  counts.above = static_cast<std::size_t>(end - high);
+  return counts;
 }
 
 bool PointColumns::anyInHeightRange(std::int32_t cx, std::int32_t cy, float z_low, float z_high) const {

@@ -22,10 +22,16 @@ class PointColumns {
   bool hasPointWithin(const Eigen::Vector3f& p, float radius) const;
   /// Distance to the nearest point if it is closer than \p max_distance, else max_distance.
   float nearestDistance(const Eigen::Vector3f& p, float max_distance) const;
-  /// Whether a point lower than \p z lies in the (2 * radius + 1)^2 columns centred on \p p's column.
-  bool anyBelow(const Eigen::Vector3f& p, float z, int radius) const;
-  /// Points of \p p's own column higher than \p z, counted up to \p limit.
-  int countAbove(const Eigen::Vector3f& p, float z, int limit) const;
+  /// How many points of column (cx, cy) lie above, within and below the height band [z - band, z + band].
+  struct HeightCounts {
+    std::size_t above = 0, level = 0, below = 0;
+    std::size_t total() const { return above + level + below; }
+    HeightCounts& operator+=(const HeightCounts& o) {
+      above += o.above, level += o.level, below += o.below;
+      return *this;
+    }
+  };
+  HeightCounts countByHeight(std::int32_t cx, std::int32_t cy, float z, float band) const;
   /// Whether column (cx, cy) holds a point with height in [z_low, z_high].
   bool anyInHeightRange(std::int32_t cx, std::int32_t cy, float z_low, float z_high) const;
 

@@ -31,15 +31,17 @@
 ///     fewer than min_component voxels are dropped with their points.
 ///
 /// Free-space evidence (step 3). Photogrammetric clouds have holes where a date saw nothing, so "date B
-/// has no point here" alone is not change. Date B observed the place of a point p of date A as free when
-///  - B saw a surface below p (a point of B lower than p.z - surface distance in the column of p or the 8
-///    columns around it: a demolished roof reveals the slab under it, rubble covers ground that was seen),
-///  - and B's column of p holds no surface above p (fewer than 2 points of B higher than p.z + surface
-///    distance: a hole in a facade has the same facade above it, a hole in a roof has nothing below it),
-///  - and B's surface does not continue around p at p's height on both sides (points of B within the
-///    bracket radius on both sides along x or along y, at p's height: a hole at the top of a wall is
-///    bracketed by the wall on its left and right, a demolished storey is not).
-/// Columns are the finest voxels' footprints.
+/// has no point near p" alone is not change: B's surface must be seen to have moved away from p. In the
+/// column of p (the footprint of a sub-voxel of the finest depth; when B has no point in it at all, the 8 columns around it):
+///  - B has no point at p's height (within the surface distance): otherwise B's surface passes there and
+///    p sits in a hole of it (a hole in a roof smaller than a column);
+///  - and B has at least kEvidencePoints points on exactly one side of p, above or below: a demolished
+///    roof reveals the slab under it (B below p), a revealed slab was under the old roof (B above p),
+///    rubble covers ground that was seen (B below); a hole in a facade has B's facade above and below
+///    it, a hole in a roof has nothing of B around it;
+///  - and B's surface does not continue around p at p's height on both sides (points of B within
+///    bracket_voxels columns on both sides along x or along y, at p's height): a hole at the top of a
+///    wall is bracketed by the wall on its left and right, a demolished storey is not.
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
@@ -89,7 +91,7 @@ class HierarchicalOctreeComparator {
     /// registration residual). 0 = automatic: kSurfaceDistanceFactor times the median distance from a
     /// sample of reference points to their nearest target point (dominated by stable surfaces).
     double surface_distance = 0.0;
-    /// Half-width, in finest voxels, of the window in which the other date's surface must continue on
+    /// Half-width, in columns (sub-voxel footprints), of the window in which the other date's surface must continue on
     /// both sides of a point for the point to sit in a bracketed hole. 0 disables the bracket test.
     int bracket_voxels = 2;
     /// Worker threads, 0 = hardware concurrency. Results are identical whatever the number.
@@ -102,6 +104,7 @@ class HierarchicalOctreeComparator {
   static constexpr double kAutoDepthMedianPoints = 4.0;
   static constexpr double kAutoThresholdFactor = 3.0;
   static constexpr double kSurfaceDistanceFactor = 3.0;
+  static constexpr std::size_t kEvidencePoints = 2;
 
   struct DepthSummary {
     int depth = 0;

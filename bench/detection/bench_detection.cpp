@@ -1,0 +1,242 @@
+// bench_detection: volchange's HierarchicalOctreeComparator against the anchors on the same data in the
+// same run.
+//  Accuracy, on every consecutive pair of the synthetic demolition series (default scene options), per
+//  point over both clouds: PCL's OctreePointCloudChangeDetector both ways at its best leaf size, and
+//  cloud-to-cloud nearest-neighbour distance (KdTreeFLANN, both ways) at its best threshold; both
+//  sweeps pick the best F1 per pair, the most favourable setting for the anchors.
+//  Speed: the whole `volchange detect` process (reading, detecting, volumes, writing) on a pair of
+//  --points points per cloud against PCL's change detector both ways at a 0.25 m leaf in memory on the
+//  same clouds; the process's peak memory (getrusage of the child); then the same at --large points.
+
+#include <volchange/common/cloud_io.h>
+#include <volchange/filters/change_accuracy.h>
+#include <volchange/filters/hierarchical_octree_comparator.h>
+#include <volchange/scene/demolition_scene.h>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/octree/octree_pointcloud_changedetector.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <boost/program_options.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+extern char** environ;
+
+using namespace volchange;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const PointCloud& cloud) {
+  auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  out->resize(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) (*out)[i] = pcl::PointXYZ(cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z());
+  return out;
+}
+
+/// PCL's detector: the points of \p after in voxels that \p before did not occupy.
+std::vector<std::uint8_t> pclNewPoints(const pcl::PointCloud<pcl::PointXYZ>::Ptr& before,
+                                       const pcl::PointCloud<pcl::PointXYZ>::Ptr& after, double leaf) {
+  pcl::octree::OctreePointCloudChangeDetector<pcl::PointXYZ> octree(leaf);
+  octree.setInputCloud(before);
+  octree.addPointsFromInputCloud();
+  octree.switchBuffers();
+  octree.setInputCloud(after);
+  octree.addPointsFromInputCloud();
+  pcl::Indices fresh;
+  octree.getPointIndicesFromNewVoxels(fresh);
+  std::vector<std::uint8_t> flags(after->size(), 0);
+  for (const auto i : fresh) flags[static_cast<std::size_t>(i)] = 1;
+  return flags;
+}
+
+/// Distance from every point of \p query to its nearest point of \p cloud.
+std::vector<float> nearestDistances(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
+                                    const pcl::PointCloud<pcl::PointXYZ>::Ptr& query) {
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  std::vector<float> out(query->size());
+  pcl::Indices index(1);
+  std::vector<float> d2(1);
+  for (std::size_t i = 0; i < query->size(); ++i) {
+    tree.nearestKSearch((*query)[i], 1, index, d2);
+    out[i] = std::sqrt(d2[0]);
+  }
+  return out;
+}
+
+struct Best {
+  ChangeAccuracy accuracy;
+  double parameter = 0.0;
+};
+
+struct Run {
+  double seconds = 0.0;
+  long peak_kb = 0;
+  int exit_code = -1;
+};
+
+/// Runs a program, returning its wall time and its own peak resident memory.
+Run runProcess(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  Run run;
+  const auto t0 = Clock::now();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return run;
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  run.seconds = since(t0);
+  run.peak_kb = usage.ru_maxrss;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+void accuracyTable(int threads) {
+  scene::SceneOptions options;
+  const scene::Series series = scene::generateDemolitionSeries(options);
+  std::printf("\nAccuracy on the synthetic demolition series (default scene options), per point over both clouds\n");
+  std::printf("%-6s %-34s %9s %9s %9s %10s\n", "pair", "method", "precision", "recall", "F1", "parameter");
+  bool volchange_wins = true;
+  for (const scene::IntervalTruth& truth : series.intervals) {
+    const PointCloud& ref = series.dates[static_cast<std::size_t>(truth.from)].cloud;
+    const PointCloud& tgt = series.dates[static_cast<std::size_t>(truth.to)].cloud;
+    const std::string pair = std::to_string(truth.from) + "->" + std::to_string(truth.to);
+
+    HierarchicalOctreeComparator comparator;
+    HierarchicalOctreeComparator::Options o;
+    o.threads = threads;
+    comparator.setOptions(o);
+    comparator.setReferenceCloud(ref);
+    comparator.setTargetCloud(tgt);
+    const auto t0 = Clock::now();
+    const auto summary = comparator.compute();
+    const double seconds = since(t0);
+    ChangeAccuracy ours;
+    ours.add(comparator.referenceChanged(), truth.reference_changed);
+    ours.add(comparator.targetChanged(), truth.target_changed);
+
+    const auto pref = toPcl(ref), ptgt = toPcl(tgt);
+    Best octree;
+    for (double leaf : {0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.75, 1.0, 1.5}) {
+      ChangeAccuracy a;
+      a.add(pclNewPoints(ptgt, pref, leaf), truth.reference_changed);
+      a.add(pclNewPoints(pref, ptgt, leaf), truth.target_changed);
+      if (a.f1() > octree.accuracy.f1() || octree.parameter == 0.0) octree = {a, leaf};
+    }
+    const std::vector<float> ref_to_tgt = nearestDistances(ptgt, pref), tgt_to_ref = nearestDistances(pref, ptgt);
+    Best c2c;
+    for (double t = 0.04; t <= 1.0; t += 0.02) {
+      std::vector<std::uint8_t> fr(ref_to_tgt.size()), ft(tgt_to_ref.size());
+      for (std::size_t i = 0; i < fr.size(); ++i) fr[i] = ref_to_tgt[i] > t;
+      for (std::size_t i = 0; i < ft.size(); ++i) ft[i] = tgt_to_ref[i] > t;
+      ChangeAccuracy a;
+      a.add(fr, truth.reference_changed);
+      a.add(ft, truth.target_changed);
+      if (a.f1() > c2c.accuracy.f1() || c2c.parameter == 0.0) c2c = {a, t};
+    }
+    const auto row = [&](const char* method, const ChangeAccuracy& a, const std::string& parameter) {
+      std::printf("%-6s %-34s %9.4f %9.4f %9.4f %10s\n", pair.c_str(), method, a.precision(), a.recall(), a.f1(),
+                  parameter.c_str());
+    };
+    char leaf_text[32], threshold_text[32];
+    std::snprintf(leaf_text, sizeof leaf_text, "%.2f m", octree.parameter);
+    std::snprintf(threshold_text, sizeof threshold_text, "%.2f m", c2c.parameter);
+    row("volchange (defaults)", ours, "-");
+    row("PCL octree change detector x2", octree.accuracy, leaf_text);
+    row("C2C nearest distance x2", c2c.accuracy, threshold_text);
+    std::printf("%-6s   %zu + %zu points, volchange %.2f s; %s\n", pair.c_str(), ref.size(), tgt.size(), seconds,
+                summary.BriefReport().c_str());
+    volchange_wins = volchange_wins && ours.f1() > octree.accuracy.f1() && ours.f1() > c2c.accuracy.f1();
+  }
+  std::printf("volchange's F1 beats both anchors on every pair: %s\n", volchange_wins ? "yes" : "NO");
+}
+
+struct SpeedResult {
+  Run detect;
+  double pcl_seconds = 0.0;
+};
+
+SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, int threads) {
+  scene::SceneOptions options;
+  const scene::Series pair = scene::generateDemolitionPair(options, points);
+  const std::string dir = work + "/pair_" + std::to_string(points);
+  std::filesystem::create_directories(dir);
+  writeCloud(dir + "/reference.ply", pair.dates[0].cloud);
+  writeCloud(dir + "/target.ply", pair.dates[1].cloud);
+  SpeedResult r;
+  r.detect = runProcess({std::string(VOLCHANGE_BINARY_DIR) + "/bin/volchange", "detect", dir + "/reference.ply",
+                         dir + "/target.ply", "-o", dir + "/out", "--quiet", "--threads", std::to_string(threads)});
+  if (with_pcl) {
+    const auto a = toPcl(pair.dates[0].cloud), b = toPcl(pair.dates[1].cloud);
+    const auto t0 = Clock::now();
+    const auto added = pclNewPoints(a, b, 0.25);
+    const auto removed = pclNewPoints(b, a, 0.25);
+    r.pcl_seconds = since(t0);
+  }
+  std::printf("%zu + %zu points: volchange detect process %.3f s (exit %d, peak %.1f MB)", pair.dates[0].cloud.size(),
+              pair.dates[1].cloud.size(), r.detect.seconds, r.detect.exit_code, r.detect.peak_kb / 1024.0);
+  if (with_pcl) std::printf("; PCL change detector both ways, 0.25 m, in memory %.3f s", r.pcl_seconds);
+  std::printf("\n");
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::size_t points = 500000, large = 5000000, huge = 0;
+  int threads = 0;
+  std::string work = (std::filesystem::temp_directory_path() / "bench_detection").string();
+  po::options_description desc("bench_detection options");
+  desc.add_options()("help,h", "this help")
+    ("points", po::value(&points)->default_value(points), "points per cloud of the speed pair")
+    ("large", po::value(&large)->default_value(large), "points per cloud of the scaling pair (0: skip)")
+    ("huge", po::value(&huge)->default_value(huge), "points per cloud of a memory run, e.g. 20000000 (0: skip)")
+    ("threads", po::value(&threads)->default_value(threads), "threads for volchange (0: all cores)")
+    ("work", po::value(&work)->default_value(work), "scratch folder")
+    ("skip-accuracy", "skip the accuracy table")("skip-speed", "skip the speed runs");
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return 0;
+  }
+  bool ok = true;
+  if (!vm.count("skip-accuracy")) accuracyTable(threads);
+  if (!vm.count("skip-speed")) {
+    std::printf("\nSpeed (the whole `volchange detect` process, with I/O, vs PCL's detector in memory)\n");
+    const SpeedResult base = speed(points, true, work, threads);
+    const double ratio = base.detect.seconds / base.pcl_seconds;
+    std::printf("ratio volchange / PCL = %.3f (must be <= 1): %s; peak memory %.1f MB (must be < 1024): %s\n", ratio,
+                ratio <= 1.0 ? "ok" : "NO", base.detect.peak_kb / 1024.0, base.detect.peak_kb < 1024 * 1024 ? "ok" : "NO");
+    ok = ok && ratio <= 1.0 && base.detect.exit_code == 0;
+    if (large > 0) {
+      const SpeedResult big = speed(large, false, work, threads);
+      const double scaling = big.detect.seconds / base.detect.seconds;
+      std::printf("%zu vs %zu points: %.2fx the time (must be <= 12): %s\n", large, points, scaling,
+                  scaling <= 12.0 ? "ok" : "NO");
+      ok = ok && scaling <= 12.0 && big.detect.exit_code == 0;
+    }
+    if (huge > 0) {
+      const SpeedResult h = speed(huge, false, work, threads);
+      std::printf("%zu points: peak %.2f GB (must be < 24): %s\n", huge, h.detect.peak_kb / 1048576.0,
+                  h.detect.exit_code == 0 && h.detect.peak_kb < 24L * 1048576 ? "ok" : "NO");
+    }
+  }
+  return ok ? 0 : 1;
+}

@@ -1,0 +1,10 @@
+# The change detector on generated clouds with known change, and (once it exists) on the synthetic
+# demolition scene. The volume stage has its own suite in tests/volume.
+set(sources test_hierarchical_octree_comparator.cpp test_free_space_evidence.cpp test_density_change_detection.cpp
+            synthetic_site.cpp)
+set(libs volchange::filters volchange_test_support)
+if(TARGET volchange_scene)
+  list(APPEND sources test_detection_on_scene.cpp)
+  list(APPEND libs volchange::scene)
+endif()
+volchange_add_test_suite(test_filters SOURCES ${sources} LIBS ${libs})

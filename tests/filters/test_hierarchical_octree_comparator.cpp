@@ -1,0 +1,169 @@
+#include <volchange/common/error.h>
+#include <volchange/filters/change_octree.h>
+#include <volchange/filters/hierarchical_octree_comparator.h>
+
+#include "synthetic_site.h"
+#include "test_support.h"
+
+#include <octomap/AbstractOcTree.h>
+
+#include <memory>
+
+using namespace volchange;
+using volchange::test::LabelledCloud;
+using volchange::test::SurfaceSampler;
+
+namespace {
+
+constexpr double kSpacing = 0.15;
+constexpr double kNoise = 0.015;
+
+const Eigen::Vector3d kBoxLo(25, 25, 0), kBoxHi(29, 29, 3);
+
+bool underBox(const Eigen::Vector3d& p) {
+  return p.x() > kBoxLo.x() && p.x() < kBoxHi.x() && p.y() > kBoxLo.y() && p.y() < kBoxHi.y();
+}
+
+/// The site with the box standing on the ground (label 1 on the box).
+LabelledCloud siteWithBox(std::uint32_t seed) {
+  SurfaceSampler sampler(seed, kSpacing, kNoise);
+  LabelledCloud c;
+  test::addSite(sampler, c, underBox);
+  sampler.box(c, kBoxLo, kBoxHi, 1);
+  return c;
+}
+
+/// The site after the box went: the ground it stood on is now seen (label 1: it was inside the box).
+LabelledCloud siteWithoutBox(std::uint32_t seed, double spacing = kSpacing) {
+  SurfaceSampler sampler(seed, spacing, kNoise);
+  LabelledCloud c;
+  test::addSite(sampler, c, underBox);
+  sampler.rectangle(c, kBoxLo, {kBoxHi.x() - kBoxLo.x(), 0, 0}, {0, kBoxHi.y() - kBoxLo.y(), 0}, 1);
+  return c;
+}
+
+HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comparator, const PointCloud& reference,
+                                              const PointCloud& target,
+                                              HierarchicalOctreeComparator::Options options = {}) {
+  comparator.setOptions(options);
+  comparator.setReferenceCloud(reference);
+  comparator.setTargetCloud(target);
+  const auto summary = comparator.compute();
+  std::cout << summary.FullReport();
+  return summary;
+}
+
+const auto isChanged = [](std::uint8_t l) { return l == 1; };
+const auto isStable = [](std::uint8_t l) { return l == 0; };
+
+}  // namespace
+
+TEST(HierarchicalOctreeComparator, FindsARemovedBoxAndNothingElse) {
+  const LabelledCloud reference = siteWithBox(1);
+  const LabelledCloud target = siteWithoutBox(2);
+  HierarchicalOctreeComparator comparator;
+  const auto summary = compare(comparator, reference.cloud, target.cloud);
+  EXPECT_GE(test::flaggedFraction(comparator.referenceChanged(), reference.label, isChanged), 0.97);
+  EXPECT_LE(test::flaggedFraction(comparator.referenceChanged(), reference.label, isStable), 0.002);
+  EXPECT_GE(test::flaggedFraction(comparator.targetChanged(), target.label, isChanged), 0.9);
+  EXPECT_LE(test::flaggedFraction(comparator.targetChanged(), target.label, isStable), 0.002);
+  ASSERT_FALSE(comparator.finestChangedVoxels().empty());
+  for (const ChangedVoxel& v : comparator.finestChangedVoxels()) {
+    // Every changed voxel touches the box.
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(v.size / 2 + 0.05);
+    EXPECT_TRUE(((v.center + half).array() >= kBoxLo.array()).all() && ((v.center - half).array() <= kBoxHi.array()).all())
+        << v.center.transpose();
+  }
+  EXPECT_EQ(summary.reference_changed,
+            static_cast<std::size_t>(std::count(comparator.referenceChanged().begin(), comparator.referenceChanged().end(), 1)));
+}
+
+TEST(HierarchicalOctreeComparator, AResampledNoisyCopyHasNoChange) {
+  const LabelledCloud a = siteWithBox(3);
+  const LabelledCloud b = siteWithBox(4);
+  HierarchicalOctreeComparator comparator;
+  const auto summary = compare(comparator, a.cloud, b.cloud);
+  EXPECT_LE(summary.reference_changed, a.cloud.size() / 1000);
+  EXPECT_LE(summary.target_changed, b.cloud.size() / 1000);
+}
+
+TEST(HierarchicalOctreeComparator, HalfTheDensityIsNotChange) {
+  const LabelledCloud reference = siteWithoutBox(5);
+  const LabelledCloud target = siteWithoutBox(6, kSpacing * std::sqrt(2.0));
+  HierarchicalOctreeComparator comparator;
+  const auto summary = compare(comparator, reference.cloud, target.cloud);
+  EXPECT_NEAR(summary.density_ratio, 2.0, 0.2);
+  EXPECT_LE(summary.reference_changed, reference.cloud.size() / 1000);
+  EXPECT_LE(summary.target_changed, target.cloud.size() / 1000);
+}
+
+TEST(HierarchicalOctreeComparator, ResultsDoNotDependOnTheThreadCount) {
+  const LabelledCloud reference = siteWithBox(7);
+  const LabelledCloud target = siteWithoutBox(8);
+  HierarchicalOctreeComparator one, two;
+  HierarchicalOctreeComparator::Options options;
+  options.threads = 1;
+  compare(one, reference.cloud, target.cloud, options);
+  options.threads = 2;
+  compare(two, reference.cloud, target.cloud, options);
+  EXPECT_EQ(one.referenceChanged(), two.referenceChanged());
+  EXPECT_EQ(one.targetChanged(), two.targetChanged());
+  EXPECT_EQ(one.referenceScores(), two.referenceScores());
+  EXPECT_EQ(one.targetScores(), two.targetScores());
+  ASSERT_EQ(one.finestChangedVoxels().size(), two.finestChangedVoxels().size());
+  for (std::size_t i = 0; i < one.finestChangedVoxels().size(); ++i) {
+    EXPECT_EQ(one.finestChangedVoxels()[i].center, two.finestChangedVoxels()[i].center);
+    EXPECT_EQ(one.finestChangedVoxels()[i].score, two.finestChangedVoxels()[i].score);
+  }
+}
+
+TEST(HierarchicalOctreeComparator, WorksInTheReferenceShiftWhenTheShiftsDiffer) {
+  LabelledCloud reference = siteWithBox(9);
+  LabelledCloud target = siteWithoutBox(10);
+  reference.cloud.shift = {512000.0, 5403000.0, 100.0};
+  target.cloud.shift = reference.cloud.shift;
+  HierarchicalOctreeComparator same;
+  compare(same, reference.cloud, target.cloud);
+  target.cloud.setShift({512100.0, 5402900.0, 0.0});
+  HierarchicalOctreeComparator shifted;
+  compare(shifted, reference.cloud, target.cloud);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < reference.cloud.size(); ++i) differ += same.referenceChanged()[i] != shifted.referenceChanged()[i];
+  EXPECT_LE(differ, reference.cloud.size() / 1000);
+  EXPECT_GE(test::flaggedFraction(shifted.referenceChanged(), reference.label, isChanged), 0.97);
+}
+
+TEST(HierarchicalOctreeComparator, WritesItsTreeAsAnOctoMapFile) {
+  const LabelledCloud reference = siteWithBox(11);
+  const LabelledCloud target = siteWithoutBox(12);
+  HierarchicalOctreeComparator comparator;
+  const auto summary = compare(comparator, reference.cloud, target.cloud);
+  test::TempDir dir;
+  comparator.writeOctoMap(dir.file("changes.ot"));
+  std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(dir.file("changes.ot")));
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->getTreeType(), "ChangeOcTree");
+  auto* tree = dynamic_cast<ChangeOcTree*>(read.get());
+  ASSERT_NE(tree, nullptr);
+  EXPECT_EQ(tree->size(), summary.tree_nodes);
+  EXPECT_EQ(tree->getRoot()->getValue().reference_points, reference.cloud.size());
+  EXPECT_EQ(tree->getRoot()->getValue().target_points, target.cloud.size());
+}
+
+TEST(HierarchicalOctreeComparator, RefusesBadOptionsAndEmptyClouds) {
+  HierarchicalOctreeComparator::Options options;
+  std::string why;
+  options.subvoxels = 27;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("subvoxels"), std::string::npos);
+  options.subvoxels = 8;
+  options.depth = 15;
+  EXPECT_FALSE(options.IsValid(&why));
+  HierarchicalOctreeComparator comparator;
+  EXPECT_THROW(comparator.setOptions(options), Error);
+  PointCloud empty;
+  const LabelledCloud some = siteWithoutBox(13);
+  comparator.setReferenceCloud(empty);
+  comparator.setTargetCloud(some.cloud);
+  EXPECT_THROW(comparator.compute(), Error);
+}
