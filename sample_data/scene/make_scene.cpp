@@ -48,6 +48,7 @@ int run(int argc, char** argv) {
        "facade point density relative to roofs")
       ("crown-sway", po::value(&o.crown_sway)->default_value(o.crown_sway), "wind sway of tree crowns, m")
       ("no-vegetation", "leave the trees out")
+      ("quiet,q", "no progress on stderr")
       ("origin", po::value(&origin), "site origin X,Y,Z (default 512000,5403000,120)")
       ("first-date", po::value(&o.first_date)->default_value(o.first_date), "first survey date, yyyy-mm-dd")
       ("format", po::value(&format)->default_value(format), "cloud format: las or ply")
@@ -65,6 +66,7 @@ int run(int argc, char** argv) {
   if (format != "las" && format != "ply") throw po::error("--format must be las or ply");
   if (vm.count("no-vegetation")) o.vegetation = false;
   if (!origin.empty()) o.origin = parseOrigin(origin);
+  o.progress = volchange::terminalProgress(!vm.count("quiet"));
 
   const auto start = std::chrono::steady_clock::now();
   const Series series = pair_points ? generateDemolitionPair(o, pair_points, pair_interval) : generateDemolitionSeries(o);

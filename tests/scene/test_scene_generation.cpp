@@ -191,6 +191,27 @@ TEST(SceneGeneration, FacadesAreSparserThanRoofs) {
   EXPECT_NEAR(facade_density / roof_density, o.facade_density, 0.1);
 }
 
+TEST(SceneGeneration, ReportsProgressAndCancels) {
+  SceneOptions o = small();
+  o.dates = 2;
+  std::vector<std::pair<std::string, double>> calls;
+  o.progress = [&](const std::string& stage, double f) {
+    calls.emplace_back(stage, f);
+    return true;
+  };
+  generateDemolitionSeries(o);
+  ASSERT_GE(calls.size(), 10u);
+  EXPECT_EQ(calls.front().first, "scene: date 1 of 2");
+  EXPECT_EQ(calls.back(), std::make_pair(std::string("scene: date 2 of 2"), 1.0));
+  for (std::size_t i = 1; i < calls.size(); ++i) {
+    if (calls[i].first == calls[i - 1].first) {
+      EXPECT_GE(calls[i].second, calls[i - 1].second);
+    }
+  }
+  o.progress = [](const std::string&, double f) { return f < 0.5; };
+  EXPECT_THROW(generateDemolitionSeries(o), Cancelled);
+}
+
 TEST(SceneGeneration, BadOptionsAreRefused) {
   SceneOptions o;
   o.dates = 1;

@@ -106,6 +106,7 @@ Series generateDates(const SceneOptions& options, int first, int count, double s
       sinks.as_reference = &series.intervals[static_cast<std::size_t>(i)].reference_changed;
     }
     parameters.date = first + i;
+    parameters.stage = "scene: date " + std::to_string(i + 1) + " of " + std::to_string(count);
     SurveyDate date = generateSurveyDate(options, layout, *surfaces[static_cast<std::size_t>(i)], parameters, sinks);
     date.date = isoDateFromDays(day);
     if (i + 1 < count) day += intervalDays(first + i);

@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+
 namespace volchange::scene::detail {
 
 namespace {
@@ -70,11 +72,15 @@ SurveyDate generateSurveyDate(const SceneOptions& options, const SiteLayout& lay
     if (sinks.as_target) sinks.as_target->push_back(tgt_changed ? 1 : 0);
   };
 
+  double candidates = 0.0, done = 0.0;
+  for (const SurfacePiece& piece : sampler.pieces()) candidates += piece.area * piece.density * density;
+  reportProgress(options.progress, parameters.stage, 0.0);
   for (const SurfacePiece& piece : sampler.pieces()) {
     RandomStream rng(options.seed, {kPieceStream, d, piece.key});
     const std::size_t n = rng.count(piece.area * piece.density * density);
     const bool vegetation = piece.point_class == PointClass::Vegetation;
     for (std::size_t k = 0; k < n; ++k) {
+      if ((k & 0xfffff) == 0xfffff) reportProgress(options.progress, parameters.stage, std::min(1.0, (done + k) / candidates));
       const SurfaceSample s = sampler.sample(piece, rng);
       const double noise = options.noise_sigma * rng.normal();  // drawn for every candidate: see RandomStream
       if (!s.kept || holes.contains(s.point)) continue;
@@ -83,6 +89,8 @@ SurveyDate generateSurveyDate(const SceneOptions& options, const SiteLayout& lay
       const bool tgt = !vegetation && sinks.previous && sinks.previous->distance(s.point, 2.0 * tau) > tau;
       push(s.point + noise * s.normal, piece.point_class, ref, tgt);
     }
+    done += static_cast<double>(n);
+    reportProgress(options.progress, parameters.stage, std::min(1.0, done / candidates));
   }
 
   // Outliers: half isolated, floating 0.3-3 m off the surface; half in clusters of 4-12 points.
@@ -109,6 +117,7 @@ SurveyDate generateSurveyDate(const SceneOptions& options, const SiteLayout& lay
       push(p, PointClass::Outlier, changedVolume(sinks.next, p), changedVolume(sinks.previous, p));
     }
   }
+  reportProgress(options.progress, parameters.stage, 1.0);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <volchange/scene/demolition_scene.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace volchange::scene::detail {
@@ -28,6 +29,7 @@ struct SurveyParameters {
   double tau = 0.09;
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();  ///< the cloud's shift (global)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero(); ///< the site frame's origin (global)
+  std::string stage;                                ///< progress stage name
 };
 
 /// The misregistration of \p date (identity for date 0): a translation of length

@@ -21,6 +21,7 @@
 /// - occlusion holes remove points and change no label.
 
 #include <volchange/common/point_cloud.h>
+#include <volchange/common/progress.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -50,6 +51,9 @@ struct SceneOptions {
   double crown_sway = 0.15;
   /// The first survey date, ISO yyyy-mm-dd; the others follow at the scene's fixed 1-4 week intervals.
   std::string first_date = "2021-03-02";
+  /// Called with "scene: date K of N" and the fraction of that date done; returning false cancels
+  /// (volchange::Cancelled). A 20-million-point pair takes a minute or two.
+  ProgressCallback progress;
 
   /// False with a sentence in \p error when an option is out of range.
   bool IsValid(std::string* error) const;
