@@ -62,6 +62,24 @@ std::map<std::pair<int, int>, Extent> changeExtents(const ChangedVoxels& voxels,
   return extents;
 }
 
+/// Each cell's extent widened to those of the changed cells within \p rings cells. Where one date has a
+/// hole, the detector sees no change of that date there and the cell's extent stops short of that date's
+/// surface (a hole in the new roof of a removed storey leaves only the old roof's voxels): the
+/// neighbours' extents restore it, so that the surface found around the hole is not clipped away.
+std::map<std::pair<int, int>, Extent> dilatedExtents(const std::map<std::pair<int, int>, Extent>& extents, int rings) {
+  std::map<std::pair<int, int>, Extent> out;
+  for (const auto& [ij, e] : extents) {
+    Extent d = e;
+    for (int dy = -rings; dy <= rings; ++dy)
+      for (int dx = -rings; dx <= rings; ++dx) {
+        const auto it = extents.find({ij.first + dy, ij.second + dx});
+        if (it != extents.end()) d.extend(it->second.lo, it->second.hi);
+      }
+    out.emplace_hint(out.end(), ij, d);
+  }
+  return out;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
@@ -126,12 +144,8 @@ class DateSurface {
     std::size_t top_points = 0;
   };
 
-  /// The date's surface height in cell (ix, iy) inside [lo, hi]; below it when nothing is inside.
-  Height measure(int ix, int iy, double lo, double hi) const {
-    Height h = topWithin(ix, iy, lo, hi);
-    if (h.found == Found::Hole) h = topWithin(ix, iy, -std::numeric_limits<double>::infinity(), lo);
-    return h;
-  }
+  /// The date's surface height in cell (ix, iy), clipped to the change extent [lo, hi].
+  Height measure(int ix, int iy, double lo, double hi) const { return surfaceWithin(ix, iy, lo, hi); }
 
  private:
   /// Least-squares plane through the gathered points \p of: (unit normal, centroid).
@@ -213,16 +227,21 @@ class DateSurface {
 
   double z(std::uint32_t j) const { return cloud_.points[index_[j]].z(); }
 
-  /// Area-weighted mean height of the surface (non-vertical) points in (lo, hi]; the high end of the
-  /// wall points when the extent holds walls only; a hole when it holds nothing.
-  Height topWithin(int ix, int iy, double lo, double hi) const {
+  /// Area-weighted mean over the cell of the date's surface clipped to [lo, hi]: surface points above hi
+  /// are ignored (an unchanged roof over a removed wall), and where the surface lies below lo it counts as
+  /// lo (a cell half on a removed roof, half on unchanged ground, counts the roof half only). The high end
+  /// of the wall points when the extent holds walls only; a hole when the cell holds nothing.
+  Height surfaceWithin(int ix, int iy, double lo, double hi) const {
     Height h;
     const auto* own = bucket(ix, iy);
     if (!own) return h;
-    auto inside = [&](std::uint32_t j) { return !outlier_[j] && z(j) > lo && z(j) <= hi; };
+    auto usable = [&](std::uint32_t j) { return !outlier_[j] && z(j) <= hi; };
     std::vector<std::uint32_t> surface, wall;
     for (std::uint32_t j : *own)
-      if (inside(j)) (vertical_[j] ? wall : surface).push_back(j);
+      if (usable(j)) {
+        if (!vertical_[j]) surface.push_back(j);
+        else if (z(j) > lo) wall.push_back(j);
+      }
     if (surface.empty() && wall.empty()) return h;
     h.found = Found::Surface;
     if (surface.empty()) {
@@ -243,7 +262,7 @@ class DateSurface {
       for (int dx = -1; dx <= 1; ++dx)
         if (const auto* b = bucket(ix + dx, iy + dy))
           for (std::uint32_t j : *b)
-            if (inside(j) && !vertical_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
+            if (usable(j) && !vertical_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
     const double s = lattice_.s;
     const int m = std::clamp(static_cast<int>(std::ceil(2.0 * s / leaf_)), 2, kMaxSamplesPerSide);
     const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
@@ -256,7 +275,7 @@ class DateSurface {
           const double d2 = (q.x() - x) * (q.x() - x) + (q.y() - y) * (q.y() - y);
           if (d2 < best) best = d2, best_z = q.z();
         }
-        sum += best_z;
+        sum += std::max(best_z, lo);
       }
     h.z = sum / (m * m);
     h.top_points = surface.size();
@@ -306,7 +325,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     summary.grid_size_automatic = true;
   }
   const Lattice lattice{lattice_origin.x(), lattice_origin.y(), summary.grid_size};
-  const auto extents = changeExtents(voxels_, lattice);
+  const auto extents = dilatedExtents(changeExtents(voxels_, lattice), options_.hole_fill_rings);
 
   // Every cell a hole may take its height from is gathered, up to the top of the change extents it serves.
   const int reach = options_.hole_fill_rings + 1;

@@ -14,24 +14,27 @@
 /// \endcode
 ///
 /// How a cell's height is measured (the rule, and why):
-/// - The column of a cell is examined only within the vertical extent of the changed voxels above the
-///   cell (lowest voxel bottom to highest voxel top, plus one voxel). A change that is not the top
-///   surface (a wall removed under a roof that stays) is then measured as what changed inside that
-///   extent, and an unchanged surface above or below it cannot add volume.
-/// - Inside that extent each date's surface height is the mean height of its "top" points: points that
-///   are not isolated (statistical outlier test on the k-nearest-neighbour distance), not on a vertical
-///   surface (walls have no ground area: a 2.5D volume must not see them as a surface at their height),
-///   and not lying more than a voxel below another such point within a voxel horizontally (the canopy
-///   over the ground, an overhang over a floor). The mean of top points is an area-weighted mean of the
-///   top surface over the cell, so a cell half covered by a removed roof counts half its height: the
-///   footprint edges sum right, where a maximum or a high percentile would count them full.
-/// - A date with no such points in the extent but points below it has its surface at the extent's
-///   bottom (nothing of it is inside). A date with no points at all there is a hole: its height is the
-///   mean of its measured heights in the neighbouring cells (up to Options::hole_fill_rings rings), or
-///   the cell is left out and counted in Summary::cells_left_out. A hole is never a drop to zero.
-/// - Only vertical walls under an overhang, with no top surface in the extent, fall back to the highest
-///   of their points: a 2.5D grid counts such a column as filled up to there (thin walls come out as
-///   thick as a cell; that is the limit of any projection to a ground grid).
+/// - The column of a cell counts only within the change extent: from the lowest bottom to the highest
+///   top of the changed voxels over the cell and over the cells within Options::hole_fill_rings of it,
+///   plus one voxel. Each date's surface is clipped to that extent: surfaces above it are ignored, so a
+///   change that is not the top surface (a wall removed under a roof that stays) is measured, and where
+///   a date's surface lies below the extent it counts as the extent's bottom, so an unchanged surface
+///   never adds volume. The extent is widened over the neighbouring cells because where one date has a
+///   hole the detector flags nothing of that date, and the extent would stop short of its surface.
+/// - Each date's surface in the cell is the area-weighted mean of the clipped surface: the cell is
+///   sampled on a lattice finer than the voxels, each sample taking the height of the nearest surface
+///   point (of the cell or its neighbours). Surface points are those not isolated (statistical outlier
+///   test on the k-nearest-neighbour distance), not on a vertical surface (walls have no ground area),
+///   and not where a wall meets a floor or roof (off the plane of their non-wall neighbours). A cell
+///   half covered by a removed roof thus counts half its height: the footprint edges sum right, where a
+///   maximum, a high percentile or a plain mean of the points would pull edge cells to full or half.
+/// - A date with no surface point at all in the cell is a hole: its height is the mean of its heights
+///   in the nearest ring of cells that has any (up to Options::hole_fill_rings rings, clipped to this
+///   cell's extent), or the cell is left out and counted in Summary::cells_left_out. A hole is never a
+///   drop to zero.
+/// - Only walls in the extent (a wall under an overhang, no surface seen) count up to the high end of
+///   their points. A 2.5D grid counts thin walls and parapets as thick as a cell: that is the limit of
+///   any projection to a ground grid.
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
@@ -55,9 +58,10 @@ class VolumeFromChangedVoxels {
     /// Points of each date a cell should hold when grid_size is chosen automatically. 10 points give a
     /// mean height with a third of the single-point noise; more costs resolution at footprint edges.
     int min_points_per_cell = 10;
-    /// Rings of neighbouring cells a hole takes its height from. 0 leaves every hole out (conservative,
-    /// underestimates); large values bridge wide occlusions with heights from far away.
-    int hole_fill_rings = 2;
+    /// Rings of neighbouring cells a hole takes its height from, and over which change extents are
+    /// widened. 0 leaves every hole out (underestimates); large values bridge wide occlusions with heights
+    /// from far away. 3 rings of the default cells (~2 m) bridge the occlusions of UAV surveys.
+    int hole_fill_rings = 3;
     /// Points whose surface normal is within this angle (degrees) of horizontal are on vertical surfaces
     /// and do not define a top surface. Larger values also drop steep slopes (a heap's flank at 35 deg is
     /// kept by the default); smaller ones let noisy wall points raise the cells along a wall.
