@@ -114,6 +114,9 @@ int runRegister(const std::vector<std::string>& args) {
     po::options_description options("options");
     options.add_options()("output,o", po::value<std::string>()->required(), "output folder")(
         "max-image-size", po::value<int>()->default_value(2000), "long side of the working images, px (0: original)")(
+        "max-features", po::value<int>()->default_value(8000), "SIFT features kept per image (the strongest)")(
+        "neighbours", po::value<int>()->default_value(10),
+        "each image is matched with this many nearest images (by GPS) of its date and of the previous one")(
         "focal-px", po::value<double>(), "initial focal length in pixels of the original images (overrides EXIF)")(
         "threads", po::value<int>()->default_value(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
         "threads for features and matching (results do not depend on it)")(
@@ -136,6 +139,8 @@ int runRegister(const std::vector<std::string>& args) {
     else if (strategy == "independent-gps") opt.strategy = RegistrationStrategy::IndependentGps;
     else throw po::error("--strategy must be progressive, joint or independent-gps");
     opt.features.max_image_size = vm["max-image-size"].as<int>();
+    opt.features.max_features = vm["max-features"].as<int>();
+    opt.neighbours_within = opt.neighbours_across = vm["neighbours"].as<int>();
     opt.num_threads = std::max(1, vm["threads"].as<int>());
     opt.progress = terminalProgress(showProgress(vm));
     std::optional<double> focal;

@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 namespace volchange::registration {
 namespace {
@@ -20,6 +23,22 @@ ProgressiveImplicitRegistration::Options testOptions(RegistrationStrategy strate
   ProgressiveImplicitRegistration::Options o;
   o.strategy = strategy;
   o.num_threads = 2;
+  // 640 x 480 images: 2000 features cover them densely (the default 8000 is sized for 2000 px), and
+  // 6 neighbours of 12 images is already half of all pairs.
+  o.features.max_features = 2000;
+  o.neighbours_within = 6;
+  o.neighbours_across = 6;
+  // Stage changes with the time since the start, so that a slow stage shows in the test log.
+  auto start = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  auto last = std::make_shared<std::string>();
+  o.progress = [start, last](const std::string& stage, double) {
+    if (stage != *last) {
+      std::printf("  [%6.1f s] %s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - *start).count(),
+                  stage.c_str());
+      *last = stage;
+    }
+    return true;
+  };
   return o;
 }
 

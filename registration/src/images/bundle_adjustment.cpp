@@ -129,7 +129,7 @@ BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOp
   solver.linear_solver_type = ceres::SPARSE_SCHUR;
   solver.max_num_iterations = options.max_iterations;
   solver.num_threads = options.num_threads;
-  solver.function_tolerance = 1e-7;
+  solver.function_tolerance = 1e-6;
   solver.parameter_tolerance = 1e-9;
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary ceres_summary;

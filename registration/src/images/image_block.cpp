@@ -16,8 +16,14 @@ std::vector<int> ImageBlock::adjustablePoints() const {
   for (int p = 0; p < static_cast<int>(points.size()); ++p) {
     if (!points[p].triangulated) continue;
     int n = 0;
-    for (const auto& o : points[p].observations) n += images[o.image].registered ? 1 : 0;
-    if (n >= 2) out.push_back(p);
+    bool free_observation = false;
+    for (const auto& o : points[p].observations) {
+      n += images[o.image].registered ? 1 : 0;
+      free_observation |= images[o.image].registered && !images[o.image].fixed;
+    }
+    // A point seen only by fixed images cannot move a free parameter: leaving it out keeps the
+    // adjustment of a new date as small as the new date.
+    if (n >= 2 && free_observation) out.push_back(p);
   }
   return out;
 }

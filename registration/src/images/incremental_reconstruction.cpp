@@ -35,6 +35,12 @@ std::string ReconstructionSummary::BriefReport() const {
   return s.str();
 }
 
+std::string ReconstructionSummary::FullReport() const {
+  std::string s = BriefReport();
+  for (const auto& step : steps) s += "\n    " + step;
+  return s;
+}
+
 namespace {
 
 cv::Mat cameraMatrix(const CameraIntrinsics& c) {
@@ -120,10 +126,13 @@ bool initialise(ImageBlock& block, const ReconstructionOptions& options, Reconst
 void adjust(ImageBlock& block, const ReconstructionOptions& options, bool intrinsics, ReconstructionSummary* summary) {
   BundleAdjustmentOptions ba = options.bundle;
   ba.refine_intrinsics = intrinsics;
-  if (!intrinsics) ba.max_iterations = std::min(ba.max_iterations, 50);
+  // While the block grows, a rough optimum is enough: the next image and the final rounds refine it.
+  ba.max_iterations = std::min(ba.max_iterations, intrinsics ? 50 : 25);
   summary->final_adjustment = adjustBundle(block, ba);
   ++summary->adjustments;
-  summary->observations_rejected += block.removeObservationsOver(options.max_error_px);
+  const int removed = block.removeObservationsOver(options.max_error_px);
+  summary->observations_rejected += removed;
+  summary->steps.push_back(summary->final_adjustment.BriefReport() + ", " + std::to_string(removed) + " removed");
 }
 
 int freeRegistered(const ImageBlock& block) {
@@ -149,14 +158,17 @@ void growBlock(ImageBlock& block, const ReconstructionOptions& options, Reconstr
       if (best < 0 || visible[i] > visible[best]) best = i;
     }
     if (best < 0) break;
-    if (registerImageByPnp(block, best, options) == 0) {
+    const int inliers = registerImageByPnp(block, best, options);
+    summary->steps.push_back("image " + std::to_string(best) + ": PnP " + std::to_string(inliers) + " inliers of " +
+                             std::to_string(visible[best]));
+    if (inliers == 0) {
       ++attempts[best];
       continue;
     }
     triangulateTracks(block, options.triangulation);
     const int n = freeRegistered(block);
     reportProgress(options.progress, "bundle adjustment", static_cast<double>(block.registeredCount()) / total);
-    if (n <= 6 || n >= at_last_adjustment * 1.25) {
+    if (n <= 4 || n >= at_last_adjustment * 1.3) {
       // Focal length and radial distortion once enough images constrain them: an initial focal a few
       // percent off otherwise makes every new PnP pose worse than the last.
       adjust(block, options, n >= 6, summary);
@@ -223,6 +235,7 @@ int refineBlock(ImageBlock& block, const ReconstructionOptions& options, Reconst
     ++summary->adjustments;
     const int removed = block.removeObservationsOver(options.final_max_error_px);
     summary->observations_rejected += removed;
+    summary->steps.push_back("final " + summary->final_adjustment.BriefReport() + ", " + std::to_string(removed) + " removed");
     if (removed == 0) break;
   }
   summary->reprojection_rmse_px = block.reprojectionRmse();

@@ -61,6 +61,7 @@ void ProgressiveImplicitRegistration::setOptions(const Options& options) {
   if (!options.IsValid(&error)) throw Error("registration options: " + error);
   options_ = options;
   options_.reconstruction.progress = options.progress;
+  match_cache_.clear();
 }
 
 void ProgressiveImplicitRegistration::extractFeatures(ImageBlock& block, const std::vector<int>& images) const {
@@ -109,14 +110,22 @@ ImageBlock ProgressiveImplicitRegistration::makeNewDate(const DateInput& date, i
 void ProgressiveImplicitRegistration::matchPairs(ImageBlock& block, const std::vector<std::pair<int, int>>& pairs,
                                                  DateSummary* summary) const {
   std::vector<FeatureMatches> matches(pairs.size());
+  std::vector<int> todo;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto it = match_cache_.find({block.images[pairs[k].first].path, block.images[pairs[k].second].path});
+    if (it != match_cache_.end()) matches[k] = it->second;
+    else todo.push_back(static_cast<int>(k));
+  }
   detail::parallelFor(
-      static_cast<int>(pairs.size()), options_.num_threads,
-      [&](int k) {
+      static_cast<int>(todo.size()), options_.num_threads,
+      [&](int t) {
+        const int k = todo[t];
         const ImageFeatures& a = block.images[pairs[k].first].features;
         const ImageFeatures& b = block.images[pairs[k].second].features;
         matches[k] = verifyMatches(a, b, matchDescriptors(a, b, options_.matching), options_.matching);
       },
       options_.progress, "matching");
+  for (int k : todo) match_cache_[{block.images[pairs[k].first].path, block.images[pairs[k].second].path}] = matches[k];
   block.pairs.clear();
   for (std::size_t k = 0; k < pairs.size(); ++k)
     if (!matches[k].empty()) block.pairs.push_back({pairs[k].first, pairs[k].second, std::move(matches[k])});
@@ -168,7 +177,7 @@ void putOnGps(ImageBlock& block, DateSummary* summary) {
 void finishSummary(const ImageBlock& block, int date, const ReconstructionSummary& rec, DateSummary* summary) {
   summary->images_registered = block.registeredCount(date);
   summary->observations_rejected += rec.observations_rejected;
-  summary->reconstruction = rec.BriefReport();
+  summary->reconstruction = rec.FullReport();
   summary->adjustment = rec.final_adjustment.FullReport();
   summary->cross_date_points.clear();
   for (const auto& p : block.points) {

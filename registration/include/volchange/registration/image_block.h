@@ -71,7 +71,8 @@ struct ImageBlock {
   /// Reprojection error in pixels of \p o against \p X; infinity when behind the camera.
   double reprojectionError(const Observation& o, const Eigen::Vector3d& X) const;
 
-  /// Triangulated points with at least two observations in registered images: what the BA adjusts.
+  /// Triangulated points with at least two observations in registered images, one of them in a free
+  /// (not fixed) image: what the BA adjusts.
   std::vector<int> adjustablePoints() const;
   /// Removes the observations of registered images that reproject over \p max_error_px, then drops tie
   /// points left with fewer than two registered observations. Returns the observations removed.

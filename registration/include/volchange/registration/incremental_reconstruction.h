@@ -50,8 +50,11 @@ struct ReconstructionSummary {
   int adjustments = 0;
   double reprojection_rmse_px = 0.0;
   BundleAdjustmentSummary final_adjustment;
+  /// One line per step (image registered, adjustment run), in order.
+  std::vector<std::string> steps;
 
   std::string BriefReport() const;
+  std::string FullReport() const;
 };
 
 /// Reconstructs \p block in place. Images already registered and fixed stay as they are; the others

@@ -24,6 +24,7 @@
 #include <volchange/registration/incremental_reconstruction.h>
 #include <volchange/registration/pose_checks.h>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,7 +71,7 @@ struct DateSummary {
   PoseCheckResult checks;
   /// Positions of the accepted cross-date tie points, for the change-aware checks of callers and tests.
   std::vector<Eigen::Vector3d> cross_date_points;
-  std::string reconstruction;     ///< ReconstructionSummary::BriefReport
+  std::string reconstruction;     ///< ReconstructionSummary::FullReport
   std::string adjustment;         ///< the final BundleAdjustmentSummary::FullReport
 
   std::string BriefReport() const;
@@ -128,6 +129,9 @@ class ProgressiveImplicitRegistration {
   std::vector<ImageBlock> dates_;
   std::vector<std::string> names_;
   std::vector<DateSummary> summaries_;
+  /// Verified matches by image paths: the joint strategy matches the earlier dates' pairs again on every
+  /// new date otherwise. Cleared by setOptions.
+  mutable std::map<std::pair<std::string, std::string>, FeatureMatches> match_cache_;
 };
 
 /// The images of \p date in \p block, their cameras, and the tie points with at least two observations
