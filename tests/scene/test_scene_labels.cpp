@@ -88,6 +88,39 @@ TEST_F(SceneLabels, AgreeWithTheOtherDatesPoints) {
   }
 }
 
+// Without noise the other date's points lie exactly on its true surface, so the labels are crisp: a
+// changed point has no other-date point within tau, an unchanged one has its surface within tau (and a
+// point there at 70-100 a square metre). Every interval of the schedule, misregistration undone.
+TEST(SceneLabelsNoiseFree, ChangedPointsHaveNoOtherPointWithinTau) {
+  SceneOptions o;
+  o.seed = 5;
+  o.dates = kMaxDates;
+  o.scale = 0.5;
+  o.point_spacing = 0.1;
+  o.noise_sigma = 0.0;
+  o.hole_fraction = 0.0;
+  o.outlier_fraction = 0.0;
+  o.vegetation = false;
+  const Series s = generateDemolitionSeries(o);
+  ASSERT_EQ(s.intervals.size(), 5u);
+  for (const IntervalTruth& t : s.intervals) {
+    const SurveyDate& a = s.dates[t.from];
+    const SurveyDate& b = s.dates[t.to];
+    const PointCloud ca = unregistered(a, s.origin), cb = unregistered(b, s.origin);
+    const double r_near = t.tau + 0.2, r_far = t.tau - 1e-4;  // 0.1 mm: float coordinates
+    for (int side = 0; side < 2; ++side) {
+      const Agreement g = side == 0 ? agreement(ca, t.reference_changed, a.point_class, cb, r_near, r_far)
+                                    : agreement(cb, t.target_changed, b.point_class, ca, r_near, r_far);
+      std::printf("noise-free interval %d %s: unchanged %zu (%.5f within %.2f m), changed %zu (%.5f none within %.4f m)\n",
+                  t.from, side == 0 ? "reference" : "target", g.unchanged, double(g.unchanged_near) / g.unchanged,
+                  r_near, g.changed, double(g.changed_far) / g.changed, r_far);
+      EXPECT_GT(g.changed, 300u);
+      EXPECT_EQ(g.changed_far, g.changed);
+      EXPECT_GE(double(g.unchanged_near) / g.unchanged, 0.9995);
+    }
+  }
+}
+
 TEST_F(SceneLabels, VegetationIsNeverChanged) {
   SceneOptions o;
   o.scale = 0.5;

@@ -86,10 +86,13 @@ double VisibleSurface::distanceFromInside(const Eigen::Vector3d& p, double cap) 
   // Inside a heap's base disc the ground is covered: the ground air is at least this far sideways.
   double heap_cover = 0.0;
   for (const Heap& h : state_.heaps) {
-    const double rho = std::hypot(p.x() - h.centre.x(), p.y() - h.centre.y());
+    const double ex = p.x() - h.centre.x(), ey = p.y() - h.centre.y();
+    const double rho = std::sqrt(ex * ex + ey * ey);
     if (rho < h.base_radius) {
+      // Nothing overlaps a heap, so a point inside the union over its disc is under its surface (or on
+      // it, one rounding below: no test of the height here, it could disagree with topHeight's).
       heap_cover = std::max(heap_cover, h.base_radius - rho);
-      if (p.z() < h.heightAt(rho)) best = std::min(best, h.distanceToSurfaceFromInside(rho, p.z()));
+      best = std::min(best, h.distanceToSurfaceFromInside(rho, p.z()));
     }
   }
   const std::size_t ny = ys_.size() - 1;
