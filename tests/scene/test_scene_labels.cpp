@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 namespace volchange::scene {
@@ -119,6 +120,44 @@ TEST(SceneLabelsNoiseFree, ChangedPointsHaveNoOtherPointWithinTau) {
       EXPECT_GE(double(g.unchanged_near) / g.unchanged, 0.9995);
     }
   }
+}
+
+// The outlier rule: changed iff inside the material removed or added in the interval. Interval 1 > 2,
+// from the schedule in sample_data/README.md (scale 1): A2's storeys 3-4 and all of wing B go, heap 1
+// comes. Outliers float on the air side of the surface they were seen near, so the changed ones are
+// those above what was revealed (inside the removed storeys) and none can be inside the heap's cone.
+TEST(SceneLabelsOutliers, ChangedIffInsideTheChangedVolume) {
+  SceneOptions o;
+  o.point_spacing = 0.3;
+  o.dates = 3;
+  o.outlier_fraction = 0.05;
+  o.vegetation = false;
+  const Series s = generateDemolitionSeries(o);
+  auto inBox = [](const Eigen::Vector3d& p, double x0, double y0, double z0, double x1, double y1, double z1) {
+    return p.x() > x0 && p.x() < x1 && p.y() > y0 && p.y() < y1 && p.z() > z0 && p.z() < z1;
+  };
+  auto changedVolume = [&](const Eigen::Vector3d& p) {
+    const double rho = std::hypot(p.x() - 14.0, p.y() - 12.0);
+    const bool heap = p.z() > 0.0 && p.z() < 3.0 && rho < 5.0 - p.z() * 4.0 / 3.0;
+    return inBox(p, -3.0, -6.0, 6.3, 9.0, 6.0, 12.3) || inBox(p, -15.0, 6.0, 0.3, -5.0, 16.0, 15.3) || heap;
+  };
+  const IntervalTruth& t = s.intervals[1];
+  std::size_t outliers = 0, changed = 0;
+  for (int side = 0; side < 2; ++side) {
+    const SurveyDate& d = s.dates[side == 0 ? t.from : t.to];
+    const PointCloud c = unregistered(d, s.origin);
+    const auto& labels = side == 0 ? t.reference_changed : t.target_changed;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (d.point_class[i] != static_cast<std::uint8_t>(PointClass::Outlier)) continue;
+      ++outliers;
+      changed += labels[i];
+      const Eigen::Vector3d p = c.global(i) - s.origin;
+      ASSERT_EQ(labels[i] != 0, changedVolume(p)) << "outlier at " << p.transpose() << (side ? " (target)" : " (reference)");
+    }
+  }
+  std::printf("interval 1: %zu outliers, %zu inside the changed volume\n", outliers, changed);
+  EXPECT_GT(outliers, 5000u);
+  EXPECT_GT(changed, 20u);
 }
 
 TEST_F(SceneLabels, VegetationIsNeverChanged) {
