@@ -22,7 +22,6 @@ class OcclusionHoles {
   OcclusionHoles(const SurfaceSampler& sampler, const SiteLayout& layout, double hole_fraction, bool vegetation,
                  std::uint64_t seed, int date);
   bool contains(const Eigen::Vector3d& p) const;
-  const std::vector<Hole>& holes() const { return holes_; }
 
  private:
   void index();

@@ -65,11 +65,6 @@ Eigen::Vector2d Terrain::gradient(double x, double y) const {
   return g;
 }
 
-Eigen::Vector3d Terrain::normal(double x, double y) const {
-  const Eigen::Vector2d g = gradient(x, y);
-  return Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized();
-}
-
 bool Tree::shadesXY(double x, double y) const {
   const double ex = (x - crown_centre.x()) / crown_radii.x();
   const double ey = (y - crown_centre.y()) / crown_radii.y();

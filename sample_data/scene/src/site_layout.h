@@ -56,7 +56,6 @@ struct Terrain {
   /// Height and its exact gradient, in one evaluation.
   double height(double x, double y, Eigen::Vector2d* gradient) const;
   Eigen::Vector2d gradient(double x, double y) const;
-  Eigen::Vector3d normal(double x, double y) const;
   /// Bound on |gradient| over the site, for the areal rejection sampler.
   double maxSlope() const { return 0.35; }
 };

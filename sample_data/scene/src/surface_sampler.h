@@ -54,7 +54,6 @@ class SurfaceSampler {
   /// times its relative density when \p by_density: the expected point count per unit density.
   double visibleArea(RandomStream& rng, int trials, bool by_density) const;
 
-  const VisibleSurface& surface() const { return surface_; }
 
  private:
   bool isVisible(const SurfacePiece& piece, const SurfaceSample& s) const;
