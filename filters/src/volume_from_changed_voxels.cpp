@@ -23,7 +23,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 /// Area samples per cell side: enough for sub-leaf weights, bounded for very coarse cells.
-constexpr int kMaxSamplesPerSide = 24;
+constexpr int kMaxSamplesPerSide = 32;
 
 using CellKey = std::int64_t;
 CellKey keyOf(int ix, int iy) {
@@ -264,7 +264,10 @@ class DateSurface {
           for (std::uint32_t j : *b)
             if (usable(j) && !vertical_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
     const double s = lattice_.s;
-    const int m = std::clamp(static_cast<int>(std::ceil(2.0 * s / leaf_)), 2, kMaxSamplesPerSide);
+    // About two samples per point spacing (and per leaf) along each side, so that each sample stands
+    // for much less than one point's area whatever the voxels' size.
+    const double per_side = std::max(2.0 * std::sqrt(static_cast<double>(surface.size())), 2.0 * s / leaf_);
+    const int m = std::clamp(static_cast<int>(std::ceil(per_side)), 2, kMaxSamplesPerSide);
     const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
     double sum = 0.0;
     for (int b = 0; b < m; ++b)
