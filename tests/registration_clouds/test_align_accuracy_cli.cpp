@@ -94,7 +94,7 @@ TEST(AccuracyCli, WritesJsonErrorMapAndHistogram) {
   volchange::writeCloud(dir.file("cloud.ply"), cloud);
 
   const auto r = runVolchange({"accuracy", dir.file("cloud.ply"), dir.file("ref.ply"), "-o", dir.file("acc"), "-q",
-                               "--region", "511981,5402981,100,511985,5403019,140"});
+                               "--region", "511981,5402997.5,100,512002,5403004.5,140"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["signed"]["mean"].get<double>(), 0.04, 0.004) << r.out;

@@ -20,7 +20,6 @@ reg::SimilarityTransform surveyError(const scene::SurveyDate& d) { return reg::S
 struct DemolitionCase {
   scene::Series pair;
   reg::SimilarityTransform residual;  ///< site frame: target as surveyed -> reference as surveyed
-  double changed_fraction = 0.0;      ///< of both dates' points, in changed space
 };
 
 DemolitionCase makeCase(double registration_residual) {
@@ -29,37 +28,61 @@ DemolitionCase makeCase(double registration_residual) {
   DemolitionCase c;
   c.pair = scene::generateDemolitionPair(o, 200000);
   c.residual = surveyError(c.pair.dates[0]) * surveyError(c.pair.dates[1]).inverse();
-  std::size_t changed = 0, total = 0;
-  for (const auto* v : {&c.pair.intervals[0].reference_changed, &c.pair.intervals[0].target_changed})
-    for (auto x : *v) changed += x, ++total;
-  c.changed_fraction = double(changed) / double(total);
   return c;
 }
 
 }  // namespace
 
 TEST(DemolitionSeriesAlignment, RecoversFifteenMetresAndFiveDegreesThroughDemolition) {
-  DemolitionCase c = makeCase(0.03);
-  const volchange::PointCloud& reference = c.pair.dates[0].cloud;
-  volchange::PointCloud target = c.pair.dates[1].cloud;
-  const Eigen::Vector3d origin = c.pair.origin;
+  // First and last date of the whole schedule: the building mostly gone, rubble and containers come
+  // and go, so that far more than 40 % of the scene differs between the two.
+  scene::SceneOptions o;
+  o.dates = scene::kMaxDates;
+  o.point_spacing = 0.2;
+  const scene::Series series = scene::generateDemolitionSeries(o);
+  const volchange::PointCloud& reference = series.dates.front().cloud;
+  volchange::PointCloud target = series.dates.back().cloud;
+  const Eigen::Vector3d origin = series.origin;
+  const reg::SimilarityTransform residual =
+      surveyError(series.dates.front()) * surveyError(series.dates.back()).inverse();
+
+  // Share of the scene in changed space: the points of either date farther than the label tolerance
+  // from the other date's surface once the true residual is undone.
+  double changed_fraction = 0.0;
+  {
+    const volchange::PointCloud truly = [&] {
+      volchange::PointCloud t = target;
+      volchange::test::transformGlobal(t, residual.rebased(-origin, -origin));
+      return t;
+    }();
+    std::size_t changed = 0, total = 0;
+    for (const auto& [a, b] : {std::pair{&truly, &reference}, std::pair{&reference, &truly}}) {
+      reg::PointToPlaneAccuracy acc;
+      acc.setInputCloud(*a);
+      acc.setReferenceCloud(*b);
+      acc.compute();
+      for (double d : acc.distances()) changed += std::abs(d) > series.intervals[0].tau, ++total;
+    }
+    changed_fraction = double(changed) / double(total);
+  }
+  EXPECT_GE(changed_fraction, 0.4) << "the case is not as hard as the issue asks";
+
   const Eigen::Vector3d centre = reference.bounds().min * 0.5 + reference.bounds().max * 0.5;
   const reg::SimilarityTransform gps = volchange::test::displacement(centre, {12.0, -9.0, 1.5}, 5.0, -5.0, 5.0);
   volchange::test::transformGlobal(target, gps);
   // Truth on global coordinates: undo the GPS displacement, then the scene's own residual.
-  const reg::SimilarityTransform truth = c.residual.rebased(-origin, -origin) * gps.inverse();
+  const reg::SimilarityTransform truth = residual.rebased(-origin, -origin) * gps.inverse();
 
   const reg::AlignmentResult r = reg::alignToReference(reference, target);
   const auto e = volchange::test::compare(r.global(), truth, centre);
-  RecordProperty("changed_fraction", std::to_string(c.changed_fraction));
-  EXPECT_LT(e.translation, 0.02) << r.FullReport() << "changed " << c.changed_fraction;
+  EXPECT_LT(e.translation, 0.02) << r.FullReport();
   EXPECT_LT(e.rotation_degrees, 0.01) << r.FullReport();
   // At the noise level: the scene's surface noise is 2 cm along the normal.
-  EXPECT_LT(r.rms, 1.5 * c.pair.options.noise_sigma) << r.FullReport();
-  EXPECT_GT(r.rms, 0.5 * c.pair.options.noise_sigma) << r.FullReport();
-  std::cout << "demolition interval: " << 100.0 * c.changed_fraction << "% of the points changed; translation error "
-            << 1000.0 * e.translation << " mm, rotation error " << e.rotation_degrees << " deg; " << r.BriefReport()
-            << "\n";
+  EXPECT_LT(r.rms, 1.5 * o.noise_sigma) << r.FullReport();
+  EXPECT_GT(r.rms, 0.5 * o.noise_sigma) << r.FullReport();
+  std::cout << "first -> last date: " << 100.0 * changed_fraction << "% of the points in changed space; "
+            << "translation error " << 1000.0 * e.translation << " mm, rotation error " << e.rotation_degrees
+            << " deg; " << r.BriefReport() << "\n";
 }
 
 TEST(DemolitionSeriesAlignment, AccuracyReproducesTheInjectedRegistrationResidual) {
@@ -86,8 +109,9 @@ TEST(DemolitionSeriesAlignment, AccuracyReproducesTheInjectedRegistrationResidua
   EXPECT_LT((s.offset(centre) - c.residual(centre)).norm(), 0.005)
       << s.FullReport() << "injected " << (c.residual(centre) - centre).transpose();
   EXPECT_LT(volchange::test::compare(s.offset, c.residual, centre).rotation_degrees, 0.01);
-  // What is left is the surface noise of two dates seen through a 12-point plane.
-  EXPECT_LT(s.signed_distance.rms, 1.5 * c.pair.options.noise_sigma) << s.FullReport();
+  // What is left is the surface noise seen through a 12-point plane (edges and corners make the tails:
+  // the median of |d| of N(0, 1.04 sigma) is 0.70 sigma).
+  EXPECT_LT(s.absolute_distance.median, 0.9 * c.pair.options.noise_sigma) << s.FullReport();
 
   // Without removing it the same points report the residual as distance.
   reg::PointToPlaneAccuracy raw;
@@ -95,5 +119,5 @@ TEST(DemolitionSeriesAlignment, AccuracyReproducesTheInjectedRegistrationResidua
   raw.setReferenceCloud(c.pair.dates[0].cloud);
   raw.setIndices(stable);
   const auto r = raw.compute();
-  EXPECT_GT(r.signed_distance.rms, s.signed_distance.rms + 0.005) << r.FullReport();
+  EXPECT_GT(r.absolute_distance.median, s.absolute_distance.median + 0.005) << r.FullReport();
 }

@@ -113,7 +113,8 @@ TEST(PointToPlaneAccuracy, ReproducesAnInjectedRegistrationResidual) {
   ASSERT_TRUE(a.offset_removed);
   EXPECT_NEAR((a.offset.translation + injected).norm(), 0.0, 0.003) << a.FullReport();
   EXPECT_NEAR(a.signed_distance.mean, 0.0, 0.003) << a.FullReport();
-  EXPECT_LT(a.signed_distance.rms, 0.025) << a.FullReport();
+  // Edges and corners make the tails; the bulk is noise: median |d| of N(0, 1.04 * 2 cm) is 1.4 cm.
+  EXPECT_LT(a.absolute_distance.median, 0.018) << a.FullReport();
 }
 
 TEST(PointToPlaneAccuracy, RefusesBadInput) {

@@ -193,7 +193,7 @@ AlignmentResult alignToReference(const PointCloud& reference, const PointCloud& 
 PointCloud applyTransform(const PointCloud& cloud, const SimilarityTransform& global, const Eigen::Vector3d& new_shift) {
   PointCloud out = cloud;
   // Both big terms are cancelled in double before the result becomes a float.
-  const SimilarityTransform local = global.rebased(-cloud.shift, -new_shift);
+  const SimilarityTransform local = global.rebased(cloud.shift, new_shift);
   for (auto& p : out.points) p = local(p.cast<double>()).cast<float>();
   out.shift = new_shift;
   for (const auto& names : {std::array<const char*, 3>{"nx", "ny", "nz"},
