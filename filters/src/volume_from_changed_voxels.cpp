@@ -215,7 +215,13 @@ class DateSurface {
       if (support.size() < 3 || support.size() == neighbours[j].size()) continue;  // no wall nearby
       const auto [normal, centroid] = plane(support);
       const Eigen::Vector3d p = cloud_.points[index_[j]].cast<double>();
-      junction[j] = std::abs(normal.dot(p - centroid)) > 0.5 * leaf_;
+      // Off the plane by more than the plane's own scatter (3 robust sigmas), and never more than half
+      // a leaf: the leaf may be metres when the detector worked coarse, the noise is centimetres.
+      std::vector<double> residuals;
+      for (std::uint32_t q : support)
+        residuals.push_back(std::abs(normal.dot(cloud_.points[index_[q]].cast<double>() - centroid)));
+      const double sigma = 1.4826 * median(residuals);
+      junction[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
     }
     for (std::size_t j = 0; j < n; ++j) vertical_[j] = vertical_[j] || junction[j];
   }
