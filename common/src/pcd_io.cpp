@@ -4,8 +4,8 @@
 
 #include "binary_values.h"
 #include "cloud_builder.h"
-#include "field_name.h"
 #include "file_reader.h"
+#include "writer_support.h"
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
@@ -189,13 +189,10 @@ PointCloud readPcd(const std::string& path, const ReadOptions& options) {
 }
 
 void writePcd(const std::string& path, const PointCloud& cloud, const WriteOptions& /*options*/) {
-  for (const auto& f : cloud.fields)
-    if (f.values.size() != cloud.size())
-      throw Error("writePcd: field '" + f.name + "' has " + std::to_string(f.values.size()) + " values for " +
-                  std::to_string(cloud.size()) + " points");
+  requireFieldSizesMatch(cloud, "writePcd");
   // PCD has no shift: global coordinates in double when a float could not hold them (PCL point types
   // then no longer map x/y/z directly; the file keeps the survey's coordinates, which matters more).
-  const bool double_xyz = !cloud.shift.isZero() || cloud.source.double_coordinates;
+  const bool double_xyz = needsDoubleCoordinates(cloud);
   const FieldType xyz_type = double_xyz ? FieldType::Float64 : FieldType::Float32;
 
   // 8-bit colour goes out packed as PCL's "rgb"/"rgba", which PointXYZRGB maps; deeper colour (LAS's

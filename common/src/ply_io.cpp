@@ -4,9 +4,9 @@
 
 #include "binary_values.h"
 #include "cloud_builder.h"
-#include "field_name.h"
 #include "file_reader.h"
 #include "text_numbers.h"
+#include "writer_support.h"
 
 #include <algorithm>
 #include <array>
@@ -92,20 +92,6 @@ FieldType plyStorageType(FieldType type) {
   return type == FieldType::Int64 || type == FieldType::UInt64 ? FieldType::Float64 : type;
 }
 
-bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-/// Splits on runs of blanks into \p words (cleared first).
-void splitWords(std::string_view line, std::vector<std::string_view>& words) {
-  words.clear();
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && isBlank(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !isBlank(line[i])) ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
-  }
-}
-
 bool parseCount(std::string_view s, std::uint64_t& value) {
   if (s.empty() || s.size() > 19) return false;
   value = 0;
@@ -130,7 +116,7 @@ PlyHeader parseHeader(FileReader& in) {
   for (;;) {
     if (!in.readLine(line))
       throw FileError(path, "header", "the file ends before 'end_header' (truncated or not a PLY file)");
-    splitWords(line, w);
+    splitOnBlanks(line, w);
     if (w.empty()) continue;
     const std::string_view key = w[0];
     if (key == "end_header") break;
@@ -304,7 +290,7 @@ void readAsciiVertices(FileReader& in, const PlyElement& e, const VertexLayout& 
   std::size_t kept = 0;
   for (std::uint64_t v = 0; v < e.count; ++v) {
     if (!in.readLine(line)) throw truncated(path, e, v);
-    splitWords(line, words);
+    splitOnBlanks(line, words);
     auto where = [&] { return "line " + std::to_string(in.lineNumber()); };
     if (words.size() != e.properties.size())
       throw FileError(path, where(), "vertex " + std::to_string(v) + ": expected " + std::to_string(e.properties.size()) +
@@ -364,12 +350,9 @@ PointCloud readPly(const std::string& path, const ReadOptions& options) {
 }
 
 void writePly(std::ostream& out, const PointCloud& cloud, const WriteOptions& options) {
-  for (const auto& f : cloud.fields)
-    if (f.values.size() != cloud.size())
-      throw Error("writePly: field '" + f.name + "' has " + std::to_string(f.values.size()) + " values for " +
-                  std::to_string(cloud.size()) + " points");
+  requireFieldSizesMatch(cloud, "writePly");
   // Global coordinates in double whenever a float could not hold them (or the source had doubles).
-  const bool double_xyz = !cloud.shift.isZero() || cloud.source.double_coordinates;
+  const bool double_xyz = needsDoubleCoordinates(cloud);
   const FieldType xyz_type = double_xyz ? FieldType::Float64 : FieldType::Float32;
 
   std::string header = "ply\nformat ";

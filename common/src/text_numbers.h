@@ -1,13 +1,17 @@
 #pragma once
-// Numbers in text clouds (ascii PLY, XYZ/CSV): parsing without locale or allocation, and printing
-// that keeps what the cloud holds without inventing digits. Private to volchange_common.
+// Text clouds (ascii PLY, XYZ/CSV): splitting lines, parsing numbers without locale or allocation, and
+// printing that keeps what the cloud holds without inventing digits. Private to volchange_common.
 
 #include <volchange/common/point_cloud.h>
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace volchange {
+
+/// Splits \p line on runs of blanks (spaces, tabs, '\r') into \p words, which is cleared first.
+void splitOnBlanks(std::string_view line, std::vector<std::string_view>& words);
 
 /// Parses the whole of \p token as a decimal number (a leading '+', "nan" and "inf" accepted).
 bool parseNumber(std::string_view token, double& value);

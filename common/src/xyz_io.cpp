@@ -3,9 +3,9 @@
 #include <volchange/common/error.h>
 
 #include "cloud_builder.h"
-#include "field_name.h"
 #include "file_reader.h"
 #include "text_numbers.h"
+#include "writer_support.h"
 
 #include <algorithm>
 #include <array>
@@ -44,17 +44,8 @@ char separatorOf(std::string_view line) {
 /// Splits \p line into \p tokens (trimmed). A trailing separator (some exporters end lines with one)
 /// does not make an extra empty column.
 void splitTokens(std::string_view line, char sep, std::vector<std::string_view>& tokens) {
+  if (sep == ' ') return splitOnBlanks(line, tokens);
   tokens.clear();
-  if (sep == ' ') {
-    std::size_t i = 0;
-    while (i < line.size()) {
-      while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-      const std::size_t start = i;
-      while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-      if (i > start) tokens.push_back(line.substr(start, i - start));
-    }
-    return;
-  }
   std::size_t start = 0;
   for (;;) {
     const std::size_t end = line.find(sep, start);
@@ -200,10 +191,7 @@ PointCloud readXyz(const std::string& path, const ReadOptions& options) {
 }
 
 void writeXyz(std::ostream& out, const PointCloud& cloud, char separator) {
-  for (const auto& f : cloud.fields)
-    if (f.values.size() != cloud.size())
-      throw Error("writeXyz: field '" + f.name + "' has " + std::to_string(f.values.size()) + " values for " +
-                  std::to_string(cloud.size()) + " points");
+  requireFieldSizesMatch(cloud, "writeXyz");
   std::string text = std::string("x") + separator + "y" + separator + "z";
   for (const auto& f : cloud.fields) {
     text += separator + singleWordName(f.name, separator);
