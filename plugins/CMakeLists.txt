@@ -1,8 +1,9 @@
 # volchange's plugin ABI (include/volchange/plugins/plugin_abi.h), the host that loads plugins and the SDK
 # plugins are written with (library volchange_plugins), the plugins wrapping the library, and qVolChange,
 # the CloudCompare plugin (cloudcompare/).
-set(VOLCHANGE_PLUGIN_SUBDIR lib/volchange/plugins)
-set(VOLCHANGE_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${VOLCHANGE_PLUGIN_SUBDIR})
+# Cache variables, so that volchange_add_plugin and the tests see them from any folder.
+set(VOLCHANGE_PLUGIN_SUBDIR lib/volchange/plugins CACHE INTERNAL "plugins below the install prefix")
+set(VOLCHANGE_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${VOLCHANGE_PLUGIN_SUBDIR} CACHE INTERNAL "plugins in the build tree")
 
 volchange_add_library(plugins
   SOURCES src/cloud_exchange.cpp src/param_value.cpp src/plugin.cpp src/plugin_sdk.cpp src/plugin_search.cpp
