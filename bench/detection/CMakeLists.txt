@@ -7,3 +7,10 @@ if(TARGET volchange_scene AND TARGET volchange_filters)
   add_dependencies(bench_detection volchange)
   volchange_warnings(bench_detection)
 endif()
+
+# detection_breakdown: per-class false positives / negatives of the detector on a chosen scene.
+if(TARGET volchange_scene AND TARGET volchange_filters)
+  add_executable(detection_breakdown detection_breakdown.cpp)
+  target_link_libraries(detection_breakdown PRIVATE volchange::filters volchange::scene Boost::program_options)
+  volchange_warnings(detection_breakdown)
+endif()
