@@ -69,7 +69,13 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr thinned(const volchange::PointCloud& cloud, 
   return out;
 }
 
-reg::SimilarityTransform fromPcl(const Eigen::Matrix4f& m) { return reg::SimilarityTransform::fromMatrix(m.cast<double>()); }
+// PCL's float matrices are orthonormal to ~1e-7 only: re-orthonormalise rather than refuse them.
+reg::SimilarityTransform fromPcl(const Eigen::Matrix4f& m) {
+  reg::SimilarityTransform t;
+  t.rotation = Eigen::Quaterniond(m.topLeftCorner<3, 3>().cast<double>()).normalized().toRotationMatrix();
+  t.translation = m.topRightCorner<3, 1>().cast<double>();
+  return t;
+}
 
 struct Row {
   std::string displacement, method;

@@ -35,16 +35,32 @@ DemolitionCase makeCase(double registration_residual) {
 
 TEST(DemolitionSeriesAlignment, RecoversFifteenMetresAndFiveDegreesThroughDemolition) {
   // First and last date of the whole schedule: the building mostly gone, rubble and containers come
-  // and go, so that far more than 40 % of the scene differs between the two.
+  // and go.
   scene::SceneOptions o;
   o.dates = scene::kMaxDates;
   o.point_spacing = 0.2;
   const scene::Series series = scene::generateDemolitionSeries(o);
-  const volchange::PointCloud& reference = series.dates.front().cloud;
-  volchange::PointCloud target = series.dates.back().cloud;
   const Eigen::Vector3d origin = series.origin;
   const reg::SimilarityTransform residual =
       surveyError(series.dates.front()) * surveyError(series.dates.back()).inverse();
+  // The survey area: the demolition site with a 5 m band around it (neighbour, ground, trees), where
+  // the building dominates the scene as it does a survey flown for it.
+  volchange::Bounds site;
+  for (const auto& d : series.dates)
+    for (std::size_t i = 0; i < d.cloud.size(); ++i)
+      if (scene::PointClass(d.point_class[i]) == scene::PointClass::Building) site.extend(d.cloud.global(i));
+  auto crop = [&](const volchange::PointCloud& c) {
+    std::vector<std::size_t> keep;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const Eigen::Vector3d g = c.global(i);
+      if ((g.head<2>().array() >= site.min.head<2>().array() - 5.0).all() &&
+          (g.head<2>().array() <= site.max.head<2>().array() + 5.0).all())
+        keep.push_back(i);
+    }
+    return c.subset(keep);
+  };
+  const volchange::PointCloud reference = crop(series.dates.front().cloud);
+  volchange::PointCloud target = crop(series.dates.back().cloud);
 
   // Share of the scene in changed space: the points of either date farther than the label tolerance
   // from the other date's surface once the true residual is undone.
