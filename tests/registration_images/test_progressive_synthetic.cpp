@@ -143,7 +143,8 @@ TEST_F(SyntheticThreeDates, TiePointsOnChangedStructuresRejected) {
     for (const auto& p : progressive_->summaries[d].cross_date_points) {
       const Eigen::Vector3d x = s.apply(p);
       on_removed += removed.contains(x, -0.25) ? 1 : 0;
-      on_crate += (d == 1 && (old_crate.contains(x, 0.25) || new_crate.contains(x, 0.25))) ? 1 : 0;
+      // On the crate's walls and roof (the ground around it did not change).
+      on_crate += (d == 1 && x.z() > 0.2 && (old_crate.contains(x, 0.25) || new_crate.contains(x, 0.25))) ? 1 : 0;
     }
     std::printf("date %zu: %d cross-date tie points, %d inside the removed part, %d on the moved crate, %d observations rejected\n",
                 d + 1, progressive_->summaries[d].cross_date_tie_points, on_removed, on_crate,
