@@ -20,7 +20,7 @@ const Box kBoxes[] = {
     {-24, 8, -14, 22, 9, false},  {-6, 12, 0, 18, 5, false}, {18, -6, 26, -2, 4, false},
 };
 
-double groundHeight(double x, double y) { return 0.4 * std::sin(x / 7.0) * std::cos(y / 9.0); }
+double groundHeight(double x, double y, double a) { return a * std::sin(x / 7.0) * std::cos(y / 9.0); }
 // A rubble heap over a demolished footprint: a smooth dome 3 m high.
 double rubbleHeight(const Box& b, double x, double y) {
   const double cx = 0.5 * (b.x0 + b.x1), cy = 0.5 * (b.y0 + b.y1);
@@ -53,7 +53,7 @@ Site makeSite(const SiteOptions& o) {
   for (std::size_t k = 0, n = count(o.size * o.size); k < n; ++k) {
     const double x = -h + o.size * uni(rng), y = -h + o.size * uni(rng);
     bool covered = false, changed = false;
-    double z = groundHeight(x, y);
+    double z = groundHeight(x, y, o.undulation);
     if (o.buildings)
       for (const Box& b : kBoxes) {
         if (!inside(b, x, y, 0.0)) continue;
@@ -68,7 +68,7 @@ Site makeSite(const SiteOptions& o) {
   if (!o.buildings) return site;
   for (const Box& b : kBoxes) {
     if (b.demolished && o.demolished) continue;
-    const double base = groundHeight(0.5 * (b.x0 + b.x1), 0.5 * (b.y0 + b.y1));
+    const double base = groundHeight(0.5 * (b.x0 + b.x1), 0.5 * (b.y0 + b.y1), o.undulation);
     const double top = base + b.height;
     const double w = b.x1 - b.x0, d = b.y1 - b.y0;
     for (std::size_t k = 0, n = count(w * d); k < n; ++k)

@@ -16,7 +16,8 @@ struct SiteOptions {
   double spacing = 0.25;   ///< mean sample spacing, m
   double noise = 0.02;     ///< Gaussian along the surface normal, m
   double size = 60.0;      ///< ground is size x size m
-  bool buildings = true;   ///< false: flat ground only (a degenerate scene)
+  bool buildings = true;   ///< false: ground only
+  double undulation = 0.4; ///< amplitude of the ground's gentle waves, m; 0 with no buildings: a plane
   bool demolished = false; ///< the date after demolition: the two large buildings gone, rubble heaps instead
   Eigen::Vector3d origin{512000.0, 5403000.0, 120.0};
 };

@@ -102,6 +102,7 @@ TEST(ChangeRobustAlignment, RefusesBadInputWithAClearMessage) {
 
   SiteOptions flat;
   flat.buildings = false;
+  flat.undulation = 0.0;
   const PointCloud plane = makeSite(flat).cloud;
   flat.seed = 3;
   const PointCloud plane2 = makeSite(flat).cloud;

@@ -119,13 +119,14 @@ TEST(RobustPointToPlaneIcp, HonoursTheExclusionPredicate) {
 TEST(RobustPointToPlaneIcp, RefusesAPlanarScene) {
   SiteOptions flat;
   flat.buildings = false;
+  flat.undulation = 0.0;
   const auto a = makeSite(flat);
   flat.seed = 99;
   const auto b = makeSite(flat);
   reg::RobustPointToPlaneIcp icp;
   icp.options().max_iterations = 5;  // the refusal comes after the fit, whatever its length
   icp.setReference(a.cloud.points);
-  // Gentle undulation only: sliding along the ground is nearly free.
-  EXPECT_LT(icp.referenceConstraintRatio(), 2.0e-3);
+  // Sliding along the plane is free: only the noise constrains it.
+  EXPECT_LT(icp.referenceConstraintRatio(), 5.0e-5);
   EXPECT_THROW(icp.align(b.cloud.points, reg::SimilarityTransform{}), volchange::Error);
 }

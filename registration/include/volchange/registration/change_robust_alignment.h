@@ -48,7 +48,7 @@ struct AlignmentOptions {
   double round_tolerance = 2.0e-4;
   /// Refuse a scene whose reference surfaces constrain some motion this much less than the strongest
   /// (a planar site): the answer along that motion would be noise.
-  double min_constraint_ratio = 2.0e-3;
+  double min_constraint_ratio = 5.0e-4;
   CoarseAlignment::Options coarse_options;
   RobustPointToPlaneIcp::Options fine_options;
   ProgressCallback progress;

@@ -61,7 +61,9 @@ class RobustPointToPlaneIcp {
     double min_sigma = 1.0e-4;
     /// Refuse when the weakest motion is constrained this much less than the strongest (see
     /// ConstraintStrength): a planar or cylindrical stable scene cannot fix all six degrees of freedom.
-    double min_constraint_ratio = 2.0e-3;
+    /// 5e-4 leaves the weakest motion ~45 times less precise than the best: a few mm on a survey of
+    /// tens of thousands of samples, while a plane with noise scores ~1e-6.
+    double min_constraint_ratio = 5.0e-4;
     ProgressCallback progress;
 
     bool IsValid(std::string* error) const;
