@@ -30,7 +30,8 @@ std::string HierarchicalOctreeComparator::Summary::FullReport() const {
   s << BriefReport() << "\n";
   s << format("  cube: min (%.3f, %.3f, %.3f) local, edge %.3f m; %zu octree nodes; %d sub-voxels per node\n",
               cube_min.x(), cube_min.y(), cube_min.z(), cube_size, tree_nodes, subvoxels);
-  s << format("  density ratio reference/target %.4f; surface distance %.4f m\n", density_ratio, surface_distance);
+  s << format("  density ratio reference/target %.4f; surface distance %.4f m; plane distance %.4f m\n", density_ratio,
+              surface_distance, plane_distance);
   s << "  depth   leaf (m)   threshold (1/m^6)   occupied   examined    changed   seconds\n";
   for (const DepthSummary& d : depths)
     s << format("  %5d %10.4f %19.6g %10zu %10zu %10zu %9.4f\n", d.depth, d.leaf_size, d.threshold, d.nodes_occupied,

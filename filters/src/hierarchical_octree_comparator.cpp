@@ -16,7 +16,6 @@
 #include <ostream>
 
 namespace volchange {
-
 using detail::KeyedIndex;
 using detail::kMaxKeyDepth;
 
@@ -203,6 +202,8 @@ bool HierarchicalOctreeComparator::Options::IsValid(std::string* error) const {
   if (!(threshold >= 0.0) || !std::isfinite(threshold)) return fail("threshold must be >= 0 (0 = automatic)");
   if (!(surface_distance >= 0.0) || !std::isfinite(surface_distance))
     return fail("surface_distance must be >= 0 (0 = automatic)");
+  if (!(plane_distance >= 0.0) || !std::isfinite(plane_distance))
+    return fail("plane_distance must be >= 0 (0 = automatic)");
   if (min_component < 1) return fail("min_component must be >= 1 voxel");
   if (bracket_voxels < 0) return fail("bracket_voxels must be >= 0");
   if (threads < 0) return fail("threads must be >= 0 (0 = all cores)");
@@ -478,6 +479,27 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   }
   summary.surface_distance = surface_distance;
   const float r = static_cast<float>(surface_distance);
+  double plane_distance = opt.plane_distance;
+  if (plane_distance <= 0.0) {
+    // Distances of a sample of reference points to the target's local plane, where it is one: mostly
+    // stable surfaces, so their median is the noise of both dates plus the registration residual.
+    const std::size_t samples = std::min<std::size_t>(ref_pts.size(), 20000);
+    const std::size_t stride = ref_pts.size() / samples;
+    std::vector<double> distances(samples, -1.0);
+    detail::parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        const auto s = tgt_columns->surfaceNear(ref_pts[i * stride], r);
+        if (s.planar) distances[i] = std::abs(s.distance);
+      }
+    });
+    distances.erase(std::remove(distances.begin(), distances.end(), -1.0), distances.end());
+    constexpr double kMadToSigma = 1.4826;
+    plane_distance = distances.size() >= 100 ? kPlaneDistanceFactor * kMadToSigma * median(std::move(distances))
+                                             : surface_distance;
+    plane_distance = std::min(plane_distance, surface_distance);
+  }
+  summary.plane_distance = plane_distance;
+  const float plane_threshold = static_cast<float>(plane_distance);
 
   reference_changed_.assign(ref_pts.size(), 0);
   target_changed_.assign(tgt_pts.size(), 0);
@@ -508,10 +530,11 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const std::vector<KeyedIndex>* sorted;
     const std::vector<Eigen::Vector3f>* points;
     const detail::PointColumns* other;
+    const detail::PointColumns* own;
     std::vector<std::uint8_t>* changed;
   };
-  const DateView dates[2] = {{&ref_sorted, &ref_pts, tgt_columns.get(), &reference_changed_},
-                             {&tgt_sorted, &tgt_pts, ref_columns.get(), &target_changed_}};
+  const DateView dates[2] = {{&ref_sorted, &ref_pts, tgt_columns.get(), ref_columns.get(), &reference_changed_},
+                             {&tgt_sorted, &tgt_pts, ref_columns.get(), tgt_columns.get(), &target_changed_}};
   detail::parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) {
       for (const DateView& date : dates) {
@@ -519,7 +542,16 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         for (std::size_t j = pb; j < pe; ++j) {
           const std::uint32_t idx = (*date.sorted)[j].index;
           const Eigen::Vector3f& p = (*date.points)[idx];
-          if (date.other->hasPointWithin(p, r)) continue;
+          // The other date's surface passes within the surface distance: p is changed only when that
+          // surface is a plane and p stands off it (the foot of a removed wall over the slab left).
+          const auto near = date.other->surfaceNear(p, r);
+          if (near.points > 0) {
+            if (near.planar && std::abs(near.distance) > plane_threshold) (*date.changed)[idx] = 1;
+            continue;
+          }
+          // Clutter that moves (crowns in the wind, outlier clusters): p's own date is no surface there
+          // and the other date holds points a little farther away.
+          if (!date.own->surfaceNear(p, r).planar && date.other->hasPointWithin(p, 2 * r)) continue;
           if (surfaceMoved(*date.other, p)) (*date.changed)[idx] = 1;
           else ++without_evidence[c];
         }

@@ -2,6 +2,8 @@
 
 #include "radix_sort.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 
@@ -84,6 +86,41 @@ bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const 
     }
   }
   return false;
+}
+
+PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, float radius) const {
+  const int reach = static_cast<int>(std::ceil(radius * inverse_cell_));
+  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
+  const float r2 = radius * radius;
+  LocalSurface surface;
+  // Moments about p (well conditioned: the offsets are small).
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
+    for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
+      const auto [b, e] = column(x, y);
+      if (b == e) continue;
+      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - radius);
+      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q) {
+        const Eigen::Vector3f d = *q - p;
+        if (d.squaredNorm() > r2) continue;
+        const Eigen::Vector3d dd = d.cast<double>();
+        sum += dd;
+        outer += dd * dd.transpose();
+        ++surface.points;
+      }
+    }
+  }
+  if (surface.points < kMinPlanePoints) return surface;
+  const double n = static_cast<double>(surface.points);
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Matrix3d covariance = outer / n - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
+  const Eigen::Vector3d values = eigen.eigenvalues();  // ascending
+  surface.planar = values(0) <= kPlanarity * values(1);
+  // p is the origin of the offsets: its distance to the plane through the mean.
+  surface.distance = static_cast<float>(-mean.dot(eigen.eigenvectors().col(0)));
+  return surface;
 }
 
 PointColumns::HeightCounts PointColumns::countByHeight(std::int32_t cx, std::int32_t cy, float z, float band) const {

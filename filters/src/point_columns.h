@@ -22,6 +22,20 @@ class PointColumns {
   bool hasPointWithin(const Eigen::Vector3f& p, float radius) const;
   /// Distance to the nearest point if it is closer than \p max_distance, else max_distance.
   float nearestDistance(const Eigen::Vector3f& p, float max_distance) const;
+  /// The points within \p radius of \p p as a surface: their count, whether they are a plane (the
+  /// spread across their best-fitting plane is small against the spread along it: not an edge, a corner
+  /// or scattered vegetation) and p's signed distance to that plane.
+  struct LocalSurface {
+    std::size_t points = 0;
+    bool planar = false;
+    float distance = 0.0f;
+  };
+  LocalSurface surfaceNear(const Eigen::Vector3f& p, float radius) const;
+  /// Fewer points than this make no plane.
+  static constexpr std::size_t kMinPlanePoints = 5;
+  /// Largest ratio of the smallest to the middle eigenvalue of the points' covariance for a plane: a
+  /// noisy surface gives (noise / radius)^2, a few hundredths; an edge or a crown gives tenths.
+  static constexpr double kPlanarity = 0.05;
   /// How many points of column (cx, cy) lie above, within and below the height band [z - band, z + band].
   struct HeightCounts {
     std::size_t above = 0, level = 0, below = 0;

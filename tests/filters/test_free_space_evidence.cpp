@@ -147,7 +147,7 @@ TEST(Components, AnIsolatedSpeckIsDropped) {
   compare(keep_all, reference.cloud, target.cloud, options);
   EXPECT_GE(test::flaggedFraction(keep_all.targetChanged(), target.label, [](auto l) { return l == 1; }), 0.9)
       << "without the component filter the speck is a change";
-  options.min_component = 3;
+  options.min_component = 9;
   HierarchicalOctreeComparator filtered;
   const auto summary = compare(filtered, reference.cloud, target.cloud, options);
   EXPECT_EQ(count(filtered.targetChanged()), 0u);

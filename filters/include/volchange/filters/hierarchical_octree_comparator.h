@@ -26,7 +26,10 @@
 ///  3. Point level: a point of one date that lies in or next to a finest changed voxel is changed when
 ///     the other date has no point within the surface distance of it AND the other date shows that the
 ///     space is now free (missing data is not change, see Options::surface_distance and the free-space
-///     rule below).
+///     rule below), or when the other date's points within that distance form a plane that the point
+///     stands off by more than Options::plane_distance. A point whose own date is no surface around it
+///     (crowns, outlier clusters) and that has the other date within twice the surface distance is moving
+///     clutter, not change.
 ///  4. The finest voxels holding changed points are grouped in 26-connected components; components of
 ///     fewer than min_component voxels are dropped with their points.
 ///
@@ -85,12 +88,24 @@ class HierarchicalOctreeComparator {
     /// reports the median over the examined nodes.
     double threshold = 0.0;
     /// Connected components (26-neighbourhood) of fewer finest voxels than this are dropped: isolated
-    /// specks are outliers and noise. Larger = fewer false alarms, but small true changes go.
-    int min_component = 3;
+    /// specks are outliers and noise. The default, 9, is the smallest count a speck smaller than a voxel
+    /// cannot reach: it can straddle at most 8 voxels (a voxel corner). Larger = fewer false alarms, but
+    /// small true changes go.
+    int min_component = 9;
     /// Distance in metres under which a point has a counterpart in the other date (noise, sampling and
     /// registration residual). 0 = automatic: kSurfaceDistanceFactor times the median distance from a
     /// sample of reference points to their nearest target point (dominated by stable surfaces).
     double surface_distance = 0.0;
+    /// Distance in metres from the other date's local plane beyond which a point that does have
+    /// neighbours of the other date within the surface distance is still changed (the lowest decimetres
+    /// of a removed wall over the slab that stays, the ground at the foot of a new heap). Only where
+    /// the other date's neighbourhood is a plane (PointColumns' planarity test): at edges, corners and
+    /// in vegetation nearness alone decides. 0 = automatic: kPlaneDistanceFactor robust standard
+    /// deviations (1.4826 x the median) of the distances from a sample of reference points to the
+    /// target's local planes, capped at the surface distance: the noise of both dates and the
+    /// registration residual, measured on the mostly stable data. Smaller = finer changes found, more
+    /// noise flagged.
+    double plane_distance = 0.0;
     /// Half-width, in columns (sub-voxel footprints), of the window in which the other date's surface must continue on
     /// both sides of a point for the point to sit in a bracketed hole. 0 disables the bracket test.
     int bracket_voxels = 2;
@@ -104,6 +119,7 @@ class HierarchicalOctreeComparator {
   static constexpr double kAutoDepthMedianPoints = 4.0;
   static constexpr double kAutoThresholdFactor = 3.0;
   static constexpr double kSurfaceDistanceFactor = 3.0;
+  static constexpr double kPlaneDistanceFactor = 4.0;
   static constexpr std::size_t kEvidencePoints = 2;
 
   struct DepthSummary {
@@ -128,7 +144,17 @@ class HierarchicalOctreeComparator {
     Eigen::Vector3d cube_min = Eigen::Vector3d::Zero();  ///< local frame
     double cube_size = 0.0;
     double density_ratio = 1.0;     ///< reference density / target density on space both dates hold
-    double surface_distance = 0.0;  ///< m
+    double surface_distance = 0.0;
+    /// Distance in metres from the other date's local plane beyond which a point that does have
+    /// neighbours of the other date within the surface distance is still changed (the lowest decimetres
+    /// of a removed wall over the slab that stays, the ground at the foot of a new heap). Only where
+    /// the other date's neighbourhood is a plane (PointColumns' planarity test): at edges, corners and
+    /// in vegetation nearness alone decides. 0 = automatic: kPlaneDistanceFactor robust standard
+    /// deviations (1.4826 x the median) of the distances from a sample of reference points to the
+    /// target's local planes, capped at the surface distance: the noise of both dates and the
+    /// registration residual, measured on the mostly stable data. Smaller = finer changes found, more
+    /// noise flagged.
+    double plane_distance = 0.0;  ///< m
     std::size_t tree_nodes = 0;
     std::size_t finest_changed_voxels = 0;
     std::size_t components_kept = 0;
