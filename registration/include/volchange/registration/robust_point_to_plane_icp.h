@@ -62,7 +62,8 @@ class RobustPointToPlaneIcp {
     /// Refuse when the weakest motion is constrained this much less than the strongest (see
     /// ConstraintStrength): a planar or cylindrical stable scene cannot fix all six degrees of freedom.
     /// 5e-4 leaves the weakest motion ~45 times less precise than the best: a few mm on a survey of
-    /// tens of thousands of samples, while a plane with noise scores ~1e-6.
+    /// tens of thousands of samples. A flat plane with 2 cm noise scores ~3.4e-4 (the normals' noise):
+    /// the margin is thin, see the report of issue 5.
     double min_constraint_ratio = 5.0e-4;
     ProgressCallback progress;
 
