@@ -542,6 +542,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         for (std::size_t j = pb; j < pe; ++j) {
           const std::uint32_t idx = (*date.sorted)[j].index;
           const Eigen::Vector3f& p = (*date.points)[idx];
+          // A counterpart closer than the plane distance: p is on the other date's surface (and the
+          // plane fit below, the costly part, is skipped for most stable points).
+          if (date.other->hasPointWithin(p, plane_threshold)) continue;
           // The other date's surface passes within the surface distance: p is changed only when that
           // surface is a plane and p stands off it (the foot of a removed wall over the slab left).
           const auto near = date.other->surfaceNear(p, r);
