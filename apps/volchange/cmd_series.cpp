@@ -9,6 +9,8 @@
 
 #include <volchange/common/cloud_io.h>
 #include <volchange/common/error.h>
+#include <volchange/registration/alignment_report.h>
+#include <volchange/registration/change_robust_alignment.h>
 
 #include <filesystem>
 #include <iostream>
@@ -20,7 +22,9 @@ namespace {
 int runSeries(const std::vector<std::string>& args) {
   return guarded("series", [&] {
     po::options_description options("options");
-    options.add_options()("output,o", po::value<std::string>()->required(), "output folder (created if needed)");
+    options.add_options()("output,o", po::value<std::string>()->required(), "output folder (created if needed)")
+      ("align", "align every date onto the first before detection, ignoring what changed (as `volchange align`);"
+       " each date's transform goes to OUTDIR/alignment/DATE.transform.json");
     addDetectOptions(options);
     po::variables_map vm;
     if (!parse("series",
@@ -29,11 +33,12 @@ int runSeries(const std::vector<std::string>& args) {
                "read with the first date's shift, one folder per pair (FROM_TO/). Then writes volumes.csv,\n"
                "volumes.json, volumes.svg (cumulative removed volume and daily rate), changes_by_date.ply\n"
                "(every change point, global coordinates, coloured by interval) with changes_top.png and\n"
-               "changes_oblique.png, and prints the per-interval table.",
+               "changes_oblique.png, and prints the per-interval table. With --align, each date is first aligned\n"
+               "onto the first date (for clouds each georeferenced on its own, e.g. by the drone's GPS alone).",
                options, {{"MANIFEST"}}, args, vm))
       return 0;
     const std::vector<SurveyEntry> entries = readManifest(vm["MANIFEST"].as<std::string>());
-    const DetectOptions detect = detectOptionsFrom(vm);
+    const PairChangeOptions detect = detectOptionsFrom(vm);
     const bool verbose = showProgress(vm);
     const std::filesystem::path outdir(vm["output"].as<std::string>());
     std::error_code ec;
@@ -49,6 +54,18 @@ int runSeries(const std::vector<std::string>& args) {
     PointCloud reference = read(entries[0], ReadOptions{});
     ReadOptions same_shift;
     same_shift.shift = ShiftPolicy::fixed(reference.shift);
+    const bool align = vm.count("align") > 0;
+    const PointCloud first = align ? reference : PointCloud{};
+    const auto alignToFirst = [&](const SurveyEntry& e, PointCloud cloud) {
+      if (!align) return cloud;
+      registration::AlignmentOptions alignment;
+      alignment.progress = detect.detection.progress;
+      const registration::AlignmentResult result = registration::alignToReference(first, cloud, alignment);
+      if (verbose) std::cerr << "volchange series: " << e.date << " aligned: " << result.BriefReport() << "\n";
+      std::filesystem::create_directories(outdir / "alignment");
+      registration::writeTransformJson((outdir / "alignment" / (e.date + ".transform.json")).string(), result);
+      return registration::applyAlignment(cloud, result);
+    };
 
     std::vector<IntervalVolume> volumes;
     std::vector<std::string> labels;
@@ -57,9 +74,9 @@ int runSeries(const std::vector<std::string>& args) {
     for (std::size_t i = 1; i < entries.size(); ++i) {
       const SurveyEntry &from = entries[i - 1], &to = entries[i];
       if (verbose) std::cerr << "volchange series: " << from.date << " -> " << to.date << "\n";
-      PointCloud target = read(to, same_shift);
-      const DetectResult r =
-          detectPair(reference, target, detect, (outdir / (from.date + "_" + to.date)).string());
+      PointCloud target = alignToFirst(to, read(to, same_shift));
+      const PairChange r = detectPair(reference, target, detect, (outdir / (from.date + "_" + to.date)).string(),
+                                      from.path, to.path);
       if (verbose) std::cerr << r.detection.BriefReport() << "\n" << r.volume.BriefReport() << "\n";
       IntervalVolume v;
       v.from = from.date;

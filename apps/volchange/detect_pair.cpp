@@ -3,120 +3,156 @@
 #include <volchange/common/atomic_file.h>
 #include <volchange/common/cloud_io.h>
 #include <volchange/common/error.h>
+#include <volchange/common/progress.h>
 
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
+#include <chrono>
 #include <filesystem>
 #include <ostream>
 
 namespace volchange::cli {
 
 void addDetectOptions(po::options_description& options) {
+  const HierarchicalOctreeComparator::Options o;
+  const VolumeFromChangedVoxels::Options vo;
   options.add_options()
-      ("depth", po::value<int>()->default_value(0), "finest octree depth; 0 = chosen from the point density")
-      ("coarse-depth", po::value<int>()->default_value(7), "depth at which every occupied node is scored")
-      ("leaf-size", po::value<double>()->default_value(0.0), "finest voxel edge, m (overrides --depth); 0 = automatic")
-      ("subvoxels", po::value<int>()->default_value(8), "sub-voxels per density vector: 1, 8 or 64")
-      ("threshold", po::value<double>()->default_value(0.0), "change threshold on the score, 1/m^6; 0 = automatic")
-      ("min-component", po::value<int>()->default_value(3), "drop changed components of fewer finest voxels")
-      ("surface-distance", po::value<double>()->default_value(0.0), "distance under which a point has a "
-       "counterpart in the other date, m; 0 = automatic")
-      ("grid-size", po::value<double>()->default_value(0.0), "volume ground cell, m; 0 = a multiple of the leaf "
-       "size holding enough points of each date")
-      ("threads,j", po::value<int>()->default_value(0), "worker threads, 0 = all cores (same results whatever the number)");
+      ("depth", po::value<int>()->default_value(o.depth),
+       "finest octree depth (root = bounding cube = 0); 0 = automatic from the point density")
+      ("coarse-depth", po::value<int>()->default_value(o.coarse_depth), "depth at which every occupied node is scored")
+      ("leaf-size", po::value<double>()->default_value(o.leaf_size),
+       "finest voxel edge in m (overrides --depth); 0 = from the depth")
+      ("subvoxels", po::value<int>()->default_value(o.subvoxels), "sub-voxels per node: 1, 8 or 64")
+      ("threshold", po::value<double>()->default_value(o.threshold),
+       "score threshold at the finest depth, 1/m^6; 0 = automatic (Poisson model of the counts)")
+      ("min-component", po::value<int>()->default_value(o.min_component),
+       "smallest connected change kept, in finest voxels")
+      ("surface-distance", po::value<double>()->default_value(o.surface_distance),
+       "distance under which a point has a counterpart in the other date, m; 0 = automatic")
+      ("grid-size", po::value<double>()->default_value(vo.grid_size),
+       "ground cell of the volume raster, m; 0 = chosen from the voxel size and the point density")
+      ("threads,j", po::value<int>()->default_value(o.threads),
+       "worker threads, 0 = all cores (same results whatever the number)");
 }
 
-DetectOptions detectOptionsFrom(const po::variables_map& vm) {
-  DetectOptions o;
-  o.comparator.depth = vm["depth"].as<int>();
-  o.comparator.coarse_depth = vm["coarse-depth"].as<int>();
-  o.comparator.leaf_size = vm["leaf-size"].as<double>();
-  o.comparator.subvoxels = vm["subvoxels"].as<int>();
-  o.comparator.threshold = vm["threshold"].as<double>();
-  o.comparator.min_component = vm["min-component"].as<int>();
-  o.comparator.surface_distance = vm["surface-distance"].as<double>();
-  o.comparator.threads = vm["threads"].as<int>();
+PairChangeOptions detectOptionsFrom(const po::variables_map& vm) {
+  PairChangeOptions o;
+  o.detection.depth = vm["depth"].as<int>();
+  o.detection.coarse_depth = vm["coarse-depth"].as<int>();
+  o.detection.leaf_size = vm["leaf-size"].as<double>();
+  o.detection.subvoxels = vm["subvoxels"].as<int>();
+  o.detection.threshold = vm["threshold"].as<double>();
+  o.detection.min_component = vm["min-component"].as<int>();
+  o.detection.surface_distance = vm["surface-distance"].as<double>();
+  o.detection.threads = vm["threads"].as<int>();
   o.volume.grid_size = vm["grid-size"].as<double>();
   std::string why;
-  if (!o.comparator.IsValid(&why)) throw po::error(why);
-  if (!o.volume.IsValid(&why)) throw po::error(why);
+  if (!o.IsValid(&why)) throw po::error(why);
   const ProgressCallback progress = terminalProgress(showProgress(vm));
-  o.comparator.progress = progress;
+  o.detection.progress = progress;
   o.volume.progress = progress;
   return o;
 }
 
 namespace {
 
-PointCloud changedPoints(const PointCloud& cloud, const std::vector<std::uint8_t>& changed) {
-  std::vector<std::size_t> keep;
-  for (std::size_t i = 0; i < changed.size(); ++i)
-    if (changed[i]) keep.push_back(i);
-  return cloud.subset(keep);
+/// The cloud as read, plus the two change fields; CloudCompare loads a PLY property as a scalar field
+/// only when its name contains "scal", hence the prefix.
+PointCloud withChangeFields(const PointCloud& cloud, const std::vector<std::uint8_t>& changed,
+                            const std::vector<float>& scores) {
+  PointCloud out = cloud;
+  ScalarField& c = out.addField("scalar_changed", FieldType::UInt8);
+  for (std::size_t i = 0; i < changed.size(); ++i) c.values[i] = changed[i];
+  ScalarField& s = out.addField("scalar_change_score", FieldType::Float32);
+  for (std::size_t i = 0; i < scores.size(); ++i) s.values[i] = scores[i];
+  return out;
 }
 
-nlohmann::json summaryJson(const DetectResult& r) {
+PointCloud voxelCloud(const ChangedVoxels& voxels, const Eigen::Vector3d& shift) {
+  PointCloud cloud;
+  cloud.shift = shift;
+  cloud.points.reserve(voxels.size());
+  for (const ChangedVoxel& v : voxels) cloud.points.push_back(v.center.cast<float>());
+  ScalarField& size = cloud.addField("scalar_size", FieldType::Float32);
+  ScalarField& score = cloud.addField("scalar_score", FieldType::Float32);
+  ScalarField& depth = cloud.addField("scalar_depth", FieldType::UInt8);
+  ScalarField& sign = cloud.addField("scalar_sign", FieldType::Int8);
+  for (std::size_t i = 0; i < voxels.size(); ++i) {
+    size.values[i] = voxels[i].size;
+    score.values[i] = voxels[i].score;
+    depth.values[i] = voxels[i].depth;
+    sign.values[i] = voxels[i].sign;
+  }
+  return cloud;
+}
+
+nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options, const Eigen::Vector3d& shift) {
   const auto& d = r.detection;
   const auto& v = r.volume;
-  return {{"detection",
-           {{"reference_points", d.reference_points}, {"target_points", d.target_points},
-            {"reference_changed", d.reference_changed}, {"target_changed", d.target_changed},
-            {"depth", d.depth}, {"leaf_size", d.leaf_size}, {"finest_changed_voxels", d.finest_changed_voxels},
-            {"surface_distance", d.surface_distance}, {"seconds", d.seconds}}},
-          {"volume",
-           {{"removed_m3", v.removed_m3}, {"added_m3", v.added_m3}, {"grid_size", v.grid_size},
-            {"cells", v.cells.size()}, {"cells_filled", v.cells_filled}, {"cells_left_out", v.cells_left_out},
-            {"seconds", v.seconds}}}};
-}
-
-void writePairOutputs(const PointCloud& reference, const PointCloud& target, const DetectResult& r,
-                      const std::string& outdir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(outdir, ec);
-  if (ec) throw FileError(outdir, "", "cannot create the folder: " + ec.message());
-  const fs::path dir(outdir);
-  writeCloud((dir / "removed.ply").string(), changedPoints(reference, r.reference_changed));
-  writeCloud((dir / "added.ply").string(), changedPoints(target, r.target_changed));
-  writeFileAtomically((dir / "changed_voxels.csv").string(), [&](std::ostream& out) {
-    out << "x,y,z,size,score,depth,sign\n";
-    char line[256];
-    for (const auto& v : r.voxels) {
-      const Eigen::Vector3d g = v.center + reference.shift;
-      std::snprintf(line, sizeof line, "%.3f,%.3f,%.3f,%.4f,%.6g,%d,%d\n", g.x(), g.y(), g.z(), v.size, v.score,
-                    static_cast<int>(v.depth), static_cast<int>(v.sign));
-      out << line;
-    }
-  });
-  if (!r.volume.cells.empty()) writeHeightChangeGeoTiff((dir / "height_change.tif").string(), r.volume, reference.shift);
-  writeHeightChangeCsv((dir / "height_change.csv").string(), r.volume, reference.shift);
-  writeFileAtomically((dir / "summary.json").string(), [&](std::ostream& out) { out << summaryJson(r).dump(2) << "\n"; });
-  writeFileAtomically((dir / "report.txt").string(),
-                      [&](std::ostream& out) { out << r.detection.FullReport() << "\n" << r.volume.FullReport(); });
+  nlohmann::json j;
+  j["reference_points"] = d.reference_points;
+  j["target_points"] = d.target_points;
+  j["reference_changed"] = d.reference_changed;
+  j["target_changed"] = d.target_changed;
+  j["removed_m3"] = v.removed_m3;
+  j["added_m3"] = v.added_m3;
+  j["grid_size_m"] = v.grid_size;
+  j["volume_cells"] = v.cells.size();
+  j["volume_cells_filled"] = v.cells_filled;
+  j["volume_cells_left_out"] = v.cells_left_out;
+  j["leaf_size_m"] = d.leaf_size;
+  j["depth"] = d.depth;
+  j["coarse_depth"] = d.coarse_depth;
+  j["subvoxels"] = d.subvoxels;
+  j["threshold"] = d.depths.empty() ? 0.0 : d.depths.back().threshold;
+  j["threshold_automatic"] = options.detection.threshold == 0.0;
+  j["density_ratio"] = d.density_ratio;
+  j["surface_distance_m"] = d.surface_distance;
+  j["changed_voxels"] = d.finest_changed_voxels;
+  j["components_kept"] = d.components_kept;
+  j["components_dropped"] = d.components_dropped;
+  j["points_without_free_space_evidence"] = d.points_without_free_space_evidence;
+  j["shift"] = {shift.x(), shift.y(), shift.z()};
+  nlohmann::json depths = nlohmann::json::array();
+  for (const auto& level : d.depths)
+    depths.push_back({{"depth", level.depth},
+                      {"leaf_size_m", level.leaf_size},
+                      {"threshold", level.threshold},
+                      {"nodes_occupied", level.nodes_occupied},
+                      {"nodes_examined", level.nodes_examined},
+                      {"nodes_changed", level.nodes_changed},
+                      {"seconds", level.seconds}});
+  j["depths"] = depths;
+  j["detection_seconds"] = d.seconds;
+  j["volume_seconds"] = v.seconds;
+  return j;
 }
 
 }  // namespace
 
-DetectResult detectPair(const PointCloud& reference, const PointCloud& target, const DetectOptions& options,
-                        const std::string& outdir) {
-  DetectResult r;
-  HierarchicalOctreeComparator comparator;
-  comparator.setOptions(options.comparator);
-  comparator.setReferenceCloud(reference);
-  comparator.setTargetCloud(target);
-  r.detection = comparator.compute();
-  r.voxels = comparator.finestChangedVoxels();
-  r.reference_changed = comparator.referenceChanged();
-  r.target_changed = comparator.targetChanged();
+PairChange detectPair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options,
+                      const std::string& outdir, const std::string& reference_path, const std::string& target_path,
+                      std::chrono::steady_clock::time_point started) {
+  PairChange r = comparePair(reference, target, options);
+  if (outdir.empty()) return r;
 
-  VolumeFromChangedVoxels volume;
-  volume.setOptions(options.volume);
-  volume.setReferenceCloud(reference);
-  volume.setTargetCloud(target);
-  volume.setChangedVoxels(r.voxels);
-  r.volume = volume.compute();
-  if (!outdir.empty()) writePairOutputs(reference, target, r, outdir);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(outdir, ec);
+  if (ec) throw FileError(outdir, "", "cannot create the folder: " + ec.message());
+  const auto file = [&](const char* name) { return (fs::path(outdir) / name).string(); };
+  writeCloud(file("reference.ply"), withChangeFields(reference, r.reference_changed, r.reference_scores));
+  writeCloud(file("target.ply"), withChangeFields(target, r.target_changed, r.target_scores));
+  writeCloud(file("changed_voxels.ply"), voxelCloud(r.voxels, reference.shift));
+  if (!r.volume.cells.empty()) writeHeightChangeGeoTiff(file("height_change.tif"), r.volume, reference.shift);
+  writeHeightChangeCsv(file("height_change.csv"), r.volume, reference.shift);
+  writeFileAtomically(file("report.txt"),
+                      [&](std::ostream& out) { out << r.detection.FullReport() << "\n" << r.volume.FullReport(); });
+  nlohmann::json j = changesJson(r, options, reference.shift);
+  if (!reference_path.empty()) j["reference"] = reference_path;
+  if (!target_path.empty()) j["target"] = target_path;
+  j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  writeFileAtomically(file("changes.json"), [&](std::ostream& out) { out << j.dump(2) << "\n"; });
   return r;
 }
 

@@ -1,42 +1,31 @@
 #pragma once
-// What `volchange detect` runs on one pair of dates, shared with `volchange series` so that a series is
-// exactly a sequence of detects: change detection, volumes, and the pair's output folder.
+// What `volchange detect` does with one pair of dates, shared with `volchange series` so that a series is
+// exactly a sequence of detects: the options, the computation (volchange::comparePair) and the folder.
 
 #include "command_line.h"
 
 #include <volchange/common/point_cloud.h>
-#include <volchange/filters/hierarchical_octree_comparator.h>
-#include <volchange/filters/volume_from_changed_voxels.h>
+#include <volchange/filters/pair_change.h>
 
-#include <cstdint>
+#include <chrono>
 #include <string>
-#include <vector>
 
 namespace volchange::cli {
 
-struct DetectOptions {
-  HierarchicalOctreeComparator::Options comparator;
-  VolumeFromChangedVoxels::Options volume;
-};
-
 /// detect's options (--depth, --coarse-depth, --leaf-size, --subvoxels, --threshold, --min-component,
-/// --surface-distance, --grid-size, --threads), defaults from the data.
+/// --surface-distance, --grid-size, --threads); their defaults are the library's.
 void addDetectOptions(po::options_description& options);
 /// The options given on the command line, checked; progress on stderr unless --quiet.
-DetectOptions detectOptionsFrom(const po::variables_map& vm);
+PairChangeOptions detectOptionsFrom(const po::variables_map& vm);
 
-struct DetectResult {
-  HierarchicalOctreeComparator::Summary detection;
-  VolumeFromChangedVoxels::Summary volume;
-  ChangedVoxels voxels;                                   ///< finest changed voxels
-  std::vector<std::uint8_t> reference_changed, target_changed;  ///< one per point
-};
-
-/// Detects the change from \p reference to \p target (same shift) and measures its volume. When
-/// \p outdir is not empty, writes there (created if needed): removed.ply (changed reference points),
-/// added.ply (changed target points), changed_voxels.csv, height_change.tif and .csv, summary.json and
-/// report.txt (the full reports).
-DetectResult detectPair(const PointCloud& reference, const PointCloud& target, const DetectOptions& options,
-                        const std::string& outdir);
+/// Runs comparePair and, when \p outdir is not empty, writes there (created if needed) what detect writes:
+/// reference.ply and target.ply (every input point in input order, all its fields, plus scalar_changed and
+/// scalar_change_score), changed_voxels.ply, height_change.tif / .csv, changes.json and report.txt.
+/// \p reference_path / \p target_path are only recorded in changes.json, whose "seconds" counts from
+/// \p started (the caller's start, so that reading the clouds counts too).
+PairChange detectPair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options,
+                      const std::string& outdir, const std::string& reference_path = {},
+                      const std::string& target_path = {},
+                      std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now());
 
 }  // namespace volchange::cli

@@ -153,7 +153,7 @@ TEST(CliSeries, VolumesMatchTheAnalyticSeriesAndEveryOutputIsThere) {
   EXPECT_NE(svg.find("m&#179;/day"), std::string::npos);
 
   for (const char* pair : {"2022-05-02_2022-05-16", "2022-05-16_2022-06-10"})
-    for (const char* f : {"removed.ply", "added.ply", "height_change.tif", "height_change.csv", "summary.json"})
+    for (const char* f : {"reference.ply", "target.ply", "changed_voxels.ply", "height_change.tif", "height_change.csv", "changes.json"})
       EXPECT_TRUE(fs::exists(out + "/" + pair + "/" + f)) << pair << "/" << f;
 
   const PointCloud changes = readCloud(out + "/changes_by_date.ply");
