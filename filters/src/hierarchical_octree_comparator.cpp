@@ -515,7 +515,20 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
   };
   // The other date's surface moved away from p (rather than missing there): see the header.
-  const auto surfaceMoved = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
+  // A hole at the foot of a wall (occlusion by a tree, a texture-poor base) leaves the other date with its
+  // wall above p and nothing else: "the other date only above" then says nothing of free space when p
+  // sits on a wall and the other date's first surface above p is that same wall going on upwards. A
+  // roof over p (a revealed slab), or a wall over a point that is not on a wall, stay evidence.
+  const auto wallGoesOnAbove = [&](const detail::PointColumns& other, const detail::PointColumns& own,
+                                   const Eigen::Vector3f& p) {
+    constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper than 60 degrees)
+    const auto mine = own.surfaceNear(p, r);
+    if (!mine.planar || std::abs(mine.normal.z()) >= kVertical) return false;
+    const auto cover = other.firstSurfaceAbove(p, r);
+    return cover.planar && std::abs(cover.normal.z()) < kVertical && std::abs(cover.distance) < r;
+  };
+  const auto surfaceMoved = [&](const detail::PointColumns& other, const detail::PointColumns& own,
+                                const Eigen::Vector3f& p) {
     const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
     detail::PointColumns::HeightCounts counts = other.countByHeight(cx, cy, p.z(), r);
     if (counts.total() == 0) {
@@ -524,7 +537,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
           if (dx != 0 || dy != 0) counts += other.countByHeight(cx + dx, cy + dy, p.z(), r);
     }
     const bool above = counts.above >= kEvidencePoints, below = counts.below >= kEvidencePoints;
-    return counts.level == 0 && above != below && !bracketed(other, p);
+    if (counts.level != 0 || above == below || bracketed(other, p)) return false;
+    return !above || !wallGoesOnAbove(other, own, p);
   };
   struct DateView {
     const std::vector<KeyedIndex>* sorted;
@@ -555,7 +569,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
           // Clutter that moves (crowns in the wind, outlier clusters): p's own date is no surface there
           // and the other date holds points a little farther away.
           if (!date.own->surfaceNear(p, r).planar && date.other->hasPointWithin(p, 2 * r)) continue;
-          if (surfaceMoved(*date.other, p)) (*date.changed)[idx] = 1;
+          if (surfaceMoved(*date.other, *date.own, p)) (*date.changed)[idx] = 1;
           else ++without_evidence[c];
         }
       }

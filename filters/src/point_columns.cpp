@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 namespace volchange::detail {
@@ -88,7 +89,8 @@ bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const 
   return false;
 }
 
-PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, float radius) const {
+PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, float radius, float z_low, float z_high,
+                                                    bool sphere) const {
   const int reach = static_cast<int>(std::ceil(radius * inverse_cell_));
   const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
   const float r2 = radius * radius;
@@ -100,10 +102,10 @@ PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, f
     for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
       const auto [b, e] = column(x, y);
       if (b == e) continue;
-      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - radius);
-      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q) {
+      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
+      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
         const Eigen::Vector3f d = *q - p;
-        if (d.squaredNorm() > r2) continue;
+        if ((sphere ? d.squaredNorm() : d.head<2>().squaredNorm()) > r2) continue;
         const Eigen::Vector3d dd = d.cast<double>();
         sum += dd;
         outer += dd * dd.transpose();
@@ -118,9 +120,31 @@ PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, f
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
   const Eigen::Vector3d values = eigen.eigenvalues();  // ascending
   surface.planar = values(0) <= kPlanarity * values(1);
+  surface.normal = eigen.eigenvectors().col(0).cast<float>();
   // p is the origin of the offsets: its distance to the plane through the mean.
   surface.distance = static_cast<float>(-mean.dot(eigen.eigenvectors().col(0)));
   return surface;
+}
+
+PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, float radius) const {
+  return fitSurface(p, radius, p.z() - radius, p.z() + radius, true);
+}
+
+PointColumns::LocalSurface PointColumns::firstSurfaceAbove(const Eigen::Vector3f& p, float radius) const {
+  float lowest = std::numeric_limits<float>::infinity();
+  const int reach = static_cast<int>(std::ceil(radius * inverse_cell_));
+  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
+  const float r2 = radius * radius;
+  for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
+    for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
+      const auto [b, e] = column(x, y);
+      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + b, points_.data() + e, p.z() + radius);
+           q != points_.data() + e && q->z() < lowest; ++q)
+        if ((*q - p).head<2>().squaredNorm() <= r2) lowest = q->z();
+    }
+  }
+  if (!std::isfinite(lowest)) return {};
+  return fitSurface(p, radius, lowest, lowest + 2 * radius, false);
 }
 
 PointColumns::HeightCounts PointColumns::countByHeight(std::int32_t cx, std::int32_t cy, float z, float band) const {

@@ -29,8 +29,12 @@ class PointColumns {
     std::size_t points = 0;
     bool planar = false;
     float distance = 0.0f;
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< unit, of the best-fitting plane
   };
   LocalSurface surfaceNear(const Eigen::Vector3f& p, float radius) const;
+  /// The first surface over p: the points in the vertical cylinder of \p radius about p, from the lowest
+  /// one higher than p + radius up to 2 radii over it (a roof over p, or a wall going up from p).
+  LocalSurface firstSurfaceAbove(const Eigen::Vector3f& p, float radius) const;
   /// Fewer points than this make no plane.
   static constexpr std::size_t kMinPlanePoints = 5;
   /// Largest ratio of the smallest to the middle eigenvalue of the points' covariance for a plane: a
@@ -50,6 +54,9 @@ class PointColumns {
   bool anyInHeightRange(std::int32_t cx, std::int32_t cy, float z_low, float z_high) const;
 
  private:
+  /// The points of the columns within \p radius of p with height in [z_low, z_high], within \p radius of
+  /// p in 3-D (\p sphere) or horizontally.
+  LocalSurface fitSurface(const Eigen::Vector3f& p, float radius, float z_low, float z_high, bool sphere) const;
   /// The [begin, end) range of column (cx, cy) in points_, empty when the column holds no point.
   std::pair<std::size_t, std::size_t> column(std::int32_t cx, std::int32_t cy) const;
 
