@@ -32,8 +32,8 @@ endfunction()
 
 # The plugins wrapping the library, built as its components land.
 if(TARGET volchange_filters)
-  # What `volchange detect` computes for a pair, shared by the detect plugin and qVolChange.
-  add_library(volchange_plugin_change STATIC change/pair_change.cpp change/voxel_cloud.cpp)
+  # Changed voxels as clouds, for the detect and volume plugins.
+  add_library(volchange_plugin_change STATIC change/voxel_cloud.cpp)
   target_include_directories(volchange_plugin_change PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/change)
   target_link_libraries(volchange_plugin_change PUBLIC volchange::filters)
   volchange_warnings(volchange_plugin_change)

@@ -1,6 +1,7 @@
 // The volchange plugin "detect": hierarchical volumetric change between two dates, and its volumes.
-#include "pair_change.h"
 #include "voxel_cloud.h"
+
+#include <volchange/filters/pair_change.h>
 
 #include <volchange/plugins/plugin_sdk.h>
 

@@ -18,7 +18,7 @@ endif()
 if(NOT cc_found)
   message(FATAL_ERROR "VOLCHANGE_BUILD_CLOUDCOMPARE_PLUGIN is ON but CloudCompare, Qt5 or dpkg-source is missing")
 endif()
-if(NOT TARGET volchange_plugin_change)
+if(NOT TARGET volchange_filters)
   message(STATUS "qVolChange: not built yet (volchange::filters has no sources)")
   return()
 endif()
@@ -54,7 +54,7 @@ target_include_directories(QVOLCHANGE_PLUGIN SYSTEM PRIVATE
 target_link_libraries(QVOLCHANGE_PLUGIN PRIVATE
   ${CC_LIB_DIR}/libCC_CORE_LIB.so ${CC_LIB_DIR}/libQCC_DB_LIB.so ${CC_LIB_DIR}/libQCC_IO_LIB.so
   Qt5::Core Qt5::Gui Qt5::Widgets Qt5::OpenGL Qt5::Concurrent
-  volchange_plugin_change)
+  volchange::filters)
 target_link_options(QVOLCHANGE_PLUGIN PRIVATE -Wl,--exclude-libs,ALL -Wl,-rpath,${CC_LIB_DIR})
 volchange_warnings(QVOLCHANGE_PLUGIN)
 install(TARGETS QVOLCHANGE_PLUGIN LIBRARY DESTINATION lib/cloudcompare/plugins)

@@ -77,7 +77,7 @@ Outcome compareClouds(ccPointCloud& reference, ccPointCloud& target, const Param
   const volchange::PointCloud ref = toVolchange(reference, shift);
   const volchange::PointCloud tgt = toVolchange(target, shift);
 
-  const volchange::plugins::PairChange change = volchange::plugins::comparePair(ref, tgt, parameters);
+  const volchange::PairChange change = volchange::comparePair(ref, tgt, parameters);
   Outcome outcome;
   outcome.detection = change.detection;
   outcome.volume = change.volume;

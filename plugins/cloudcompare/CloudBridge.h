@@ -2,7 +2,7 @@
 // Between CloudCompare's clouds and volchange's: one frame for both dates, the comparison, and the results
 // back as scalar fields and a cloud of changed voxels. Shared by the menu action and the -VOLCHANGE command.
 
-#include "pair_change.h"
+#include <volchange/filters/pair_change.h>
 
 #include <QString>
 
@@ -11,7 +11,7 @@ class ccPointCloud;
 namespace qvolchange {
 
 /// What the dialog and the command line set; zeros mean "chosen from the data", as in `volchange detect`.
-using Parameters = volchange::plugins::PairChangeOptions;
+using Parameters = volchange::PairChangeOptions;
 
 struct Outcome {
   volchange::HierarchicalOctreeComparator::Summary detection;
