@@ -23,9 +23,9 @@ ProgressiveImplicitRegistration::Options testOptions(RegistrationStrategy strate
   ProgressiveImplicitRegistration::Options o;
   o.strategy = strategy;
   o.num_threads = 2;
-  // 640 x 480 images: 2000 features cover them densely (the default 8000 is sized for 2000 px), and
+  // 640 x 480 images: 1200 features cover them well (the default 8000 is sized for 2000 px), and
   // 6 neighbours of 12 images is already half of all pairs.
-  o.features.max_features = 2000;
+  o.features.max_features = 1200;
   o.neighbours_within = 6;
   o.neighbours_across = 6;
   // Stage changes with the time since the start, so that a slow stage shows in the test log.

@@ -34,7 +34,7 @@ std::string writeManifest(const std::string& path, const std::vector<const test:
 }
 
 std::vector<std::string> fastOptions() {
-  return {"--threads", "2", "--max-features", "2000", "--neighbours", "6", "--focal-px", "582", "-q"};
+  return {"--threads", "2", "--max-features", "1200", "--neighbours", "6", "--focal-px", "582", "-q"};
 }
 
 std::vector<std::string> args(std::vector<std::string> a, const std::vector<std::string>& more) {

@@ -103,7 +103,7 @@ ExifInfo readExif(const std::string& path) {
     image = Exiv2::ImageFactory::open(path);
     image->readMetadata();
   } catch (const Exiv2::AnyError& e) {
-    throw FileError(path, "EXIF", std::string("cannot read the metadata: ") + e.what());
+    throw FileError(path, "", std::string("cannot read this image (") + e.what() + ")");
   }
   const Exiv2::ExifData& exif = image->exifData();
   if (exif.empty()) return info;
