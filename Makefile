@@ -4,7 +4,7 @@ SHELL := /bin/bash
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build demo test clean
+.PHONY: deps configure build demo test bench clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -16,11 +16,17 @@ configure: deps
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+# The demo needs the CLI only: the test suite is not built for it.
+demo: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target volchange volchange-make-scene
 	bash sample_data/run_demo.sh $(BUILD_DIR)
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+# Benchmarks against the anchors (PCL, COLMAP): built on demand, run by hand (see bench/).
+bench: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target benchmarks
 
 clean:
 	rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log
