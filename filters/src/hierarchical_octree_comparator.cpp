@@ -507,8 +507,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   const auto bracketed = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
     if (opt.bracket_voxels == 0) return false;
     const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
+    const int reach = opt.bracket_voxels << levels;  // in columns
     const auto side = [&](int sx, int sy) {
-      for (int i = 1; i <= opt.bracket_voxels; ++i)
+      for (int i = 1; i <= reach; ++i)
         if (other.anyInHeightRange(cx + sx * i, cy + sy * i, p.z() - r, p.z() + r)) return true;
       return false;
     };

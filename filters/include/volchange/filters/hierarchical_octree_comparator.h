@@ -43,7 +43,7 @@
 ///    rubble covers ground that was seen (B below); a hole in a facade has B's facade above and below
 ///    it, a hole in a roof has nothing of B around it;
 ///  - and B's surface does not continue around p at p's height on both sides (points of B within
-///    bracket_voxels columns on both sides along x or along y, at p's height): a hole at the top of a
+///    bracket_voxels finest voxels on both sides along x or along y, at p's height): a hole at the top of a
 ///    wall is bracketed by the wall on its left and right, a demolished storey is not.
 
 #include <volchange/common/point_cloud.h>
@@ -106,8 +106,12 @@ class HierarchicalOctreeComparator {
     /// registration residual, measured on the mostly stable data. Smaller = finer changes found, more
     /// noise flagged.
     double plane_distance = 0.0;
-    /// Half-width, in columns (sub-voxel footprints), of the window in which the other date's surface must continue on
-    /// both sides of a point for the point to sit in a bracketed hole. 0 disables the bracket test.
+    /// Half-width, in finest voxels, of the window in which the other date's surface must continue on
+    /// both sides of a point for the point to sit in a bracketed hole (the other date's surface at the
+    /// point's height, left and right along x or along y). Occlusion holes are a few point spacings to
+    /// a few metres wide and a finest voxel holds several spacings, so 2 voxels bridge the usual holes;
+    /// larger = wider holes bridged, but a removal narrower than the window between two stable parts
+    /// (a storey taken out between two blocks that stay) is taken for a hole. 0 disables the test.
     int bracket_voxels = 2;
     /// Worker threads, 0 = hardware concurrency. Results are identical whatever the number.
     int threads = 0;
