@@ -516,17 +516,21 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
   };
   // The other date's surface moved away from p (rather than missing there): see the header.
+  constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper than 60 degrees)
   // A hole at the foot of a wall (occlusion by a tree, a texture-poor base) leaves the other date with its
   // wall above p and nothing else: "the other date only above" then says nothing of free space when p
   // sits on a wall and the other date's first surface above p is that same wall going on upwards. A
   // roof over p (a revealed slab), or a wall over a point that is not on a wall, stay evidence.
   const auto wallGoesOnAbove = [&](const detail::PointColumns& other, const detail::PointColumns& own,
                                    const Eigen::Vector3f& p) {
-    constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper than 60 degrees)
     const auto mine = own.surfaceNear(p, r);
     if (!mine.planar || std::abs(mine.normal.z()) >= kVertical) return false;
     const auto cover = other.firstSurfaceAbove(p, r);
     return cover.planar && std::abs(cover.normal.z()) < kVertical && std::abs(cover.distance) < r;
+  };
+  const auto roofAbove = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
+    const auto cover = other.firstSurfaceAbove(p, r);
+    return cover.planar && std::abs(cover.normal.z()) >= kVertical;
   };
   const auto surfaceMoved = [&](const detail::PointColumns& other, const detail::PointColumns& own,
                                 const Eigen::Vector3f& p) {
@@ -538,8 +542,11 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
           if (dx != 0 || dy != 0) counts += other.countByHeight(cx + dx, cy + dy, p.z(), r);
     }
     const bool above = counts.above >= kEvidencePoints, below = counts.below >= kEvidencePoints;
-    if (counts.level != 0 || above == below || bracketed(other, p)) return false;
-    return !above || !wallGoesOnAbove(other, own, p);
+    if (counts.level != 0 || above == below) return false;
+    // A roof of the other date over p hid it (a new container or heap over the ground, the old roof
+    // over a revealed slab): evidence however narrow the roof, so no bracket test.
+    if (above && roofAbove(other, p)) return true;
+    return !bracketed(other, p) && (!above || !wallGoesOnAbove(other, own, p));
   };
   struct DateView {
     const std::vector<KeyedIndex>* sorted;
