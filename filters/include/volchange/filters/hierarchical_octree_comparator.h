@@ -35,16 +35,23 @@
 ///
 /// Free-space evidence (step 3). Photogrammetric clouds have holes where a date saw nothing, so "date B
 /// has no point near p" alone is not change: B's surface must be seen to have moved away from p. In the
-/// column of p (the footprint of a sub-voxel of the finest depth; when B has no point in it at all, the 8 columns around it):
+/// column of p (the footprint of a sub-voxel of the finest depth; when B has no point in it at all, the
+/// 8 columns around it):
 ///  - B has no point at p's height (within the surface distance): otherwise B's surface passes there and
 ///    p sits in a hole of it (a hole in a roof smaller than a column);
 ///  - and B has at least kEvidencePoints points on exactly one side of p, above or below: a demolished
 ///    roof reveals the slab under it (B below p), a revealed slab was under the old roof (B above p),
 ///    rubble covers ground that was seen (B below); a hole in a facade has B's facade above and below
 ///    it, a hole in a roof has nothing of B around it;
-///  - and B's surface does not continue around p at p's height on both sides (points of B within
-///    bracket_voxels finest voxels on both sides along x or along y, at p's height): a hole at the top of a
-///    wall is bracketed by the wall on its left and right, a demolished storey is not.
+///  - B above p: B's first surface over p (the points of the vertical cylinder of the surface distance
+///    about p, from the lowest one up two surface distances) is a roof (a plane less steep than 60
+///    degrees) that hid p: evidence, however narrow (a new container over the ground). Otherwise, as
+///    below;
+///  - B below p (or above without a roof): B's surface does not continue around p at p's height on both
+///    sides (points of B within bracket_voxels finest voxels on both sides along x or along y, at p's
+///    height): a hole at the top of a wall is bracketed by the wall on its left and right, a demolished
+///    storey is not; and, B above, B's surface over p is not a wall going on up from p while p itself
+///    lies on a wall (a hole at the foot of a facade, behind a tree).
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
