@@ -2,7 +2,7 @@
 // 0.3 m noise. Date 1 is aligned to the truth by a similarity; the date-2 camera centres' median error and
 // the rotation error are reported, beside Debian's COLMAP mapper on all images aligned the same way.
 //
-//   bench_registration_strecha SHARED/data/strecha/fountain-P11 [WORKDIR] [MAX_IMAGE_SIZE]
+//   bench_registration_strecha SHARED/data/strecha/fountain-P11 [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap]
 
 #include <volchange/registration/colmap_text.h>
 #include <volchange/registration/progressive_implicit_registration.h>
@@ -161,7 +161,8 @@ int main(int argc, char** argv) {
 
   Errors e_colmap;
   double colmap_seconds = 0.0;
-  if (std::system("command -v colmap > /dev/null 2>&1") == 0) {
+  const bool skip_colmap = argc > 4 && std::string(argv[4]) == "skip-colmap";
+  if (!skip_colmap && std::system("command -v colmap > /dev/null 2>&1") == 0) {
     const std::string db = work + "/colmap.db", sparse = work + "/colmap_sparse", txt = work + "/colmap_txt";
     fs::remove(db);
     fs::remove_all(sparse);

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <sstream>
@@ -114,9 +115,17 @@ BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOp
       ++summary.images;
     }
   }
-  const std::vector<int> held = heldIntrinsics(options);
+  std::vector<int> free_images_of_camera(block.cameras.size(), 0);
+  for (std::size_t i = 0; i < block.images.size(); ++i)
+    if (image_used[i] && !block.images[i].fixed) ++free_images_of_camera[block.images[i].camera];
   for (std::size_t c = 0; c < block.cameras.size(); ++c) {
     if (!camera_used[c]) continue;
+    std::vector<int> held = heldIntrinsics(options);
+    if (free_images_of_camera[c] < options.min_images_for_principal_point) {
+      for (int k : {CameraIntrinsics::kCx, CameraIntrinsics::kCy, CameraIntrinsics::kP1, CameraIntrinsics::kP2})
+        if (std::find(held.begin(), held.end(), k) == held.end()) held.push_back(k);
+      std::sort(held.begin(), held.end());
+    }
     double* params = block.cameras[c].intrinsics.params.data();
     if (block.cameras[c].fixed || !options.refine_intrinsics || held.size() == CameraIntrinsics::kNumParams) {
       problem.SetParameterBlockConstant(params);

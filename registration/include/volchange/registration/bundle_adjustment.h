@@ -30,6 +30,9 @@ struct BundleAdjustmentOptions {
   bool refine_radial = true;      ///< k1 k2
   bool refine_k3 = false;         ///< k3 only for wide-angle lenses: it overfits on others
   bool refine_tangential = true;  ///< p1 p2
+  /// The principal point and p1 p2 are refined only for a camera with at least this many free images:
+  /// with fewer they trade off against the poses (a few images cannot separate them).
+  int min_images_for_principal_point = 10;
   int max_iterations = 100;
   /// Ceres threads. More is faster on large blocks, but the Schur complement is summed in an order that
   /// depends on the threads, so results are bit-identical only at 1.
