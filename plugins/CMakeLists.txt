@@ -32,14 +32,8 @@ endfunction()
 
 # The plugins wrapping the library, built as its components land.
 if(TARGET volchange_filters)
-  # Changed voxels as clouds, for the detect and volume plugins.
-  add_library(volchange_plugin_change STATIC change/voxel_cloud.cpp)
-  target_include_directories(volchange_plugin_change PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/change)
-  target_link_libraries(volchange_plugin_change PUBLIC volchange::filters)
-  volchange_warnings(volchange_plugin_change)
-
-  volchange_add_plugin(detect SOURCES change/detect_plugin.cpp LIBS volchange_plugin_change)
-  volchange_add_plugin(volume SOURCES volume/volume_plugin.cpp LIBS volchange_plugin_change)
+  volchange_add_plugin(detect SOURCES change/detect_plugin.cpp LIBS volchange::filters)
+  volchange_add_plugin(volume SOURCES volume/volume_plugin.cpp LIBS volchange::filters)
 endif()
 if(TARGET volchange_registration)
   volchange_add_plugin(registration SOURCES registration/registration_plugin.cpp LIBS volchange::registration)

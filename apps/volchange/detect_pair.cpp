@@ -4,6 +4,7 @@
 #include <volchange/common/cloud_io.h>
 #include <volchange/common/error.h>
 #include <volchange/common/progress.h>
+#include <volchange/filters/changed_voxel_cloud.h>
 
 #include <nlohmann/json.hpp>
 
@@ -68,24 +69,6 @@ PointCloud withChangeFields(const PointCloud& cloud, const std::vector<std::uint
   return out;
 }
 
-PointCloud voxelCloud(const ChangedVoxels& voxels, const Eigen::Vector3d& shift) {
-  PointCloud cloud;
-  cloud.shift = shift;
-  cloud.points.reserve(voxels.size());
-  for (const ChangedVoxel& v : voxels) cloud.points.push_back(v.center.cast<float>());
-  ScalarField& size = cloud.addField("scalar_size", FieldType::Float32);
-  ScalarField& score = cloud.addField("scalar_score", FieldType::Float32);
-  ScalarField& depth = cloud.addField("scalar_depth", FieldType::UInt8);
-  ScalarField& sign = cloud.addField("scalar_sign", FieldType::Int8);
-  for (std::size_t i = 0; i < voxels.size(); ++i) {
-    size.values[i] = voxels[i].size;
-    score.values[i] = voxels[i].score;
-    depth.values[i] = voxels[i].depth;
-    sign.values[i] = voxels[i].sign;
-  }
-  return cloud;
-}
-
 nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options, const Eigen::Vector3d& shift) {
   const auto& d = r.detection;
   const auto& v = r.volume;
@@ -143,7 +126,7 @@ PairChange detectPair(const PointCloud& reference, const PointCloud& target, con
   const auto file = [&](const char* name) { return (fs::path(outdir) / name).string(); };
   writeCloud(file("reference.ply"), withChangeFields(reference, r.reference_changed, r.reference_scores));
   writeCloud(file("target.ply"), withChangeFields(target, r.target_changed, r.target_scores));
-  writeCloud(file("changed_voxels.ply"), voxelCloud(r.voxels, reference.shift));
+  writeCloud(file("changed_voxels.ply"), changedVoxelsToCloud(r.voxels, reference.shift, "scalar_"));
   if (!r.volume.cells.empty()) writeHeightChangeGeoTiff(file("height_change.tif"), r.volume, reference.shift);
   writeHeightChangeCsv(file("height_change.csv"), r.volume, reference.shift);
   writeFileAtomically(file("report.txt"),

@@ -1,5 +1,5 @@
 // The volchange plugin "detect": hierarchical volumetric change between two dates, and its volumes.
-#include "voxel_cloud.h"
+#include <volchange/filters/changed_voxel_cloud.h>
 
 #include <volchange/filters/pair_change.h>
 
@@ -39,7 +39,7 @@ vc_status runDetect(const vc_run_args* args, vc_result* result) {
 
     out.addCloud("reference", withChangeFields(reference, r.reference_changed, r.reference_scores));
     out.addCloud("target", withChangeFields(target, r.target_changed, r.target_scores));
-    out.addCloud("changed_voxels", voxelsToCloud(r.voxels, reference.shift));
+    out.addCloud("changed_voxels", changedVoxelsToCloud(r.voxels, reference.shift));
     out.addValue("removed_m3", r.volume.removed_m3);
     out.addValue("added_m3", r.volume.added_m3);
     out.addValue("grid_size", r.volume.grid_size);

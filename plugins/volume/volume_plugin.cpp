@@ -1,5 +1,5 @@
 // The volchange plugin "volume": removed and added volumes from changed voxels (VolumeFromChangedVoxels).
-#include "voxel_cloud.h"
+#include <volchange/filters/changed_voxel_cloud.h>
 
 #include <volchange/filters/volume_from_changed_voxels.h>
 #include <volchange/plugins/plugin_sdk.h>
@@ -30,7 +30,7 @@ vc_status runVolume(const vc_run_args* args, vc_result* result) {
     const PointCloud& reference = in.input(0);
     PointCloud target = in.input(1);
     target.setShift(reference.shift);
-    const ChangedVoxels voxels = voxelsFromCloud(in.input(2), reference.shift);
+    const ChangedVoxels voxels = changedVoxelsFromCloud(in.input(2), reference.shift);
     VolumeFromChangedVoxels::Options o;
     o.grid_size = in.number("grid_size");
     o.min_points_per_cell = static_cast<int>(in.integer("min_points_per_cell"));

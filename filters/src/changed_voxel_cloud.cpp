@@ -1,10 +1,10 @@
-#include "voxel_cloud.h"
+#include <volchange/filters/changed_voxel_cloud.h>
 
 #include <volchange/common/error.h>
 
 #include <cmath>
 
-namespace volchange::plugins {
+namespace volchange {
 
 namespace {
 const char* const kFields[] = {"size", "score", "depth", "sign"};
@@ -16,14 +16,15 @@ const ScalarField& required(const PointCloud& cloud, const std::string& name) {
 }
 }  // namespace
 
-PointCloud voxelsToCloud(const ChangedVoxels& voxels, const Eigen::Vector3d& shift) {
+PointCloud changedVoxelsToCloud(const ChangedVoxels& voxels, const Eigen::Vector3d& shift,
+                                const std::string& field_prefix) {
   PointCloud cloud;
   cloud.shift = shift;
   for (const ChangedVoxel& v : voxels) cloud.points.push_back(v.center.cast<float>());
-  ScalarField& size = cloud.addField(kFields[0], FieldType::Float64);
-  ScalarField& score = cloud.addField(kFields[1], FieldType::Float64);
-  ScalarField& depth = cloud.addField(kFields[2], FieldType::UInt8);
-  ScalarField& sign = cloud.addField(kFields[3], FieldType::Int8);
+  ScalarField& size = cloud.addField(field_prefix + kFields[0], FieldType::Float64);
+  ScalarField& score = cloud.addField(field_prefix + kFields[1], FieldType::Float64);
+  ScalarField& depth = cloud.addField(field_prefix + kFields[2], FieldType::UInt8);
+  ScalarField& sign = cloud.addField(field_prefix + kFields[3], FieldType::Int8);
   for (std::size_t i = 0; i < voxels.size(); ++i) {
     size.values[i] = voxels[i].size;
     score.values[i] = voxels[i].score;
@@ -33,7 +34,7 @@ PointCloud voxelsToCloud(const ChangedVoxels& voxels, const Eigen::Vector3d& shi
   return cloud;
 }
 
-ChangedVoxels voxelsFromCloud(const PointCloud& cloud, const Eigen::Vector3d& shift) {
+ChangedVoxels changedVoxelsFromCloud(const PointCloud& cloud, const Eigen::Vector3d& shift) {
   const ScalarField& size = required(cloud, kFields[0]);
   const ScalarField& score = required(cloud, kFields[1]);
   const ScalarField& depth = required(cloud, kFields[2]);
@@ -52,4 +53,4 @@ ChangedVoxels voxelsFromCloud(const PointCloud& cloud, const Eigen::Vector3d& sh
   return voxels;
 }
 
-}  // namespace volchange::plugins
+}  // namespace volchange
