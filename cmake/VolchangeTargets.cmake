@@ -20,12 +20,20 @@ function(volchange_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
 endfunction()
 
-# volchange_add_test_suite(NAME SOURCES ... LIBS ...): one GoogleTest executable per library,
-# each test registered with ctest. Link volchange_test_support for temp folders, ../shared and the CLI.
+# volchange_add_test_suite(NAME SOURCES ... LIBS ... [ONE_PROCESS]): one GoogleTest executable per
+# library, each test registered with ctest. ONE_PROCESS registers the executable as a single ctest test,
+# for suites whose fixtures are expensive and shared by their tests (ctest runs each discovered test in a
+# process of its own, which would rebuild the fixture every time). Link volchange_test_support for temp
+# folders, ../shared and the CLI.
 function(volchange_add_test_suite name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "ONE_PROCESS" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   volchange_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(ARG_ONE_PROCESS)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
