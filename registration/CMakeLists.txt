@@ -2,8 +2,6 @@
 # accuracy reports (src/clouds).
 file(GLOB_RECURSE REGISTRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 if(REGISTRATION_SOURCES)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(EXIV2 REQUIRED IMPORTED_TARGET exiv2)
   set(registration_deps volchange::common volchange_pcl)
   if(TARGET volchange_filters)
     list(APPEND registration_deps volchange::filters)

@@ -56,4 +56,4 @@ fi
 echo
 echo "outputs in $out:"
 echo "  volumes.csv volumes.json volumes.svg changes_by_date.ply changes_top.png changes_oblique.png"
-echo "  one folder per interval (removed.ply added.ply changed_voxels.csv height_change.tif/.csv summary.json report.txt)"
+echo "  one folder per interval, as volchange detect writes (reference.ply target.ply changed_voxels.ply changes.json height_change.tif/.csv report.txt)"
