@@ -1,6 +1,7 @@
 #include "synthetic_site.h"
 
 #include <cmath>
+#include <iostream>
 
 namespace volchange::test {
 
@@ -58,6 +59,17 @@ double flaggedFraction(const std::vector<std::uint8_t>& flags, const std::vector
       f += flags[i] != 0;
     }
   return n == 0 ? 0.0 : static_cast<double>(f) / static_cast<double>(n);
+}
+
+HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comparator, const PointCloud& reference,
+                                              const PointCloud& target,
+                                              const HierarchicalOctreeComparator::Options& options) {
+  comparator.setOptions(options);
+  comparator.setReferenceCloud(reference);
+  comparator.setTargetCloud(target);
+  const auto summary = comparator.compute();
+  std::cout << summary.FullReport();
+  return summary;
 }
 
 }  // namespace volchange::test

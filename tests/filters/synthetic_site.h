@@ -3,6 +3,7 @@
 // given spacing and Gaussian noise along their normals, each point labelled with what it belongs to.
 
 #include <volchange/common/point_cloud.h>
+#include <volchange/filters/hierarchical_octree_comparator.h>
 
 #include <Eigen/Core>
 
@@ -50,5 +51,10 @@ void addSite(SurfaceSampler& sampler, LabelledCloud& out, const Mask& skip = {})
 /// Fraction of points with flag set among those whose label satisfies \p which.
 double flaggedFraction(const std::vector<std::uint8_t>& flags, const std::vector<std::uint8_t>& label,
                        const std::function<bool(std::uint8_t)>& which);
+
+/// Runs \p comparator on the pair with \p options and prints its full report (shown on failure).
+HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comparator, const PointCloud& reference,
+                                              const PointCloud& target,
+                                              const HierarchicalOctreeComparator::Options& options = {});
 
 }  // namespace volchange::test

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include <iostream>
 
 using namespace volchange;
 using volchange::test::LabelledCloud;
 using volchange::test::SurfaceSampler;
+using volchange::test::compare;
 
 namespace {
 
@@ -29,17 +29,6 @@ test::Mask anyOf(std::vector<test::Mask> masks) {
       if (m(p)) return true;
     return false;
   };
-}
-
-HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comparator, const PointCloud& reference,
-                                              const PointCloud& target,
-                                              HierarchicalOctreeComparator::Options options = {}) {
-  comparator.setOptions(options);
-  comparator.setReferenceCloud(reference);
-  comparator.setTargetCloud(target);
-  const auto summary = comparator.compute();
-  std::cout << summary.FullReport();
-  return summary;
 }
 
 std::size_t count(const std::vector<std::uint8_t>& flags) { return std::count(flags.begin(), flags.end(), 1); }

@@ -12,6 +12,7 @@
 using namespace volchange;
 using volchange::test::LabelledCloud;
 using volchange::test::SurfaceSampler;
+using volchange::test::compare;
 
 namespace {
 
@@ -40,17 +41,6 @@ LabelledCloud siteWithoutBox(std::uint32_t seed, double spacing = kSpacing) {
   test::addSite(sampler, c, underBox);
   sampler.rectangle(c, kBoxLo, {kBoxHi.x() - kBoxLo.x(), 0, 0}, {0, kBoxHi.y() - kBoxLo.y(), 0}, 1);
   return c;
-}
-
-HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comparator, const PointCloud& reference,
-                                              const PointCloud& target,
-                                              HierarchicalOctreeComparator::Options options = {}) {
-  comparator.setOptions(options);
-  comparator.setReferenceCloud(reference);
-  comparator.setTargetCloud(target);
-  const auto summary = comparator.compute();
-  std::cout << summary.FullReport();
-  return summary;
 }
 
 const auto isChanged = [](std::uint8_t l) { return l == 1; };
