@@ -9,8 +9,8 @@ packages=(
   libboost-program-options-dev libboost-filesystem-dev
   libgtest-dev libgmock-dev nlohmann-json3-dev libgdal-dev libexiv2-dev
   # qVolChange (plugins/cloudcompare): the CloudCompare it loads into, Qt to build it, dpkg-source to unpack
-  # the headers from Debian's source package; Xvfb, xdotool and ImageMagick for its screenshot.
-  cloudcompare qtbase5-dev libqt5opengl5-dev dpkg-dev xvfb xauth xdotool imagemagick
+  # the headers from Debian's source package; Xvfb, xdotool, ImageMagick and jq for its screenshot.
+  cloudcompare qtbase5-dev libqt5opengl5-dev dpkg-dev xvfb xauth xdotool imagemagick jq
   # colmap: the registration tests load the exported model in `colmap model_analyzer`, the Strecha bench
   # runs its mapper. Its command-line tools need no display; on top of the packages above it adds 4 MB
   # (libfreeimage3 libjxr0 libraw20), ~25 s to unpack.
