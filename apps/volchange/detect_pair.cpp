@@ -46,6 +46,7 @@ PairChangeOptions detectOptionsFrom(const po::variables_map& vm) {
   o.detection.min_component = vm["min-component"].as<int>();
   o.detection.surface_distance = vm["surface-distance"].as<double>();
   o.detection.threads = vm["threads"].as<int>();
+  o.volume.threads = o.detection.threads;
   o.volume.grid_size = vm["grid-size"].as<double>();
   std::string why;
   if (!o.IsValid(&why)) throw po::error(why);

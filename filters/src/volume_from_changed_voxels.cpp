@@ -2,8 +2,8 @@
 
 #include <volchange/common/error.h>
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
+#include "grid_neighbours.h"
+#include "nearest_in_plane.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -171,30 +171,23 @@ class DateSurface {
     outlier_.assign(n, false);
     vertical_.assign(n, false);
     if (n == 0) return;
-    pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
-    pts->resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      const auto& p = cloud_.points[index_[j]];
-      (*pts)[j] = pcl::PointXYZ(p.x(), p.y(), p.z());
-    }
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    tree.setSortedResults(true);
-    tree.setInputCloud(pts);
+    std::vector<Eigen::Vector3f> pts(n);
+    for (std::size_t j = 0; j < n; ++j) pts[j] = cloud_.points[index_[j]];
     const int k = std::min<int>(options.neighbours + 1, static_cast<int>(n));
+    const std::vector<detail::Neighbour> nearest = detail::GridNeighbours(pts, leaf_).nearestOfEach(k, options.threads);
     std::vector<std::vector<std::uint32_t>> neighbours(n);
-    std::vector<int> nn(k);
-    std::vector<float> d2(k);
     std::vector<double> mean_distance(n, 0.0);
     const double min_nz = std::sin(options.vertical_surface_angle_deg * kPi / 180.0);
     for (std::size_t j = 0; j < n; ++j) {
-      const int found = tree.nearestKSearch((*pts)[j], k, nn, d2);
       double sum = 0.0;
-      for (int a = 0; a < found; ++a) {
-        sum += std::sqrt(static_cast<double>(d2[a]));
-        neighbours[j].push_back(static_cast<std::uint32_t>(nn[a]));
+      neighbours[j].reserve(k);
+      for (int a = 0; a < k; ++a) {
+        const detail::Neighbour& q = nearest[j * k + a];
+        sum += std::sqrt(static_cast<double>(q.d2));
+        neighbours[j].push_back(q.index);
       }
-      mean_distance[j] = found > 1 ? sum / (found - 1) : std::numeric_limits<double>::infinity();
-      if (found >= 3) vertical_[j] = std::abs(plane(neighbours[j]).first.z()) < min_nz;
+      mean_distance[j] = k > 1 ? sum / (k - 1) : std::numeric_limits<double>::infinity();
+      if (k >= 3) vertical_[j] = std::abs(plane(neighbours[j]).first.z()) < min_nz;
     }
     double sum = 0.0, sum2 = 0.0;
     std::size_t finite = 0;
@@ -275,16 +268,12 @@ class DateSurface {
     const double per_side = std::max(2.0 * std::sqrt(static_cast<double>(surface.size())), 2.0 * s / leaf_);
     const int m = std::clamp(static_cast<int>(std::ceil(per_side)), 2, kMaxSamplesPerSide);
     const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
+    const detail::NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
     double sum = 0.0;
     for (int b = 0; b < m; ++b)
       for (int a = 0; a < m; ++a) {
         const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
-        double best = std::numeric_limits<double>::infinity(), best_z = 0.0;
-        for (const auto& q : near) {
-          const double d2 = (q.x() - x) * (q.x() - x) + (q.y() - y) * (q.y() - y);
-          if (d2 < best) best = d2, best_z = q.z();
-        }
-        sum += std::max(best_z, lo);
+        sum += std::max(near[nearest.nearest(x, y)].z(), lo);
       }
     h.z = sum / (m * m);
     h.top_points = surface.size();

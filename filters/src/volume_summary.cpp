@@ -17,6 +17,7 @@ bool VolumeFromChangedVoxels::Options::IsValid(std::string* error) const {
     return fail("vertical_surface_angle_deg must be in [0, 90)");
   if (neighbours < 3) return fail("neighbours must be >= 3 (a normal needs a plane)");
   if (!(outlier_std_ratio > 0.0)) return fail("outlier_std_ratio must be > 0");
+  if (threads < 0) return fail("threads must be >= 0 (0 = all cores)");
   return true;
 }
 

@@ -71,6 +71,8 @@ class VolumeFromChangedVoxels {
     /// A point whose mean distance to its neighbours exceeds the mean over its cloud by this many
     /// standard deviations is an outlier. Smaller values also eat sparse but genuine surface points.
     double outlier_std_ratio = 3.0;
+    /// Worker threads for the neighbour searches, 0 = all cores. The result is the same whatever the number.
+    int threads = 0;
     ProgressCallback progress;  ///< volchange/common/progress.h; stages "volume: ..."
 
     bool IsValid(std::string* error) const;

@@ -1,0 +1,215 @@
+#include "grid_neighbours.h"
+
+#include "parallel_for.h"
+#include "radix_sort.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace volchange::detail {
+
+namespace {
+
+constexpr int kAxisBits = 21;
+constexpr int kMaxCellsPerAxis = (1 << kAxisBits) - 1;
+/// Points an occupied cell should hold: ring 1 around a surface point then holds a few times k = 13.
+constexpr double kPointsPerCell = 6.0;
+
+std::uint64_t hashKey(std::uint64_t key) { return (key * 0x9E3779B97F4A7C15ull) >> 20; }
+
+/// FLANN's L2_Simple order: ((0 + dx^2) + dy^2) + dz^2, in float.
+float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  float result = 0.0f;
+  for (int i = 0; i < 3; ++i) {
+    const float diff = a[i] - b[i];
+    result += diff * diff;
+  }
+  return result;
+}
+
+}  // namespace
+
+GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, double cell_hint) {
+  if (points.empty()) return;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& p : points) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  origin_ = lo;
+  const double span = std::max((hi - lo).maxCoeff(), 1e-6);
+  const double smallest = span / (kMaxCellsPerAxis - 1);
+  // Points per occupied cell at the hint's size tell the density; on a surface they grow with the
+  // square of the cell, hence the square root.
+  double trial = std::max(cell_hint > 0.0 ? cell_hint : span / 256.0, smallest);
+  std::vector<std::uint64_t> trial_keys(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    cell_ = trial;
+    trial_keys[i] = keyOf(cellOf(points[i]));
+  }
+  std::sort(trial_keys.begin(), trial_keys.end());
+  const double occupied = static_cast<double>(std::unique(trial_keys.begin(), trial_keys.end()) - trial_keys.begin());
+  cell_ = std::clamp(trial * std::sqrt(kPointsPerCell * occupied / points.size()), trial / 64.0, trial * 4.0);
+  cell_ = std::max(cell_, smallest);
+  for (int a = 0; a < 3; ++a) extent_[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / cell_)) + 1;
+
+  std::vector<KeyedIndex> records(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    records[i] = {keyOf(cellOf(points[i])), static_cast<std::uint32_t>(i)};
+  radixSort(records, 3 * kAxisBits);
+  sorted_.resize(records.size());
+  sorted_points_.resize(records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    sorted_[i] = records[i].index;
+    sorted_points_[i] = points[records[i].index];
+    if (i == 0 || records[i].key != records[i - 1].key) {
+      keys_.push_back(records[i].key);
+      starts_.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  starts_.push_back(static_cast<std::uint32_t>(records.size()));
+  std::size_t slots = 16;
+  while (slots < 2 * keys_.size()) slots *= 2;
+  table_.assign(slots, 0);
+  for (std::size_t i = 0; i < keys_.size(); ++i) {
+    std::size_t s = hashKey(keys_[i]) & (slots - 1);
+    while (table_[s] != 0) s = (s + 1) & (slots - 1);
+    table_[s] = static_cast<std::uint32_t>(i + 1);
+  }
+}
+
+Eigen::Vector3i GridNeighbours::cellOf(const Eigen::Vector3f& p) const {
+  Eigen::Vector3i c;
+  for (int a = 0; a < 3; ++a) {
+    const double v = std::floor((static_cast<double>(p[a]) - origin_[a]) / cell_);
+    c[a] = static_cast<int>(std::clamp(v, -1.0, static_cast<double>(kMaxCellsPerAxis)));
+  }
+  return c;
+}
+
+GridNeighbours::Key GridNeighbours::keyOf(const Eigen::Vector3i& c) const {
+  return (static_cast<Key>(c.x()) << (2 * kAxisBits)) | (static_cast<Key>(c.y()) << kAxisBits) |
+         static_cast<Key>(c.z());
+}
+
+std::pair<std::uint32_t, std::uint32_t> GridNeighbours::range(const Eigen::Vector3i& c) const {
+  if ((c.array() < 0).any() || (c.array() >= extent_.array()).any() || table_.empty()) return {0, 0};
+  const Key key = keyOf(c);
+  for (std::size_t s = hashKey(key) & (table_.size() - 1);; s = (s + 1) & (table_.size() - 1)) {
+    const std::uint32_t slot = table_[s];
+    if (slot == 0) return {0, 0};
+    if (keys_[slot - 1] == key) return {starts_[slot - 1], starts_[slot]};
+  }
+}
+
+Eigen::Vector3i GridNeighbours::cellOfKey(Key key) const {
+  return {static_cast<int>(key >> (2 * kAxisBits)), static_cast<int>((key >> kAxisBits) & kMaxCellsPerAxis),
+          static_cast<int>(key & kMaxCellsPerAxis)};
+}
+
+void GridNeighbours::offer(const Eigen::Vector3f& query, std::uint32_t begin, std::uint32_t end, int k,
+                           std::vector<Neighbour>& best) const {
+  for (std::uint32_t j = begin; j < end; ++j) {
+    const Neighbour candidate{squaredDistance(query, sorted_points_[j]), sorted_[j]};
+    if (static_cast<int>(best.size()) < k)
+      best.push_back(candidate);
+    else if (candidate < best.back())
+      best.back() = candidate;
+    else
+      continue;
+    for (std::size_t i = best.size() - 1; i > 0 && best[i] < best[i - 1]; --i) std::swap(best[i], best[i - 1]);
+  }
+}
+
+bool GridNeighbours::complete(const Eigen::Vector3f& query, const Eigen::Vector3i& c, int r, int k,
+                              const std::vector<Neighbour>& best) const {
+  bool everything = true;
+  double bound = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    everything = everything && c[a] - r <= 0 && c[a] + r >= extent_[a] - 1;
+    const double q = query[a];
+    bound = std::min({bound, q - (origin_[a] + (c[a] - r) * cell_), origin_[a] + (c[a] + r + 1) * cell_ - q});
+  }
+  // The margin covers the float rounding of the squared distances.
+  return everything || (static_cast<int>(best.size()) == k && bound > 0.0 &&
+                        static_cast<double>(best.back().d2) * (1.0 + 1e-5) < bound * bound);
+}
+
+void GridNeighbours::searchFrom(const Eigen::Vector3f& query, const Eigen::Vector3i& c, int first_ring, int k,
+                                std::vector<Neighbour>& best) const {
+  const Eigen::Vector3d q = query.cast<double>();
+  for (int r = first_ring;; ++r) {
+    // An isolated query far from the rest (an outlier) would walk rings of mostly empty cells: once a
+    // ring's block holds more cells than are occupied, scanning the occupied ones is cheaper.
+    if (static_cast<double>(2 * r + 1) * (2 * r + 1) * (2 * r + 1) > 8.0 * static_cast<double>(keys_.size())) {
+      for (std::size_t i = 0; i < keys_.size(); ++i) {
+        const Eigen::Vector3i cell = cellOfKey(keys_[i]);
+        if ((cell - c).cwiseAbs().maxCoeff() < r) continue;  // searched already
+        if (static_cast<int>(best.size()) == k) {
+          double gap2 = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            const double lo = origin_[a] + cell[a] * cell_, hi = lo + cell_;
+            const double gap = std::max({lo - q[a], q[a] - hi, 0.0});
+            gap2 += gap * gap;
+          }
+          if (gap2 > static_cast<double>(best.back().d2) * (1.0 + 1e-5)) continue;
+        }
+        offer(query, starts_[i], starts_[i + 1], k, best);
+      }
+      return;
+    }
+    for (int dz = -r; dz <= r; ++dz)
+      for (int dy = -r; dy <= r; ++dy) {
+        const bool face = std::abs(dz) == r || std::abs(dy) == r;
+        for (int dx = -r; dx <= r; dx += (face || r == 0) ? 1 : 2 * r) {
+          const auto [begin, end] = range(c + Eigen::Vector3i(dx, dy, dz));
+          offer(query, begin, end, k, best);
+        }
+      }
+    if (complete(query, c, r, k, best)) return;
+  }
+}
+
+std::vector<Neighbour> GridNeighbours::nearestOfEach(int k, int threads) const {
+  k = std::min<int>(k, static_cast<int>(sorted_.size()));
+  std::vector<Neighbour> out(sorted_.size() * static_cast<std::size_t>(std::max(k, 0)));
+  if (k <= 0) return out;
+  constexpr std::size_t kCellsPerChunk = 512;
+  parallelFor(keys_.size(), kCellsPerChunk, threads, [&](std::size_t first, std::size_t last) {
+    std::vector<Neighbour> best;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> block;  // the cells within one of this cell
+    for (std::size_t i = first; i < last; ++i) {
+      const Eigen::Vector3i c = cellOfKey(keys_[i]);
+      // The own cell first: the best k fill with near points early and later candidates mostly fail
+      // the first comparison.
+      block.assign(1, {starts_[i], starts_[i + 1]});
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const auto r = range(c + Eigen::Vector3i(dx, dy, dz));
+            if (r.first != r.second && (dx | dy | dz) != 0) block.push_back(r);
+          }
+      for (std::uint32_t s = starts_[i]; s < starts_[i + 1]; ++s) {
+        const std::uint32_t j = sorted_[s];
+        const Eigen::Vector3f& query = sorted_points_[s];
+        // Every point of the block, then the k smallest: cheaper than keeping them sorted one by one.
+        best.clear();
+        for (const auto& [begin, end] : block)
+          for (std::uint32_t p = begin; p < end; ++p)
+            best.push_back({squaredDistance(query, sorted_points_[p]), sorted_[p]});
+        if (static_cast<int>(best.size()) > k) {
+          std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
+          best.resize(k);
+        }
+        std::sort(best.begin(), best.end());
+        if (!complete(query, c, 1, k, best)) searchFrom(query, c, 2, k, best);
+        std::copy(best.begin(), best.end(), out.begin() + static_cast<std::ptrdiff_t>(j) * k);
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace volchange::detail
