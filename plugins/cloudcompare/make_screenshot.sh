@@ -6,7 +6,7 @@
 # volchange-make-scene and QVOLCHANGE_PLUGIN built in BUILD_DIR, and cloudcompare, xvfb, xauth,
 # xdotool, imagemagick, jq (scripts/install-deps.sh). No root and nothing outside a temporary folder is
 # touched: CloudCompare runs with a private HOME, XDG_CONFIG_HOME (a fresh profile, hence the default window
-# layout the two clicks below rely on) and XDG_DATA_HOME (where it finds the plugin).
+# layout the mouse positions below rely on) and XDG_DATA_HOME (where it finds the plugin).
 set -euo pipefail
 
 # The GUI is driven through keyboard focus, and without a window manager nobody gives the main window the
