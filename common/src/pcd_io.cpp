@@ -5,125 +5,240 @@
 #include "binary_values.h"
 #include "cloud_builder.h"
 #include "file_reader.h"
+#include "text_numbers.h"
 #include "writer_support.h"
-
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace volchange {
 
 namespace {
 
-/// PCL reports its failures on the console; volchange reports them as a FileError instead.
-class QuietPcl {
- public:
-  QuietPcl() : previous_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
-  ~QuietPcl() { pcl::console::setVerbosityLevel(previous_); }
-  QuietPcl(const QuietPcl&) = delete;
-  QuietPcl& operator=(const QuietPcl&) = delete;
-
- private:
-  pcl::console::VERBOSITY_LEVEL previous_;
+/// A PCD field as its header describes it.
+struct PcdField {
+  std::string name;
+  FieldType type = FieldType::Float32;
+  std::uint32_t count = 1;
+  std::size_t offset = 0;  ///< in a point's record
 };
 
-bool fieldTypeOfPcl(std::uint8_t datatype, FieldType& type) {
-  switch (datatype) {
-    case pcl::PCLPointField::INT8: type = FieldType::Int8; return true;
-    case pcl::PCLPointField::UINT8: type = FieldType::UInt8; return true;
-    case pcl::PCLPointField::INT16: type = FieldType::Int16; return true;
-    case pcl::PCLPointField::UINT16: type = FieldType::UInt16; return true;
-    case pcl::PCLPointField::INT32: type = FieldType::Int32; return true;
-    case pcl::PCLPointField::UINT32: type = FieldType::UInt32; return true;
-    case pcl::PCLPointField::INT64: type = FieldType::Int64; return true;
-    case pcl::PCLPointField::UINT64: type = FieldType::UInt64; return true;
-    case pcl::PCLPointField::FLOAT32: type = FieldType::Float32; return true;
-    case pcl::PCLPointField::FLOAT64: type = FieldType::Float64; return true;
-    default: return false;
-  }
+/// The header of a PCD file (https://pointclouds.org/documentation/tutorials/pcd_file_format.html),
+/// read the way PCL's PCDReader reads it.
+struct PcdHeader {
+  std::vector<PcdField> fields;
+  std::size_t point_step = 0;
+  std::uint64_t width = 0, height = 1, points = 0;
+  bool has_width = false, has_viewpoint = false;
+  std::string data;  ///< ascii, binary or binary_compressed
+};
+
+/// PCD's SIZE and TYPE letter (I signed, U unsigned, F floating) as a FieldType.
+bool fieldTypeOfPcd(char letter, std::uint64_t size, FieldType& type) {
+  static const struct {
+    char letter;
+    std::uint64_t size;
+    FieldType type;
+  } kTypes[] = {{'I', 1, FieldType::Int8},    {'U', 1, FieldType::UInt8},   {'I', 2, FieldType::Int16},
+                {'U', 2, FieldType::UInt16},  {'I', 4, FieldType::Int32},   {'U', 4, FieldType::UInt32},
+                {'I', 8, FieldType::Int64},   {'U', 8, FieldType::UInt64},  {'F', 4, FieldType::Float32},
+                {'F', 8, FieldType::Float64}};
+  for (const auto& t : kTypes)
+    if (t.letter == letter && t.size == size) return type = t.type, true;
+  return false;
 }
 
-std::uint8_t pclTypeOf(FieldType type) {
+char pcdLetterOf(FieldType type) {
   switch (type) {
-    case FieldType::Int8: return pcl::PCLPointField::INT8;
-    case FieldType::UInt8: return pcl::PCLPointField::UINT8;
-    case FieldType::Int16: return pcl::PCLPointField::INT16;
-    case FieldType::UInt16: return pcl::PCLPointField::UINT16;
-    case FieldType::Int32: return pcl::PCLPointField::INT32;
-    case FieldType::UInt32: return pcl::PCLPointField::UINT32;
-    case FieldType::Int64: return pcl::PCLPointField::INT64;
-    case FieldType::UInt64: return pcl::PCLPointField::UINT64;
-    case FieldType::Float32: return pcl::PCLPointField::FLOAT32;
+    case FieldType::Int8:
+    case FieldType::Int16:
+    case FieldType::Int32:
+    case FieldType::Int64: return 'I';
+    case FieldType::UInt8:
+    case FieldType::UInt16:
+    case FieldType::UInt32:
+    case FieldType::UInt64: return 'U';
+    case FieldType::Float32:
     case FieldType::Float64: break;
   }
-  return pcl::PCLPointField::FLOAT64;
+  return 'F';
 }
 
-/// PCL sizes its buffer from the header's POINTS before reading any data: a count the file cannot hold
-/// is refused here first, so that a corrupt header never makes it allocate gigabytes.
-void checkHeaderCountFitsFile(const std::string& path) {
-  FileReader in(path);
+PcdHeader readHeader(FileReader& in) {
+  const std::string& path = in.path();
+  PcdHeader h;
+  std::vector<std::string> names, letters;
+  std::vector<std::uint64_t> sizes, counts;
   std::string_view line;
-  std::uint64_t points = 0, point_bytes = 0, values = 0;
-  std::string data;
-  while (data.empty() && in.readLine(line)) {
-    std::istringstream s{std::string(line)};
+  while (h.data.empty()) {
+    if (!in.readLine(line)) throw FileError(path, "header", "no DATA line: not a PCD file, or a truncated one");
+    std::istringstream words{std::string(line)};
     std::string key;
-    s >> key;
-    if (key == "POINTS") {
-      s >> points;
-    } else if (key == "SIZE" || key == "COUNT") {
-      // SIZE * COUNT summed over fields is the record size; COUNT alone gives the ascii token count.
-      std::vector<std::uint64_t> v;
-      for (std::uint64_t x; s >> x;) v.push_back(x);
-      if (key == "SIZE") {
-        for (auto x : v) point_bytes += x;
-      } else {
-        values = 0;
-        for (auto x : v) values += x;
+    if (!(words >> key) || key[0] == '#') continue;
+    const auto numbers = [&](std::vector<std::uint64_t>& out) {
+      for (std::string w; words >> w;) {
+        double v = 0;
+        if (!parseNumber(w, v) || v < 0 || v != std::floor(v))
+          throw FileError(path, "header", key + " holds '" + w + "', not a count");
+        out.push_back(static_cast<std::uint64_t>(v));
       }
+    };
+    std::vector<std::uint64_t> one;
+    if (key == "FIELDS" || key == "COLUMNS") {
+      for (std::string w; words >> w;) names.push_back(w);
+    } else if (key == "SIZE") {
+      numbers(sizes);
+    } else if (key == "TYPE") {
+      for (std::string w; words >> w;) letters.push_back(w);
+    } else if (key == "COUNT") {
+      numbers(counts);
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      numbers(one);
+      if (one.size() != 1) throw FileError(path, "header", key + " must hold one count");
+      (key == "WIDTH" ? h.width : key == "HEIGHT" ? h.height : h.points) = one[0];
+      h.has_width = h.has_width || key == "WIDTH";
+    } else if (key == "VIEWPOINT") {
+      h.has_viewpoint = true;
     } else if (key == "DATA") {
-      s >> data;
+      words >> h.data;
+      if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
+        throw FileError(path, "header", "DATA '" + h.data + "' is not ascii, binary or binary_compressed");
     }
   }
-  if (data.empty()) throw FileError(path, "header", "no DATA line: not a PCD file, or a truncated one");
-  // Per point: ascii needs at least one character and a separator per value; binary the record size; LZF
-  // compression gains at most about 100x on real data, so 1000x is a safe bound.
-  const std::uint64_t min_bytes = data == "ascii" ? 2 * std::max<std::uint64_t>(values, 1)
-                                  : data == "binary" ? std::max<std::uint64_t>(point_bytes, 1)
-                                                     : 1;
-  const std::uint64_t budget = data == "binary_compressed" ? in.remaining() * 1000 : in.remaining() + 1;
-  if (points > budget / min_bytes)
-    throw FileError(path, "header",
-                    "POINTS " + std::to_string(points) + " is more than the " + std::to_string(in.remaining()) +
-                        " bytes after the header can hold (truncated file or wrong count)");
+  if (names.empty()) throw FileError(path, "header", "no FIELDS line");
+  if (sizes.size() != names.size()) throw FileError(path, "header", "SIZE must give one size per field");
+  if (letters.empty()) letters.assign(names.size(), "F");  // PCD 0.5 has no TYPE: floats
+  if (counts.empty()) counts.assign(names.size(), 1);
+  if (letters.size() != names.size() || counts.size() != names.size())
+    throw FileError(path, "header", "TYPE and COUNT must give one entry per field");
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    PcdField f;
+    f.name = names[k];
+    if (letters[k].size() != 1 || !fieldTypeOfPcd(letters[k][0], sizes[k], f.type))
+      throw FileError(path, "header", "field '" + f.name + "' has TYPE " + letters[k] + " SIZE " +
+                                          std::to_string(sizes[k]) + ", which PCD does not define");
+    if (counts[k] == 0 || counts[k] > (1u << 20)) throw FileError(path, "header", "field '" + f.name + "' has COUNT 0 or absurd");
+    f.count = static_cast<std::uint32_t>(counts[k]);
+    f.offset = h.point_step;
+    h.point_step += fieldTypeSize(f.type) * f.count;
+    h.fields.push_back(f);
+  }
+  if (!h.has_width) h.width = h.points, h.height = 1;
+  if (h.height != 0 && h.width > std::numeric_limits<std::uint64_t>::max() / h.height)
+    throw FileError(path, "header", "WIDTH x HEIGHT overflows");
+  return h;
+}
+
+/// liblzf's format, as PCL's binary_compressed uses it: literal runs and back references.
+void lzfDecompress(const std::string& path, const unsigned char* in, std::size_t in_size, std::vector<char>& out) {
+  const auto corrupt = [&] { return FileError(path, "data", "the binary_compressed data is corrupt"); };
+  std::size_t ip = 0, op = 0;
+  while (ip < in_size) {
+    const unsigned ctrl = in[ip++];
+    if (ctrl < 32) {  // ctrl + 1 literal bytes
+      const std::size_t n = ctrl + 1;
+      if (ip + n > in_size || op + n > out.size()) throw corrupt();
+      std::memcpy(out.data() + op, in + ip, n);
+      ip += n, op += n;
+    } else {  // a back reference of (ctrl >> 5) + 2 bytes, longer with an extra length byte
+      std::size_t n = ctrl >> 5;
+      if (n == 7) {
+        if (ip >= in_size) throw corrupt();
+        n += in[ip++];
+      }
+      n += 2;
+      if (ip >= in_size) throw corrupt();
+      const std::size_t back = ((ctrl & 0x1f) << 8) + in[ip++] + 1;
+      if (back > op || op + n > out.size()) throw corrupt();
+      for (std::size_t k = 0; k < n; ++k, ++op) out[op] = out[op - back];  // may overlap: byte by byte
+    }
+  }
+  if (op != out.size()) throw corrupt();
+}
+
+/// The points' records, row after row, whatever the DATA kind.
+std::vector<char> readRecords(FileReader& in, const PcdHeader& h, std::uint64_t n) {
+  const std::string& path = in.path();
+  std::vector<char> records(n * h.point_step);
+  if (h.data == "binary") {
+    if (!in.read(records.data(), records.size()))
+      throw FileError(path, "data", "the file ends before its " + std::to_string(n) + " points");
+  } else if (h.data == "binary_compressed") {
+    std::uint32_t sizes[2];
+    if (!in.read(sizes, sizeof sizes)) throw FileError(path, "data", "no compressed sizes after the header");
+    if (sizes[1] != records.size())
+      throw FileError(path, "data", "the uncompressed size " + std::to_string(sizes[1]) + " is not the " +
+                                        std::to_string(records.size()) + " bytes the header's points need");
+    std::vector<unsigned char> packed(sizes[0]);
+    if (!in.read(packed.data(), packed.size())) throw FileError(path, "data", "the compressed data is truncated");
+    std::vector<char> columns(records.size());
+    lzfDecompress(path, packed.data(), packed.size(), columns);
+    // Compressed PCD stores each field's values together (all x, then all y...): back to records.
+    std::size_t at = 0;
+    for (const auto& f : h.fields) {
+      const std::size_t bytes = fieldTypeSize(f.type) * f.count;
+      for (std::uint64_t i = 0; i < n; ++i, at += bytes)
+        std::memcpy(records.data() + i * h.point_step + f.offset, columns.data() + at, bytes);
+    }
+  } else {
+    std::vector<std::string_view> words;
+    std::size_t values = 0;
+    for (const auto& f : h.fields) values += f.count;
+    std::string_view line;
+    for (std::uint64_t i = 0; i < n;) {
+      if (!in.readLine(line))
+        throw FileError(path, "data", "the file ends after " + std::to_string(i) + " of its " + std::to_string(n) + " points");
+      splitOnBlanks(line, words);
+      if (words.empty()) continue;
+      if (words.size() < values)
+        throw FileError(path, "line " + std::to_string(in.lineNumber()),
+                        std::to_string(words.size()) + " values where the fields need " + std::to_string(values));
+      std::size_t w = 0;
+      char* rec = records.data() + i * h.point_step;
+      for (const auto& f : h.fields)
+        for (std::uint32_t k = 0; k < f.count; ++k, ++w) {
+          double v = 0;
+          if (!parseNumber(words[w], v))
+            throw FileError(path, "line " + std::to_string(in.lineNumber()), "'" + std::string(words[w]) + "' is not a number");
+          encodeValue(rec + f.offset + k * fieldTypeSize(f.type), v, f.type, false);
+        }
+      ++i;
+    }
+  }
+  return records;
 }
 
 }  // namespace
 
 PointCloud readPcd(const std::string& path, const ReadOptions& options) {
-  checkHeaderCountFitsFile(path);
-  pcl::PCLPointCloud2 blob;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  {
-    QuietPcl quiet;
-    pcl::PCDReader reader;
-    if (reader.read(path, blob, origin, orientation, version) < 0)
-      throw FileError(path, "", "PCL cannot read it as PCD (malformed header, truncated or corrupt data)");
-  }
+  FileReader in(path);
+  const PcdHeader h = readHeader(in);
+  const std::uint64_t n = h.width * h.height;
+  // A count the file cannot hold is refused before any allocation, so that a corrupt header never
+  // allocates gigabytes. Per point: ascii needs at least one character and a separator per value; binary
+  // the record size; LZF gains at most about 100x on real data, so 1000x is a safe bound.
+  std::uint64_t values = 0;
+  for (const auto& f : h.fields) values += f.count;
+  const std::uint64_t min_bytes = h.data == "ascii" ? 2 * std::max<std::uint64_t>(values, 1)
+                                  : h.data == "binary" ? std::max<std::uint64_t>(h.point_step, 1)
+                                                       : 1;
+  const std::uint64_t budget = h.data == "binary_compressed" ? in.remaining() * 1000 : in.remaining() + 1;
+  if (n > budget / min_bytes)
+    throw FileError(path, "header",
+                    "POINTS " + std::to_string(n) + " is more than the " + std::to_string(in.remaining()) +
+                        " bytes after the header can hold (truncated file or wrong count)");
+  const std::vector<char> records = readRecords(in, h, n);
+
   PointCloud cloud;
   cloud.source.path = path;
   cloud.source.format = "pcd";
-  cloud.source.version = version == pcl::PCDReader::PCD_V6 ? "0.6" : "0.7";
+  cloud.source.version = h.has_viewpoint ? "0.7" : "0.6";  // VIEWPOINT came with 0.7
 
-  const pcl::PCLPointField* axes[3] = {nullptr, nullptr, nullptr};
+  const PcdField* axes[3] = {nullptr, nullptr, nullptr};
   struct Column {
     std::size_t offset;
     FieldType type;
@@ -136,44 +251,36 @@ PointCloud readPcd(const std::string& path, const ReadOptions& options) {
     std::size_t first_field;  // red, then green, blue (and alpha)
   };
   std::vector<Colour> colours;
-  for (const auto& f : blob.fields) {
+  for (const auto& f : h.fields) {
     if (f.name == "x" || f.name == "y" || f.name == "z") {
       axes[f.name[0] - 'x'] = &f;
       continue;
     }
     if (f.name == "_") continue;  // PCL's padding
-    FieldType type;
-    if (!fieldTypeOfPcl(f.datatype, type))
-      throw FileError(path, "header", "field '" + f.name + "' has a type PCL does not define");
-    if ((f.name == "rgb" || f.name == "rgba") && fieldTypeSize(type) == 4 && f.count == 1) {
+    if ((f.name == "rgb" || f.name == "rgba") && fieldTypeSize(f.type) == 4 && f.count == 1) {
       // PCL packs colour as 0xAARRGGBB in 4 bytes: unpack to the red/green/blue fields of PLY and LAS.
       const bool alpha = f.name == "rgba";
       colours.push_back({f.offset, alpha, cloud.fields.size()});
-      for (const char* n : {"red", "green", "blue", "alpha"})
-        if (alpha || std::strcmp(n, "alpha") != 0) cloud.fields.push_back(ScalarField{n, FieldType::UInt8, {}});
+      for (const char* name : {"red", "green", "blue", "alpha"})
+        if (alpha || std::strcmp(name, "alpha") != 0) cloud.fields.push_back(ScalarField{name, FieldType::UInt8, {}});
       continue;
     }
-    for (std::uint32_t k = 0; k < std::max<std::uint32_t>(f.count, 1); ++k) {
-      columns.push_back({f.offset + k * fieldTypeSize(type), type, cloud.fields.size()});
-      cloud.fields.push_back(ScalarField{f.count > 1 ? f.name + "_" + std::to_string(k) : f.name, type, {}});
+    for (std::uint32_t k = 0; k < f.count; ++k) {
+      columns.push_back({f.offset + k * fieldTypeSize(f.type), f.type, cloud.fields.size()});
+      cloud.fields.push_back(ScalarField{f.count > 1 ? f.name + "_" + std::to_string(k) : f.name, f.type, {}});
     }
   }
-  FieldType axis_type[3];
   for (int k = 0; k < 3; ++k)
-    if (!axes[k] || !fieldTypeOfPcl(axes[k]->datatype, axis_type[k]))
-      throw FileError(path, "header", "no numeric x, y and z fields");
-  cloud.source.double_coordinates = axis_type[0] == FieldType::Float64;
+    if (!axes[k] || axes[k]->count != 1) throw FileError(path, "header", "no numeric x, y and z fields");
+  cloud.source.double_coordinates = axes[0]->type == FieldType::Float64;
 
-  const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
-  if (blob.data.size() < n * blob.point_step)
-    throw FileError(path, "", "PCL returned fewer bytes than the header's points need");
   CloudBuilder builder(cloud, path, options, "point", n);
   for (auto& f : cloud.fields) f.values.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const char* rec = reinterpret_cast<const char*>(blob.data.data()) + i * blob.point_step;
-    const Eigen::Vector3d p(decodeValue(rec + axes[0]->offset, axis_type[0], false),
-                            decodeValue(rec + axes[1]->offset, axis_type[1], false),
-                            decodeValue(rec + axes[2]->offset, axis_type[2], false));
+    const char* rec = records.data() + i * h.point_step;
+    const Eigen::Vector3d p(decodeValue(rec + axes[0]->offset, axes[0]->type, false),
+                            decodeValue(rec + axes[1]->offset, axes[1]->type, false),
+                            decodeValue(rec + axes[2]->offset, axes[2]->type, false));
     // Organised clouds mark missing returns with NaN: skipped, and counted, like any invalid point.
     if (!builder.add(p, i)) continue;
     for (const auto& c : colours) {
@@ -202,35 +309,37 @@ void writePcd(const std::string& path, const PointCloud& cloud, const WriteOptio
                     rgb[1]->type == FieldType::UInt8 && rgb[2]->type == FieldType::UInt8;
   const bool pack_alpha = pack && rgb[3] && rgb[3]->type == FieldType::UInt8;
 
-  pcl::PCLPointCloud2 blob;
-  auto addField = [&](const std::string& name, std::uint8_t datatype, std::size_t size) {
-    pcl::PCLPointField f;
-    f.name = name;
-    f.offset = blob.point_step;
-    f.datatype = datatype;
-    f.count = 1;
-    blob.fields.push_back(f);
-    blob.point_step += static_cast<std::uint32_t>(size);
+  // The layout of PCL's PCDWriter::writeBinary: a v0.7 header, then the records.
+  std::vector<PcdField> fields;
+  std::size_t point_step = 0;
+  auto addField = [&](const std::string& name, FieldType type) {
+    fields.push_back({name, type, 1, point_step});
+    point_step += fieldTypeSize(type);
+    return fields.back().offset;
   };
-  for (const char* axis : {"x", "y", "z"}) addField(axis, pclTypeOf(xyz_type), fieldTypeSize(xyz_type));
-  std::size_t colour_offset = 0;
-  if (pack) {
-    colour_offset = blob.point_step;
-    addField(pack_alpha ? "rgba" : "rgb", pack_alpha ? pcl::PCLPointField::UINT32 : pcl::PCLPointField::FLOAT32, 4);
-  }
+  for (const char* axis : {"x", "y", "z"}) addField(axis, xyz_type);
+  // PCL's PointXYZRGB reads "rgb" as a float holding the bytes, PointXYZRGBA "rgba" as an integer.
+  const std::size_t colour_offset = pack ? addField(pack_alpha ? "rgba" : "rgb", pack_alpha ? FieldType::UInt32 : FieldType::Float32) : 0;
   std::vector<std::pair<const ScalarField*, std::size_t>> columns;
   for (const auto& f : cloud.fields) {
     if (pack && (&f == rgb[0] || &f == rgb[1] || &f == rgb[2] || (pack_alpha && &f == rgb[3]))) continue;
-    columns.emplace_back(&f, blob.point_step);
-    addField(singleWordName(f.name), pclTypeOf(f.type), fieldTypeSize(f.type));
+    columns.emplace_back(&f, addField(singleWordName(f.name), f.type));
   }
-  blob.width = static_cast<std::uint32_t>(cloud.size());
-  blob.height = 1;
-  blob.is_dense = true;
-  blob.row_step = blob.point_step * blob.width;
-  blob.data.resize(static_cast<std::size_t>(blob.row_step));
+  std::ostringstream header;
+  header << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS";
+  for (const auto& f : fields) header << ' ' << f.name;
+  header << "\nSIZE";
+  for (const auto& f : fields) header << ' ' << fieldTypeSize(f.type);
+  header << "\nTYPE";
+  for (const auto& f : fields) header << ' ' << pcdLetterOf(f.type);
+  header << "\nCOUNT";
+  for (std::size_t k = 0; k < fields.size(); ++k) header << " 1";
+  header << "\nWIDTH " << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << cloud.size()
+         << "\nDATA binary\n";
+
+  std::vector<char> records(cloud.size() * point_step);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    char* rec = reinterpret_cast<char*>(blob.data.data()) + i * blob.point_step;
+    char* rec = records.data() + i * point_step;
     const Eigen::Vector3d g = cloud.global(i);
     for (int k = 0; k < 3; ++k) encodeValue(rec + k * fieldTypeSize(xyz_type), g[k], xyz_type, false);
     if (pack) {
@@ -243,9 +352,12 @@ void writePcd(const std::string& path, const PointCloud& cloud, const WriteOptio
     }
     for (const auto& [f, offset] : columns) encodeValue(rec + offset, f->values[i], f->type, false);
   }
-  QuietPcl quiet;
-  pcl::PCDWriter writer;
-  if (writer.writeBinary(path, blob) < 0) throw FileError(path, "", "PCL could not write the PCD file");
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  const std::string text = header.str();
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.write(records.data(), static_cast<std::streamsize>(records.size()));
+  out.close();
+  if (!out) throw FileError(path, "", "cannot write the PCD file");
 }
 
 }  // namespace volchange
