@@ -4,6 +4,7 @@
 
 #include "grid_neighbours.h"
 #include "nearest_in_plane.h"
+#include "parallel_for.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -135,7 +136,7 @@ class DateSurface {
     classify(options);
   }
 
-  std::size_t outliers() const { return std::count(outlier_.begin(), outlier_.end(), true); }
+  std::size_t outliers() const { return static_cast<std::size_t>(std::count(outlier_.begin(), outlier_.end(), 1)); }
 
   enum class Found { Surface, Hole };
   struct Height {
@@ -148,14 +149,14 @@ class DateSurface {
   Height measure(int ix, int iy, double lo, double hi) const { return surfaceWithin(ix, iy, lo, hi); }
 
  private:
-  /// Least-squares plane through the gathered points \p of: (unit normal, centroid).
-  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const std::vector<std::uint32_t>& of) const {
+  /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const std::uint32_t* first, const std::uint32_t* last) const {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::uint32_t j : of) mean += cloud_.points[index_[j]].cast<double>();
-    mean /= static_cast<double>(of.size());
+    for (const std::uint32_t* j = first; j != last; ++j) mean += cloud_.points[index_[*j]].cast<double>();
+    mean /= static_cast<double>(last - first);
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::uint32_t j : of) {
-      const Eigen::Vector3d q = cloud_.points[index_[j]].cast<double>() - mean;
+    for (const std::uint32_t* j = first; j != last; ++j) {
+      const Eigen::Vector3d q = cloud_.points[index_[*j]].cast<double>() - mean;
       cov += q * q.transpose();
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
@@ -168,27 +169,29 @@ class DateSurface {
   /// every footprint edge the weight of a strip of wall at the wall's foot and top, biasing edge cells.
   void classify(const VolumeFromChangedVoxels::Options& options) {
     const std::size_t n = index_.size();
-    outlier_.assign(n, false);
-    vertical_.assign(n, false);
+    outlier_.assign(n, 0);
+    vertical_.assign(n, 0);
     if (n == 0) return;
     std::vector<Eigen::Vector3f> pts(n);
     for (std::size_t j = 0; j < n; ++j) pts[j] = cloud_.points[index_[j]];
-    const int k = std::min<int>(options.neighbours + 1, static_cast<int>(n));
-    const std::vector<detail::Neighbour> nearest = detail::GridNeighbours(pts, leaf_).nearestOfEach(k, options.threads);
-    std::vector<std::vector<std::uint32_t>> neighbours(n);
+    const std::size_t k = static_cast<std::size_t>(std::min<int>(options.neighbours + 1, static_cast<int>(n)));
+    const std::vector<detail::Neighbour> nearest = detail::GridNeighbours(pts, leaf_).nearestOfEach(static_cast<int>(k), options.threads);
+    std::vector<std::uint32_t> neighbours(n * k);  // point j's: [j * k, (j + 1) * k), itself first
     std::vector<double> mean_distance(n, 0.0);
     const double min_nz = std::sin(options.vertical_surface_angle_deg * kPi / 180.0);
-    for (std::size_t j = 0; j < n; ++j) {
-      double sum = 0.0;
-      neighbours[j].reserve(k);
-      for (int a = 0; a < k; ++a) {
-        const detail::Neighbour& q = nearest[j * k + a];
-        sum += std::sqrt(static_cast<double>(q.d2));
-        neighbours[j].push_back(q.index);
+    // Each point's own entries only: the same whatever the threads.
+    constexpr std::size_t kChunk = 4096;
+    detail::parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
+      for (std::size_t j = first; j < last; ++j) {
+        double sum = 0.0;
+        for (std::size_t a = 0; a < k; ++a) {
+          sum += std::sqrt(static_cast<double>(nearest[j * k + a].d2));
+          neighbours[j * k + a] = nearest[j * k + a].index;
+        }
+        mean_distance[j] = k > 1 ? sum / static_cast<double>(k - 1) : std::numeric_limits<double>::infinity();
+        if (k >= 3) vertical_[j] = std::abs(plane(&neighbours[j * k], &neighbours[j * k] + k).first.z()) < min_nz;
       }
-      mean_distance[j] = k > 1 ? sum / (k - 1) : std::numeric_limits<double>::infinity();
-      if (k >= 3) vertical_[j] = std::abs(plane(neighbours[j]).first.z()) < min_nz;
-    }
+    });
     double sum = 0.0, sum2 = 0.0;
     std::size_t finite = 0;
     for (double d : mean_distance)
@@ -198,24 +201,29 @@ class DateSurface {
     const double limit = mu + options.outlier_std_ratio * sigma;
     for (std::size_t j = 0; j < n; ++j) outlier_[j] = !(mean_distance[j] <= limit);
 
-    std::vector<bool> junction(n, false);
-    std::vector<std::uint32_t> support;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (vertical_[j] || outlier_[j]) continue;
-      support.clear();
-      for (std::uint32_t q : neighbours[j])
-        if (!vertical_[q] && !outlier_[q]) support.push_back(q);
-      if (support.size() < 3 || support.size() == neighbours[j].size()) continue;  // no wall nearby
-      const auto [normal, centroid] = plane(support);
-      const Eigen::Vector3d p = cloud_.points[index_[j]].cast<double>();
-      // Off the plane by more than the plane's own scatter (3 robust sigmas), and never more than half
-      // a leaf: the leaf may be metres when the detector worked coarse, the noise is centimetres.
+    std::vector<std::uint8_t> junction(n, 0);
+    detail::parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
+      std::vector<std::uint32_t> support;
       std::vector<double> residuals;
-      for (std::uint32_t q : support)
-        residuals.push_back(std::abs(normal.dot(cloud_.points[index_[q]].cast<double>() - centroid)));
-      const double sigma = 1.4826 * median(residuals);
-      junction[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
-    }
+      for (std::size_t j = first; j < last; ++j) {
+        if (vertical_[j] || outlier_[j]) continue;
+        support.clear();
+        for (std::size_t a = 0; a < k; ++a) {
+          const std::uint32_t q = neighbours[j * k + a];
+          if (!vertical_[q] && !outlier_[q]) support.push_back(q);
+        }
+        if (support.size() < 3 || support.size() == k) continue;  // no wall nearby
+        const auto [normal, centroid] = plane(support.data(), support.data() + support.size());
+        const Eigen::Vector3d p = cloud_.points[index_[j]].cast<double>();
+        // Off the plane by more than the plane's own scatter (3 robust sigmas), and never more than half
+        // a leaf: the leaf may be metres when the detector worked coarse, the noise is centimetres.
+        residuals.clear();
+        for (std::uint32_t q : support)
+          residuals.push_back(std::abs(normal.dot(cloud_.points[index_[q]].cast<double>() - centroid)));
+        const double sigma = 1.4826 * median(residuals);
+        junction[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
+      }
+    });
     for (std::size_t j = 0; j < n; ++j) vertical_[j] = vertical_[j] || junction[j];
   }
 
@@ -285,7 +293,7 @@ class DateSurface {
   double leaf_;
   std::vector<std::size_t> index_;  // gathered point -> cloud index
   std::unordered_map<CellKey, std::vector<std::uint32_t>> buckets_;
-  std::vector<bool> outlier_, vertical_;
+  std::vector<std::uint8_t> outlier_, vertical_;  // bytes: written from several threads
 };
 
 }  // namespace
@@ -342,53 +350,66 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   summary.outliers_rejected = reference.outliers() + target.outliers();
   reportProgress(options_.progress, "volume: heights", 0.7);
 
-  int min_ix = std::numeric_limits<int>::max(), min_iy = min_ix, max_ix = std::numeric_limits<int>::min(),
-      max_iy = max_ix;
-  std::size_t done = 0;
-  for (const auto& [ij, e] : extents) {
-    const auto [iy, ix] = ij;
-    const double lo = e.lo - leaf, hi = e.hi + leaf;
+  // Every cell is measured on its own (in parallel), then gathered in the extents' order.
+  struct Measured {
     Cell cell;
-    cell.ix = ix;
-    cell.iy = iy;
     bool left_out = false;
-    auto heightOf = [&](const DateSurface& date, double& height, bool& filled, std::size_t& used) {
-      const auto h = date.measure(ix, iy, lo, hi);
-      if (h.found == DateSurface::Found::Surface) {
-        height = h.z;
-        used += h.top_points;
-        return;
-      }
-      for (int ring = 1; ring <= options_.hole_fill_rings; ++ring) {
-        double sum = 0.0;
-        int n = 0;
-        for (int dy = -ring; dy <= ring; ++dy)
-          for (int dx = -ring; dx <= ring; ++dx) {
-            if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
-            const auto nh = date.measure(ix + dx, iy + dy, lo, hi);
-            if (nh.found == DateSurface::Found::Surface) sum += nh.z, ++n;
-          }
-        if (n > 0) {
-          height = sum / n;
-          filled = true;
+    std::size_t reference_used = 0, target_used = 0;
+  };
+  const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
+  std::vector<Measured> measured(ordered.size());
+  constexpr std::size_t kCellsPerChunk = 16;
+  detail::parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
+    for (std::size_t c = first; c < last; ++c) {
+      const auto [iy, ix] = ordered[c].first;
+      const Extent& e = ordered[c].second;
+      const double lo = e.lo - leaf, hi = e.hi + leaf;
+      Measured& m = measured[c];
+      m.cell.ix = ix;
+      m.cell.iy = iy;
+      auto heightOf = [&](const DateSurface& date, double& height, bool& filled, std::size_t& used) {
+        const auto h = date.measure(ix, iy, lo, hi);
+        if (h.found == DateSurface::Found::Surface) {
+          height = h.z;
+          used += h.top_points;
           return;
         }
-      }
-      left_out = true;
-    };
-    heightOf(reference, cell.reference_height, cell.reference_filled, summary.reference_points_used);
-    heightOf(target, cell.target_height, cell.target_filled, summary.target_points_used);
-    if (left_out) {
-      ++summary.cells_left_out;
-    } else {
-      cell.height_change = cell.target_height - cell.reference_height;
-      summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
-      summary.cells.push_back(cell);
-      min_ix = std::min(min_ix, ix), max_ix = std::max(max_ix, ix);
-      min_iy = std::min(min_iy, iy), max_iy = std::max(max_iy, iy);
+        for (int ring = 1; ring <= options_.hole_fill_rings; ++ring) {
+          double sum = 0.0;
+          int n = 0;
+          for (int dy = -ring; dy <= ring; ++dy)
+            for (int dx = -ring; dx <= ring; ++dx) {
+              if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
+              const auto nh = date.measure(ix + dx, iy + dy, lo, hi);
+              if (nh.found == DateSurface::Found::Surface) sum += nh.z, ++n;
+            }
+          if (n > 0) {
+            height = sum / n;
+            filled = true;
+            return;
+          }
+        }
+        m.left_out = true;
+      };
+      heightOf(reference, m.cell.reference_height, m.cell.reference_filled, m.reference_used);
+      heightOf(target, m.cell.target_height, m.cell.target_filled, m.target_used);
     }
-    if (++done % 1024 == 0)
-      reportProgress(options_.progress, "volume: heights", 0.7 + 0.3 * done / static_cast<double>(extents.size()));
+  });
+  int min_ix = std::numeric_limits<int>::max(), min_iy = min_ix, max_ix = std::numeric_limits<int>::min(),
+      max_iy = max_ix;
+  for (Measured& m : measured) {
+    summary.reference_points_used += m.reference_used;
+    summary.target_points_used += m.target_used;
+    if (m.left_out) {
+      ++summary.cells_left_out;
+      continue;
+    }
+    Cell& cell = m.cell;
+    cell.height_change = cell.target_height - cell.reference_height;
+    summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
+    summary.cells.push_back(cell);
+    min_ix = std::min(min_ix, cell.ix), max_ix = std::max(max_ix, cell.ix);
+    min_iy = std::min(min_iy, cell.iy), max_iy = std::max(max_iy, cell.iy);
   }
 
   const double area = summary.grid_size * summary.grid_size;

@@ -47,10 +47,11 @@ Pair removedBox(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double h
   return p;
 }
 
-Volume::Summary run(const Pair& p, double grid_size = 0.0) {
+Volume::Summary run(const Pair& p, double grid_size = 0.0, int threads = 0) {
   Volume volume;
   Volume::Options o;
   o.grid_size = grid_size;
+  o.threads = threads;
   volume.setOptions(o);
   volume.setReferenceCloud(p.reference);
   volume.setTargetCloud(p.target);
@@ -185,6 +186,24 @@ TEST(VolumeFromChangedVoxels, DeterministicWhateverTheVoxelOrder) {
   EXPECT_EQ(a.added_m3, b.added_m3);
   ASSERT_EQ(a.cells.size(), b.cells.size());
   for (std::size_t i = 0; i < a.cells.size(); ++i) EXPECT_EQ(a.cells[i].height_change, b.cells[i].height_change);
+}
+
+TEST(VolumeFromChangedVoxels, SameCellsWhateverTheThreadCount) {
+  Pair p = removedBox({7.13, 9.37}, {17.13, 17.37}, 6.0, 18);
+  SiteSampler s(kSpacing, kNoise, 19);
+  s.outliers(p.reference, {7, 9, 6.5}, {17, 17, 12}, 40);  // isolated points: the neighbour search's far path
+  const Volume::Summary one = run(p, 0.0, 1);
+  for (int threads : {2, 3, 7}) {
+    const Volume::Summary many = run(p, 0.0, threads);
+    EXPECT_EQ(one.removed_m3, many.removed_m3) << threads;
+    EXPECT_EQ(one.added_m3, many.added_m3) << threads;
+    EXPECT_EQ(one.outliers_rejected, many.outliers_rejected) << threads;
+    ASSERT_EQ(one.cells.size(), many.cells.size()) << threads;
+    for (std::size_t i = 0; i < one.cells.size(); ++i) {
+      EXPECT_EQ(one.cells[i].reference_height, many.cells[i].reference_height) << threads;
+      EXPECT_EQ(one.cells[i].target_height, many.cells[i].target_height) << threads;
+    }
+  }
 }
 
 TEST(VolumeFromChangedVoxels, RefusesBadOptionsAndMismatchedShifts) {

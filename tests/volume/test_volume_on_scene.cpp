@@ -33,7 +33,9 @@ TEST(VolumeOnDemolitionScene, TruthLabelledVoxelsGiveAnalyticVolumesWithin3Perce
                 "%d left out, %.2f s\n",
                 t.from, t.to, s.removed_m3, t.removed_m3, 100.0 * (s.removed_m3 - t.removed_m3) / t.removed_m3,
                 s.added_m3, t.added_m3, s.grid_size, s.cells_filled, s.cells_left_out, s.seconds);
-    if (t.removed_m3 > 0.0) EXPECT_NEAR(s.removed_m3, t.removed_m3, 0.03 * t.removed_m3) << "interval " << t.from;
+    if (t.removed_m3 > 0.0) {
+      EXPECT_NEAR(s.removed_m3, t.removed_m3, 0.03 * t.removed_m3) << "interval " << t.from;
+    }
     // Added volume is small beside the removed one: allow 3% of the interval's total change.
     EXPECT_NEAR(s.added_m3, t.added_m3, 0.03 * (t.removed_m3 + t.added_m3)) << "interval " << t.from;
   }
