@@ -10,6 +10,8 @@
 #include "radix_sort.h"
 #include "voxel_components.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -205,7 +207,7 @@ bool HierarchicalOctreeComparator::Options::IsValid(std::string* error) const {
   if (!(plane_distance >= 0.0) || !std::isfinite(plane_distance))
     return fail("plane_distance must be >= 0 (0 = automatic)");
   if (min_component < 1) return fail("min_component must be >= 1 voxel");
-  if (bracket_voxels < 0) return fail("bracket_voxels must be >= 0");
+  if (!(max_hole_size >= 0.0) || !std::isfinite(max_hole_size)) return fail("max_hole_size must be >= 0 m (0 = no hole test)");
   if (threads < 0) return fail("threads must be >= 0 (0 = all cores)");
   return true;
 }
@@ -504,10 +506,29 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   reference_changed_.assign(ref_pts.size(), 0);
   target_changed_.assign(tgt_pts.size(), 0);
   std::vector<std::uint64_t> without_evidence(candidates.size(), 0);
-  const auto bracketed = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
-    if (opt.bracket_voxels == 0) return false;
+  // p sits in a hole of the other date's surface when that surface goes on, on both sides of p, within
+  // the largest hole: along p's own plane where p is on one (a hole in a roof, in the ground under a
+  // tree, in a facade), else at p's height along x or along y.
+  const auto bracketed = [&](const detail::PointColumns& other, const detail::PointColumns& own, const Eigen::Vector3f& p) {
+    if (opt.max_hole_size <= 0.0) return false;
+    const auto mine = own.surfaceNear(p, 2 * r);
+    if (mine.planar) {
+      const Eigen::Vector3f& n = mine.normal;
+      Eigen::Vector3f along = Eigen::Vector3f::UnitZ().cross(n);  // level, in the plane
+      if (along.squaredNorm() < 0.1f) along = Eigen::Vector3f::UnitX() - n * n.x();  // a level plane
+      along.normalize();
+      const Eigen::Vector3f across = n.cross(along).normalized();
+      const Eigen::Vector3f foot = p - n * mine.distance;  // p on its own plane
+      const int steps = static_cast<int>(std::ceil(opt.max_hole_size / r));
+      const auto goesOn = [&](const Eigen::Vector3f& direction) {
+        for (int i = 1; i <= steps; ++i)
+          if (other.hasPointWithin(foot + direction * (r * static_cast<float>(i)), r)) return true;
+        return false;
+      };
+      return (goesOn(along) && goesOn(-along)) || (goesOn(across) && goesOn(-across));
+    }
     const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
-    const int reach = opt.bracket_voxels << levels;  // in columns
+    const int reach = static_cast<int>(std::ceil(opt.max_hole_size / column_size));
     const auto side = [&](int sx, int sy) {
       for (int i = 1; i <= reach; ++i)
         if (other.anyInHeightRange(cx + sx * i, cy + sy * i, p.z() - r, p.z() + r)) return true;
@@ -528,25 +549,28 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const auto cover = other.firstSurfaceAbove(p, r);
     return cover.planar && std::abs(cover.normal.z()) < kVertical && std::abs(cover.distance) < r;
   };
+  // Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
   const auto roofAbove = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
-    const auto cover = other.firstSurfaceAbove(p, r);
+    const auto cover = other.firstSurfaceAbove(p, 2 * r);
     return cover.planar && std::abs(cover.normal.z()) >= kVertical;
   };
   const auto surfaceMoved = [&](const detail::PointColumns& other, const detail::PointColumns& own,
                                 const Eigen::Vector3f& p) {
+    detail::PointColumns::HeightCounts counts;
     const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
-    detail::PointColumns::HeightCounts counts = other.countByHeight(cx, cy, p.z(), r);
+    counts = other.countByHeight(cx, cy, p.z(), r);
     if (counts.total() == 0) {
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           if (dx != 0 || dy != 0) counts += other.countByHeight(cx + dx, cy + dy, p.z(), r);
     }
     const bool above = counts.above >= kEvidencePoints, below = counts.below >= kEvidencePoints;
-    if (counts.level != 0 || above == below) return false;
+    if (counts.level != 0) return false;
     // A roof of the other date over p hid it (a new container or heap over the ground, the old roof
     // over a revealed slab): evidence however narrow the roof, so no bracket test.
-    if (above && roofAbove(other, p)) return true;
-    return !bracketed(other, p) && (!above || !wallGoesOnAbove(other, own, p));
+    if (!below && roofAbove(other, p)) return true;
+    if (above == below) return false;
+    return !bracketed(other, own, p) && (!above || !wallGoesOnAbove(other, own, p));
   };
   struct DateView {
     const std::vector<KeyedIndex>* sorted;
@@ -557,6 +581,28 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   };
   const DateView dates[2] = {{&ref_sorted, &ref_pts, tgt_columns.get(), ref_columns.get(), &reference_changed_},
                              {&tgt_sorted, &tgt_pts, ref_columns.get(), tgt_columns.get(), &target_changed_}};
+  enum class Verdict { Unchanged, Changed, NoEvidence };
+  const auto judge = [&](const DateView& date, const Eigen::Vector3f& p) {
+    // A counterpart closer than the plane distance: p is on the other date's surface (and the plane
+    // fits below, the costly part, are skipped for most stable points).
+    if (date.other->hasPointWithin(p, plane_threshold)) return Verdict::Unchanged;
+    // The other date's surface passes within the surface distance: p is changed only when that surface
+    // is a plane and p stands off it (the foot of a removed wall over the slab left).
+    const auto near = date.other->surfaceNear(p, r);
+    if (near.points > 0)
+      return near.planar && std::abs(near.distance) > plane_threshold ? Verdict::Changed : Verdict::Unchanged;
+    // The same a little farther out: a plane of the other date that p stands off by more than the plane
+    // distance (a slab revealed beside the old facade, the ground beside a new container).
+    const auto wide = date.other->surfaceNear(p, 2 * r);
+    if (wide.planar && std::abs(wide.distance) > plane_threshold) return Verdict::Changed;
+    return surfaceMoved(*date.other, *date.own, p) ? Verdict::Changed : Verdict::NoEvidence;
+  };
+  // Clutter that moves and has holes (crowns in the wind, outlier clusters): p's own date fills a volume
+  // around p rather than a surface, and the other date holds points within a voxel of p. A removed
+  // corner, whose neighbourhood can look as scattered, has the other date farther away.
+  const auto movingClutter = [&](const DateView& date, const Eigen::Vector3f& p) {
+    return date.own->surfaceNear(p, 2 * r).scattered() && date.other->hasPointWithin(p, static_cast<float>(leaf));
+  };
   detail::parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) {
       for (const DateView& date : dates) {
@@ -564,21 +610,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         for (std::size_t j = pb; j < pe; ++j) {
           const std::uint32_t idx = (*date.sorted)[j].index;
           const Eigen::Vector3f& p = (*date.points)[idx];
-          // A counterpart closer than the plane distance: p is on the other date's surface (and the
-          // plane fit below, the costly part, is skipped for most stable points).
-          if (date.other->hasPointWithin(p, plane_threshold)) continue;
-          // The other date's surface passes within the surface distance: p is changed only when that
-          // surface is a plane and p stands off it (the foot of a removed wall over the slab left).
-          const auto near = date.other->surfaceNear(p, r);
-          if (near.points > 0) {
-            if (near.planar && std::abs(near.distance) > plane_threshold) (*date.changed)[idx] = 1;
-            continue;
-          }
-          // Clutter that moves (crowns in the wind, outlier clusters): p's own date is no surface there
-          // and the other date holds points a little farther away.
-          if (!date.own->surfaceNear(p, r).planar && date.other->hasPointWithin(p, 2 * r)) continue;
-          if (surfaceMoved(*date.other, *date.own, p)) (*date.changed)[idx] = 1;
-          else ++without_evidence[c];
+          const Verdict verdict = judge(date, p);
+          if (verdict == Verdict::NoEvidence) ++without_evidence[c];
+          if (verdict == Verdict::Changed && !movingClutter(date, p)) (*date.changed)[idx] = 1;
         }
       }
     }

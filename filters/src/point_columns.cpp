@@ -120,6 +120,7 @@ PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, fl
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
   const Eigen::Vector3d values = eigen.eigenvalues();  // ascending
   surface.planar = values(0) <= kPlanarity * values(1);
+  surface.spread = values.cast<float>();
   surface.normal = eigen.eigenvectors().col(0).cast<float>();
   // p is the origin of the offsets: its distance to the plane through the mean.
   surface.distance = static_cast<float>(-mean.dot(eigen.eigenvectors().col(0)));
@@ -130,7 +131,7 @@ PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, f
   return fitSurface(p, radius, p.z() - radius, p.z() + radius, true);
 }
 
-PointColumns::LocalSurface PointColumns::firstSurfaceAbove(const Eigen::Vector3f& p, float radius) const {
+float PointColumns::lowestAbove(const Eigen::Vector3f& p, float radius, float z) const {
   float lowest = std::numeric_limits<float>::infinity();
   const int reach = static_cast<int>(std::ceil(radius * inverse_cell_));
   const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
@@ -138,11 +139,16 @@ PointColumns::LocalSurface PointColumns::firstSurfaceAbove(const Eigen::Vector3f
   for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
     for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
       const auto [b, e] = column(x, y);
-      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + b, points_.data() + e, p.z() + radius);
+      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + b, points_.data() + e, z);
            q != points_.data() + e && q->z() < lowest; ++q)
-        if ((*q - p).head<2>().squaredNorm() <= r2) lowest = q->z();
+        if (q->z() > z && (*q - p).head<2>().squaredNorm() <= r2) lowest = q->z();
     }
   }
+  return lowest;
+}
+
+PointColumns::LocalSurface PointColumns::firstSurfaceAbove(const Eigen::Vector3f& p, float radius) const {
+  const float lowest = lowestAbove(p, radius, p.z() + radius);
   if (!std::isfinite(lowest)) return {};
   return fitSurface(p, radius, lowest, lowest + 2 * radius, false);
 }

@@ -30,16 +30,27 @@ class PointColumns {
     bool planar = false;
     float distance = 0.0f;
     Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< unit, of the best-fitting plane
+    Eigen::Vector3f spread = Eigen::Vector3f::Zero();  ///< eigenvalues of the points' covariance, ascending, m^2
+    /// Spread in all three directions: no surface, edge or corner of one, but clutter (see kScatter).
+    bool scattered() const { return points >= kMinPlanePoints && spread(0) > kScatter * spread(2); }
   };
   LocalSurface surfaceNear(const Eigen::Vector3f& p, float radius) const;
   /// The first surface over p: the points in the vertical cylinder of \p radius about p, from the lowest
   /// one higher than p + radius up to 2 radii over it (a roof over p, or a wall going up from p).
   LocalSurface firstSurfaceAbove(const Eigen::Vector3f& p, float radius) const;
+  /// The height of the lowest point higher than \p z in the vertical cylinder of \p radius about p
+  /// (infinity when there is none).
+  float lowestAbove(const Eigen::Vector3f& p, float radius, float z) const;
   /// Fewer points than this make no plane.
   static constexpr std::size_t kMinPlanePoints = 5;
   /// Largest ratio of the smallest to the middle eigenvalue of the points' covariance for a plane: a
   /// noisy surface gives (noise / radius)^2, a few hundredths; an edge or a crown gives tenths.
   static constexpr double kPlanarity = 0.05;
+  /// Smallest ratio of the smallest to the largest eigenvalue for scattered points: a noisy plane gives a
+  /// few thousandths, the two faces of an edge a few hundredths; a tree crown or an outlier cluster,
+  /// filling a volume, gives 0.2 to 0.5 (1/3 for points spread evenly in a ball). The three faces of a
+  /// corner can reach it too: callers take scattered points for clutter only with more evidence.
+  static constexpr float kScatter = 0.15f;
   /// How many points of column (cx, cy) lie above, within and below the height band [z - band, z + band].
   struct HeightCounts {
     std::size_t above = 0, level = 0, below = 0;

@@ -11,12 +11,10 @@
 
 using namespace volchange;
 
-// Target of issue 3 not met yet (measured 2026-12-13, default scene: P 0.960/0.983/0.979, F1 0.934/0.952/0.957;
-// at 0.25 m spacing F1 0.920/0.944/0.945). Disabled so the suite stays green; run with
-// --gtest_also_run_disabled_tests.
-TEST(DetectionOnScene, DISABLED_EveryConsecutivePairMeetsPrecisionAndF1) {
-  scene::SceneOptions scene_options;
-  scene_options.point_spacing = 0.25;  // fewer points, every artefact kept
+namespace {
+
+/// Every consecutive pair of the series scored per point over both clouds.
+void expectEveryPairMeetsTheTarget(const scene::SceneOptions& scene_options) {
   const scene::Series series = scene::generateDemolitionSeries(scene_options);
   ASSERT_GE(series.intervals.size(), 1u);
   for (const scene::IntervalTruth& truth : series.intervals) {
@@ -29,8 +27,21 @@ TEST(DetectionOnScene, DISABLED_EveryConsecutivePairMeetsPrecisionAndF1) {
     ChangeAccuracy accuracy;
     accuracy.add(comparator.referenceChanged(), truth.reference_changed);
     accuracy.add(comparator.targetChanged(), truth.target_changed);
-    std::cout << "pair " << truth.from << "->" << truth.to << ": " << accuracy.report() << "\n" << summary.FullReport();
+    std::cout << "pair " << truth.from << "->" << truth.to << ": " << accuracy.report() << "\n" << summary.BriefReport() << "\n";
     EXPECT_GE(accuracy.precision(), 0.97) << "pair " << truth.from << "->" << truth.to;
     EXPECT_GE(accuracy.f1(), 0.95) << "pair " << truth.from << "->" << truth.to;
   }
+}
+
+}  // namespace
+
+// The benchmark series of issue 3 (the generator's defaults: 0.15 m spacing).
+TEST(DetectionOnScene, EveryConsecutivePairMeetsPrecisionAndF1) { expectEveryPairMeetsTheTarget({}); }
+
+// Not met yet at a coarser spacing (measured 2026-12-13: P 0.976/0.989/0.984, F1 0.937/0.958/0.956: pair
+// 0->1 misses F1, recall 0.900). Disabled so the suite stays green; run with --gtest_also_run_disabled_tests.
+TEST(DetectionOnScene, DISABLED_EveryConsecutivePairMeetsPrecisionAndF1AtAQuarterMetreSpacing) {
+  scene::SceneOptions scene_options;
+  scene_options.point_spacing = 0.25;
+  expectEveryPairMeetsTheTarget(scene_options);
 }

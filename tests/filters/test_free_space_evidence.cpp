@@ -35,9 +35,7 @@ std::size_t count(const std::vector<std::uint8_t>& flags) { return std::count(fl
 
 }  // namespace
 
-// Not met yet: 21 points flagged where 10 are allowed (a 2 m hole at a wall top is wider than
-// the bracket window). Disabled so the suite stays green.
-TEST(FreeSpaceEvidence, DISABLED_HolesInOneDateAreNotChange) {
+TEST(FreeSpaceEvidence, HolesInOneDateAreNotChange) {
   // The building's south facade (y = 5) with a hole in its middle and one at its top edge, its roof
   // (z = 8) with a hole, and the ground with one: 2 m holes, every one larger than a finest voxel.
   const test::Mask holes = anyOf({holeAt({10, 5, 4}, 1.0), holeAt({8, 5, 8}, 1.0), holeAt({11, 11, 8}, 1.0),
@@ -58,7 +56,7 @@ TEST(FreeSpaceEvidence, DISABLED_HolesInOneDateAreNotChange) {
   }
 }
 
-// Not met yet: recall 0.94 (0.95 wanted) and 0.84 (0.90 wanted).
+// Not met yet (measured 2026-12-13): recall 0.944 (0.95 wanted) and 0.866 (0.90 wanted).
 // Disabled so the suite stays green.
 TEST(FreeSpaceEvidence, DISABLED_ADemolishedTopStoreyIsChangeEvenWithHolesAround) {
   // The building loses its top 3 m: the reference's upper facades and roof are removed, the target sees
@@ -86,7 +84,7 @@ TEST(FreeSpaceEvidence, DISABLED_ADemolishedTopStoreyIsChangeEvenWithHolesAround
   EXPECT_LE(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 0; }), 0.01);
 }
 
-// Not met yet: only 22% of the change is covered at the finer depth (the node
+// Not met yet (measured 2026-12-13): only 22% of the change is covered at the finer depth (the node
 // test is too weak with ~2 points per sub-voxel). Disabled so the suite stays green.
 TEST(Hierarchy, DISABLED_ACoarseChangeIsRefinedAtFinerDepths) {
   // A 6 x 6 x 4 m block removed from the ground; leaf 0.5 m (depth 7 over the 64 m cube), coarse depth 4.

@@ -48,7 +48,8 @@ const auto isStable = [](std::uint8_t l) { return l == 0; };
 
 }  // namespace
 
-// Not met yet: recall of the revealed ground 0.63 (the node test is weak with ~2 points
+// Not met yet (measured 2026-12-13): recall of the removed box 0.913 (0.97 wanted), of the revealed ground 0.634 (0.9 wanted;
+// its points beside the old walls lack evidence; the node test is weak with ~2 points
 // per sub-voxel). Disabled so the suite stays green.
 TEST(HierarchicalOctreeComparator, DISABLED_FindsARemovedBoxAndNothingElse) {
   const LabelledCloud reference = siteWithBox(1);

@@ -26,10 +26,10 @@
 ///  3. Point level: a point of one date that lies in or next to a finest changed voxel is changed when
 ///     the other date has no point within the surface distance of it AND the other date shows that the
 ///     space is now free (missing data is not change, see Options::surface_distance and the free-space
-///     rule below), or when the other date's points within that distance form a plane that the point
-///     stands off by more than Options::plane_distance. A point whose own date is no surface around it
-///     (crowns, outlier clusters) and that has the other date within twice the surface distance is moving
-///     clutter, not change.
+///     rule below), or when the other date's points within one or two surface distances form a plane
+///     that the point stands off by more than Options::plane_distance. A point whose own date fills a
+///     volume around it rather than a surface (crowns, outlier clusters: PointColumns::kScatter) and that
+///     has the other date within a finest voxel is moving clutter, not change.
 ///  4. The finest voxels holding changed points are grouped in 26-connected components; components of
 ///     fewer than min_component voxels are dropped with their points.
 ///
@@ -47,10 +47,10 @@
 ///    about p, from the lowest one up two surface distances) is a roof (a plane less steep than 60
 ///    degrees) that hid p: evidence, however narrow (a new container over the ground). Otherwise, as
 ///    below;
-///  - B below p (or above without a roof): B's surface does not continue around p at p's height on both
-///    sides (points of B within bracket_voxels finest voxels on both sides along x or along y, at p's
-///    height): a hole at the top of a wall is bracketed by the wall on its left and right, a demolished
-///    storey is not; and, B above, B's surface over p is not a wall going on up from p while p itself
+///  - B below p (or above without a roof): B's surface does not go on around p on both sides within
+///    Options::max_hole_size (along p's own plane when p is on one: a hole at the top of a wall is
+///    bracketed by the wall on its left and right, a hole in the ground under a tree by the ground around
+///    it; a demolished storey is not); and, B above, B's surface over p is not a wall going on up from p while p itself
 ///    lies on a wall (a hole at the foot of a facade, behind a tree).
 
 #include <volchange/common/point_cloud.h>
@@ -113,13 +113,14 @@ class HierarchicalOctreeComparator {
     /// registration residual, measured on the mostly stable data. Smaller = finer changes found, more
     /// noise flagged.
     double plane_distance = 0.0;
-    /// Half-width, in finest voxels, of the window in which the other date's surface must continue on
-    /// both sides of a point for the point to sit in a bracketed hole (the other date's surface at the
-    /// point's height, left and right along x or along y). Occlusion holes are a few point spacings to
-    /// a few metres wide and a finest voxel holds several spacings, so 2 voxels bridge the usual holes;
-    /// larger = wider holes bridged, but a removal narrower than the window between two stable parts
-    /// (a storey taken out between two blocks that stay) is taken for a hole. 0 disables the test.
-    int bracket_voxels = 2;
+    /// Widest hole in metres that a date's surface can have where the other date saw the surface: the
+    /// other date's surface going on on both sides of a point within this distance (along the point's own
+    /// plane, or at its height) makes the point a hole in it, not a change. Occlusion holes in UAV
+    /// photogrammetry (under trees, behind vehicles, under eaves) are up to a few metres whatever the
+    /// point spacing, so this is in metres, not voxels. Larger = wider holes bridged, but a removal
+    /// narrower than this with the other date's surface going on, in the same plane, on both sides (a
+    /// slice cut out of one wall) is taken for a hole. 0 disables the test.
+    double max_hole_size = 4.0;
     /// Worker threads, 0 = hardware concurrency. Results are identical whatever the number.
     int threads = 0;
     ProgressCallback progress;
