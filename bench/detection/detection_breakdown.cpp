@@ -5,6 +5,7 @@
 
 #include <volchange/filters/change_accuracy.h>
 #include <volchange/filters/hierarchical_octree_comparator.h>
+#include <volchange/filters/volume_from_changed_voxels.h>
 #include <volchange/scene/demolition_scene.h>
 
 #include <boost/program_options.hpp>
@@ -13,6 +14,8 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <tuple>
 
 using namespace volchange;
 
@@ -33,6 +36,42 @@ struct ClassErrors {
   }
 };
 
+/// The voxels of edge \p leaf holding flagged points of either date: what the volume stage would get
+/// from a detector that labels points exactly as \p flags, at that resolution.
+ChangedVoxels voxelsOfFlaggedPoints(const PointCloud& reference, const std::vector<std::uint8_t>& reference_flags,
+                                    const PointCloud& target, const std::vector<std::uint8_t>& target_flags, double leaf) {
+  std::map<std::tuple<long, long, long>, std::pair<int, int>> counts;
+  const auto collect = [&](const PointCloud& cloud, const std::vector<std::uint8_t>& flags, bool is_target) {
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      if (!flags[i]) continue;
+      const Eigen::Vector3d p = cloud.points[i].cast<double>() + cloud.shift - reference.shift;
+      auto& c = counts[{std::lround(std::floor(p.x() / leaf)), std::lround(std::floor(p.y() / leaf)),
+                        std::lround(std::floor(p.z() / leaf))}];
+      (is_target ? c.second : c.first) += 1;
+    }
+  };
+  collect(reference, reference_flags, false);
+  collect(target, target_flags, true);
+  ChangedVoxels voxels;
+  for (const auto& [k, c] : counts) {
+    ChangedVoxel v;
+    v.center = (Eigen::Vector3d(std::get<0>(k), std::get<1>(k), std::get<2>(k)) + Eigen::Vector3d::Constant(0.5)) * leaf;
+    v.size = leaf;
+    v.score = std::abs(c.first - c.second);
+    v.sign = c.first > c.second ? -1 : 1;
+    voxels.push_back(v);
+  }
+  return voxels;
+}
+
+VolumeFromChangedVoxels::Summary volumeOf(const PointCloud& reference, const PointCloud& target, const ChangedVoxels& voxels) {
+  VolumeFromChangedVoxels volume;
+  volume.setReferenceCloud(reference);
+  volume.setTargetCloud(target);
+  volume.setChangedVoxels(voxels);
+  return volume.compute();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,7 +91,10 @@ int main(int argc, char** argv) {
      "detector surface distance, m (0 = automatic)")
     ("threshold", po::value(&options.threshold)->default_value(options.threshold), "detector threshold (0 = automatic)")
     ("min-component", po::value(&options.min_component)->default_value(options.min_component), "detector min component")
-    ("threads", po::value(&options.threads)->default_value(options.threads), "detector threads");
+    ("threads", po::value(&options.threads)->default_value(options.threads), "detector threads")
+    ("volumes", po::value<double>()->implicit_value(0.1),
+     "also the removed / added volumes: from the detector's voxels, and from the voxels of edge ARG (m, "
+     "default 0.1) of the detector's and of the truth's changed points");
   po::variables_map vm;
   po::store(po::parse_command_line(argc, argv, desc), vm);
   po::notify(vm);
@@ -86,6 +128,22 @@ int main(int argc, char** argv) {
       std::printf("  %-20s %10zu %10zu %10zu %10zu\n", scene::pointClassName(static_cast<scene::PointClass>(c)),
                   reference_errors.false_positives[c], reference_errors.false_negatives[c],
                   target_errors.false_positives[c], target_errors.false_negatives[c]);
+    }
+    if (vm.count("volumes")) {
+      const double leaf = vm["volumes"].as<double>();
+      const auto report = [&](const char* what, const VolumeFromChangedVoxels::Summary& v) {
+        std::printf("  volume %-34s removed %9.2f m3 (%+6.2f%%)  added %8.2f m3 (analytic %.2f)\n", what, v.removed_m3,
+                    truth.removed_m3 > 0 ? 100.0 * (v.removed_m3 - truth.removed_m3) / truth.removed_m3 : 0.0,
+                    v.added_m3, truth.added_m3);
+      };
+      std::printf("  volume analytic                            removed %9.2f m3\n", truth.removed_m3);
+      report("from the detector's voxels", volumeOf(from.cloud, to.cloud, comparator.finestChangedVoxels()));
+      report("from its changed points' voxels",
+             volumeOf(from.cloud, to.cloud, voxelsOfFlaggedPoints(from.cloud, comparator.referenceChanged(), to.cloud,
+                                                                  comparator.targetChanged(), leaf)));
+      report("from the truth's changed points' voxels",
+             volumeOf(from.cloud, to.cloud, voxelsOfFlaggedPoints(from.cloud, truth.reference_changed, to.cloud,
+                                                                  truth.target_changed, leaf)));
     }
     ok = ok && accuracy.precision() >= 0.97 && accuracy.f1() >= 0.95;
   }
