@@ -43,12 +43,10 @@ GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, doubl
   const double smallest = span / (kMaxCellsPerAxis - 1);
   // Points per occupied cell at the hint's size tell the density; on a surface they grow with the
   // square of the cell, hence the square root.
-  double trial = std::max(cell_hint > 0.0 ? cell_hint : span / 256.0, smallest);
+  const double trial = std::max(cell_hint > 0.0 ? cell_hint : span / 256.0, smallest);
+  cell_ = trial;
   std::vector<std::uint64_t> trial_keys(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    cell_ = trial;
-    trial_keys[i] = keyOf(cellOf(points[i]));
-  }
+  for (std::size_t i = 0; i < points.size(); ++i) trial_keys[i] = keyOf(cellOf(points[i]));
   std::sort(trial_keys.begin(), trial_keys.end());
   const double occupied = static_cast<double>(std::unique(trial_keys.begin(), trial_keys.end()) - trial_keys.begin());
   cell_ = std::clamp(trial * std::sqrt(kPointsPerCell * occupied / points.size()), trial / 64.0, trial * 4.0);
@@ -140,6 +138,17 @@ bool GridNeighbours::complete(const Eigen::Vector3f& query, const Eigen::Vector3
 void GridNeighbours::searchFrom(const Eigen::Vector3f& query, const Eigen::Vector3i& c, int first_ring, int k,
                                 std::vector<Neighbour>& best) const {
   const Eigen::Vector3d q = query.cast<double>();
+  // True when every point of \p cell is farther than the k-th found (the margin covers float rounding).
+  const auto beyondBest = [&](const Eigen::Vector3i& cell) {
+    if (static_cast<int>(best.size()) < k) return false;
+    double gap2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = origin_[a] + cell[a] * cell_, hi = lo + cell_;
+      const double gap = std::max({lo - q[a], q[a] - hi, 0.0});
+      gap2 += gap * gap;
+    }
+    return gap2 > static_cast<double>(best.back().d2) * (1.0 + 1e-5);
+  };
   for (int r = first_ring;; ++r) {
     // An isolated query far from the rest (an outlier) would walk rings of mostly empty cells: once a
     // ring's block holds more cells than are occupied, scanning the occupied ones is cheaper.
@@ -147,16 +156,7 @@ void GridNeighbours::searchFrom(const Eigen::Vector3f& query, const Eigen::Vecto
       for (std::size_t i = 0; i < keys_.size(); ++i) {
         const Eigen::Vector3i cell = cellOfKey(keys_[i]);
         if ((cell - c).cwiseAbs().maxCoeff() < r) continue;  // searched already
-        if (static_cast<int>(best.size()) == k) {
-          double gap2 = 0.0;
-          for (int a = 0; a < 3; ++a) {
-            const double lo = origin_[a] + cell[a] * cell_, hi = lo + cell_;
-            const double gap = std::max({lo - q[a], q[a] - hi, 0.0});
-            gap2 += gap * gap;
-          }
-          if (gap2 > static_cast<double>(best.back().d2) * (1.0 + 1e-5)) continue;
-        }
-        offer(query, starts_[i], starts_[i + 1], k, best);
+        if (!beyondBest(cell)) offer(query, starts_[i], starts_[i + 1], k, best);
       }
       return;
     }
@@ -164,7 +164,9 @@ void GridNeighbours::searchFrom(const Eigen::Vector3f& query, const Eigen::Vecto
       for (int dy = -r; dy <= r; ++dy) {
         const bool face = std::abs(dz) == r || std::abs(dy) == r;
         for (int dx = -r; dx <= r; dx += (face || r == 0) ? 1 : 2 * r) {
-          const auto [begin, end] = range(c + Eigen::Vector3i(dx, dy, dz));
+          const Eigen::Vector3i cell = c + Eigen::Vector3i(dx, dy, dz);
+          if (beyondBest(cell)) continue;  // most of a ring: cheaper than looking the cell up
+          const auto [begin, end] = range(cell);
           offer(query, begin, end, k, best);
         }
       }
