@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <ostream>
 
 namespace volchange::cli {
@@ -125,8 +126,17 @@ PairChange detectPair(const PointCloud& reference, const PointCloud& target, con
   fs::create_directories(outdir, ec);
   if (ec) throw FileError(outdir, "", "cannot create the folder: " + ec.message());
   const auto file = [&](const char* name) { return (fs::path(outdir) / name).string(); };
+  // The two largest outputs, one on another core unless --threads 1: they share nothing.
+  const auto writeTarget = [&] {
+    writeCloud(file("target.ply"), withChangeFields(target, r.target_changed, r.target_scores));
+  };
+  std::future<void> target_written;
+  if (options.detection.threads != 1) target_written = std::async(std::launch::async, writeTarget);
   writeCloud(file("reference.ply"), withChangeFields(reference, r.reference_changed, r.reference_scores));
-  writeCloud(file("target.ply"), withChangeFields(target, r.target_changed, r.target_scores));
+  if (target_written.valid())
+    target_written.get();  // rethrows the target's FileError
+  else
+    writeTarget();
   writeCloud(file("changed_voxels.ply"), changedVoxelsToCloud(r.voxels, reference.shift, "scalar_"));
   if (!r.volume.cells.empty()) writeHeightChangeGeoTiff(file("height_change.tif"), r.volume, reference.shift);
   writeHeightChangeCsv(file("height_change.csv"), r.volume, reference.shift);
