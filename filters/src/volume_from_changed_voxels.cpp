@@ -150,13 +150,13 @@ class DateSurface {
 
  private:
   /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
-  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const std::uint32_t* first, const std::uint32_t* last) const {
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const detail::Neighbour* first, const detail::Neighbour* last) const {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const std::uint32_t* j = first; j != last; ++j) mean += cloud_.points[index_[*j]].cast<double>();
+    for (const auto* j = first; j != last; ++j) mean += cloud_.points[index_[j->index]].cast<double>();
     mean /= static_cast<double>(last - first);
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const std::uint32_t* j = first; j != last; ++j) {
-      const Eigen::Vector3d q = cloud_.points[index_[*j]].cast<double>() - mean;
+    for (const auto* j = first; j != last; ++j) {
+      const Eigen::Vector3d q = cloud_.points[index_[j->index]].cast<double>() - mean;
       cov += q * q.transpose();
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
@@ -176,7 +176,6 @@ class DateSurface {
     for (std::size_t j = 0; j < n; ++j) pts[j] = cloud_.points[index_[j]];
     const std::size_t k = static_cast<std::size_t>(std::min<int>(options.neighbours + 1, static_cast<int>(n)));
     const std::vector<detail::Neighbour> nearest = detail::GridNeighbours(pts, leaf_).nearestOfEach(static_cast<int>(k), options.threads);
-    std::vector<std::uint32_t> neighbours(n * k);  // point j's: [j * k, (j + 1) * k), itself first
     std::vector<double> mean_distance(n, 0.0);
     const double min_nz = std::sin(options.vertical_surface_angle_deg * kPi / 180.0);
     // Each point's own entries only: the same whatever the threads.
@@ -184,12 +183,10 @@ class DateSurface {
     detail::parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
       for (std::size_t j = first; j < last; ++j) {
         double sum = 0.0;
-        for (std::size_t a = 0; a < k; ++a) {
-          sum += std::sqrt(static_cast<double>(nearest[j * k + a].d2));
-          neighbours[j * k + a] = nearest[j * k + a].index;
-        }
+        const detail::Neighbour* own = &nearest[j * k];  // point j's k nearest, itself first
+        for (std::size_t a = 0; a < k; ++a) sum += std::sqrt(static_cast<double>(own[a].d2));
         mean_distance[j] = k > 1 ? sum / static_cast<double>(k - 1) : std::numeric_limits<double>::infinity();
-        if (k >= 3) vertical_[j] = std::abs(plane(&neighbours[j * k], &neighbours[j * k] + k).first.z()) < min_nz;
+        if (k >= 3) vertical_[j] = std::abs(plane(own, own + k).first.z()) < min_nz;
       }
     });
     double sum = 0.0, sum2 = 0.0;
@@ -203,14 +200,14 @@ class DateSurface {
 
     std::vector<std::uint8_t> junction(n, 0);
     detail::parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
-      std::vector<std::uint32_t> support;
+      std::vector<detail::Neighbour> support;
       std::vector<double> residuals;
       for (std::size_t j = first; j < last; ++j) {
         if (vertical_[j] || outlier_[j]) continue;
         support.clear();
         for (std::size_t a = 0; a < k; ++a) {
-          const std::uint32_t q = neighbours[j * k + a];
-          if (!vertical_[q] && !outlier_[q]) support.push_back(q);
+          const detail::Neighbour& q = nearest[j * k + a];
+          if (!vertical_[q.index] && !outlier_[q.index]) support.push_back(q);
         }
         if (support.size() < 3 || support.size() == k) continue;  // no wall nearby
         const auto [normal, centroid] = plane(support.data(), support.data() + support.size());
@@ -218,8 +215,8 @@ class DateSurface {
         // Off the plane by more than the plane's own scatter (3 robust sigmas), and never more than half
         // a leaf: the leaf may be metres when the detector worked coarse, the noise is centimetres.
         residuals.clear();
-        for (std::uint32_t q : support)
-          residuals.push_back(std::abs(normal.dot(cloud_.points[index_[q]].cast<double>() - centroid)));
+        for (const auto& q : support)
+          residuals.push_back(std::abs(normal.dot(cloud_.points[index_[q.index]].cast<double>() - centroid)));
         const double sigma = 1.4826 * median(residuals);
         junction[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
       }
