@@ -33,11 +33,22 @@ DemolitionCase makeCase(double registration_residual) {
 
 }  // namespace
 
-// Disabled: measured failing (35 cm / 0.94 deg, yaw slides) on the survey area cropped to 5 m around the
-// building, where 57 % of the points are in changed space and few stable vertical surfaces remain to fix
-// the rotation about the vertical. The same displacement on the uncropped scene (18 % changed) and on the
-// generated sites of test_change_robust_alignment.cpp (>= 40 % changed) is recovered to < 2 mm.
-// Open work of issue 5: see the report.
+// Disabled: not met. Measured (session 2, seed 1, the displacement below): the coarse stage ends 0.71 m /
+// 2.5 deg off (24 agreeing matches of 292), the robust fit without the detector 0.32 m / 0.98 deg, and
+// with it the alignment refuses: "degenerate geometry ... translation along (0.34, -0.94, 0.00),
+// constraint ratio 0.000487, at least 0.0005 needed". Why: cropped to 5 m around the building the
+// survey is the flat construction pad (z = 0 everywhere in the crop) and what is left of the building
+// at the last date is its 0.3 m slab; the only stable relief that fixes the horizontal position and
+// the yaw is that slab's edge, 1.5 point spacings high, and one tree trunk. The detector's changed
+// cells (1.6 m, grown by one) cover the slab edge, because the walls standing on it are gone, so the
+// refusal is what the data leaves. Even with the true change mask and the true transform as the
+// start, the fit slides to 2-5 cm / 0.02-0.1 deg (reference planes at 1 or 2 spacings, 6-12
+// neighbours, matching to the nearest usable plane only, scale annealing, normal-compatibility
+// rejection were all tried): point-to-plane matching on a step that low is biased by the slab top
+// next to the removed walls, so the 2 cm / 0.01 deg target needs another formulation for such a
+// scene. The uncropped first -> last date (18 % changed) is recovered to 1.2-1.5 mm / 0.001 deg, the
+// generated sites of test_change_robust_alignment.cpp (>= 40 % changed, stable relief kept) to < 2 cm
+// and 0.01 deg. Open work of issue 5.
 TEST(DemolitionSeriesAlignment, DISABLED_RecoversFifteenMetresAndFiveDegreesThroughDemolition) {
   // First and last date of the whole schedule: the building mostly gone, rubble and containers come
   // and go.
