@@ -159,7 +159,11 @@ void gatherSubvoxels(const ChangeOcTree& tree, const ChangeOcTreeNode* node, int
 
 struct NodeScore {
   double score = 0.0;     // D, 1/m^6
-  double expected = 0.0;  // E[D] under no change (Poisson counts)
+  double expected = 0.0;  // E[D] under no change, Poisson counts
+  // E[D] and Var[D] under no change given each sub-voxel's total count: each of a sub-voxel's N points is
+  // a target point with probability 1 / (1 + r), so its term ((1 + r) n2 - N)^2 has mean r N and variance
+  // r N (1 + r)^2 + (2 N^2 - 6 N) r^2 (the binomial's second and fourth central moments).
+  double conditional_expected = 0.0, conditional_variance = 0.0;
 };
 
 NodeScore scoreNode(const ChangeOcTree& tree, const ChangeOcTreeNode* node, int levels, double ratio,
@@ -171,10 +175,15 @@ NodeScore scoreNode(const ChangeOcTree& tree, const ChangeOcTreeNode* node, int 
     const double diff = ratio * c.target_points - static_cast<double>(c.reference_points);
     s.score += diff * diff;
     s.expected += c.reference_points + ratio * ratio * c.target_points;
+    const double n = static_cast<double>(c.reference_points) + c.target_points;
+    s.conditional_expected += ratio * n;
+    s.conditional_variance += ratio * n * (1.0 + ratio) * (1.0 + ratio) + (2.0 * n * n - 6.0 * n) * ratio * ratio;
   }
   const double iv2 = inverse_volume * inverse_volume;
   s.score *= iv2;
   s.expected *= iv2;
+  s.conditional_expected *= iv2;
+  s.conditional_variance *= iv2 * iv2;
   return s;
 }
 
@@ -378,9 +387,10 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     if (d > coarse) nodes = level_nodes;
     ds.nodes_examined = nodes.size();
 
-    // A fixed threshold follows the Poisson noise floor of a surface across depths; the automatic one
-    // is each node's own expected score under "no change", so dense and sparse nodes are held to the
-    // same significance.
+    // A fixed threshold follows the Poisson noise floor of a surface across depths. The automatic one
+    // holds every node of the coarse depth to its own expected score under "no change" (dense and sparse
+    // nodes to the same significance); below, a node is examined only because its parent changed, and
+    // the question is where in the parent the change lies (see Options::threshold).
     const double fixed_threshold = opt.threshold > 0.0 ? opt.threshold * std::pow(leaf / ds.leaf_size, 4.0) : 0.0;
     std::vector<std::uint8_t> changed(nodes.size(), 0);
     std::vector<double> thresholds(nodes.size(), fixed_threshold);
@@ -388,7 +398,10 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       std::vector<ChangeNodeData> scratch;
       for (std::size_t i = b; i < e; ++i) {
         const NodeScore s = scoreNode(tree, nodes[i].node, levels, ratio, inverse_volume, scratch);
-        if (fixed_threshold == 0.0) thresholds[i] = kAutoThresholdFactor * s.expected;
+        if (fixed_threshold == 0.0)
+          thresholds[i] = d == coarse ? kAutoThresholdFactor * s.expected
+                                      : s.conditional_expected +
+                                            kAutoRefineSigmas * std::sqrt(std::max(0.0, s.conditional_variance));
         ChangeNodeData v = nodes[i].node->getValue();
         v.score = static_cast<float>(s.score);
         changed[i] = s.score > thresholds[i];

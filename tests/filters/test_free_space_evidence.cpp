@@ -84,9 +84,7 @@ TEST(FreeSpaceEvidence, DISABLED_ADemolishedTopStoreyIsChangeEvenWithHolesAround
   EXPECT_LE(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 0; }), 0.01);
 }
 
-// Not met yet (measured 2026-12-13): only 22% of the change is covered at the finer depth (the node
-// test is too weak with ~2 points per sub-voxel). Disabled so the suite stays green.
-TEST(Hierarchy, DISABLED_ACoarseChangeIsRefinedAtFinerDepths) {
+TEST(Hierarchy, ACoarseChangeIsRefinedAtFinerDepths) {
   // A 6 x 6 x 4 m block removed from the ground; leaf 0.5 m (depth 7 over the 64 m cube), coarse depth 4.
   SurfaceSampler a(25, kSpacing, kNoise), b(26, kSpacing, kNoise);
   LabelledCloud reference, target;

@@ -89,10 +89,14 @@ class HierarchicalOctreeComparator {
     /// Change threshold on the score D at the finest depth, 1/m^6; 0 = automatic. A fixed threshold is
     /// scaled to coarser depths by (finest edge / edge)^4, the scaling of a surface's Poisson count noise
     /// in D (counts grow with the area, e^2; the score divides by the squared volume, e^6). Automatic: a
-    /// node is changed when D exceeds kAutoThresholdFactor times its own expected D under "no change"
-    /// (Poisson counts: E[D] = sum (n1 + r^2 n2) / v^2, r the density ratio), so that dense and sparse
-    /// nodes, fine and coarse depths, are held to the same significance; DepthSummary::threshold then
-    /// reports the median over the examined nodes.
+    /// node of the coarse depth is changed when D exceeds kAutoThresholdFactor times its own expected D
+    /// under "no change" (Poisson counts: E[D] = sum (n1 + r^2 n2) / v^2, r the density ratio), so that
+    /// dense and sparse nodes are held to the same significance. A finer node, examined only because its
+    /// parent changed, holds few points, and there the question is where in the parent the change lies:
+    /// it is changed when D exceeds its null mean by kAutoRefineSigmas null standard deviations, both
+    /// exact given each sub-voxel's total count (binomial split between the dates). A low bar keeps the
+    /// sub-nodes that carry the change; the point level and the components clean up after it.
+    /// DepthSummary::threshold reports the median over the examined nodes.
     double threshold = 0.0;
     /// Connected components (26-neighbourhood) of fewer finest voxels than this are dropped: isolated
     /// specks are outliers and noise. The default, 9, is the smallest count a speck smaller than a voxel
@@ -130,6 +134,7 @@ class HierarchicalOctreeComparator {
 
   static constexpr double kAutoDepthMedianPoints = 4.0;
   static constexpr double kAutoThresholdFactor = 3.0;
+  static constexpr double kAutoRefineSigmas = 0.5;
   static constexpr double kSurfaceDistanceFactor = 3.0;
   static constexpr double kPlaneDistanceFactor = 4.0;
   static constexpr std::size_t kEvidencePoints = 2;
