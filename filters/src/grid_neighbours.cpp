@@ -16,6 +16,9 @@ constexpr int kMaxCellsPerAxis = (1 << kAxisBits) - 1;
 /// Points an occupied cell should hold: ring 1 around a surface point then holds a few times k = 13.
 constexpr double kPointsPerCell = 6.0;
 
+/// No cell has this key: its coordinates would exceed kMaxCellsPerAxis.
+constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
 std::uint64_t hashKey(std::uint64_t key) { return (key * 0x9E3779B97F4A7C15ull) >> 20; }
 
 /// FLANN's L2_Simple order: ((0 + dx^2) + dy^2) + dz^2, in float.
@@ -70,11 +73,11 @@ GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, doubl
   starts_.push_back(static_cast<std::uint32_t>(records.size()));
   std::size_t slots = 16;
   while (slots < 2 * keys_.size()) slots *= 2;
-  table_.assign(slots, 0);
+  table_.assign(slots, Slot{kEmpty, 0, 0});
   for (std::size_t i = 0; i < keys_.size(); ++i) {
     std::size_t s = hashKey(keys_[i]) & (slots - 1);
-    while (table_[s] != 0) s = (s + 1) & (slots - 1);
-    table_[s] = static_cast<std::uint32_t>(i + 1);
+    while (table_[s].key != kEmpty) s = (s + 1) & (slots - 1);
+    table_[s] = {keys_[i], starts_[i], starts_[i + 1]};
   }
 }
 
@@ -96,9 +99,9 @@ std::pair<std::uint32_t, std::uint32_t> GridNeighbours::range(const Eigen::Vecto
   if ((c.array() < 0).any() || (c.array() >= extent_.array()).any() || table_.empty()) return {0, 0};
   const Key key = keyOf(c);
   for (std::size_t s = hashKey(key) & (table_.size() - 1);; s = (s + 1) & (table_.size() - 1)) {
-    const std::uint32_t slot = table_[s];
-    if (slot == 0) return {0, 0};
-    if (keys_[slot - 1] == key) return {starts_[slot - 1], starts_[slot]};
+    const Slot& slot = table_[s];
+    if (slot.key == key) return {slot.begin, slot.end};
+    if (slot.key == kEmpty) return {0, 0};
   }
 }
 

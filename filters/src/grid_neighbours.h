@@ -53,7 +53,13 @@ class GridNeighbours {
   std::vector<Eigen::Vector3f> sorted_points_;        ///< the points in that order (scanned contiguously)
   std::vector<Key> keys_;                             ///< the occupied cells, sorted
   std::vector<std::uint32_t> starts_;                 ///< first position in sorted_ of each key, + end
-  std::vector<std::uint32_t> table_;                  ///< open-addressing hash: slot -> key position + 1
+  /// Open-addressing hash of the occupied cells, each slot holding its cell's range: one memory access
+  /// per lookup, which is what the searches wait for on large clouds.
+  struct Slot {
+    Key key;
+    std::uint32_t begin, end;
+  };
+  std::vector<Slot> table_;
 };
 
 }  // namespace volchange::detail
