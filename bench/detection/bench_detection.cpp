@@ -21,6 +21,7 @@
 #include <boost/program_options.hpp>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -82,6 +83,7 @@ struct Best {
 
 struct Run {
   double seconds = 0.0;
+  double cpu_seconds = 0.0;  ///< user + system of the process: what a loaded machine does not inflate
   long peak_kb = 0;
   int exit_code = -1;
 };
@@ -100,6 +102,7 @@ Run runProcess(const std::vector<std::string>& args) {
   wait4(pid, &status, 0, &usage);
   run.seconds = since(t0);
   run.peak_kb = usage.ru_maxrss;
+  run.cpu_seconds = usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
 }
@@ -166,8 +169,14 @@ void accuracyTable(int threads) {
 
 struct SpeedResult {
   Run detect;
-  double pcl_seconds = 0.0;
+  double pcl_seconds = 0.0, pcl_cpu_seconds = 0.0;
 };
+
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
 
 SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, int threads) {
   scene::SceneOptions options;
@@ -182,13 +191,17 @@ SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, in
   if (with_pcl) {
     const auto a = toPcl(pair.dates[0].cloud), b = toPcl(pair.dates[1].cloud);
     const auto t0 = Clock::now();
+    const double cpu0 = threadCpuSeconds();
     const auto added = pclNewPoints(a, b, 0.25);
     const auto removed = pclNewPoints(b, a, 0.25);
     r.pcl_seconds = since(t0);
+    r.pcl_cpu_seconds = threadCpuSeconds() - cpu0;
   }
-  std::printf("%zu + %zu points: volchange detect process %.3f s (exit %d, peak %.1f MB)", pair.dates[0].cloud.size(),
-              pair.dates[1].cloud.size(), r.detect.seconds, r.detect.exit_code, r.detect.peak_kb / 1024.0);
-  if (with_pcl) std::printf("; PCL change detector both ways, 0.25 m, in memory %.3f s", r.pcl_seconds);
+  std::printf("%zu + %zu points: volchange detect process %.3f s, cpu %.3f s (exit %d, peak %.1f MB)",
+              pair.dates[0].cloud.size(), pair.dates[1].cloud.size(), r.detect.seconds, r.detect.cpu_seconds,
+              r.detect.exit_code, r.detect.peak_kb / 1024.0);
+  if (with_pcl)
+    std::printf("; PCL change detector both ways, 0.25 m, in memory %.3f s, cpu %.3f s", r.pcl_seconds, r.pcl_cpu_seconds);
   std::printf("\n");
   std::filesystem::remove_all(dir);
   return r;
@@ -224,12 +237,15 @@ int main(int argc, char** argv) {
     const double ratio = base.detect.seconds / base.pcl_seconds;
     std::printf("ratio volchange / PCL = %.3f (must be <= 1): %s; peak memory %.1f MB (must be < 1024): %s\n", ratio,
                 ratio <= 1.0 ? "ok" : "NO", base.detect.peak_kb / 1024.0, base.detect.peak_kb < 1024 * 1024 ? "ok" : "NO");
+    // Wall time is the target; on a machine other jobs load, CPU time says how much work each side did.
+    std::printf("cpu-time ratio volchange / PCL = %.3f (volchange uses all cores: wall < cpu when they are free)\n",
+                base.detect.cpu_seconds / base.pcl_cpu_seconds);
     ok = ok && ratio <= 1.0 && base.detect.exit_code == 0;
     if (large > 0) {
       const SpeedResult big = speed(large, false, work, threads);
       const double scaling = big.detect.seconds / base.detect.seconds;
-      std::printf("%zu vs %zu points: %.2fx the time (must be <= 12): %s\n", large, points, scaling,
-                  scaling <= 12.0 ? "ok" : "NO");
+      std::printf("%zu vs %zu points: %.2fx the time (must be <= 12): %s; %.2fx the cpu time\n", large, points, scaling,
+                  scaling <= 12.0 ? "ok" : "NO", big.detect.cpu_seconds / base.detect.cpu_seconds);
       ok = ok && scaling <= 12.0 && big.detect.exit_code == 0;
     }
     if (huge > 0) {
