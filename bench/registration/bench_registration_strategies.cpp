@@ -1,46 +1,98 @@
 // Progressive vs joint vs independent-GPS registration on the synthetic demolition survey, as the
-// fraction of the building removed between the two dates grows.
+// fraction of the building removed between the two dates grows, over several flights (seeds: other
+// stations, headings and GPS noise over the same site).
 //
-//   bench_registration_strategies [WORKDIR] [FRACTION ...]     (default fractions 0.2 0.5 0.8)
+//   bench_registration_strategies [WORKDIR] [SEEDS] [FRACTION ...]     (default 3 seeds, fractions 0.2 0.5 0.8)
+//
+// Besides the date-2 camera errors after aligning date 1 to the truth (which carry date 1's own error),
+// "d2 rel. C" is what a change detection between the dates sees: the error of each date-2 centre relative
+// to its nearest date-1 centre (DateAccuracy::mean_relative_centre_error_m).
 
 #include <volchange/registration/synthetic_survey.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <vector>
 
 using namespace volchange::registration;
+
+namespace {
+
+struct Spread {
+  std::vector<double> values;
+  double mean() const {
+    double s = 0.0;
+    for (double v : values) s += v;
+    return values.empty() ? 0.0 : s / values.size();
+  }
+  double sd() const {
+    if (values.size() < 2) return 0.0;
+    const double m = mean();
+    double s = 0.0;
+    for (double v : values) s += (v - m) * (v - m);
+    return std::sqrt(s / (values.size() - 1));
+  }
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const std::string work =
       argc > 1 ? argv[1] : (std::filesystem::temp_directory_path() / "volchange-bench-strategies").string();
+  const int seeds = argc > 2 ? std::atoi(argv[2]) : 3;
   std::vector<double> fractions;
-  for (int i = 2; i < argc; ++i) fractions.push_back(std::atof(argv[i]));
+  for (int i = 3; i < argc; ++i) fractions.push_back(std::atof(argv[i]));
   if (fractions.empty()) fractions = {0.2, 0.5, 0.8};
-  std::printf("%-10s %-18s %12s %12s %12s %8s %10s\n", "removed", "strategy", "mean C err", "max C err", "median R",
-              "reg.", "seconds");
-  for (double f : fractions) {
-    char folder[64];
-    std::snprintf(folder, sizeof folder, "/removed-%.2f", f);
-    const SyntheticSurvey survey = renderSurvey(work + folder, {0.0, f}, Eigen::Vector3d(2.0, 0.0, 0.0), 2.0, 42u);
-    for (auto strategy : {RegistrationStrategy::Progressive, RegistrationStrategy::JointAdjustment,
-                          RegistrationStrategy::IndependentGps}) {
-      ProgressiveImplicitRegistration reg;
-      ProgressiveImplicitRegistration::Options opt;
-      opt.strategy = strategy;
-      opt.features.max_features = 2000;
-      opt.neighbours_within = opt.neighbours_across = 6;
-      reg.setOptions(opt);
-      double seconds = 0.0;
-      for (const auto& d : survey.dates) seconds += reg.addDate(d.input).seconds;
-      const auto acc = accuracyAfterDate1Similarity(reg, survey);
-      std::printf("%-10.2f %-18s %10.4f m %10.4f m %8.4f deg %4d/%-3zu %10.1f\n", f, strategyName(strategy),
-                  acc[1].mean_centre_error_m, acc[1].max_centre_error_m, acc[1].median_rotation_error_deg,
-                  acc[1].registered, survey.dates[1].truth.size(), seconds);
-      std::fflush(stdout);
+  const std::vector<RegistrationStrategy> strategies = {RegistrationStrategy::Progressive, RegistrationStrategy::JointAdjustment,
+                                                        RegistrationStrategy::IndependentGps};
+  std::map<std::pair<double, int>, Spread> mean_error, relative_error, date1_error;
+  std::printf("%-8s %-5s %-16s %12s %12s %12s %12s %12s %8s %8s  %s\n", "removed", "seed", "strategy", "d2 mean C",
+              "d2 max C", "d2 median R", "d2 rel. C", "d1 mean C", "reg.", "seconds", "d2 mean offset x y z (mm)");
+  for (double f : fractions)
+    for (int seed = 0; seed < seeds; ++seed) {
+      char folder[64];
+      std::snprintf(folder, sizeof folder, "/removed-%.2f-seed-%d", f, seed);
+      SyntheticBlockOptions flight;
+      flight.seed = static_cast<unsigned>(seed);
+      const SyntheticSurvey survey =
+          renderSurvey(work + folder, {0.0, f}, Eigen::Vector3d(2.0, 0.0, 0.0), 2.0, 42u + seed, flight);
+      for (std::size_t k = 0; k < strategies.size(); ++k) {
+        ProgressiveImplicitRegistration reg;
+        ProgressiveImplicitRegistration::Options opt;
+        opt.strategy = strategies[k];
+        opt.features.max_features = 2000;
+        opt.neighbours_within = opt.neighbours_across = 6;
+        reg.setOptions(opt);
+        double seconds = 0.0;
+        for (const auto& d : survey.dates) seconds += reg.addDate(d.input).seconds;
+        const auto acc = accuracyAfterDate1Similarity(reg, survey);
+        mean_error[{f, static_cast<int>(k)}].values.push_back(acc[1].mean_centre_error_m);
+        relative_error[{f, static_cast<int>(k)}].values.push_back(acc[1].mean_relative_centre_error_m);
+        date1_error[{f, static_cast<int>(k)}].values.push_back(acc[0].mean_centre_error_m);
+        const Eigen::Vector3d offset_mm = 1000.0 * acc[1].mean_centre_offset_m;
+        std::printf("%-8.2f %-5d %-16s %10.4f m %10.4f m %8.4f deg %10.4f m %10.4f m %4d/%-3zu %8.1f  %.1f %.1f %.1f\n", f,
+                    seed, strategyName(strategies[k]), acc[1].mean_centre_error_m, acc[1].max_centre_error_m,
+                    acc[1].median_rotation_error_deg, acc[1].mean_relative_centre_error_m, acc[0].mean_centre_error_m,
+                    acc[1].registered, survey.dates[1].truth.size(), seconds, offset_mm.x(), offset_mm.y(), offset_mm.z());
+        std::fflush(stdout);
+      }
     }
-  }
-  std::printf("(date-2 errors after aligning date 1 to the truth; GSD %.4f m)\n", syntheticGsd(SyntheticBlockOptions()));
+  const double gsd = syntheticGsd(SyntheticBlockOptions());
+  std::printf("\nover %d seeds, mean +- sd (GSD %.4f m): date-2 mean centre error after aligning date 1 to the truth,\n"
+              "the same relative to the nearest date-1 centre, and date 1's own mean centre error\n",
+              seeds, gsd);
+  std::printf("%-8s %-16s %22s %22s %22s\n", "removed", "strategy", "date 2", "date 2 rel. date 1", "date 1");
+  for (double f : fractions)
+    for (std::size_t k = 0; k < strategies.size(); ++k) {
+      const Spread& e = mean_error[{f, static_cast<int>(k)}];
+      const Spread& r = relative_error[{f, static_cast<int>(k)}];
+      const Spread& e1 = date1_error[{f, static_cast<int>(k)}];
+      std::printf("%-8.2f %-16s %9.4f +- %.4f m %9.4f +- %.4f m %9.4f +- %.4f m\n", f, strategyName(strategies[k]),
+                  e.mean(), e.sd(), r.mean(), r.sd(), e1.mean(), e1.sd());
+    }
   return 0;
 }

@@ -2,7 +2,11 @@
 // 0.3 m noise. Date 1 is aligned to the truth by a similarity; the date-2 camera centres' median error and
 // the rotation error are reported, beside Debian's COLMAP mapper on all images aligned the same way.
 //
-//   bench_registration_strecha SHARED/data/strecha/fountain-P11 [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap]
+//   bench_registration_strecha SHARED/data/strecha/fountain-P11 [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap]
+//                              [progressive|joint]
+//
+// The joint strategy (both dates in one adjustment, as COLMAP's mapper has them) tells how much of a
+// difference to COLMAP comes from holding date 1 fixed at its own error.
 
 #include <volchange/registration/colmap_text.h>
 #include <volchange/registration/progressive_implicit_registration.h>
@@ -116,7 +120,8 @@ int run(const std::string& command) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: bench_registration_strecha STRECHA_SET [WORKDIR] [MAX_IMAGE_SIZE]\n";
+    std::cerr << "usage: bench_registration_strecha STRECHA_SET [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap] "
+                 "[progressive|joint]\n";
     return 2;
   }
   const std::string set = argv[1];
@@ -135,6 +140,12 @@ int main(int argc, char** argv) {
   ProgressiveImplicitRegistration::Options opt;
   opt.features.max_image_size = max_size;
   opt.num_threads = 2;
+  const std::string strategy = argc > 5 ? argv[5] : "progressive";
+  if (strategy == "joint") opt.strategy = RegistrationStrategy::JointAdjustment;
+  else if (strategy != "progressive") {
+    std::cerr << "strategy must be progressive or joint\n";
+    return 2;
+  }
   reg.setOptions(opt);
   const auto start = std::chrono::steady_clock::now();
   for (const auto* names : {&even, &odd}) {
@@ -193,7 +204,7 @@ int main(int argc, char** argv) {
   std::printf("\n%s, %zu images (date 1: %zu even, date 2: %zu odd), working size %d px\n", set.c_str(), all.size(),
               even.size(), odd.size(), max_size);
   std::printf("%-28s %12s %14s %10s %8s\n", "", "date-2 reg.", "median C err", "median R", "seconds");
-  std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %8.1f\n", "volchange progressive", e_ours.registered, odd.size(),
+  std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %8.1f\n", ("volchange " + strategy).c_str(), e_ours.registered, odd.size(),
               e_ours.median_centre_m, e_ours.median_rotation_deg, ours_seconds);
   std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %8.1f\n", "COLMAP 3.8 mapper (all)", e_colmap.registered, odd.size(),
               e_colmap.median_centre_m, e_colmap.median_rotation_deg, colmap_seconds);

@@ -18,6 +18,10 @@ bool MatchingOptions::IsValid(std::string* error) const {
     *error = "verification_threshold_px must be positive";
     return false;
   }
+  if (kd_trees < 1 || kd_checks < 2) {
+    *error = "kd_trees must be at least 1 and kd_checks at least 2";
+    return false;
+  }
   if (min_inliers < 8) {
     *error = "min_inliers must be at least 8 (a fundamental matrix needs 7 points)";
     return false;
@@ -29,8 +33,10 @@ namespace {
 
 using DescriptorMatrix = Eigen::Matrix<float, Eigen::Dynamic, 128, Eigen::RowMajor>;
 
+// Exhaustive search, both ways at once. Dot products of unit descriptors: larger is nearer, and
+// ||a - b||^2 = 2 - 2 a.b.
 struct BestTwo {
-  float best = -2.0f, second = -2.0f;  // dot products: larger is nearer (unit descriptors)
+  float best = -2.0f, second = -2.0f;
   int index = -1;
   void offer(float dot, int i) {
     if (dot > best) {
@@ -41,19 +47,13 @@ struct BestTwo {
       second = dot;
     }
   }
-  // ||a - b||^2 = 2 - 2 a.b for unit vectors; the ratio test is on distances.
-  bool passesRatio(double ratio) const {
-    const double d1 = std::sqrt(std::max(0.0, 2.0 - 2.0 * best));
-    const double d2 = std::sqrt(std::max(0.0, 2.0 - 2.0 * second));
-    return index >= 0 && d1 < ratio * d2;
+  NearestTwo nearest() const {
+    return {index, std::max(0.0f, 2.0f - 2.0f * best), std::max(0.0f, 2.0f - 2.0f * second)};
   }
 };
 
-}  // namespace
-
-FeatureMatches matchDescriptors(const ImageFeatures& a, const ImageFeatures& b, const MatchingOptions& options) {
-  FeatureMatches out;
-  if (a.size() < 2 || b.size() < 2) return out;
+void exactNearestTwo(const ImageFeatures& a, const ImageFeatures& b, std::vector<NearestTwo>* ab,
+                     std::vector<NearestTwo>* ba) {
   const Eigen::Map<const DescriptorMatrix> A(a.descriptors.data(), static_cast<Eigen::Index>(a.size()), 128);
   const Eigen::Map<const DescriptorMatrix> B(b.descriptors.data(), static_cast<Eigen::Index>(b.size()), 128);
   std::vector<BestTwo> row(a.size()), col(b.size());
@@ -70,13 +70,43 @@ FeatureMatches matchDescriptors(const ImageFeatures& a, const ImageFeatures& b, 
         col[j].offer(d, static_cast<int>(r0 + i));
       }
   }
-  for (int i = 0; i < static_cast<int>(row.size()); ++i) {
-    if (!row[i].passesRatio(options.ratio)) continue;
-    const int j = row[i].index;
-    if (options.mutual_check && col[j].index != i) continue;
-    out.emplace_back(i, j);
+  ab->resize(row.size());
+  ba->resize(col.size());
+  for (std::size_t i = 0; i < row.size(); ++i) (*ab)[i] = row[i].nearest();
+  for (std::size_t j = 0; j < col.size(); ++j) (*ba)[j] = col[j].nearest();
+}
+
+FeatureMatches ratioAndMutual(const std::vector<NearestTwo>& ab, const std::vector<NearestTwo>& ba,
+                              const MatchingOptions& options) {
+  FeatureMatches out;
+  // The ratio test is on distances, the neighbours give squared ones.
+  const float ratio_sq = static_cast<float>(options.ratio * options.ratio);
+  for (int i = 0; i < static_cast<int>(ab.size()); ++i) {
+    const NearestTwo& n = ab[i];
+    if (n.index < 0 || !(n.best_sq < ratio_sq * n.second_sq)) continue;
+    if (options.mutual_check && ba[n.index].index != i) continue;
+    out.emplace_back(i, n.index);
   }
   return out;
+}
+
+}  // namespace
+
+FeatureMatches matchDescriptors(const ImageFeatures& a, const ImageFeatures& b, const MatchingOptions& options) {
+  if (a.size() < 2 || b.size() < 2) return {};
+  if (options.matcher == DescriptorMatcher::Approximate)
+    return matchDescriptors(a, DescriptorIndex(a, options.kd_trees), b, DescriptorIndex(b, options.kd_trees), options);
+  std::vector<NearestTwo> ab, ba;
+  exactNearestTwo(a, b, &ab, &ba);
+  return ratioAndMutual(ab, ba, options);
+}
+
+FeatureMatches matchDescriptors(const ImageFeatures& a, const DescriptorIndex& index_a, const ImageFeatures& b,
+                                const DescriptorIndex& index_b, const MatchingOptions& options) {
+  if (a.size() < 2 || b.size() < 2) return {};
+  const std::vector<NearestTwo> ab = index_b.nearestTwo(a, options.kd_checks);
+  const std::vector<NearestTwo> ba = options.mutual_check ? index_a.nearestTwo(b, options.kd_checks) : std::vector<NearestTwo>();
+  return ratioAndMutual(ab, ba, options);
 }
 
 FeatureMatches verifyMatches(const ImageFeatures& a, const ImageFeatures& b, const FeatureMatches& matches,

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <sstream>
 
 namespace volchange::registration {
@@ -116,13 +117,32 @@ void ProgressiveImplicitRegistration::matchPairs(ImageBlock& block, const std::v
     if (it != match_cache_.end()) matches[k] = it->second;
     else todo.push_back(static_cast<int>(k));
   }
+  // One kd-tree index per image, shared by all its pairs (an image is in ~2 x neighbours pairs).
+  std::vector<std::unique_ptr<DescriptorIndex>> index(block.images.size());
+  if (options_.matching.matcher == DescriptorMatcher::Approximate) {
+    std::vector<char> needed(block.images.size(), 0);
+    for (int k : todo) needed[pairs[k].first] = needed[pairs[k].second] = 1;
+    std::vector<int> indexed;
+    for (int i = 0; i < static_cast<int>(needed.size()); ++i)
+      if (needed[i]) indexed.push_back(i);
+    detail::parallelFor(
+        static_cast<int>(indexed.size()), options_.num_threads,
+        [&](int t) {
+          const int i = indexed[t];
+          index[i] = std::make_unique<DescriptorIndex>(block.images[i].features, options_.matching.kd_trees);
+        },
+        options_.progress, "descriptor indices");
+  }
   detail::parallelFor(
       static_cast<int>(todo.size()), options_.num_threads,
       [&](int t) {
         const int k = todo[t];
-        const ImageFeatures& a = block.images[pairs[k].first].features;
-        const ImageFeatures& b = block.images[pairs[k].second].features;
-        matches[k] = verifyMatches(a, b, matchDescriptors(a, b, options_.matching), options_.matching);
+        const int ia = pairs[k].first, ib = pairs[k].second;
+        const ImageFeatures& a = block.images[ia].features;
+        const ImageFeatures& b = block.images[ib].features;
+        const FeatureMatches candidates = index[ia] ? matchDescriptors(a, *index[ia], b, *index[ib], options_.matching)
+                                                    : matchDescriptors(a, b, options_.matching);
+        matches[k] = verifyMatches(a, b, candidates, options_.matching);
       },
       options_.progress, "matching");
   for (int k : todo) match_cache_[{block.images[pairs[k].first].path, block.images[pairs[k].second].path}] = matches[k];

@@ -37,14 +37,23 @@ struct SyntheticSurvey {
 };
 
 /// Renders one date per entry of \p removed_fraction into \p root/d1, d2, ... (images already there are
-/// kept), the crate moved by \p crate_offset after date 1, priors with \p gps_sigma_m noise per axis.
+/// kept), the crate moved by \p crate_offset after date 1, priors with \p gps_sigma_m noise per axis, each
+/// date flown as \p flight says. Images render on \p num_threads threads (the same images whatever the count).
 SyntheticSurvey renderSurvey(const std::string& root, const std::vector<double>& removed_fraction,
-                             const Eigen::Vector3d& crate_offset, double gps_sigma_m, unsigned gps_seed);
+                             const Eigen::Vector3d& crate_offset, double gps_sigma_m, unsigned gps_seed,
+                             const SyntheticBlockOptions& flight = SyntheticBlockOptions(), int num_threads = 2);
 
 /// Camera-centre and rotation errors of each date after the similarity that best aligns date 1 to the
 /// truth (the only datum information a GPS-free reference would give).
 struct DateAccuracy {
   double mean_centre_error_m = 0.0;
+  /// The error of each centre relative to the nearest registered date-1 centre (estimated minus true
+  /// offset, after the similarity): how well the date follows date 1 where it is, errors of date 1 that
+  /// the date shares cancelling. What a change detection between the two dates sees. 0 for date 1.
+  double mean_relative_centre_error_m = 0.0;
+  /// The mean of (estimated - true) centre: the part of the error common to the date's images, a shift
+  /// of the whole date (from a focal length that trades off against the flying height, for instance).
+  Eigen::Vector3d mean_centre_offset_m = Eigen::Vector3d::Zero();
   double max_centre_error_m = 0.0;
   double median_rotation_error_deg = 0.0;
   int registered = 0;

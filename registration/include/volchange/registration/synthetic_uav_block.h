@@ -68,7 +68,15 @@ class SyntheticScene {
   /// sensor noise (seeded by \p noise_seed, so renders are reproducible).
   cv::Mat render(const CameraIntrinsics& camera, const CameraPose& pose, int supersampling = 2,
                  unsigned noise_seed = 1) const;
+  /// The same with the camera's rays computed beforehand (pixelRays): undistorting every sample costs
+  /// more than casting it, and all the images of one camera share their rays.
+  cv::Mat render(const CameraIntrinsics& camera, const std::vector<Eigen::Vector2d>& rays, const CameraPose& pose,
+                 int supersampling, unsigned noise_seed) const;
 };
+
+/// The normalised ray (x/z, y/z in the camera) of each of the \p supersampling^2 samples of every pixel,
+/// row after row: what SyntheticScene::render casts.
+std::vector<Eigen::Vector2d> pixelRays(const CameraIntrinsics& camera, int supersampling);
 
 struct SyntheticCamera {
   CameraIntrinsics intrinsics;
@@ -87,6 +95,11 @@ struct SyntheticBlockOptions {
   /// convergent, oblique views of a UAV survey of a building.
   double convergence = 0.55;
   double position_jitter_m = 1.5;  ///< per date, so that no two dates share a station
+  /// Draws the stations' jitter and headings: another seed is another flight over the same site.
+  unsigned seed = 0;
+  /// Rays per pixel side. 2 antialiases the 640 px images, whose finest texture spans ~5 pixels; a
+  /// 2000 px block (texture over 15 pixels) renders 4 times faster with 1 and no visible aliasing.
+  int supersampling = 2;
 };
 
 /// The cameras of date \p date_index: positions, orientations and intrinsics (distortion included).

@@ -1,5 +1,7 @@
 #include <volchange/registration/synthetic_survey.h>
 
+#include "../parallel_for.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -11,8 +13,10 @@
 namespace volchange::registration {
 
 SyntheticSurvey renderSurvey(const std::string& root, const std::vector<double>& removed_fraction,
-                             const Eigen::Vector3d& crate_offset, double gps_sigma_m, unsigned gps_seed) {
+                             const Eigen::Vector3d& crate_offset, double gps_sigma_m, unsigned gps_seed,
+                             const SyntheticBlockOptions& flight, int num_threads) {
   SyntheticSurvey survey;
+  survey.flight = flight;
   survey.root = root;
   survey.removed_fraction = removed_fraction;
   survey.crate_offset_after_date1 = crate_offset;
@@ -31,12 +35,12 @@ SyntheticSurvey renderSurvey(const std::string& root, const std::vector<double>&
     std::ofstream priors(date.priors_csv);
     priors.precision(10);
     priors << "image,x,y,z,sigma_m\n";
+    std::vector<int> missing;
     for (std::size_t i = 0; i < date.truth.size(); ++i) {
       char name[32];
       std::snprintf(name, sizeof name, "img_%02zu.png", i);
       const std::string path = date.folder + "/" + name;
-      if (!std::filesystem::exists(path))
-        cv::imwrite(path, scene.render(date.truth[i].intrinsics, date.truth[i].pose, 2, 100u * d + i));
+      if (!std::filesystem::exists(path)) missing.push_back(static_cast<int>(i));
       ImageInput in;
       in.path = path;
       in.name = name;
@@ -47,6 +51,19 @@ SyntheticSurvey renderSurvey(const std::string& root, const std::vector<double>&
       priors << name << "," << in.prior.centre.x() << "," << in.prior.centre.y() << "," << in.prior.centre.z() << ","
              << gps_sigma_m << "\n";
       date.input.images.push_back(in);
+    }
+    if (!missing.empty()) {
+      // One camera per date (syntheticBlock), so its rays are computed once for all its images.
+      const CameraIntrinsics& camera = date.truth.front().intrinsics;
+      const std::vector<Eigen::Vector2d> rays = pixelRays(camera, flight.supersampling);
+      detail::parallelFor(
+          static_cast<int>(missing.size()), num_threads,
+          [&](int k) {
+            const int i = missing[k];
+            cv::imwrite(date.input.images[i].path,
+                        scene.render(camera, rays, date.truth[i].pose, flight.supersampling, 100u * d + i));
+          },
+          {}, "rendering");
     }
     survey.dates.push_back(std::move(date));
   }
@@ -76,14 +93,25 @@ std::vector<DateAccuracy> accuracyAfterDate1Similarity(const ProgressiveImplicit
     for (const auto& im : reg.date(d).images) {
       if (!im.registered) continue;
       const SyntheticCamera* t = truthOf(d, im.name);
-      const double e = (s.apply(im.pose.centre()) - t->pose.centre()).norm();
+      const Eigen::Vector3d estimated = s.apply(im.pose.centre());
+      const double e = (estimated - t->pose.centre()).norm();
       a.mean_centre_error_m += e;
+      a.mean_centre_offset_m += estimated - t->pose.centre();
+      if (d > 0) {
+        std::size_t nearest = 0;
+        for (std::size_t k = 1; k < to.size(); ++k)
+          if ((to[k] - t->pose.centre()).squaredNorm() < (to[nearest] - t->pose.centre()).squaredNorm()) nearest = k;
+        a.mean_relative_centre_error_m +=
+            ((estimated - s.apply(from[nearest])) - (t->pose.centre() - to[nearest])).norm();
+      }
       a.max_centre_error_m = std::max(a.max_centre_error_m, e);
       rot.push_back(rotationAngleDegrees(im.pose.rotation() * s.rotation.transpose(), t->pose.rotation()));
       ++a.registered;
     }
     if (a.registered > 0) {
       a.mean_centre_error_m /= a.registered;
+      a.mean_relative_centre_error_m /= a.registered;
+      a.mean_centre_offset_m /= a.registered;
       std::nth_element(rot.begin(), rot.begin() + rot.size() / 2, rot.end());
       a.median_rotation_error_deg = rot[rot.size() / 2];
     }

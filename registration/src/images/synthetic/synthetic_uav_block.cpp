@@ -1,5 +1,7 @@
 #include <volchange/registration/synthetic_uav_block.h>
 
+#include <volchange/common/error.h>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -132,8 +134,7 @@ bool SyntheticScene::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& 
   return true;
 }
 
-cv::Mat SyntheticScene::render(const CameraIntrinsics& camera, const CameraPose& pose, int supersampling,
-                               unsigned noise_seed) const {
+std::vector<Eigen::Vector2d> pixelRays(const CameraIntrinsics& camera, int supersampling) {
   const int w = camera.width, h = camera.height, s = std::max(1, supersampling);
   std::vector<cv::Point2d> pixels;
   pixels.reserve(static_cast<std::size_t>(w) * h * s * s);
@@ -146,9 +147,25 @@ cv::Mat SyntheticScene::render(const CameraIntrinsics& camera, const CameraPose&
   const cv::Mat dist = (cv::Mat_<double>(5, 1) << camera.params[CameraIntrinsics::kK1], camera.params[CameraIntrinsics::kK2],
                         camera.params[CameraIntrinsics::kP1], camera.params[CameraIntrinsics::kP2],
                         camera.params[CameraIntrinsics::kK3]);
-  std::vector<cv::Point2d> rays;
-  cv::undistortPoints(pixels, rays, K, dist, cv::noArray(), cv::noArray(),
+  std::vector<cv::Point2d> undistorted;
+  cv::undistortPoints(pixels, undistorted, K, dist, cv::noArray(), cv::noArray(),
                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  std::vector<Eigen::Vector2d> rays(undistorted.size());
+  for (std::size_t k = 0; k < rays.size(); ++k) rays[k] = Eigen::Vector2d(undistorted[k].x, undistorted[k].y);
+  return rays;
+}
+
+cv::Mat SyntheticScene::render(const CameraIntrinsics& camera, const CameraPose& pose, int supersampling,
+                               unsigned noise_seed) const {
+  return render(camera, pixelRays(camera, supersampling), pose, supersampling, noise_seed);
+}
+
+cv::Mat SyntheticScene::render(const CameraIntrinsics& camera, const std::vector<Eigen::Vector2d>& rays,
+                               const CameraPose& pose, int supersampling, unsigned noise_seed) const {
+  const int w = camera.width, h = camera.height, s = std::max(1, supersampling);
+  if (rays.size() != static_cast<std::size_t>(w) * h * s * s)
+    throw Error("synthetic render: " + std::to_string(rays.size()) + " rays for a " + std::to_string(w) + " x " +
+                std::to_string(h) + " image at " + std::to_string(s) + "^2 samples per pixel");
   const Eigen::Matrix3d Rt = pose.rotation().transpose();
   const Eigen::Vector3d c = pose.centre();
   cv::Mat image(h, w, CV_8UC3);
@@ -159,7 +176,7 @@ cv::Mat SyntheticScene::render(const CameraIntrinsics& camera, const CameraPose&
     for (int x = 0; x < w; ++x) {
       double sum = 0.0;
       for (int j = 0; j < s * s; ++j, ++k) {
-        const Eigen::Vector3d d = Rt * Eigen::Vector3d(rays[k].x, rays[k].y, 1.0);
+        const Eigen::Vector3d d = Rt * Eigen::Vector3d(rays[k].x(), rays[k].y(), 1.0);
         double t, intensity = 0.55;  // sky
         intersect(c, d, &t, &intensity);
         sum += intensity;
@@ -171,7 +188,7 @@ cv::Mat SyntheticScene::render(const CameraIntrinsics& camera, const CameraPose&
 }
 
 std::vector<SyntheticCamera> syntheticBlock(const SyntheticBlockOptions& options, int date_index) {
-  std::mt19937 rng(1000u + static_cast<unsigned>(date_index));
+  std::mt19937 rng(1000u + static_cast<unsigned>(date_index) + 7919u * options.seed);
   std::uniform_real_distribution<double> jitter(-options.position_jitter_m, options.position_jitter_m);
   std::uniform_real_distribution<double> heading(-0.3, 0.3);
   CameraIntrinsics cam = CameraIntrinsics::fromFocal(options.width, options.height,
