@@ -126,8 +126,28 @@ TEST(RobustPointToPlaneIcp, RefusesAPlanarScene) {
   reg::RobustPointToPlaneIcp icp;
   icp.options().max_iterations = 5;  // the refusal comes after the fit, whatever its length
   icp.setReference(a.cloud.points);
-  // Sliding along the plane is free: only the noise of the normals constrains it (measured ~3.4e-4,
-  // under the 5e-4 refusal threshold).
+  // Sliding along the plane is free: only the noise of the normals constrains it.
   EXPECT_LT(icp.referenceConstraintRatio(), icp.options().min_constraint_ratio);
   EXPECT_THROW(icp.align(b.cloud.points, reg::SimilarityTransform{}), volchange::Error);
+}
+
+// The refusal must not hang on the noise level: a flat site scores at least ten times under the
+// threshold at 2 and 5 cm of noise (measured 3e-6 and 1.3e-5; on 12-point planes at the reference
+// voxel, the measure before, 3.4e-4 and 2.2e-3: the 5 cm plane passed), a demolished site with its
+// walls gone at least a hundred times over it (measured 0.057).
+TEST(RobustPointToPlaneIcp, PlanarRefusalHasAClearMarginWhateverTheNoise) {
+  reg::RobustPointToPlaneIcp icp;
+  const double threshold = icp.options().min_constraint_ratio;
+  for (double noise : {0.02, 0.05}) {
+    SiteOptions flat;
+    flat.buildings = false;
+    flat.undulation = 0.0;
+    flat.noise = noise;
+    icp.setReference(makeSite(flat).cloud.points);
+    EXPECT_LT(icp.referenceConstraintRatio(), 0.1 * threshold) << "noise " << noise;
+  }
+  SiteOptions demolished;
+  demolished.demolished = true;
+  icp.setReference(makeSite(demolished).cloud.points);
+  EXPECT_GT(icp.referenceConstraintRatio(), 100.0 * threshold);
 }

@@ -22,6 +22,11 @@ constexpr std::size_t kMinPlanes = 50;
 constexpr double kTukeyC = 4.685;  // 95 % efficiency under Gaussian noise
 constexpr double kHuberK = 1.345;  // likewise
 constexpr double kMadToSigma = 1.4826;
+/// The constraint check measures on planes this many reference voxels wide. The scatter of fitted
+/// normals about a flat surface gives it a spurious hold on sliding that grows with noise / patch size
+/// squared; at four voxels a plane's tilt noise is ~16 times smaller, so a flat site scores orders of
+/// magnitude under the threshold while walls and roofs, larger than a patch, keep their hold.
+constexpr double kConstraintVoxels = 4.0;
 }  // namespace
 
 struct RobustPointToPlaneIcp::Reference {
@@ -31,6 +36,11 @@ struct RobustPointToPlaneIcp::Reference {
   std::vector<Eigen::Vector3d> normals;  // ... and normal
   std::vector<std::uint8_t> planar;      // smooth enough to measure against
   std::unique_ptr<detail::PointSearch> search;
+  // The same surfaces at kConstraintVoxels: what the constraint check measures on.
+  std::vector<Eigen::Vector3f> wide_anchors;
+  std::vector<Eigen::Vector3f> wide_normals;
+  std::vector<double> wide_planar;
+  std::unique_ptr<detail::PointSearch> wide_search;
 };
 
 RobustPointToPlaneIcp::RobustPointToPlaneIcp() = default;
@@ -81,18 +91,24 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   });
   if (std::count(ref->planar.begin(), ref->planar.end(), 1) < std::ptrdiff_t(kMinPlanes))
     throw Error("fine alignment: the reference has almost no smooth surface to measure against");
+  ref->wide_anchors = detail::voxelCentroids(ref->anchors, kConstraintVoxels * ref->voxel);
+  ref->wide_search = std::make_unique<detail::PointSearch>(ref->wide_anchors);
+  ref->wide_normals.assign(ref->wide_anchors.size(), Eigen::Vector3f::UnitZ());
+  ref->wide_planar.assign(ref->wide_anchors.size(), 0.0);
+  detail::parallelFor(ref->wide_anchors.size(), [&](std::size_t i) {
+    std::vector<int> idx;
+    std::vector<float> sq;
+    ref->wide_search->nearestK(ref->wide_anchors[i], options_.plane_neighbours, idx, sq);
+    const detail::LocalPlane plane = detail::fitPlane(ref->wide_anchors, idx);
+    ref->wide_normals[i] = plane.normal.cast<float>();
+    ref->wide_planar[i] = plane.valid && plane.variation <= options_.max_surface_variation;
+  });
   reference_ = std::move(ref);
 }
 
 double RobustPointToPlaneIcp::referenceConstraintRatio(std::string* weakest_direction) const {
   if (!reference_) throw Error("fine alignment: setReference() was not called");
-  std::vector<Eigen::Vector3f> normals(reference_->normals.size());
-  std::vector<double> w(normals.size());
-  for (std::size_t i = 0; i < normals.size(); ++i) {
-    normals[i] = reference_->normals[i].cast<float>();
-    w[i] = reference_->planar[i];
-  }
-  const auto s = detail::constraintStrength(reference_->anchors, normals, w);
+  const auto s = detail::constraintStrength(reference_->wide_anchors, reference_->wide_normals, reference_->wide_planar);
   if (weakest_direction) *weakest_direction = s.describe();
   return s.ratio;
 }
@@ -229,8 +245,11 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     if (weight[i] <= 0.0) continue;
     ++s.used;
     ss += residual[i] * residual[i];
+    // Measured on the wide plane under the sample, for the reason given at kConstraintVoxels.
+    const int w = ref.wide_search->nearest(moved[i].cast<float>(), nullptr);
+    if (w < 0 || ref.wide_planar[w] == 0.0) continue;
     used_points.push_back(moved[i].cast<float>());
-    used_normals.push_back(normal[i].cast<float>());
+    used_normals.push_back(ref.wide_normals[w]);
     used_weights.push_back(weight[i]);
   }
   s.rms = std::sqrt(ss / double(s.used));

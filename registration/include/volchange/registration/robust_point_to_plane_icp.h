@@ -62,8 +62,10 @@ class RobustPointToPlaneIcp {
     /// Refuse when the weakest motion is constrained this much less than the strongest (see
     /// ConstraintStrength): a planar or cylindrical stable scene cannot fix all six degrees of freedom.
     /// 5e-4 leaves the weakest motion ~45 times less precise than the best: a few mm on a survey of
-    /// tens of thousands of samples. A flat plane with 2 cm noise scores ~3.4e-4 (the normals' noise):
-    /// the margin is thin, see the report of issue 5.
+    /// tens of thousands of samples. Measured on planes four reference voxels wide, where the normals'
+    /// noise barely shows: a flat site with 1-5 cm noise at 0.1-0.5 m spacing scores 1e-6 to 5e-5, the
+    /// generated building sites and the demolition scene 0.06-0.22. Only noise as large as the spacing
+    /// (10 cm at 0.1 m) reaches the threshold.
     double min_constraint_ratio = 5.0e-4;
     ProgressCallback progress;
 
