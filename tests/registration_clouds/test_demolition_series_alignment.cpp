@@ -35,8 +35,8 @@ DemolitionCase makeCase(double registration_residual) {
 
 // Disabled: not met. Measured (session 2, seed 1, the displacement below): the coarse stage ends 0.71 m /
 // 2.5 deg off (24 agreeing matches of 292), the robust fit without the detector 0.32 m / 0.98 deg, and
-// with it the alignment refuses: "degenerate geometry ... translation along (0.34, -0.94, 0.00),
-// constraint ratio 0.000487, at least 0.0005 needed". Why: cropped to 5 m around the building the
+// with it the alignment refuses: "degenerate geometry ... translation along (-0.59, 0.81, 0.00),
+// constraint ratio 0.000316, at least 0.0005 needed" (never a silently wrong transform). Why: cropped to 5 m around the building the
 // survey is the flat construction pad (z = 0 everywhere in the crop) and what is left of the building
 // at the last date is its 0.3 m slab; the only stable relief that fixes the horizontal position and
 // the yaw is that slab's edge, 1.5 point spacings high, and one tree trunk. The detector's changed
