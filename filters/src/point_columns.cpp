@@ -49,6 +49,21 @@ std::pair<std::size_t, std::size_t> PointColumns::column(std::int32_t cx, std::i
   return {column_begin_[c], column_begin_[c + 1]};
 }
 
+template <typename Visit>
+void PointColumns::forColumnsAround(const Eigen::Vector3f& p, int reach, Visit&& visit) const {
+  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
+  const std::uint32_t y_low = static_cast<std::uint32_t>(std::max(0, cy - reach));
+  const std::uint32_t y_high = static_cast<std::uint32_t>(std::min(cells_ - 1, cy + reach));
+  for (std::int32_t x = std::max(0, cx - reach); x <= std::min(cells_ - 1, cx + reach); ++x) {
+    const std::uint32_t row = static_cast<std::uint32_t>(x) << 16;
+    for (auto it = std::lower_bound(column_keys_.begin(), column_keys_.end(), row | y_low);
+         it != column_keys_.end() && *it <= (row | y_high); ++it) {
+      const std::size_t c = static_cast<std::size_t>(it - column_keys_.begin());
+      if (!visit(column_begin_[c], column_begin_[c + 1])) return;
+    }
+  }
+}
+
 namespace {
 const Eigen::Vector3f* lowerByHeight(const Eigen::Vector3f* begin, const Eigen::Vector3f* end, float z) {
   return std::lower_bound(begin, end, z, [](const Eigen::Vector3f& p, float v) { return p.z() < v; });
@@ -56,63 +71,51 @@ const Eigen::Vector3f* lowerByHeight(const Eigen::Vector3f* begin, const Eigen::
 }  // namespace
 
 float PointColumns::nearestDistance(const Eigen::Vector3f& p, float max_distance) const {
-  const int reach = static_cast<int>(std::ceil(max_distance * inverse_cell_));
-  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
   float best2 = max_distance * max_distance;
-  for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
-    for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
-      const auto [b, e] = column(x, y);
-      if (b == e) continue;
-      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - max_distance);
-      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + max_distance; ++q) {
-        const float d2 = (*q - p).squaredNorm();
-        if (d2 < best2) best2 = d2;
-      }
-    }
-  }
+  forColumnsAround(p, static_cast<int>(std::ceil(max_distance * inverse_cell_)), [&](std::size_t b, std::size_t e) {
+    const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - max_distance);
+    for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + max_distance; ++q)
+      best2 = std::min(best2, (*q - p).squaredNorm());
+    return true;
+  });
   return std::sqrt(best2);
 }
 
 bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const {
-  const int reach = static_cast<int>(std::ceil(radius * inverse_cell_));
-  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
   const float r2 = radius * radius;
-  for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
-    for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
-      const auto [b, e] = column(x, y);
-      if (b == e) continue;
-      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - radius);
-      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q)
-        if ((*q - p).squaredNorm() <= r2) return true;
-    }
-  }
-  return false;
+  bool found = false;
+  const auto search = [&](std::size_t b, std::size_t e) {
+    const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - radius);
+    for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q)
+      if ((*q - p).squaredNorm() <= r2) return !(found = true);
+    return true;
+  };
+  // p's own column first: where a surface passes, the answer is mostly there.
+  const auto [b, e] = column(cellOf(p.x(), 0), cellOf(p.y(), 1));
+  if (!search(b, e)) return true;
+  forColumnsAround(p, static_cast<int>(std::ceil(radius * inverse_cell_)), search);
+  return found;
 }
 
 PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, float radius, float z_low, float z_high,
                                                     bool sphere) const {
-  const int reach = static_cast<int>(std::ceil(radius * inverse_cell_));
-  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
   const float r2 = radius * radius;
   LocalSurface surface;
   // Moments about p (well conditioned: the offsets are small).
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-  for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
-    for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
-      const auto [b, e] = column(x, y);
-      if (b == e) continue;
-      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
-      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
-        const Eigen::Vector3f d = *q - p;
-        if ((sphere ? d.squaredNorm() : d.head<2>().squaredNorm()) > r2) continue;
-        const Eigen::Vector3d dd = d.cast<double>();
-        sum += dd;
-        outer += dd * dd.transpose();
-        ++surface.points;
-      }
+  forColumnsAround(p, static_cast<int>(std::ceil(radius * inverse_cell_)), [&](std::size_t b, std::size_t e) {
+    const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
+    for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
+      const Eigen::Vector3f d = *q - p;
+      if ((sphere ? d.squaredNorm() : d.head<2>().squaredNorm()) > r2) continue;
+      const Eigen::Vector3d dd = d.cast<double>();
+      sum += dd;
+      outer += dd * dd.transpose();
+      ++surface.points;
     }
-  }
+    return true;
+  });
   if (surface.points < kMinPlanePoints) return surface;
   const double n = static_cast<double>(surface.points);
   const Eigen::Vector3d mean = sum / n;
@@ -133,17 +136,13 @@ PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, f
 
 float PointColumns::lowestAbove(const Eigen::Vector3f& p, float radius, float z) const {
   float lowest = std::numeric_limits<float>::infinity();
-  const int reach = static_cast<int>(std::ceil(radius * inverse_cell_));
-  const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
   const float r2 = radius * radius;
-  for (std::int32_t x = cx - reach; x <= cx + reach; ++x) {
-    for (std::int32_t y = cy - reach; y <= cy + reach; ++y) {
-      const auto [b, e] = column(x, y);
-      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + b, points_.data() + e, z);
-           q != points_.data() + e && q->z() < lowest; ++q)
-        if (q->z() > z && (*q - p).head<2>().squaredNorm() <= r2) lowest = q->z();
-    }
-  }
+  forColumnsAround(p, static_cast<int>(std::ceil(radius * inverse_cell_)), [&](std::size_t b, std::size_t e) {
+    for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + b, points_.data() + e, z);
+         q != points_.data() + e && q->z() < lowest; ++q)
+      if (q->z() > z && (*q - p).head<2>().squaredNorm() <= r2) lowest = q->z();
+    return true;
+  });
   return lowest;
 }
 

@@ -70,6 +70,10 @@ class PointColumns {
   LocalSurface fitSurface(const Eigen::Vector3f& p, float radius, float z_low, float z_high, bool sphere) const;
   /// The [begin, end) range of column (cx, cy) in points_, empty when the column holds no point.
   std::pair<std::size_t, std::size_t> column(std::int32_t cx, std::int32_t cy) const;
+  /// Calls visit(begin, end) for each occupied column within \p reach columns of the column of p, row by
+  /// row (one search a row, the keys of a row being contiguous), until visit returns false.
+  template <typename Visit>
+  void forColumnsAround(const Eigen::Vector3f& p, int reach, Visit&& visit) const;
 
   Eigen::Vector3f origin_;
   float inverse_cell_;
