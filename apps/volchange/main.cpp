@@ -31,13 +31,14 @@ const Listed kForwarded[] = {
 #include "forwarded_commands.inc"
 };
 
-/// Replaces this process with VOLCHANGE_FORWARD_TO, in this executable's folder, on the same arguments.
+/// Replaces this process with VOLCHANGE_FORWARD_TO, in this executable's folder (on the PATH when that
+/// folder is unknown), on the same arguments.
 int forward(char** argv) {
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::string program = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / VOLCHANGE_FORWARD_TO;
   argv[0] = const_cast<char*>(program.c_str());
-  execv(program.c_str(), argv);
+  execvp(program.c_str(), argv);
   std::cerr << "volchange: cannot run " << program << " (which holds '" << argv[1] << "'): " << std::strerror(errno)
             << "\n";
   return 1;
