@@ -4,6 +4,7 @@
 // judged on more than one scene.
 
 #include <volchange/filters/change_accuracy.h>
+#include <volchange/filters/changed_point_voxels.h>
 #include <volchange/filters/hierarchical_octree_comparator.h>
 #include <volchange/filters/volume_from_changed_voxels.h>
 #include <volchange/scene/demolition_scene.h>
@@ -14,8 +15,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <map>
-#include <tuple>
 
 using namespace volchange;
 
@@ -35,34 +34,6 @@ struct ClassErrors {
     }
   }
 };
-
-/// The voxels of edge \p leaf holding flagged points of either date: what the volume stage would get
-/// from a detector that labels points exactly as \p flags, at that resolution.
-ChangedVoxels voxelsOfFlaggedPoints(const PointCloud& reference, const std::vector<std::uint8_t>& reference_flags,
-                                    const PointCloud& target, const std::vector<std::uint8_t>& target_flags, double leaf) {
-  std::map<std::tuple<long, long, long>, std::pair<int, int>> counts;
-  const auto collect = [&](const PointCloud& cloud, const std::vector<std::uint8_t>& flags, bool is_target) {
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      if (!flags[i]) continue;
-      const Eigen::Vector3d p = cloud.points[i].cast<double>() + cloud.shift - reference.shift;
-      auto& c = counts[{std::lround(std::floor(p.x() / leaf)), std::lround(std::floor(p.y() / leaf)),
-                        std::lround(std::floor(p.z() / leaf))}];
-      (is_target ? c.second : c.first) += 1;
-    }
-  };
-  collect(reference, reference_flags, false);
-  collect(target, target_flags, true);
-  ChangedVoxels voxels;
-  for (const auto& [k, c] : counts) {
-    ChangedVoxel v;
-    v.center = (Eigen::Vector3d(std::get<0>(k), std::get<1>(k), std::get<2>(k)) + Eigen::Vector3d::Constant(0.5)) * leaf;
-    v.size = leaf;
-    v.score = std::abs(c.first - c.second);
-    v.sign = c.first > c.second ? -1 : 1;
-    voxels.push_back(v);
-  }
-  return voxels;
-}
 
 VolumeFromChangedVoxels::Summary volumeOf(const PointCloud& reference, const PointCloud& target, const ChangedVoxels& voxels) {
   VolumeFromChangedVoxels volume;
@@ -139,10 +110,10 @@ int main(int argc, char** argv) {
       std::printf("  volume analytic                            removed %9.2f m3\n", truth.removed_m3);
       report("from the detector's voxels", volumeOf(from.cloud, to.cloud, comparator.finestChangedVoxels()));
       report("from its changed points' voxels",
-             volumeOf(from.cloud, to.cloud, voxelsOfFlaggedPoints(from.cloud, comparator.referenceChanged(), to.cloud,
+             volumeOf(from.cloud, to.cloud, voxelsOfChangedPoints(from.cloud, comparator.referenceChanged(), to.cloud,
                                                                   comparator.targetChanged(), leaf)));
       report("from the truth's changed points' voxels",
-             volumeOf(from.cloud, to.cloud, voxelsOfFlaggedPoints(from.cloud, truth.reference_changed, to.cloud,
+             volumeOf(from.cloud, to.cloud, voxelsOfChangedPoints(from.cloud, truth.reference_changed, to.cloud,
                                                                   truth.target_changed, leaf)));
     }
     ok = ok && accuracy.precision() >= 0.97 && accuracy.f1() >= 0.95;
