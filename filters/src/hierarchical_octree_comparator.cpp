@@ -649,33 +649,54 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   for (auto id : component) ++component_size[id];
   for (auto n : component_size) (n >= static_cast<std::uint32_t>(opt.min_component) ? summary.components_kept : summary.components_dropped)++;
 
+  // The voxels handed on are the tree's leaves (the finest depth's sub-voxels) that hold kept changed
+  // points: the volume stage measures the change extent of each, and a finest voxel only partly
+  // changed would spread its change over the rest of it.
   finest_.clear();
+  const double sub_leaf = leaf / std::ldexp(1.0, levels);
+  struct SubvoxelCount {
+    std::uint64_t code;
+    std::size_t removed, added;
+  };
+  std::vector<SubvoxelCount> subvoxels;
   for (std::size_t v = 0; v < changed_codes.size(); ++v) {
     const bool keep = component_size[component[v]] >= static_cast<std::uint32_t>(opt.min_component);
-    std::size_t removed = 0, added = 0;
+    subvoxels.clear();
     for (const DateView& date : dates) {
+      const bool is_reference = date.sorted == &ref_sorted;
       const auto [pb, pe] = pointRange(*date.sorted, changed_codes[v], depth);
       for (std::size_t j = pb; j < pe; ++j) {
         auto& flag = (*date.changed)[(*date.sorted)[j].index];
         if (!flag) continue;
-        if (!keep) flag = 0;
-        else (date.sorted == &ref_sorted ? removed : added)++;
+        if (!keep) {
+          flag = 0;
+          continue;
+        }
+        const std::uint64_t code = detail::codeAtDepth((*date.sorted)[j].key, finest);
+        auto it = std::find_if(subvoxels.begin(), subvoxels.end(), [&](const SubvoxelCount& c) { return c.code == code; });
+        if (it == subvoxels.end()) it = subvoxels.insert(subvoxels.end(), {code, 0, 0});
+        ++(is_reference ? it->removed : it->added);
       }
     }
     if (!keep) continue;
-    const detail::VoxelKey k = detail::mortonDecode(changed_codes[v]);
-    ChangedVoxel cv;
-    cv.center = cube_min + (Eigen::Vector3d(k.x, k.y, k.z) + Eigen::Vector3d::Constant(0.5)) * leaf;
-    cv.size = leaf;
+    std::sort(subvoxels.begin(), subvoxels.end(), [](const SubvoxelCount& x, const SubvoxelCount& y) { return x.code < y.code; });
+    // The score of the finest node, the deepest one examined.
     const auto [pb, pe] = pointRange(ref_sorted, changed_codes[v], depth);
-    cv.score = pb < pe ? reference_scores_[ref_sorted[pb].index] : 0.0;
-    if (cv.score == 0.0) {
+    double score = pb < pe ? reference_scores_[ref_sorted[pb].index] : 0.0;
+    if (score == 0.0) {
       const auto [tb, te] = pointRange(tgt_sorted, changed_codes[v], depth);
-      if (tb < te) cv.score = target_scores_[tgt_sorted[tb].index];
+      if (tb < te) score = target_scores_[tgt_sorted[tb].index];
     }
-    cv.depth = static_cast<std::uint8_t>(depth);
-    cv.sign = ratio * added > removed ? 1 : -1;
-    finest_.push_back(cv);
+    for (const SubvoxelCount& c : subvoxels) {
+      const detail::VoxelKey k = detail::mortonDecode(c.code);
+      ChangedVoxel cv;
+      cv.center = cube_min + (Eigen::Vector3d(k.x, k.y, k.z) + Eigen::Vector3d::Constant(0.5)) * sub_leaf;
+      cv.size = sub_leaf;
+      cv.score = score;
+      cv.depth = static_cast<std::uint8_t>(finest);
+      cv.sign = ratio * static_cast<double>(c.added) > static_cast<double>(c.removed) ? 1 : -1;
+      finest_.push_back(cv);
+    }
   }
   summary.finest_changed_voxels = finest_.size();
   for (auto f : reference_changed_) summary.reference_changed += f;
