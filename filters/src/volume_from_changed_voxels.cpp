@@ -12,6 +12,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <future>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -341,9 +343,14 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       }
   for (auto& [key, top] : gather_top) top += 3.0 * leaf;  // neighbours for normals above the extent
   reportProgress(options_.progress, "volume: surfaces", 0.1);
-  const DateSurface reference(*reference_, lattice, gather_top, options_, leaf);
+  // The two dates' surfaces share nothing: the target's is built beside the reference's (their serial
+  // parts, gathering and sorting, would otherwise leave a core idle), unless one thread is asked for.
+  const auto surfaceOf = [&](const PointCloud& cloud) { return DateSurface(cloud, lattice, gather_top, options_, leaf); };
+  std::future<DateSurface> target_surface;
+  if (options_.threads != 1) target_surface = std::async(std::launch::async, surfaceOf, std::cref(*target_));
+  const DateSurface reference = surfaceOf(*reference_);
   reportProgress(options_.progress, "volume: surfaces", 0.4);
-  const DateSurface target(*target_, lattice, gather_top, options_, leaf);
+  const DateSurface target = target_surface.valid() ? target_surface.get() : surfaceOf(*target_);
   summary.outliers_rejected = reference.outliers() + target.outliers();
   reportProgress(options_.progress, "volume: heights", 0.7);
 
