@@ -66,32 +66,4 @@ void SiteSampler::outliers(PointCloud& cloud, Eigen::Vector3d min, Eigen::Vector
   }
 }
 
-ChangedVoxels voxelsOfChangedPoints(const PointCloud& reference, const std::vector<std::uint8_t>& reference_changed,
-                                    const PointCloud& target, const std::vector<std::uint8_t>& target_changed,
-                                    double leaf) {
-  std::map<std::tuple<long, long, long>, std::pair<int, int>> counts;  // (reference, target) changed points
-  auto collect = [&](const PointCloud& cloud, const std::vector<std::uint8_t>& changed, bool is_target) {
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      if (!changed[i]) continue;
-      const auto& p = cloud.points[i];
-      auto& c = counts[{std::lround(std::floor(p.x() / leaf)), std::lround(std::floor(p.y() / leaf)),
-                        std::lround(std::floor(p.z() / leaf))}];
-      (is_target ? c.second : c.first) += 1;
-    }
-  };
-  collect(reference, reference_changed, false);
-  collect(target, target_changed, true);
-  ChangedVoxels voxels;
-  for (const auto& [k, c] : counts) {
-    ChangedVoxel v;
-    v.center = (Eigen::Vector3d(std::get<0>(k), std::get<1>(k), std::get<2>(k)) + Eigen::Vector3d::Constant(0.5)) * leaf;
-    v.size = leaf;
-    v.score = std::abs(c.first - c.second);
-    v.depth = 11;
-    v.sign = c.first > c.second ? -1 : 1;
-    voxels.push_back(v);
-  }
-  return voxels;
-}
-
 }  // namespace volchange::test

@@ -42,10 +42,4 @@ class SiteSampler {
   std::map<const PointCloud*, std::vector<std::uint8_t>> changed_;
 };
 
-/// The voxels of a lattice of edge \p leaf (through the origin) holding changed points of either date:
-/// what a perfect detector reports. Sign -1 where only the reference has changed points, +1 otherwise.
-ChangedVoxels voxelsOfChangedPoints(const PointCloud& reference, const std::vector<std::uint8_t>& reference_changed,
-                                    const PointCloud& target, const std::vector<std::uint8_t>& target_changed,
-                                    double leaf);
-
 }  // namespace volchange::test

@@ -4,6 +4,7 @@
 #include "synthetic_site.h"
 
 #include <volchange/common/error.h>
+#include <volchange/filters/changed_point_voxels.h>
 #include <volchange/filters/volume_from_changed_voxels.h>
 
 #include <gtest/gtest.h>
@@ -43,7 +44,7 @@ Pair removedBox(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double h
     return !inside(x, y, min, max) && (!target_keep || target_keep(x, y));
   });
   s.horizontal(p.target, min, max, 0.0, true, target_keep);
-  p.voxels = test::voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
+  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
   return p;
 }
 
@@ -114,7 +115,7 @@ TEST(VolumeFromChangedVoxels, ConeHeapAddedVolumeNearAnalytic) {
   s.horizontal(p.reference, {0, 0}, {30, 30}, 0.0, true, under);  // the ground the heap buries
   s.horizontal(p.target, {0, 0}, {30, 30}, 0.0, false, [&](double x, double y) { return !under(x, y); });
   s.cone(p.target, c, r, h, 0.0, true);
-  p.voxels = test::voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
+  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
   const Volume::Summary v = run(p);
   std::cout << v.FullReport() << "cone truth " << truth << " m3\n";
   EXPECT_NEAR(v.added_m3, truth, 0.03 * truth);
@@ -131,7 +132,7 @@ TEST(VolumeFromChangedVoxels, HoleInOneDateCreatesNoVolume) {
   s.horizontal(p.reference, {0, 0}, {30, 30}, 2.0, false, [&](double x, double y) { return !in_hole(x, y); });
   s.horizontal(p.reference, {0, 0}, {30, 30}, 2.0, true, in_hole);
   s.horizontal(p.target, {0, 0}, {30, 30}, 2.0, false, [&](double x, double y) { return !in_hole(x, y); });
-  p.voxels = test::voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
+  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
   ASSERT_FALSE(p.voxels.empty());
   const Volume::Summary v = run(p);
   std::cout << v.FullReport();
@@ -160,7 +161,7 @@ TEST(VolumeFromChangedVoxels, RemovedBlockUnderAnUnchangedOverhang) {
   }
   s.box(p.reference, bmin, bmax, 0.0, 4.0, true);
   s.horizontal(p.target, bmin, bmax, 0.0, true);
-  p.voxels = test::voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
+  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
   const Volume::Summary v = run(p);
   std::cout << v.FullReport();
   EXPECT_NEAR(v.removed_m3, 64.0, 0.02 * 64.0);

@@ -4,6 +4,7 @@
 
 #include "synthetic_site.h"
 
+#include <volchange/filters/changed_point_voxels.h>
 #include <volchange/filters/volume_from_changed_voxels.h>
 #include <volchange/scene/demolition_scene.h>
 
@@ -23,7 +24,7 @@ TEST(VolumeOnDemolitionScene, TruthLabelledVoxelsGiveAnalyticVolumesWithin3Perce
     const PointCloud& ref = series.dates[t.from].cloud;
     const PointCloud& tgt = series.dates[t.to].cloud;
     const double leaf = 0.1;
-    const ChangedVoxels voxels = test::voxelsOfChangedPoints(ref, t.reference_changed, tgt, t.target_changed, leaf);
+    const ChangedVoxels voxels = voxelsOfChangedPoints(ref, t.reference_changed, tgt, t.target_changed, leaf);
     VolumeFromChangedVoxels volume;
     volume.setReferenceCloud(ref);
     volume.setTargetCloud(tgt);
