@@ -24,6 +24,10 @@ struct LabelledCloud {
   }
 };
 
+/// The sites' sampling: a UAV dense cloud's spacing and a good one's noise.
+constexpr double kSiteSpacing = 0.15;
+constexpr double kSiteNoise = 0.015;
+
 /// Points to skip (holes), in the cloud's local frame.
 using Mask = std::function<bool(const Eigen::Vector3d&)>;
 

@@ -15,8 +15,8 @@ using volchange::test::compare;
 
 namespace {
 
-constexpr double kSpacing = 0.15;
-constexpr double kNoise = 0.015;
+constexpr double kSpacing = test::kSiteSpacing;
+constexpr double kNoise = test::kSiteNoise;
 
 /// A sphere-shaped hole (a spot dense matching failed on).
 test::Mask holeAt(const Eigen::Vector3d& centre, double radius) {

@@ -16,8 +16,8 @@ using volchange::test::compare;
 
 namespace {
 
-constexpr double kSpacing = 0.15;
-constexpr double kNoise = 0.015;
+constexpr double kSpacing = test::kSiteSpacing;
+constexpr double kNoise = test::kSiteNoise;
 
 const Eigen::Vector3d kBoxLo(25, 25, 0), kBoxHi(29, 29, 3);
 

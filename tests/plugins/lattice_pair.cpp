@@ -1,5 +1,7 @@
 #include "lattice_pair.h"
 
+#include <volchange/common/cloud_io.h>
+
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -69,6 +71,12 @@ LatticePair makeLatticePair() {
   tgt.rect({0, 0, 0}, X, 24, Y, 24, [&](const Eigen::Vector3d& p) { return outside(p, pile_lo, pile); });
   tgt.box(pile_lo, pile);
   return {ref.cloud(), tgt.cloud()};
+}
+
+void writeLatticePair(const std::string& reference_path, const std::string& target_path) {
+  const LatticePair pair = makeLatticePair();
+  writeCloud(reference_path, pair.reference);
+  writeCloud(target_path, pair.target);
 }
 
 }  // namespace volchange::test

@@ -10,6 +10,8 @@
 
 #include <volchange/common/point_cloud.h>
 
+#include <string>
+
 namespace volchange::test {
 
 struct LatticePair {
@@ -19,5 +21,7 @@ struct LatticePair {
 };
 
 LatticePair makeLatticePair();
+/// makeLatticePair()'s two dates written as PLY files.
+void writeLatticePair(const std::string& reference_path, const std::string& target_path);
 
 }  // namespace volchange::test

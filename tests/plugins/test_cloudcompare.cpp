@@ -44,9 +44,7 @@ test::RunResult runCloudCompare(const test::TempDir& home, const std::vector<std
 TEST(CloudCompare, VolChangeCommandMatchesVolchangeDetect) {
   REQUIRE_CLOUDCOMPARE();
   test::TempDir dir;
-  const test::LatticePair pair = test::makeLatticePair();
-  writeCloud(dir.file("ref.ply"), pair.reference);
-  writeCloud(dir.file("tgt.ply"), pair.target);
+  test::writeLatticePair(dir.file("ref.ply"), dir.file("tgt.ply"));
   const auto detect = test::runVolchange({"detect", dir.file("ref.ply"), dir.file("tgt.ply"), "-o", dir.file("det"), "-q"});
   ASSERT_EQ(detect.exit_code, 0) << detect.err;
 
@@ -100,9 +98,7 @@ TEST(CloudCompare, VolChangeCommandNeedsTwoClouds) {
 TEST(CloudCompare, VolChangeCommandRejectsABadValue) {
   REQUIRE_CLOUDCOMPARE();
   test::TempDir dir;
-  const test::LatticePair pair = test::makeLatticePair();
-  writeCloud(dir.file("ref.ply"), pair.reference);
-  writeCloud(dir.file("tgt.ply"), pair.target);
+  test::writeLatticePair(dir.file("ref.ply"), dir.file("tgt.ply"));
   const auto cc = runCloudCompare(dir, {"-O", dir.file("ref.ply"), "-O", dir.file("tgt.ply"), "-VOLCHANGE", "-SUBVOXELS", "5"});
   EXPECT_NE(cc.exit_code, 0);
   EXPECT_THAT(cc.out + cc.err, ::testing::HasSubstr("subvoxels"));

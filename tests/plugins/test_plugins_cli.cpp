@@ -44,9 +44,7 @@ TEST(PluginsCli, ListDescribesActionsAndParameters) {
 
 TEST(PluginsCli, RunDetectWritesWhatVolchangeDetectWrites) {
   test::TempDir dir;
-  const test::LatticePair pair = test::makeLatticePair();
-  writeCloud(dir.file("ref.ply"), pair.reference);
-  writeCloud(dir.file("tgt.ply"), pair.target);
+  test::writeLatticePair(dir.file("ref.ply"), dir.file("tgt.ply"));
   const auto detect = test::runVolchange({"detect", dir.file("ref.ply"), dir.file("tgt.ply"), "-o", dir.file("det"), "-q"});
   ASSERT_EQ(detect.exit_code, 0) << detect.err;
   const auto run = test::runVolchange({"plugins", "run", "detect", "detect", "--in", dir.file("ref.ply"), "--in",
