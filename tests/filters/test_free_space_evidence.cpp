@@ -15,9 +15,6 @@ using volchange::test::compare;
 
 namespace {
 
-constexpr double kSpacing = test::kSiteSpacing;
-constexpr double kNoise = test::kSiteNoise;
-
 /// A sphere-shaped hole (a spot dense matching failed on).
 test::Mask holeAt(const Eigen::Vector3d& centre, double radius) {
   return [=](const Eigen::Vector3d& p) { return (p - centre).norm() < radius; };
@@ -40,7 +37,7 @@ TEST(FreeSpaceEvidence, HolesInOneDateAreNotChange) {
   // (z = 8) with a hole, and the ground with one: 2 m holes, every one larger than a finest voxel.
   const test::Mask holes = anyOf({holeAt({10, 5, 4}, 1.0), holeAt({8, 5, 8}, 1.0), holeAt({11, 11, 8}, 1.0),
                                   holeAt({30, 30, 0}, 1.0)});
-  SurfaceSampler a(21, kSpacing, kNoise), b(22, kSpacing, kNoise);
+  SurfaceSampler a(21, test::kSiteSpacing, test::kSiteNoise), b(22, test::kSiteSpacing, test::kSiteNoise);
   LabelledCloud reference, target;
   test::addSite(a, reference);
   test::addSite(b, target, holes);
@@ -61,7 +58,7 @@ TEST(FreeSpaceEvidence, HolesInOneDateAreNotChange) {
 TEST(FreeSpaceEvidence, DISABLED_ADemolishedTopStoreyIsChangeEvenWithHolesAround) {
   // The building loses its top 3 m: the reference's upper facades and roof are removed, the target sees
   // the slab at z = 5. The target also has holes elsewhere (not change).
-  SurfaceSampler a(23, kSpacing, kNoise), b(24, kSpacing, kNoise);
+  SurfaceSampler a(23, test::kSiteSpacing, test::kSiteNoise), b(24, test::kSiteSpacing, test::kSiteNoise);
   LabelledCloud reference, target;
   a.rectangle(reference, {0, 0, 0}, {40, 0, 0}, {0, 40, 0}, 0, [](const Eigen::Vector3d& p) {
     return p.x() > 5 && p.x() < 15 && p.y() > 5 && p.y() < 15;
@@ -86,7 +83,7 @@ TEST(FreeSpaceEvidence, DISABLED_ADemolishedTopStoreyIsChangeEvenWithHolesAround
 
 TEST(Hierarchy, ACoarseChangeIsRefinedAtFinerDepths) {
   // A 6 x 6 x 4 m block removed from the ground; leaf 0.5 m (depth 7 over the 64 m cube), coarse depth 4.
-  SurfaceSampler a(25, kSpacing, kNoise), b(26, kSpacing, kNoise);
+  SurfaceSampler a(25, test::kSiteSpacing, test::kSiteNoise), b(26, test::kSiteSpacing, test::kSiteNoise);
   LabelledCloud reference, target;
   const Eigen::Vector3d lo(24, 24, 0), hi(30, 30, 4);
   const auto under = [&](const Eigen::Vector3d& p) { return p.x() > lo.x() && p.x() < hi.x() && p.y() > lo.y() && p.y() < hi.y(); };
@@ -127,7 +124,7 @@ TEST(Hierarchy, ACoarseChangeIsRefinedAtFinerDepths) {
 
 TEST(Components, AnIsolatedSpeckIsDropped) {
   // The target gains a 12-point speck floating 2 m over open ground: a change of one voxel.
-  SurfaceSampler a(27, kSpacing, kNoise), b(28, kSpacing, kNoise);
+  SurfaceSampler a(27, test::kSiteSpacing, test::kSiteNoise), b(28, test::kSiteSpacing, test::kSiteNoise);
   LabelledCloud reference, target;
   test::addSite(a, reference);
   test::addSite(b, target);

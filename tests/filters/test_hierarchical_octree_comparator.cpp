@@ -16,9 +16,6 @@ using volchange::test::compare;
 
 namespace {
 
-constexpr double kSpacing = test::kSiteSpacing;
-constexpr double kNoise = test::kSiteNoise;
-
 const Eigen::Vector3d kBoxLo(25, 25, 0), kBoxHi(29, 29, 3);
 
 bool underBox(const Eigen::Vector3d& p) {
@@ -27,7 +24,7 @@ bool underBox(const Eigen::Vector3d& p) {
 
 /// The site with the box standing on the ground (label 1 on the box).
 LabelledCloud siteWithBox(std::uint32_t seed) {
-  SurfaceSampler sampler(seed, kSpacing, kNoise);
+  SurfaceSampler sampler(seed, test::kSiteSpacing, test::kSiteNoise);
   LabelledCloud c;
   test::addSite(sampler, c, underBox);
   sampler.box(c, kBoxLo, kBoxHi, 1);
@@ -35,8 +32,8 @@ LabelledCloud siteWithBox(std::uint32_t seed) {
 }
 
 /// The site after the box went: the ground it stood on is now seen (label 1: it was inside the box).
-LabelledCloud siteWithoutBox(std::uint32_t seed, double spacing = kSpacing) {
-  SurfaceSampler sampler(seed, spacing, kNoise);
+LabelledCloud siteWithoutBox(std::uint32_t seed, double spacing = test::kSiteSpacing) {
+  SurfaceSampler sampler(seed, spacing, test::kSiteNoise);
   LabelledCloud c;
   test::addSite(sampler, c, underBox);
   sampler.rectangle(c, kBoxLo, {kBoxHi.x() - kBoxLo.x(), 0, 0}, {0, kBoxHi.y() - kBoxLo.y(), 0}, 1);
@@ -82,7 +79,7 @@ TEST(HierarchicalOctreeComparator, AResampledNoisyCopyHasNoChange) {
 
 TEST(HierarchicalOctreeComparator, HalfTheDensityIsNotChange) {
   const LabelledCloud reference = siteWithoutBox(5);
-  const LabelledCloud target = siteWithoutBox(6, kSpacing * std::sqrt(2.0));
+  const LabelledCloud target = siteWithoutBox(6, test::kSiteSpacing * std::sqrt(2.0));
   HierarchicalOctreeComparator comparator;
   const auto summary = compare(comparator, reference.cloud, target.cloud);
   EXPECT_NEAR(summary.density_ratio, 2.0, 0.2);
