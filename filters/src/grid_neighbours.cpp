@@ -1,6 +1,6 @@
 #include "grid_neighbours.h"
 
-#include "parallel_for.h"
+#include <volchange/common/parallel_for.h>
 #include "radix_sort.h"
 
 #include <algorithm>

@@ -5,7 +5,7 @@
 #include <volchange/filters/change_octree.h>
 
 #include "morton_code.h"
-#include "parallel_for.h"
+#include <volchange/common/parallel_for.h>
 #include "point_columns.h"
 #include "radix_sort.h"
 #include "voxel_components.h"
@@ -50,7 +50,7 @@ std::vector<KeyedIndex> sortedCodes(const std::vector<Eigen::Vector3f>& points, 
   std::vector<KeyedIndex> records(points.size());
   const double inverse_cell = static_cast<double>(1 << kMaxKeyDepth) / cube_size;
   const double max_key = (1 << kMaxKeyDepth) - 1;
-  detail::parallelFor(points.size(), 1 << 16, threads, [&](std::size_t b, std::size_t e) {
+  parallelFor(points.size(), 1 << 16, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const Eigen::Vector3d k =
           ((points[i].cast<double>() - cube_min) * inverse_cell).array().floor().max(0.0).min(max_key);
@@ -244,7 +244,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   if (reference_->empty()) throw Error("HierarchicalOctreeComparator: the reference cloud is empty");
   if (target_->empty()) throw Error("HierarchicalOctreeComparator: the target cloud is empty");
   const Options& opt = options_;
-  const int threads = detail::resolveThreads(opt.threads);
+  const int threads = resolveThreads(opt.threads);
   const int levels = subvoxelLevels(opt.subvoxels);
 
   LocalPoints local;
@@ -394,7 +394,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const double fixed_threshold = opt.threshold > 0.0 ? opt.threshold * std::pow(leaf / ds.leaf_size, 4.0) : 0.0;
     std::vector<std::uint8_t> changed(nodes.size(), 0);
     std::vector<double> thresholds(nodes.size(), fixed_threshold);
-    detail::parallelFor(nodes.size(), kChunk, threads, [&](std::size_t b, std::size_t e) {
+    parallelFor(nodes.size(), kChunk, threads, [&](std::size_t b, std::size_t e) {
       std::vector<ChangeNodeData> scratch;
       for (std::size_t i = b; i < e; ++i) {
         const NodeScore s = scoreNode(tree, nodes[i].node, levels, ratio, inverse_volume, scratch);
@@ -436,7 +436,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   target_scores_.assign(tgt_pts.size(), 0.0f);
   for (int d = coarse; d <= depth; ++d) {
     const auto& nodes = examined[static_cast<std::size_t>(d)];
-    detail::parallelFor(nodes.size(), kChunk, threads, [&](std::size_t b, std::size_t e) {
+    parallelFor(nodes.size(), kChunk, threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
         const float s = nodes[i].node->getValue().score;
         for (auto [sorted, scores] : {std::pair{&ref_sorted, &reference_scores_}, std::pair{&tgt_sorted, &target_scores_}}) {
@@ -487,7 +487,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const std::size_t samples = std::min<std::size_t>(ref_pts.size(), 20000);
     const std::size_t stride = ref_pts.size() / samples;
     std::vector<double> distances(samples);
-    detail::parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
+    parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) distances[i] = tgt_columns->nearestDistance(ref_pts[i * stride], float(leaf));
     });
     surface_distance = std::max(kSurfaceDistanceFactor * median(std::move(distances)), 1e-6 * cube_size);
@@ -501,7 +501,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const std::size_t samples = std::min<std::size_t>(ref_pts.size(), 20000);
     const std::size_t stride = ref_pts.size() / samples;
     std::vector<double> distances(samples, -1.0);
-    detail::parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
+    parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
         const auto s = tgt_columns->surfaceNear(ref_pts[i * stride], r);
         if (s.planar) distances[i] = std::abs(s.distance);
@@ -616,7 +616,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   const auto movingClutter = [&](const DateView& date, const Eigen::Vector3f& p) {
     return date.own->surfaceNear(p, 2 * r).scattered() && date.other->hasPointWithin(p, static_cast<float>(leaf));
   };
-  detail::parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
+  parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) {
       for (const DateView& date : dates) {
         const auto [pb, pe] = pointRange(*date.sorted, candidates[c], depth);

@@ -4,7 +4,7 @@
 
 #include "grid_neighbours.h"
 #include "nearest_in_plane.h"
-#include "parallel_for.h"
+#include <volchange/common/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -182,7 +182,7 @@ class DateSurface {
     const double min_nz = std::sin(options.vertical_surface_angle_deg * kPi / 180.0);
     // Each point's own entries only: the same whatever the threads.
     constexpr std::size_t kChunk = 4096;
-    detail::parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
+    parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
       for (std::size_t j = first; j < last; ++j) {
         double sum = 0.0;
         const detail::Neighbour* own = &nearest[j * k];  // point j's k nearest, itself first
@@ -201,7 +201,7 @@ class DateSurface {
     for (std::size_t j = 0; j < n; ++j) outlier_[j] = !(mean_distance[j] <= limit);
 
     std::vector<std::uint8_t> junction(n, 0);
-    detail::parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
+    parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
       std::vector<detail::Neighbour> support;
       std::vector<double> residuals;
       for (std::size_t j = first; j < last; ++j) {
@@ -363,7 +363,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
   constexpr std::size_t kCellsPerChunk = 16;
-  detail::parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
+  parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
     for (std::size_t c = first; c < last; ++c) {
       const auto [iy, ix] = ordered[c].first;
       const Extent& e = ordered[c].second;

@@ -1,6 +1,6 @@
 #include "clouds/local_planes.h"
 
-#include "clouds/parallel_for.h"
+#include <volchange/common/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -37,7 +37,7 @@ LocalPlanes fitLocalPlanes(const std::vector<Eigen::Vector3f>& points, const Poi
   LocalPlanes out;
   out.normals.assign(points.size(), Eigen::Vector3f::UnitZ());
   out.variation.assign(points.size(), 1.0f);
-  parallelFor(points.size(), [&](std::size_t i) {
+  parallelForEach(points.size(), 512, 0, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
     search.nearestK(points[i], k, idx, sq);

@@ -1,7 +1,7 @@
 #include <volchange/registration/point_to_plane_accuracy.h>
 
 #include "clouds/local_planes.h"
-#include "clouds/parallel_for.h"
+#include <volchange/common/parallel_for.h>
 #include "clouds/point_search.h"
 
 #include <volchange/common/error.h>
@@ -105,7 +105,7 @@ PointToPlaneAccuracy::Summary PointToPlaneAccuracy::compute() {
 
   distances_.assign(cloud_->size(), std::numeric_limits<double>::quiet_NaN());
   reportProgress(options_.progress, "point-to-plane distances", 0.0);
-  detail::parallelFor(points.size(), [&](std::size_t k) {
+  parallelForEach(points.size(), 512, 0, [&](std::size_t k) {
     std::vector<int> idx;
     std::vector<float> sq;
     search.nearestK(points[k], options_.neighbours, idx, sq);

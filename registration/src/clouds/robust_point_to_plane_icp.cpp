@@ -1,7 +1,7 @@
 #include <volchange/registration/robust_point_to_plane_icp.h>
 
 #include "clouds/local_planes.h"
-#include "clouds/parallel_for.h"
+#include <volchange/common/parallel_for.h>
 #include "clouds/point_search.h"
 #include "clouds/voxel_sampling.h"
 
@@ -80,7 +80,7 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   ref->centres.resize(n);
   ref->normals.resize(n);
   ref->planar.assign(n, 0);
-  detail::parallelFor(n, [&](std::size_t i) {
+  parallelForEach(n, 512, 0, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
     ref->search->nearestK(ref->anchors[i], options_.plane_neighbours, idx, sq);
@@ -95,7 +95,7 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   ref->wide_search = std::make_unique<detail::PointSearch>(ref->wide_anchors);
   ref->wide_normals.assign(ref->wide_anchors.size(), Eigen::Vector3f::UnitZ());
   ref->wide_planar.assign(ref->wide_anchors.size(), 0.0);
-  detail::parallelFor(ref->wide_anchors.size(), [&](std::size_t i) {
+  parallelForEach(ref->wide_anchors.size(), 512, 0, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
     ref->wide_search->nearestK(ref->wide_anchors[i], options_.plane_neighbours, idx, sq);
@@ -127,7 +127,7 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
 
   std::vector<std::uint8_t> usable = ref.planar;
   if (exclude)
-    detail::parallelFor(usable.size(), [&](std::size_t i) {
+    parallelForEach(usable.size(), 512, 0, [&](std::size_t i) {
       if (usable[i] && exclude(ref.centres[i])) usable[i] = 0;
     });
   const double target_spacing = detail::medianSpacing(target);
@@ -145,7 +145,7 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
   std::vector<std::uint8_t> state(samples.size());  // 0 no plane, 1 matched, 2 excluded
 
   auto match = [&](const SimilarityTransform& tr) {
-    detail::parallelFor(samples.size(), [&](std::size_t i) {
+    parallelForEach(samples.size(), 512, 0, [&](std::size_t i) {
       moved[i] = tr(samples[i]);
       state[i] = 0;
       if (exclude && exclude(moved[i])) {

@@ -1,6 +1,6 @@
 #include "clouds/voxel_sampling.h"
 
-#include "clouds/parallel_for.h"
+#include <volchange/common/parallel_for.h>
 #include "clouds/point_search.h"
 
 #include <volchange/common/error.h>
@@ -112,7 +112,7 @@ double medianSpacing(const std::vector<Eigen::Vector3f>& points, std::size_t max
   const std::size_t stride = std::max<std::size_t>(1, points.size() / max_probes);
   const std::size_t probes = (points.size() + stride - 1) / stride;
   std::vector<double> d(probes, 0.0);
-  parallelFor(probes, [&](std::size_t k) {
+  parallelForEach(probes, 512, 0, [&](std::size_t k) {
     std::vector<int> idx;
     std::vector<float> sq;
     search.nearestK(points[k * stride], 2, idx, sq);

@@ -5,7 +5,7 @@
 #include <volchange/registration/similarity_datum.h>
 #include <volchange/registration/tracks.h>
 
-#include "parallel_for.h"
+#include <volchange/common/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -66,8 +66,8 @@ void ProgressiveImplicitRegistration::setOptions(const Options& options) {
 }
 
 void ProgressiveImplicitRegistration::extractFeatures(ImageBlock& block, const std::vector<int>& images) const {
-  detail::parallelFor(
-      static_cast<int>(images.size()), options_.num_threads,
+  parallelForEach(
+      images.size(), 1, options_.num_threads,
       [&](int k) { block.images[images[k]].features = registration::extractFeatures(block.images[images[k]].path, options_.features); },
       options_.progress, "feature extraction");
 }
@@ -125,16 +125,16 @@ void ProgressiveImplicitRegistration::matchPairs(ImageBlock& block, const std::v
     std::vector<int> indexed;
     for (int i = 0; i < static_cast<int>(needed.size()); ++i)
       if (needed[i]) indexed.push_back(i);
-    detail::parallelFor(
-        static_cast<int>(indexed.size()), options_.num_threads,
+    parallelForEach(
+        indexed.size(), 1, options_.num_threads,
         [&](int t) {
           const int i = indexed[t];
           index[i] = std::make_unique<DescriptorIndex>(block.images[i].features, options_.matching.kd_trees);
         },
         options_.progress, "descriptor indices");
   }
-  detail::parallelFor(
-      static_cast<int>(todo.size()), options_.num_threads,
+  parallelForEach(
+      todo.size(), 1, options_.num_threads,
       [&](int t) {
         const int k = todo[t];
         const int ia = pairs[k].first, ib = pairs[k].second;

@@ -1,6 +1,6 @@
 #include <volchange/registration/synthetic_survey.h>
 
-#include "../parallel_for.h"
+#include <volchange/common/parallel_for.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -56,8 +56,8 @@ SyntheticSurvey renderSurvey(const std::string& root, const std::vector<double>&
       // One camera per date (syntheticBlock), so its rays are computed once for all its images.
       const CameraIntrinsics& camera = date.truth.front().intrinsics;
       const std::vector<Eigen::Vector2d> rays = pixelRays(camera, flight.supersampling);
-      detail::parallelFor(
-          static_cast<int>(missing.size()), num_threads,
+      parallelForEach(
+          missing.size(), 1, num_threads,
           [&](int k) {
             const int i = missing[k];
             cv::imwrite(date.input.images[i].path,
