@@ -65,7 +65,10 @@ int main(int argc, char** argv) {
     ("threads", po::value(&options.threads)->default_value(options.threads), "detector threads")
     ("volumes", po::value<double>()->implicit_value(0.1),
      "also the removed / added volumes: from the detector's voxels, and from the voxels of edge ARG (m, "
-     "default 0.1) of the detector's and of the truth's changed points");
+     "default 0.1) of the detector's and of the truth's changed points")
+    ("cells", po::value<std::string>(),
+     "with --volumes: the per-cell height changes as CSV (global x,y), PREFIX_FROM_TO_detector.csv and "
+     "PREFIX_FROM_TO_truth.csv, to see which cells a volume difference comes from");
   po::variables_map vm;
   po::store(po::parse_command_line(argc, argv, desc), vm);
   po::notify(vm);
@@ -108,13 +111,21 @@ int main(int argc, char** argv) {
                     v.added_m3, truth.added_m3);
       };
       std::printf("  volume analytic                            removed %9.2f m3\n", truth.removed_m3);
-      report("from the detector's voxels", volumeOf(from.cloud, to.cloud, comparator.finestChangedVoxels()));
+      const auto detected = volumeOf(from.cloud, to.cloud, comparator.finestChangedVoxels());
+      report("from the detector's voxels", detected);
       report("from its changed points' voxels",
              volumeOf(from.cloud, to.cloud, voxelsOfChangedPoints(from.cloud, comparator.referenceChanged(), to.cloud,
                                                                   comparator.targetChanged(), leaf)));
-      report("from the truth's changed points' voxels",
-             volumeOf(from.cloud, to.cloud, voxelsOfChangedPoints(from.cloud, truth.reference_changed, to.cloud,
-                                                                  truth.target_changed, leaf)));
+      const auto truth_fed = volumeOf(from.cloud, to.cloud, voxelsOfChangedPoints(from.cloud, truth.reference_changed,
+                                                                                  to.cloud, truth.target_changed, leaf));
+      report("from the truth's changed points' voxels", truth_fed);
+      if (vm.count("cells")) {
+        const std::string prefix = vm["cells"].as<std::string>() + "_" + std::to_string(truth.from) + "_" + std::to_string(truth.to);
+        writeHeightChangeCsv(prefix + "_detector.csv", detected, from.cloud.shift);
+        writeHeightChangeCsv(prefix + "_truth.csv", truth_fed, from.cloud.shift);
+        std::printf("  cells: %s_{detector,truth}.csv (cells %.3f / %.3f m)\n", prefix.c_str(), detected.grid_size,
+                    truth_fed.grid_size);
+      }
     }
     ok = ok && accuracy.precision() >= 0.97 && accuracy.f1() >= 0.95;
   }
