@@ -555,12 +555,19 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   // wall above p and nothing else: "the other date only above" then says nothing of free space when p
   // sits on a wall and the other date's first surface above p is that same wall going on upwards. A
   // roof over p (a revealed slab), or a wall over a point that is not on a wall, stay evidence.
+  // p's own neighbourhood need only face sideways, not be a plane: by a building's corner or at the
+  // wall's foot it bends onto the other wall or the ground, but its best plane stays the wall's. Both
+  // are looked at over two surface distances when one holds too few points for a plane: facades are
+  // sampled more sparsely than roofs (oblique views).
   const auto wallGoesOnAbove = [&](const detail::PointColumns& other, const detail::PointColumns& own,
                                    const Eigen::Vector3f& p) {
-    const auto mine = own.surfaceNear(p, r);
-    if (!mine.planar || std::abs(mine.normal.z()) >= kVertical) return false;
-    const auto cover = other.firstSurfaceAbove(p, r);
-    return cover.planar && std::abs(cover.normal.z()) < kVertical && std::abs(cover.distance) < r;
+    const auto mine = own.surfaceNear(p, 2 * r);
+    if (mine.points < detail::PointColumns::kMinPlanePoints || std::abs(mine.normal.z()) >= kVertical) return false;
+    const auto wallOver = [&](float radius) {
+      const auto cover = other.firstSurfaceAbove(p, radius);
+      return cover.planar && std::abs(cover.normal.z()) < kVertical && std::abs(cover.distance) < r;
+    };
+    return wallOver(r) || wallOver(2 * r);
   };
   // Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
   const auto roofAbove = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
