@@ -35,8 +35,11 @@ struct ClassErrors {
   }
 };
 
+VolumeFromChangedVoxels::Options volume_options;
+
 VolumeFromChangedVoxels::Summary volumeOf(const PointCloud& reference, const PointCloud& target, const ChangedVoxels& voxels) {
   VolumeFromChangedVoxels volume;
+  volume.setOptions(volume_options);
   volume.setReferenceCloud(reference);
   volume.setTargetCloud(target);
   volume.setChangedVoxels(voxels);
@@ -66,6 +69,10 @@ int main(int argc, char** argv) {
     ("volumes", po::value<double>()->implicit_value(0.1),
      "also the removed / added volumes: from the detector's voxels, and from the voxels of edge ARG (m, "
      "default 0.1) of the detector's and of the truth's changed points")
+    ("grid-size", po::value(&volume_options.grid_size)->default_value(volume_options.grid_size),
+     "volume grid cell size, m (0 = automatic)")
+    ("hole-fill-rings", po::value(&volume_options.hole_fill_rings)->default_value(volume_options.hole_fill_rings),
+     "volume hole-fill rings")
     ("cells", po::value<std::string>(),
      "with --volumes: the per-cell height changes as CSV (global x,y), PREFIX_FROM_TO_detector.csv and "
      "PREFIX_FROM_TO_truth.csv, to see which cells a volume difference comes from");

@@ -4,6 +4,7 @@
 
 #include "grid_neighbours.h"
 #include "nearest_in_plane.h"
+#include "wall_crossing.h"
 #include <volchange/common/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
@@ -143,12 +144,33 @@ class DateSurface {
   enum class Found { Surface, Hole };
   struct Height {
     Found found = Found::Hole;
-    double z = 0.0;
+    /// The clipped surface at the cell's m x m samples, row by row; NaN at a sample whose nearest
+    /// surface points of this date all lie across a wall (a hole on the sample's side of it).
+    std::vector<double> z;
     std::size_t top_points = 0;
+    /// Over the samples seen; NaN when none is.
+    double mean() const {
+      double sum = 0.0;
+      std::size_t n = 0;
+      for (double v : z)
+        if (!std::isnan(v)) sum += v, ++n;
+      return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+    }
   };
 
-  /// The date's surface height in cell (ix, iy), clipped to the change extent [lo, hi].
-  Height measure(int ix, int iy, double lo, double hi) const { return surfaceWithin(ix, iy, lo, hi); }
+  /// Samples per side that cell (ix, iy) needs for this date: about two per point spacing (and per
+  /// leaf) along each side, so that each sample stands for much less than one point's area whatever the
+  /// voxels' size.
+  int samplesPerSide(int ix, int iy, double hi) const {
+    std::size_t n = 0;
+    if (const auto* own = bucket(ix, iy))
+      for (std::uint32_t j : *own) n += surfacePoint(j) && z(j) <= hi;
+    const double per_side = std::max(2.0 * std::sqrt(static_cast<double>(n)), 2.0 * lattice_.s / leaf_);
+    return std::clamp(static_cast<int>(std::ceil(per_side)), 2, kMaxSamplesPerSide);
+  }
+
+  /// The date's surface in cell (ix, iy) at m x m samples, clipped to the change extent [lo, hi].
+  Height measure(int ix, int iy, double lo, double hi, int m) const { return surfaceWithin(ix, iy, lo, hi, m); }
 
  private:
   /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
@@ -173,6 +195,7 @@ class DateSurface {
     const std::size_t n = index_.size();
     outlier_.assign(n, 0);
     vertical_.assign(n, 0);
+    off_surface_.assign(n, 0);
     if (n == 0) return;
     std::vector<Eigen::Vector3f> pts(n);
     for (std::size_t j = 0; j < n; ++j) pts[j] = cloud_.points[index_[j]];
@@ -223,7 +246,7 @@ class DateSurface {
         junction[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
       }
     });
-    for (std::size_t j = 0; j < n; ++j) vertical_[j] = vertical_[j] || junction[j];
+    for (std::size_t j = 0; j < n; ++j) off_surface_[j] = vertical_[j] || junction[j];
   }
 
   const std::vector<std::uint32_t>* bucket(int ix, int iy) const {
@@ -232,12 +255,14 @@ class DateSurface {
   }
 
   double z(std::uint32_t j) const { return cloud_.points[index_[j]].z(); }
+  /// Neither an outlier nor on a wall nor where a wall meets a floor or a roof.
+  bool surfacePoint(std::uint32_t j) const { return !outlier_[j] && !off_surface_[j]; }
 
   /// Area-weighted mean over the cell of the date's surface clipped to [lo, hi]: surface points above hi
   /// are ignored (an unchanged roof over a removed wall), and where the surface lies below lo it counts as
   /// lo (a cell half on a removed roof, half on unchanged ground, counts the roof half only). The high end
   /// of the wall points when the extent holds walls only; a hole when the cell holds nothing.
-  Height surfaceWithin(int ix, int iy, double lo, double hi) const {
+  Height surfaceWithin(int ix, int iy, double lo, double hi, int m) const {
     Height h;
     const auto* own = bucket(ix, iy);
     if (!own) return h;
@@ -245,7 +270,7 @@ class DateSurface {
     std::vector<std::uint32_t> surface, wall;
     for (std::uint32_t j : *own)
       if (usable(j)) {
-        if (!vertical_[j]) surface.push_back(j);
+        if (!off_surface_[j]) surface.push_back(j);
         else if (z(j) > lo) wall.push_back(j);
       }
     if (surface.empty() && wall.empty()) return h;
@@ -254,7 +279,7 @@ class DateSurface {
       std::vector<double> zs;
       for (std::uint32_t j : wall) zs.push_back(z(j));
       std::sort(zs.begin(), zs.end());
-      h.z = zs[static_cast<std::size_t>(0.9 * (zs.size() - 1))];
+      h.z.assign(static_cast<std::size_t>(m) * m, zs[static_cast<std::size_t>(0.9 * (zs.size() - 1))]);
       h.top_points = zs.size();
       return h;
     }
@@ -263,26 +288,47 @@ class DateSurface {
     // points of the neighbouring cells included). A plain mean of the points would give the points where
     // walls meet the ground and the roof the weight of extra samples and pull every edge cell to half
     // height; nearest-point areas give them only the thin strip along the wall they stand on.
+    // A sample takes no point across a wall of the extent, though: where this date has a hole on the
+    // sample's side (the ground at a facade's foot, a slab by a wall), the nearest point across is the
+    // roof over the ground or the ground beside the slab, a full storey off. The next nearest on the
+    // sample's side stands in; with none near, the sample is unseen (NaN).
+    const double s = lattice_.s;
+    const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
+    // Squares of half the points' spacing: a wall's points, seen from above, leave no gap in its line.
+    const double spacing = s / std::sqrt(static_cast<double>(surface.size()));
+    detail::WallCrossing walls(x0 - s, y0 - s, 3.0 * s, std::max(0.5 * spacing, s / m));
     std::vector<Eigen::Vector3d> near;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
         if (const auto* b = bucket(ix + dx, iy + dy))
-          for (std::uint32_t j : *b)
-            if (usable(j) && !vertical_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
-    const double s = lattice_.s;
-    // About two samples per point spacing (and per leaf) along each side, so that each sample stands
-    // for much less than one point's area whatever the voxels' size.
-    const double per_side = std::max(2.0 * std::sqrt(static_cast<double>(surface.size())), 2.0 * s / leaf_);
-    const int m = std::clamp(static_cast<int>(std::ceil(per_side)), 2, kMaxSamplesPerSide);
-    const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
+          for (std::uint32_t j : *b) {
+            if (!usable(j)) continue;
+            const Eigen::Vector3f& p = cloud_.points[index_[j]];
+            if (!off_surface_[j]) near.push_back(p.cast<double>());
+            else if (vertical_[j] && p.z() >= lo) walls.addWallPoint(p.x(), p.y());
+          }
     const detail::NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
-    double sum = 0.0;
+    std::vector<std::pair<double, std::size_t>> by_distance;
+    const auto onThisSide = [&](double x, double y) -> std::optional<std::size_t> {
+      constexpr std::size_t kTried = 16;
+      by_distance.clear();
+      for (std::size_t q = 0; q < near.size(); ++q)
+        by_distance.push_back({(near[q].x() - x) * (near[q].x() - x) + (near[q].y() - y) * (near[q].y() - y), q});
+      const auto last = by_distance.begin() + static_cast<std::ptrdiff_t>(std::min(kTried, by_distance.size()));
+      std::partial_sort(by_distance.begin(), last, by_distance.end());
+      for (auto it = by_distance.begin(); it != last; ++it)
+        if (!walls.crosses(x, y, near[it->second].x(), near[it->second].y())) return it->second;
+      return std::nullopt;
+    };
+    h.z.resize(static_cast<std::size_t>(m) * m);
     for (int b = 0; b < m; ++b)
       for (int a = 0; a < m; ++a) {
         const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
-        sum += std::max(near[nearest.nearest(x, y)].z(), lo);
+        std::optional<std::size_t> q = nearest.nearest(x, y);
+        if (walls.crosses(x, y, near[*q].x(), near[*q].y())) q = onThisSide(x, y);
+        h.z[static_cast<std::size_t>(b) * m + a] =
+            q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
       }
-    h.z = sum / (m * m);
     h.top_points = surface.size();
     return h;
   }
@@ -292,7 +338,9 @@ class DateSurface {
   double leaf_;
   std::vector<std::size_t> index_;  // gathered point -> cloud index
   std::unordered_map<CellKey, std::vector<std::uint32_t>> buckets_;
-  std::vector<std::uint8_t> outlier_, vertical_;  // bytes: written from several threads
+  // Bytes: written from several threads. vertical_: on a wall (by the normal); off_surface_: on a wall
+  // or where one meets a floor or a roof.
+  std::vector<std::uint8_t> outlier_, vertical_, off_surface_;
 };
 
 }  // namespace
@@ -371,10 +419,21 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       Measured& m = measured[c];
       m.cell.ix = ix;
       m.cell.iy = iy;
-      auto heightOf = [&](const DateSurface& date, double& height, bool& filled, std::size_t& used) {
-        const auto h = date.measure(ix, iy, lo, hi);
-        if (h.found == DateSurface::Found::Surface) {
-          height = h.z;
+      const int samples = std::max(reference.samplesPerSide(ix, iy, hi), target.samplesPerSide(ix, iy, hi));
+      DateSurface::Height heights[2] = {reference.measure(ix, iy, lo, hi, samples), target.measure(ix, iy, lo, hi, samples)};
+      // Where one date sees its surface at a sample and the other does not (its surface there lies
+      // across a wall from a hole), nothing shows a change at that sample: missing data is not change.
+      if (heights[0].found == DateSurface::Found::Surface && heights[1].found == DateSurface::Found::Surface)
+        for (std::size_t k = 0; k < heights[0].z.size(); ++k) {
+          double& r = heights[0].z[k];
+          double& t = heights[1].z[k];
+          if (std::isnan(r)) r = t;
+          else if (std::isnan(t)) t = r;
+        }
+      auto heightOf = [&](const DateSurface& date, const DateSurface::Height& h, double& height, bool& filled,
+                          std::size_t& used) {
+        if (h.found == DateSurface::Found::Surface && !std::isnan(h.mean())) {
+          height = h.mean();
           used += h.top_points;
           return;
         }
@@ -384,8 +443,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           for (int dy = -ring; dy <= ring; ++dy)
             for (int dx = -ring; dx <= ring; ++dx) {
               if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
-              const auto nh = date.measure(ix + dx, iy + dy, lo, hi);
-              if (nh.found == DateSurface::Found::Surface) sum += nh.z, ++n;
+              const double z = date.measure(ix + dx, iy + dy, lo, hi, samples).mean();
+              if (!std::isnan(z)) sum += z, ++n;
             }
           if (n > 0) {
             height = sum / n;
@@ -395,8 +454,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
         }
         m.left_out = true;
       };
-      heightOf(reference, m.cell.reference_height, m.cell.reference_filled, m.reference_used);
-      heightOf(target, m.cell.target_height, m.cell.target_filled, m.target_used);
+      heightOf(reference, heights[0], m.cell.reference_height, m.cell.reference_filled, m.reference_used);
+      heightOf(target, heights[1], m.cell.target_height, m.cell.target_filled, m.target_used);
     }
   });
   int min_ix = std::numeric_limits<int>::max(), min_iy = min_ix, max_ix = std::numeric_limits<int>::min(),
