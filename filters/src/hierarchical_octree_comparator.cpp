@@ -579,7 +579,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     detail::PointColumns::HeightCounts counts;
     const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
     counts = other.countByHeight(cx, cy, p.z(), r);
-    if (counts.total() == 0) {
+    // A column holding fewer points than the evidence needs says nothing either way (a surface's points
+    // fall into columns by chance: with a few a column, one in twenty holds a single one).
+    if (counts.total() < kEvidencePoints) {
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           if (dx != 0 || dy != 0) counts += other.countByHeight(cx + dx, cy + dy, p.z(), r);

@@ -53,9 +53,7 @@ TEST(FreeSpaceEvidence, HolesInOneDateAreNotChange) {
   }
 }
 
-// Not met yet (measured 2026-12-13): recall 0.944 (0.95 wanted) and 0.866 (0.90 wanted).
-// Disabled so the suite stays green.
-TEST(FreeSpaceEvidence, DISABLED_ADemolishedTopStoreyIsChangeEvenWithHolesAround) {
+TEST(FreeSpaceEvidence, ADemolishedTopStoreyIsChangeEvenWithHolesAround) {
   // The building loses its top 3 m: the reference's upper facades and roof are removed, the target sees
   // the slab at z = 5. The target also has holes elsewhere (not change).
   SurfaceSampler a(23, test::kSiteSpacing, test::kSiteNoise), b(24, test::kSiteSpacing, test::kSiteNoise);

@@ -35,8 +35,8 @@
 ///
 /// Free-space evidence (step 3). Photogrammetric clouds have holes where a date saw nothing, so "date B
 /// has no point near p" alone is not change: B's surface must be seen to have moved away from p. In the
-/// column of p (the footprint of a sub-voxel of the finest depth; when B has no point in it at all, the
-/// 8 columns around it):
+/// column of p (the footprint of a sub-voxel of the finest depth; when B has fewer than kEvidencePoints
+/// points in it, with the 8 columns around it):
 ///  - B has no point at p's height (within the surface distance): otherwise B's surface passes there and
 ///    p sits in a hole of it (a hole in a roof smaller than a column);
 ///  - and B has at least kEvidencePoints points on exactly one side of p, above or below: a demolished
