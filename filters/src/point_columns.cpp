@@ -10,6 +10,16 @@
 
 namespace volchange::detail {
 
+namespace {
+/// Set bits of \p v. __builtin_popcountll calls into libgcc without -mpopcnt (2% of a large run).
+int bitCount(std::uint64_t v) {
+  v = v - ((v >> 1) & 0x5555555555555555ull);
+  v = (v & 0x3333333333333333ull) + ((v >> 2) & 0x3333333333333333ull);
+  v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+  return static_cast<int>((v * 0x0101010101010101ull) >> 56);
+}
+}  // namespace
+
 PointColumns::PointColumns(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin, float cell,
                            std::int32_t cells)
     : origin_(origin), inverse_cell_(1.0f / cell), cells_(cells) {
@@ -21,18 +31,62 @@ PointColumns::PointColumns(const std::vector<Eigen::Vector3f>& points, const Eig
   }
   radixSort(records, 32);
   points_.resize(points.size());
+  std::vector<std::uint32_t> keys;  // the occupied columns, cx << 16 | cy, in order
   for (std::size_t i = 0; i < records.size(); ++i) {
     if (i == 0 || records[i].key != records[i - 1].key) {
-      column_keys_.push_back(static_cast<std::uint32_t>(records[i].key));
+      keys.push_back(static_cast<std::uint32_t>(records[i].key));
       column_begin_.push_back(static_cast<std::uint32_t>(i));
     }
     points_[i] = points[records[i].index];
   }
   column_begin_.push_back(static_cast<std::uint32_t>(points_.size()));
-  // Ties in height keep input order (stable), so the layout is the same on every run.
-  for (std::size_t c = 0; c + 1 < column_begin_.size(); ++c)
-    std::stable_sort(points_.begin() + column_begin_[c], points_.begin() + column_begin_[c + 1],
-                     [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.z() < b.z(); });
+  // Ties in height keep input order (stable), so the layout is the same on every run. A column holds a
+  // few tens of points: insertion sort, where std::stable_sort allocated a buffer for every column.
+  for (std::size_t c = 0; c + 1 < column_begin_.size(); ++c) {
+    Eigen::Vector3f* begin = points_.data() + column_begin_[c];
+    Eigen::Vector3f* end = points_.data() + column_begin_[c + 1];
+    if (end - begin > 64) {
+      std::stable_sort(begin, end, [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.z() < b.z(); });
+      continue;
+    }
+    for (Eigen::Vector3f* i = begin + 1; i < end; ++i) {
+      const Eigen::Vector3f v = *i;
+      Eigen::Vector3f* j = i;
+      for (; j > begin && v.z() < (j - 1)->z(); --j) *j = *(j - 1);
+      *j = v;
+    }
+  }
+
+  if (keys.empty()) return;
+  std::int32_t x1 = 0, y1 = 0;
+  x0_ = y0_ = cells_;
+  for (const std::uint32_t k : keys) {
+    const std::int32_t x = static_cast<std::int32_t>(k >> 16), y = static_cast<std::int32_t>(k & 0xFFFF);
+    x0_ = std::min(x0_, x), x1 = std::max(x1, x);
+    y0_ = std::min(y0_, y), y1 = std::max(y1, y);
+  }
+  width_ = x1 - x0_ + 1;
+  height_ = y1 - y0_ + 1;
+  occupied_.assign((static_cast<std::size_t>(width_) * height_ + 63) / 64, 0);
+  for (const std::uint32_t k : keys) {
+    const std::size_t bit = bitOf(static_cast<std::int32_t>(k >> 16), static_cast<std::int32_t>(k & 0xFFFF));
+    occupied_[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+  }
+  occupied_before_.resize(occupied_.size());
+  std::uint32_t before = 0;
+  for (std::size_t w = 0; w < occupied_.size(); ++w) {
+    occupied_before_[w] = before;
+    before += static_cast<std::uint32_t>(bitCount(occupied_[w]));
+  }
+}
+
+std::size_t PointColumns::bitOf(std::int32_t cx, std::int32_t cy) const {
+  return static_cast<std::size_t>(cx - x0_) * static_cast<std::size_t>(height_) + static_cast<std::size_t>(cy - y0_);
+}
+
+std::size_t PointColumns::occupiedBefore(std::size_t bit) const {
+  const std::uint64_t lower = (std::uint64_t{1} << (bit & 63)) - 1;
+  return occupied_before_[bit >> 6] + static_cast<std::size_t>(bitCount(occupied_[bit >> 6] & lower));
 }
 
 std::int32_t PointColumns::cellOf(float coordinate, int axis) const {
@@ -41,27 +95,36 @@ std::int32_t PointColumns::cellOf(float coordinate, int axis) const {
 }
 
 std::pair<std::size_t, std::size_t> PointColumns::column(std::int32_t cx, std::int32_t cy) const {
-  if (cx < 0 || cy < 0 || cx >= cells_ || cy >= cells_) return {0, 0};
-  const std::uint32_t key = (static_cast<std::uint32_t>(cx) << 16) | static_cast<std::uint32_t>(cy);
-  const auto it = std::lower_bound(column_keys_.begin(), column_keys_.end(), key);
-  if (it == column_keys_.end() || *it != key) return {0, 0};
-  const std::size_t c = static_cast<std::size_t>(it - column_keys_.begin());
+  if (cx < x0_ || cy < y0_ || cx >= x0_ + width_ || cy >= y0_ + height_) return {0, 0};
+  const std::size_t bit = bitOf(cx, cy);
+  if (!((occupied_[bit >> 6] >> (bit & 63)) & 1)) return {0, 0};
+  const std::size_t c = occupiedBefore(bit);
   return {column_begin_[c], column_begin_[c + 1]};
+}
+
+template <typename Visit>
+bool PointColumns::forColumnsOfRow(std::int32_t x, std::int32_t y_low, std::int32_t y_high, Visit&& visit) const {
+  y_low = std::max(y_low, y0_);
+  y_high = std::min(y_high, y0_ + height_ - 1);
+  if (x < x0_ || x >= x0_ + width_ || y_low > y_high) return true;
+  const std::size_t first = bitOf(x, y_low), last = bitOf(x, y_high);
+  // The occupied columns of the row come one after another in column_begin_.
+  std::size_t c = occupiedBefore(first);
+  for (std::size_t w = first >> 6; w <= last >> 6; ++w) {
+    std::uint64_t bits = occupied_[w];
+    if (w == first >> 6) bits &= ~std::uint64_t{0} << (first & 63);
+    if (w == last >> 6 && (last & 63) != 63) bits &= (std::uint64_t{2} << (last & 63)) - 1;
+    for (; bits != 0; bits &= bits - 1, ++c)
+      if (!visit(column_begin_[c], column_begin_[c + 1])) return false;
+  }
+  return true;
 }
 
 template <typename Visit>
 void PointColumns::forColumnsAround(const Eigen::Vector3f& p, int reach, Visit&& visit) const {
   const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
-  const std::uint32_t y_low = static_cast<std::uint32_t>(std::max(0, cy - reach));
-  const std::uint32_t y_high = static_cast<std::uint32_t>(std::min(cells_ - 1, cy + reach));
-  for (std::int32_t x = std::max(0, cx - reach); x <= std::min(cells_ - 1, cx + reach); ++x) {
-    const std::uint32_t row = static_cast<std::uint32_t>(x) << 16;
-    for (auto it = std::lower_bound(column_keys_.begin(), column_keys_.end(), row | y_low);
-         it != column_keys_.end() && *it <= (row | y_high); ++it) {
-      const std::size_t c = static_cast<std::size_t>(it - column_keys_.begin());
-      if (!visit(column_begin_[c], column_begin_[c + 1])) return;
-    }
-  }
+  for (std::int32_t x = cx - reach; x <= cx + reach; ++x)
+    if (!forColumnsOfRow(x, cy - reach, cy + reach, visit)) return;
 }
 
 namespace {
@@ -101,24 +164,25 @@ PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, fl
                                                     bool sphere) const {
   const float r2 = radius * radius;
   LocalSurface surface;
-  // Moments about p (well conditioned: the offsets are small).
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  // Moments about p (well conditioned: the offsets are small), the six distinct second moments only.
+  double sx = 0.0, sy = 0.0, sz = 0.0, xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
   forColumnsAround(p, static_cast<int>(std::ceil(radius * inverse_cell_)), [&](std::size_t b, std::size_t e) {
     const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
     for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
       const Eigen::Vector3f d = *q - p;
       if ((sphere ? d.squaredNorm() : d.head<2>().squaredNorm()) > r2) continue;
-      const Eigen::Vector3d dd = d.cast<double>();
-      sum += dd;
-      outer += dd * dd.transpose();
+      const double x = d.x(), y = d.y(), z = d.z();
+      sx += x, sy += y, sz += z;
+      xx += x * x, xy += x * y, xz += x * z, yy += y * y, yz += y * z, zz += z * z;
       ++surface.points;
     }
     return true;
   });
   if (surface.points < kMinPlanePoints) return surface;
   const double n = static_cast<double>(surface.points);
-  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / n;
+  Eigen::Matrix3d outer;
+  outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   const Eigen::Matrix3d covariance = outer / n - mean * mean.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
   const Eigen::Vector3d values = eigen.eigenvalues();  // ascending

@@ -70,16 +70,29 @@ class PointColumns {
   LocalSurface fitSurface(const Eigen::Vector3f& p, float radius, float z_low, float z_high, bool sphere) const;
   /// The [begin, end) range of column (cx, cy) in points_, empty when the column holds no point.
   std::pair<std::size_t, std::size_t> column(std::int32_t cx, std::int32_t cy) const;
+  /// The bit of column (cx, cy) of the occupied rectangle in occupied_, and how many columns before it
+  /// hold points (its place in column_begin_ when it holds some).
+  std::size_t bitOf(std::int32_t cx, std::int32_t cy) const;
+  std::size_t occupiedBefore(std::size_t bit) const;
   /// Calls visit(begin, end) for each occupied column within \p reach columns of the column of p, row by
-  /// row (one search a row, the keys of a row being contiguous), until visit returns false.
+  /// row and along y in each, until visit returns false.
   template <typename Visit>
   void forColumnsAround(const Eigen::Vector3f& p, int reach, Visit&& visit) const;
+  /// Calls visit(begin, end) for each occupied column (x, y) with y in [y_low, y_high], along y.
+  template <typename Visit>
+  bool forColumnsOfRow(std::int32_t x, std::int32_t y_low, std::int32_t y_high, Visit&& visit) const;
 
   Eigen::Vector3f origin_;
   float inverse_cell_;
   std::int32_t cells_;
-  std::vector<std::uint32_t> column_keys_;   // sorted, cx << 16 | cy
-  std::vector<std::uint32_t> column_begin_;  // column_keys_.size() + 1 offsets into points_
+  // Which columns of the occupied rectangle [x0_, x0_ + width_) x [y0_, y0_ + height_) hold points, one
+  // bit each, row by row, with the count of occupied columns before each word: a column's place in
+  // column_begin_ in a few instructions, where a binary search over the occupied columns (the
+  // previous layout) cost most of every neighbour query. At most 0.19 bytes a column of the rectangle.
+  std::int32_t x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;
+  std::vector<std::uint64_t> occupied_;
+  std::vector<std::uint32_t> occupied_before_;
+  std::vector<std::uint32_t> column_begin_;  // occupied columns + 1 offsets into points_, row by row
   std::vector<Eigen::Vector3f> points_;      // by column, then by height
 };
 
