@@ -308,16 +308,18 @@ class DateSurface {
             else if (vertical_[j] && p.z() >= lo) walls.addWallPoint(p.x(), p.y());
           }
     const detail::NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
+    // Only points within two cells stand in: a sample farther from this date's surface on its side of
+    // the wall lies in a hole of it (and the search stays bounded where a wall has much on its far side).
     std::vector<std::pair<double, std::size_t>> by_distance;
     const auto onThisSide = [&](double x, double y) -> std::optional<std::size_t> {
-      constexpr std::size_t kTried = 16;
       by_distance.clear();
-      for (std::size_t q = 0; q < near.size(); ++q)
-        by_distance.push_back({(near[q].x() - x) * (near[q].x() - x) + (near[q].y() - y) * (near[q].y() - y), q});
-      const auto last = by_distance.begin() + static_cast<std::ptrdiff_t>(std::min(kTried, by_distance.size()));
-      std::partial_sort(by_distance.begin(), last, by_distance.end());
-      for (auto it = by_distance.begin(); it != last; ++it)
-        if (!walls.crosses(x, y, near[it->second].x(), near[it->second].y())) return it->second;
+      for (std::size_t q = 0; q < near.size(); ++q) {
+        const double d2 = (near[q].x() - x) * (near[q].x() - x) + (near[q].y() - y) * (near[q].y() - y);
+        if (d2 <= 4.0 * s * s) by_distance.push_back({d2, q});
+      }
+      std::sort(by_distance.begin(), by_distance.end());
+      for (const auto& [d2, q] : by_distance)
+        if (!walls.crosses(x, y, near[q].x(), near[q].y())) return q;
       return std::nullopt;
     };
     h.z.resize(static_cast<std::size_t>(m) * m);
