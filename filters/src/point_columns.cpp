@@ -22,7 +22,13 @@ int bitCount(std::uint64_t v) {
 
 PointColumns::PointColumns(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin, float cell,
                            std::int32_t cells)
-    : origin_(origin), inverse_cell_(1.0f / cell), cells_(cells) {
+    : origin_(origin),
+      inverse_cell_(1.0f / cell),
+      cells_(cells),
+      cell_(1.0 / static_cast<double>(inverse_cell_)),
+      // Above the float rounding of a point's column, (x - origin) * inverse_cell_ (a few ulps of
+      // cells_), and of the offsets from a query (a few ulps of the coordinates).
+      margin_(1e-6 * (cells_ * cell_ + origin.cwiseAbs().maxCoeff())) {
   std::vector<KeyedIndex> records(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::uint32_t cx = static_cast<std::uint32_t>(cellOf(points[i].x(), 0));
@@ -120,11 +126,29 @@ bool PointColumns::forColumnsOfRow(std::int32_t x, std::int32_t y_low, std::int3
   return true;
 }
 
+double PointColumns::gapAlong(float v, std::int32_t c, int axis) const {
+  // The edge columns reach out to infinity: cellOf clamps what lies beyond them into them.
+  const double low = c == 0 ? -std::numeric_limits<double>::infinity() : origin_[axis] + c * cell_;
+  const double high = c == cells_ - 1 ? std::numeric_limits<double>::infinity() : origin_[axis] + (c + 1) * cell_;
+  return std::max({low - v, v - high, 0.0});
+}
+
 template <typename Visit>
-void PointColumns::forColumnsAround(const Eigen::Vector3f& p, int reach, Visit&& visit) const {
+void PointColumns::forColumnsAround(const Eigen::Vector3f& p, float radius, Visit&& visit) const {
+  const std::int32_t reach = static_cast<std::int32_t>(std::ceil(radius * inverse_cell_));
   const std::int32_t cx = cellOf(p.x(), 0), cy = cellOf(p.y(), 1);
-  for (std::int32_t x = cx - reach; x <= cx + reach; ++x)
-    if (!forColumnsOfRow(x, cy - reach, cy + reach, visit)) return;
+  const double within = radius + margin_;
+  for (std::int32_t x = std::max(0, cx - reach); x <= std::min(cells_ - 1, cx + reach); ++x) {
+    const double gap = gapAlong(p.x(), x, 0);
+    if (gap > within) continue;
+    const double half = std::sqrt(within * within - gap * gap);
+    const auto cell = [&](double y) {
+      return static_cast<std::int32_t>(
+          std::clamp(std::floor((y - origin_.y()) / cell_), 0.0, static_cast<double>(cells_ - 1)));
+    };
+    if (!forColumnsOfRow(x, std::max(cy - reach, cell(p.y() - half)), std::min(cy + reach, cell(p.y() + half)), visit))
+      return;
+  }
 }
 
 namespace {
@@ -135,7 +159,7 @@ const Eigen::Vector3f* lowerByHeight(const Eigen::Vector3f* begin, const Eigen::
 
 float PointColumns::nearestDistance(const Eigen::Vector3f& p, float max_distance) const {
   float best2 = max_distance * max_distance;
-  forColumnsAround(p, static_cast<int>(std::ceil(max_distance * inverse_cell_)), [&](std::size_t b, std::size_t e) {
+  forColumnsAround(p, max_distance, [&](std::size_t b, std::size_t e) {
     const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - max_distance);
     for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + max_distance; ++q)
       best2 = std::min(best2, (*q - p).squaredNorm());
@@ -154,9 +178,9 @@ bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const 
     return true;
   };
   // p's own column first: where a surface passes, the answer is mostly there.
-  const auto [b, e] = column(cellOf(p.x(), 0), cellOf(p.y(), 1));
-  if (!search(b, e)) return true;
-  forColumnsAround(p, static_cast<int>(std::ceil(radius * inverse_cell_)), search);
+  const auto [own_begin, own_end] = column(cellOf(p.x(), 0), cellOf(p.y(), 1));
+  if (!search(own_begin, own_end)) return true;
+  forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) { return (b == own_begin && e == own_end) || search(b, e); });
   return found;
 }
 
@@ -166,7 +190,7 @@ PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, fl
   LocalSurface surface;
   // Moments about p (well conditioned: the offsets are small), the six distinct second moments only.
   double sx = 0.0, sy = 0.0, sz = 0.0, xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
-  forColumnsAround(p, static_cast<int>(std::ceil(radius * inverse_cell_)), [&](std::size_t b, std::size_t e) {
+  forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
     const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
     for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
       const Eigen::Vector3f d = *q - p;
@@ -201,7 +225,7 @@ PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, f
 float PointColumns::lowestAbove(const Eigen::Vector3f& p, float radius, float z) const {
   float lowest = std::numeric_limits<float>::infinity();
   const float r2 = radius * radius;
-  forColumnsAround(p, static_cast<int>(std::ceil(radius * inverse_cell_)), [&](std::size_t b, std::size_t e) {
+  forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
     for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + b, points_.data() + e, z);
          q != points_.data() + e && q->z() < lowest; ++q)
       if (q->z() > z && (*q - p).head<2>().squaredNorm() <= r2) lowest = q->z();

@@ -74,10 +74,14 @@ class PointColumns {
   /// hold points (its place in column_begin_ when it holds some).
   std::size_t bitOf(std::int32_t cx, std::int32_t cy) const;
   std::size_t occupiedBefore(std::size_t bit) const;
-  /// Calls visit(begin, end) for each occupied column within \p reach columns of the column of p, row by
-  /// row and along y in each, until visit returns false.
+  /// Calls visit(begin, end) for each occupied column that may hold points within \p radius of p in x, y,
+  /// row by row and along y in each, until visit returns false. The columns of the square of
+  /// ceil(radius / cell) columns around p's that lie farther (most corners, and a side row when p is
+  /// not near it) are skipped: they would hold no point that counts, and cost a search each.
   template <typename Visit>
-  void forColumnsAround(const Eigen::Vector3f& p, int reach, Visit&& visit) const;
+  void forColumnsAround(const Eigen::Vector3f& p, float radius, Visit&& visit) const;
+  /// The distance of \p v to the extent of column \p c along \p axis (0 inside it).
+  double gapAlong(float v, std::int32_t c, int axis) const;
   /// Calls visit(begin, end) for each occupied column (x, y) with y in [y_low, y_high], along y.
   template <typename Visit>
   bool forColumnsOfRow(std::int32_t x, std::int32_t y_low, std::int32_t y_high, Visit&& visit) const;
@@ -85,6 +89,8 @@ class PointColumns {
   Eigen::Vector3f origin_;
   float inverse_cell_;
   std::int32_t cells_;
+  double cell_;    // the column edge
+  double margin_;  // added to a search radius before a column is skipped
   // Which columns of the occupied rectangle [x0_, x0_ + width_) x [y0_, y0_ + height_) hold points, one
   // bit each, row by row, with the count of occupied columns before each word: a column's place in
   // column_begin_ in a few instructions, where a binary search over the occupied columns (the
