@@ -172,6 +172,22 @@ class DateSurface {
   /// The date's surface in cell (ix, iy) at m x m samples, clipped to the change extent [lo, hi].
   Height measure(int ix, int iy, double lo, double hi, int m) const { return surfaceWithin(ix, iy, lo, hi, m); }
 
+  /// This date's walls with height in [lo, hi] over the cells within \p rings of cell (ix, iy), seen
+  /// from above in squares of \p step.
+  detail::WallCrossing wallsAround(int ix, int iy, int rings, double lo, double hi, double step) const {
+    const double s = lattice_.s;
+    detail::WallCrossing walls(lattice_.x0 + (ix - rings) * s, lattice_.y0 + (iy - rings) * s, (2 * rings + 1) * s, step);
+    for (int dy = -rings; dy <= rings; ++dy)
+      for (int dx = -rings; dx <= rings; ++dx)
+        if (const auto* b = bucket(ix + dx, iy + dy))
+          for (std::uint32_t j : *b)
+            if (vertical_[j] && !outlier_[j] && z(j) >= lo && z(j) <= hi) {
+              const Eigen::Vector3f& p = cloud_.points[index_[j]];
+              walls.addWallPoint(p.x(), p.y());
+            }
+    return walls;
+  }
+
  private:
   /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
   std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const detail::Neighbour* first, const detail::Neighbour* last) const {
@@ -296,17 +312,13 @@ class DateSurface {
     const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
     // Squares of half the points' spacing: a wall's points, seen from above, leave no gap in its line.
     const double spacing = s / std::sqrt(static_cast<double>(surface.size()));
-    detail::WallCrossing walls(x0 - s, y0 - s, 3.0 * s, std::max(0.5 * spacing, s / m));
+    const detail::WallCrossing walls = wallsAround(ix, iy, 1, lo, hi, std::max(0.5 * spacing, s / m));
     std::vector<Eigen::Vector3d> near;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
         if (const auto* b = bucket(ix + dx, iy + dy))
-          for (std::uint32_t j : *b) {
-            if (!usable(j)) continue;
-            const Eigen::Vector3f& p = cloud_.points[index_[j]];
-            if (!off_surface_[j]) near.push_back(p.cast<double>());
-            else if (vertical_[j] && p.z() >= lo) walls.addWallPoint(p.x(), p.y());
-          }
+          for (std::uint32_t j : *b)
+            if (usable(j) && !off_surface_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
     const detail::NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
     // Only points within two cells stand in: a sample farther from this date's surface on its side of
     // the wall lies in a hole of it (and the search stays bounded where a wall has much on its far side).
@@ -439,12 +451,17 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           used += h.top_points;
           return;
         }
+        // Nor from across a wall: the ground beside a building takes no height from its roof.
+        const double s = lattice.s;
+        const detail::WallCrossing walls = date.wallsAround(ix, iy, options_.hole_fill_rings, lo, hi, 0.25 * s);
         for (int ring = 1; ring <= options_.hole_fill_rings; ++ring) {
           double sum = 0.0;
           int n = 0;
           for (int dy = -ring; dy <= ring; ++dy)
             for (int dx = -ring; dx <= ring; ++dx) {
               if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
+              const double cx = lattice.x0 + (ix + 0.5) * s, cy = lattice.y0 + (iy + 0.5) * s;
+              if (walls.crosses(cx, cy, cx + dx * s, cy + dy * s)) continue;
               const double z = date.measure(ix + dx, iy + dy, lo, hi, samples).mean();
               if (!std::isnan(z)) sum += z, ++n;
             }

@@ -168,6 +168,33 @@ TEST(VolumeFromChangedVoxels, RemovedBlockUnderAnUnchangedOverhang) {
   EXPECT_LT(v.added_m3, 0.01 * 64.0);
 }
 
+TEST(VolumeFromChangedVoxels, AStoreyRemovedBesideAHoleAtTheFacadesFootCountsItsFootprintOnly) {
+  // The top storey (3 m) of a 10 x 10 m building goes. The reference has a hole in the ground along the
+  // east facade's foot; the target's ground there is flagged changed, as a detector does beside a hole
+  // (the changed space then reaches the ground). The cells across that facade must not give the
+  // reference's roof to the ground outside, nor the target's ground to the slab inside.
+  Pair p;
+  SiteSampler s(kSpacing, kNoise, 43);
+  const Eigen::Vector2d bmin(10.17, 10.29), bmax(20.17, 20.29);
+  const auto outside = [&](double x, double y) { return !inside(x, y, bmin, bmax); };
+  const auto besideEastFoot = [&](double x, double y) { return x > bmax.x() && x < bmax.x() + 1.5 && y > bmin.y() && y < bmax.y(); };
+  s.horizontal(p.reference, {0, 0}, {30, 30}, 0.0, false, [&](double x, double y) { return outside(x, y) && !besideEastFoot(x, y); });
+  s.horizontal(p.target, {0, 0}, {30, 30}, 0.0, false, [&](double x, double y) { return outside(x, y) && !besideEastFoot(x, y); });
+  s.horizontal(p.target, {bmax.x(), bmin.y()}, {bmax.x() + 1.5, bmax.y()}, 0.0, true);
+  const Eigen::Vector2d corners[4] = {bmin, {bmax.x(), bmin.y()}, bmax, {bmin.x(), bmax.y()}};
+  for (int k = 0; k < 4; ++k) {
+    for (PointCloud* c : {&p.reference, &p.target}) s.wall(*c, corners[k], corners[(k + 1) % 4], 0.0, 3.0, false);
+    s.wall(p.reference, corners[k], corners[(k + 1) % 4], 3.0, 6.0, true);
+  }
+  s.horizontal(p.reference, bmin, bmax, 6.0, true);
+  s.horizontal(p.target, bmin, bmax, 3.0, true);
+  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
+  const Volume::Summary v = run(p);
+  std::cout << v.FullReport();
+  EXPECT_NEAR(v.removed_m3, 300.0, 0.02 * 300.0);
+  EXPECT_LT(v.added_m3, 0.01 * 300.0);
+}
+
 TEST(VolumeFromChangedVoxels, OutliersDoNotRaiseTheSurface) {
   Pair p = removedBox({7.13, 9.37}, {17.13, 17.37}, 6.0, 13);
   SiteSampler s(kSpacing, kNoise, 14);
