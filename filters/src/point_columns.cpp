@@ -86,19 +86,15 @@ PointColumns::PointColumns(const std::vector<Eigen::Vector3f>& points, const Eig
   }
 }
 
-std::size_t PointColumns::bitOf(std::int32_t cx, std::int32_t cy) const {
+inline std::size_t PointColumns::bitOf(std::int32_t cx, std::int32_t cy) const {
   return static_cast<std::size_t>(cx - x0_) * static_cast<std::size_t>(height_) + static_cast<std::size_t>(cy - y0_);
 }
 
-std::size_t PointColumns::occupiedBefore(std::size_t bit) const {
+inline std::size_t PointColumns::occupiedBefore(std::size_t bit) const {
   const std::uint64_t lower = (std::uint64_t{1} << (bit & 63)) - 1;
   return occupied_before_[bit >> 6] + static_cast<std::size_t>(bitCount(occupied_[bit >> 6] & lower));
 }
 
-std::int32_t PointColumns::cellOf(float coordinate, int axis) const {
-  const float c = std::floor((coordinate - origin_[axis]) * inverse_cell_);
-  return static_cast<std::int32_t>(std::clamp(c, 0.0f, static_cast<float>(cells_ - 1)));
-}
 
 std::pair<std::size_t, std::size_t> PointColumns::column(std::int32_t cx, std::int32_t cy) const {
   if (cx < x0_ || cy < y0_ || cx >= x0_ + width_ || cy >= y0_ + height_) return {0, 0};
@@ -126,7 +122,7 @@ bool PointColumns::forColumnsOfRow(std::int32_t x, std::int32_t y_low, std::int3
   return true;
 }
 
-double PointColumns::gapAlong(float v, std::int32_t c, int axis) const {
+inline double PointColumns::gapAlong(float v, std::int32_t c, int axis) const {
   // The edge columns reach out to infinity: cellOf clamps what lies beyond them into them.
   const double low = c == 0 ? -std::numeric_limits<double>::infinity() : origin_[axis] + c * cell_;
   const double high = c == cells_ - 1 ? std::numeric_limits<double>::infinity() : origin_[axis] + (c + 1) * cell_;

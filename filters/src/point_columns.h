@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -16,7 +18,10 @@ class PointColumns {
   PointColumns(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin, float cell,
                std::int32_t cells);
 
-  std::int32_t cellOf(float coordinate, int axis) const;
+  std::int32_t cellOf(float coordinate, int axis) const {
+    const float c = std::floor((coordinate - origin_[axis]) * inverse_cell_);
+    return static_cast<std::int32_t>(std::clamp(c, 0.0f, static_cast<float>(cells_ - 1)));
+  }
 
   /// Whether some point lies within \p radius of \p p.
   bool hasPointWithin(const Eigen::Vector3f& p, float radius) const;
