@@ -28,10 +28,15 @@
 ///   and not where a wall meets a floor or roof (off the plane of their non-wall neighbours). A cell
 ///   half covered by a removed roof thus counts half its height: the footprint edges sum right, where a
 ///   maximum, a high percentile or a plain mean of the points would pull edge cells to full or half.
+/// - No sample takes its height across a wall of its date (the date's wall points in the extent, seen
+///   from above): where a date has a hole on one side of a wall (the ground at a facade's foot, the
+///   slab by a removed storey's wall), the nearest point across is a storey off. The nearest on the
+///   sample's side within two cells stands in; with none, the sample takes the other date's height
+///   there: nothing shows a change at a place one date did not see.
 /// - A date with no surface point at all in the cell is a hole: its height is the mean of its heights
 ///   in the nearest ring of cells that has any (up to Options::hole_fill_rings rings, clipped to this
-///   cell's extent), or the cell is left out and counted in Summary::cells_left_out. A hole is never a
-///   drop to zero.
+///   cell's extent, not across a wall of that date), or the cell is left out and counted in
+///   Summary::cells_left_out. A hole is never a drop to zero.
 /// - Only walls in the extent (a wall under an overhang, no surface seen) count up to the high end of
 ///   their points. A 2.5D grid counts thin walls and parapets as thick as a cell: that is the limit of
 ///   any projection to a ground grid.
