@@ -2,11 +2,13 @@
 // 0.3 m noise. Date 1 is aligned to the truth by a similarity; the date-2 camera centres' median error and
 // the rotation error are reported, beside Debian's COLMAP mapper on all images aligned the same way.
 //
-//   bench_registration_strecha SHARED/data/strecha/fountain-P11 [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap]
-//                              [progressive|joint]
+//   bench_registration_strecha SHARED/data/strecha/fountain-P11 [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap|reuse-colmap]
+//                              [progressive|joint] [test|test-pp|centre|free]
 //
 // The joint strategy (both dates in one adjustment, as COLMAP's mapper has them) tells how much of a
-// difference to COLMAP comes from holding date 1 fixed at its own error.
+// difference to COLMAP comes from holding date 1 fixed at its own error. The last argument is how the
+// principal point and p1 p2 are treated: tested for significance (the default rule), held at the centre,
+// or always refined.
 
 #include <volchange/registration/colmap_text.h>
 #include <volchange/registration/progressive_implicit_registration.h>
@@ -74,10 +76,19 @@ std::map<std::string, Truth> readTruth(const std::string& set) {
   return truth;
 }
 
+Eigen::Matrix3d truthK(const std::string& set) {
+  std::ifstream in(set + "/images/K.txt");
+  Eigen::Matrix3d K;
+  for (int i = 0; i < 9; ++i) in >> K(i / 3, i % 3);
+  return K;
+}
+
 struct Errors {
   double median_centre_m = -1.0;
   double median_rotation_deg = -1.0;
   int registered = 0;
+  /// Per evaluated image: a median over 4-5 cameras moves with any one of them.
+  std::map<std::string, std::pair<double, double>> per_image;  ///< centre error m, rotation error deg
 };
 
 double median(std::vector<double> v) {
@@ -103,6 +114,7 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const std::map<s
     if (!poses.count(n)) continue;
     c.push_back((s.apply(poses.at(n).centre()) - truth.at(n).C).norm());
     r.push_back(rotationAngleDegrees(poses.at(n).rotation() * s.rotation.transpose(), truth.at(n).R_w2c));
+    e.per_image[n] = {c.back(), r.back()};
   }
   e.median_centre_m = median(c);
   e.median_rotation_deg = median(r);
@@ -120,8 +132,8 @@ int run(const std::string& command) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: bench_registration_strecha STRECHA_SET [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap] "
-                 "[progressive|joint]\n";
+    std::cerr << "usage: bench_registration_strecha STRECHA_SET [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap|reuse-colmap] "
+                 "[progressive|joint] [test|test-pp|centre|free]\n";
     return 2;
   }
   const std::string set = argv[1];
@@ -146,6 +158,17 @@ int main(int argc, char** argv) {
     std::cerr << "strategy must be progressive or joint\n";
     return 2;
   }
+  const std::string decentering = argc > 6 ? argv[6] : "test";
+  if (decentering == "centre") {
+    opt.reconstruction.bundle.refine_principal_point = opt.reconstruction.bundle.refine_tangential = false;
+  } else if (decentering == "test-pp") {
+    opt.reconstruction.bundle.refine_tangential = false;
+  } else if (decentering == "free") {
+    opt.reconstruction.bundle.decentering_significance = 0.0;
+  } else if (decentering != "test") {
+    std::cerr << "the decentering rule must be test, test-pp, centre or free\n";
+    return 2;
+  }
   reg.setOptions(opt);
   const auto start = std::chrono::steady_clock::now();
   for (const auto* names : {&even, &odd}) {
@@ -164,6 +187,16 @@ int main(int argc, char** argv) {
     std::cout << reg.addDate(d).FullReport() << "\n";
   }
   const double ours_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("true K (original pixels): f %.1f %.1f, principal point %.1f %.1f\n", truthK(set)(0, 0), truthK(set)(1, 1),
+              truthK(set)(0, 2), truthK(set)(1, 2));
+  for (int d = 0; d < 2; ++d)
+    for (const auto& cam : reg.date(d).cameras) {
+      const CameraIntrinsics c = cam.intrinsics.atOriginalSize();
+      std::printf("date %d camera (original pixels): f %.1f, principal point %.1f %.1f, k1 %.4f k2 %.4f p1 %.5f p2 %.5f\n",
+                  d + 1, c.params[CameraIntrinsics::kFocal], c.params[CameraIntrinsics::kCx], c.params[CameraIntrinsics::kCy],
+                  c.params[CameraIntrinsics::kK1], c.params[CameraIntrinsics::kK2], c.params[CameraIntrinsics::kP1],
+                  c.params[CameraIntrinsics::kP2]);
+    }
   std::map<std::string, CameraPose> ours;
   for (int d = 0; d < 2; ++d)
     for (const auto& im : reg.date(d).images)
@@ -172,9 +205,19 @@ int main(int argc, char** argv) {
 
   Errors e_colmap;
   double colmap_seconds = 0.0;
-  const bool skip_colmap = argc > 4 && std::string(argv[4]) == "skip-colmap";
-  if (!skip_colmap && std::system("command -v colmap > /dev/null 2>&1") == 0) {
-    const std::string db = work + "/colmap.db", sparse = work + "/colmap_sparse", txt = work + "/colmap_txt";
+  const std::string colmap_mode = argc > 4 ? argv[4] : "colmap";
+  const std::string txt = work + "/colmap_txt";
+  const bool reuse = colmap_mode == "reuse-colmap" && fs::exists(txt + "/images.txt");
+  auto evaluateColmap = [&] {
+    std::map<std::string, CameraPose> colmap;
+    for (const auto& im : readColmapText(txt, set + "/images", Eigen::Vector3d::Zero()).images) colmap[im.name] = im.pose;
+    return evaluate(colmap, truth, even, odd);
+  };
+  if (reuse) {
+    std::printf("COLMAP: the model of an earlier run, %s\n", txt.c_str());
+    e_colmap = evaluateColmap();
+  } else if (colmap_mode != "skip-colmap" && std::system("command -v colmap > /dev/null 2>&1") == 0) {
+    const std::string db = work + "/colmap.db", sparse = work + "/colmap_sparse";
     fs::remove(db);
     fs::remove_all(sparse);
     fs::create_directories(sparse);
@@ -192,9 +235,7 @@ int main(int argc, char** argv) {
                    " --output_type TXT >> " + work + "/colmap.log 2>&1") == 0;
     colmap_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - cstart).count();
     if (ok) {
-      std::map<std::string, CameraPose> colmap;
-      for (const auto& im : readColmapText(txt, set + "/images", Eigen::Vector3d::Zero()).images) colmap[im.name] = im.pose;
-      e_colmap = evaluate(colmap, truth, even, odd);
+      e_colmap = evaluateColmap();
     } else {
       std::printf("COLMAP failed: see %s/colmap.log\n", work.c_str());
     }
@@ -204,9 +245,20 @@ int main(int argc, char** argv) {
   std::printf("\n%s, %zu images (date 1: %zu even, date 2: %zu odd), working size %d px\n", set.c_str(), all.size(),
               even.size(), odd.size(), max_size);
   std::printf("%-28s %12s %14s %10s %8s\n", "", "date-2 reg.", "median C err", "median R", "seconds");
-  std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %8.1f\n", ("volchange " + strategy).c_str(), e_ours.registered, odd.size(),
+  std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %8.1f\n", ("volchange " + strategy + " " + decentering).c_str(), e_ours.registered, odd.size(),
               e_ours.median_centre_m, e_ours.median_rotation_deg, ours_seconds);
   std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %8.1f\n", "COLMAP 3.8 mapper (all)", e_colmap.registered, odd.size(),
               e_colmap.median_centre_m, e_colmap.median_rotation_deg, colmap_seconds);
+  std::printf("\nper date-2 image: centre error mm / rotation error deg\n%-14s %22s %22s\n", "image", "volchange", "COLMAP");
+  for (const auto& n : odd) {
+    auto cell = [&](const Errors& e) {
+      char b[64];
+      const auto it = e.per_image.find(n);
+      if (it == e.per_image.end()) std::snprintf(b, sizeof b, "%22s", "not registered");
+      else std::snprintf(b, sizeof b, "%9.1f mm %7.3f deg", 1000.0 * it->second.first, it->second.second);
+      return std::string(b);
+    };
+    std::printf("%-14s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
+  }
   return 0;
 }

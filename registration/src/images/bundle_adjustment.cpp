@@ -1,11 +1,18 @@
 #include <volchange/registration/bundle_adjustment.h>
 
+#include "images/reprojection_cost.h"
+
+#include <volchange/registration/intrinsics_precision.h>
+
 #include <ceres/ceres.h>
-#include <ceres/rotation.h>
+
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
+#include <numeric>
 #include <sstream>
 
 namespace volchange::registration {
@@ -13,6 +20,10 @@ namespace volchange::registration {
 bool BundleAdjustmentOptions::IsValid(std::string* error) const {
   if (!(loss_scale_px > 0.0)) {
     *error = "loss_scale_px must be positive";
+    return false;
+  }
+  if (!(decentering_significance >= 0.0 && decentering_significance < 1.0)) {
+    *error = "decentering_significance must be in [0, 1)";
     return false;
   }
   if (max_iterations < 1 || num_threads < 1) {
@@ -30,28 +41,11 @@ std::string BundleAdjustmentSummary::BriefReport() const {
   return s.str();
 }
 
-std::string BundleAdjustmentSummary::FullReport() const { return BriefReport() + "\n" + solver_report; }
+std::string BundleAdjustmentSummary::FullReport() const {
+  return BriefReport() + "\n" + decentering_report + solver_report;
+}
 
 namespace {
-
-struct ReprojectionCost {
-  explicit ReprojectionCost(const Eigen::Vector2d& m) : measured(m) {}
-  template <typename T>
-  bool operator()(const T* pose, const T* intrinsics, const T* point, T* residual) const {
-    T x_cam[3];
-    ceres::AngleAxisRotatePoint(pose, point, x_cam);
-    x_cam[0] += pose[3];
-    x_cam[1] += pose[4];
-    x_cam[2] += pose[5];
-    if (x_cam[2] <= T(1e-9)) x_cam[2] = T(1e-9);  // a point swinging behind the camera: keep it finite
-    T uv[2];
-    distortAndProject(intrinsics, x_cam, uv);
-    residual[0] = uv[0] - T(measured.x());
-    residual[1] = uv[1] - T(measured.y());
-    return true;
-  }
-  Eigen::Vector2d measured;
-};
 
 std::vector<int> heldIntrinsics(const BundleAdjustmentOptions& o) {
   std::vector<int> held;
@@ -72,60 +66,53 @@ std::vector<int> heldIntrinsics(const BundleAdjustmentOptions& o) {
   return held;
 }
 
-}  // namespace
+// The decentering parameters' values when not refined: the image centre, no tangential distortion.
+double heldValue(const CameraIntrinsics& c, int param) {
+  if (param == CameraIntrinsics::kCx) return 0.5 * (c.width - 1);
+  if (param == CameraIntrinsics::kCy) return 0.5 * (c.height - 1);
+  return 0.0;
+}
 
-BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  BundleAdjustmentSummary summary;
+// P(chi-square with an even \p dof > m), in closed form.
+double chiSquareSurvivalEven(double m, int dof) {
+  double term = 1.0, sum = 1.0;
+  for (int j = 1; j < dof / 2; ++j) {
+    term *= 0.5 * m / j;
+    sum += term;
+  }
+  return std::exp(-0.5 * m) * sum;
+}
+
+struct Layout {
+  std::vector<int> points;
+  std::vector<char> camera_used, image_used;
+  std::vector<int> free_images_of_camera;
+};
+
+ceres::Solver::Summary solve(ImageBlock& block, const BundleAdjustmentOptions& options, const Layout& layout,
+                             const std::vector<std::vector<int>>& held_of_camera) {
   // One loss shared by every residual, owned here and declared before the problem that uses it.
   const auto loss_owner = std::make_unique<ceres::HuberLoss>(options.loss_scale_px);
-  ceres::LossFunction* loss = loss_owner.get();
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-
-  const std::vector<int> points = block.adjustablePoints();
-  std::vector<char> camera_used(block.cameras.size(), 0), image_used(block.images.size(), 0);
-  for (int p : points) {
+  for (int p : layout.points)
     for (const auto& o : block.points[p].observations) {
       BlockImage& im = block.images[o.image];
       if (!im.registered) continue;
-      auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, CameraIntrinsics::kNumParams, 3>(
-          new ReprojectionCost(block.measured(o)));
-      problem.AddResidualBlock(cost, loss, im.pose.params.data(), block.cameras[im.camera].intrinsics.params.data(),
-                               block.points[p].position.data());
-      camera_used[im.camera] = 1;
-      image_used[o.image] = 1;
-      ++summary.observations;
+      problem.AddResidualBlock(ReprojectionCost::create(block.measured(o)), loss_owner.get(), im.pose.params.data(),
+                               block.cameras[im.camera].intrinsics.params.data(), block.points[p].position.data());
     }
-  }
-  summary.points = static_cast<int>(points.size());
-  if (summary.observations == 0) return summary;
-  summary.initial_rmse_px = block.reprojectionRmse();
-  bool any_fixed = false;
-  for (std::size_t i = 0; i < block.images.size(); ++i) any_fixed |= image_used[i] && block.images[i].fixed;
-  bool gauge_held = any_fixed;
+  bool gauge_held = false;
+  for (std::size_t i = 0; i < block.images.size(); ++i) gauge_held |= layout.image_used[i] && block.images[i].fixed;
   for (std::size_t i = 0; i < block.images.size(); ++i) {
-    if (!image_used[i]) continue;
-    if (block.images[i].fixed || !gauge_held) {
-      problem.SetParameterBlockConstant(block.images[i].pose.params.data());
-      gauge_held = true;
-      ++summary.fixed_images;
-    } else {
-      ++summary.images;
-    }
+    if (!layout.image_used[i] || !(block.images[i].fixed || !gauge_held)) continue;
+    problem.SetParameterBlockConstant(block.images[i].pose.params.data());
+    gauge_held = true;
   }
-  std::vector<int> free_images_of_camera(block.cameras.size(), 0);
-  for (std::size_t i = 0; i < block.images.size(); ++i)
-    if (image_used[i] && !block.images[i].fixed) ++free_images_of_camera[block.images[i].camera];
   for (std::size_t c = 0; c < block.cameras.size(); ++c) {
-    if (!camera_used[c]) continue;
-    std::vector<int> held = heldIntrinsics(options);
-    if (free_images_of_camera[c] < options.min_images_for_principal_point) {
-      for (int k : {CameraIntrinsics::kCx, CameraIntrinsics::kCy, CameraIntrinsics::kP1, CameraIntrinsics::kP2})
-        if (std::find(held.begin(), held.end(), k) == held.end()) held.push_back(k);
-      std::sort(held.begin(), held.end());
-    }
+    if (!layout.camera_used[c]) continue;
+    const std::vector<int>& held = held_of_camera[c];
     double* params = block.cameras[c].intrinsics.params.data();
     if (block.cameras[c].fixed || !options.refine_intrinsics || held.size() == CameraIntrinsics::kNumParams) {
       problem.SetParameterBlockConstant(params);
@@ -133,7 +120,6 @@ BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOp
       problem.SetManifold(params, new ceres::SubsetManifold(CameraIntrinsics::kNumParams, held));
     }
   }
-
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_SCHUR;
   solver.max_num_iterations = options.max_iterations;
@@ -141,8 +127,94 @@ BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOp
   solver.function_tolerance = 1e-6;
   solver.parameter_tolerance = 1e-9;
   solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary ceres_summary;
-  ceres::Solve(solver, &problem, &ceres_summary);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  return summary;
+}
+
+// Tests each self-calibrated camera's principal point and p1 p2, one group at a time (see
+// BundleAdjustmentOptions::decentering_significance); a group not significant is put back and added to
+// the held parameters. Returns whether any was.
+bool holdInsignificantDecentering(ImageBlock& block, const BundleAdjustmentOptions& options, const Layout& layout,
+                                  std::vector<std::vector<int>>* held_of_camera, std::string* report) {
+  const std::vector<int> held_by_options = heldIntrinsics(options);
+  auto refinedByOptions = [&](int k) { return std::find(held_by_options.begin(), held_by_options.end(), k) == held_by_options.end(); };
+  std::vector<int> refined;
+  for (int k = 0; k < CameraIntrinsics::kNumParams; ++k)
+    if (refinedByOptions(k)) refined.push_back(k);
+  std::vector<std::pair<const char*, std::vector<int>>> groups;
+  if (refinedByOptions(CameraIntrinsics::kCx)) groups.push_back({"principal point", {CameraIntrinsics::kCx, CameraIntrinsics::kCy}});
+  if (refinedByOptions(CameraIntrinsics::kP1)) groups.push_back({"p1 p2", {CameraIntrinsics::kP1, CameraIntrinsics::kP2}});
+  if (groups.empty()) return false;
+  const std::vector<IntrinsicsPrecision> precision = intrinsicsPrecision(block, refined, options.loss_scale_px);
+  bool any = false;
+  std::ostringstream s;
+  for (std::size_t c = 0; c < block.cameras.size(); ++c) {
+    if (!layout.camera_used[c] || block.cameras[c].fixed) continue;
+    CameraIntrinsics& cam = block.cameras[c].intrinsics;
+    s << "camera " << c << " (" << layout.free_images_of_camera[c] << " free images):";
+    for (const auto& [label, group] : groups) {
+      Eigen::Vector2d shift(cam.params[group[0]] - heldValue(cam, group[0]), cam.params[group[1]] - heldValue(cam, group[1]));
+      double p_value = 1.0;
+      if (precision[c].valid) {
+        const Eigen::Matrix2d cov = precision[c].subCovariance(group);
+        if (cov.determinant() > 0.0) p_value = chiSquareSurvivalEven(shift.dot(cov.inverse() * shift), 2);
+      }
+      const bool keep = p_value < options.decentering_significance;
+      s << " " << label << " " << shift.x() << " " << shift.y() << " (sigma " << precision[c].sigma(group[0]) << " "
+        << precision[c].sigma(group[1]) << ", p " << p_value << (keep ? ", kept);" : ", held);");
+      if (keep) continue;
+      any = true;
+      auto& held = (*held_of_camera)[c];
+      for (int k : group) {
+        cam.params[k] = heldValue(cam, k);
+        held.push_back(k);
+      }
+      std::sort(held.begin(), held.end());
+    }
+    s << "\n";
+  }
+  *report += s.str();
+  return any;
+}
+
+}  // namespace
+
+BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  BundleAdjustmentSummary summary;
+  Layout layout;
+  layout.points = block.adjustablePoints();
+  layout.camera_used.assign(block.cameras.size(), 0);
+  layout.image_used.assign(block.images.size(), 0);
+  layout.free_images_of_camera.assign(block.cameras.size(), 0);
+  for (int p : layout.points)
+    for (const auto& o : block.points[p].observations) {
+      if (!block.images[o.image].registered) continue;
+      layout.camera_used[block.images[o.image].camera] = 1;
+      layout.image_used[o.image] = 1;
+      ++summary.observations;
+    }
+  summary.points = static_cast<int>(layout.points.size());
+  if (summary.observations == 0) return summary;
+  bool any_fixed = false;
+  for (std::size_t i = 0; i < block.images.size(); ++i) any_fixed |= layout.image_used[i] && block.images[i].fixed;
+  for (std::size_t i = 0; i < block.images.size(); ++i) {
+    if (!layout.image_used[i]) continue;
+    if (block.images[i].fixed) ++summary.fixed_images;
+    else ++layout.free_images_of_camera[block.images[i].camera];
+  }
+  summary.images = std::accumulate(layout.free_images_of_camera.begin(), layout.free_images_of_camera.end(), 0);
+  if (!any_fixed) {  // the gauge image
+    --summary.images;
+    ++summary.fixed_images;
+  }
+  summary.initial_rmse_px = block.reprojectionRmse();
+  std::vector<std::vector<int>> held_of_camera(block.cameras.size(), heldIntrinsics(options));
+  ceres::Solver::Summary ceres_summary = solve(block, options, layout, held_of_camera);
+  if (options.refine_intrinsics && options.decentering_significance > 0.0 &&
+      holdInsignificantDecentering(block, options, layout, &held_of_camera, &summary.decentering_report))
+    ceres_summary = solve(block, options, layout, held_of_camera);
   summary.final_rmse_px = block.reprojectionRmse();
   summary.converged = ceres_summary.termination_type == ceres::CONVERGENCE;
   summary.solver_report = ceres_summary.FullReport();
@@ -151,3 +223,4 @@ BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOp
 }
 
 }  // namespace volchange::registration
+

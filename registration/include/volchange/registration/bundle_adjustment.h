@@ -24,15 +24,18 @@ struct BundleAdjustmentOptions {
   /// from the poses), on for the final adjustments.
   bool refine_intrinsics = false;
   bool refine_focal = true;
-  /// The principal point needs strongly convergent or rotated images; on a nadir block it trades off
-  /// against the pose and is better left fixed.
   bool refine_principal_point = true;
   bool refine_radial = true;      ///< k1 k2
   bool refine_k3 = false;         ///< k3 only for wide-angle lenses: it overfits on others
   bool refine_tangential = true;  ///< p1 p2
-  /// The principal point and p1 p2 are refined only for a camera with at least this many free images:
-  /// with fewer they trade off against the poses (a few images cannot separate them).
-  int min_images_for_principal_point = 10;
+  /// The decentering parameters (principal point, p1 p2) trade off against the poses unless the block
+  /// determines them (convergent or rotated views, many images). After a self-calibrating adjustment
+  /// each camera's shift of them from the image centre and zero is tested against its marginal
+  /// covariance (chi-square at this level); a shift the block cannot tell from noise is put back
+  /// (centre, zero), held, and the block adjusted again. Smaller keeps fewer calibrations off the centre
+  /// (safer on a weak block, biased where the lens really is decentred, as a 15 px offset tilts every
+  /// pose by offset / focal); 0 keeps every estimate. One extra adjustment when a test fails.
+  double decentering_significance = 0.01;
   int max_iterations = 100;
   /// Ceres threads. More is faster on large blocks, but the Schur complement is summed in an order that
   /// depends on the threads, so results are bit-identical only at 1.
@@ -51,6 +54,8 @@ struct BundleAdjustmentSummary {
   double seconds = 0.0;
   bool converged = false;
   std::string solver_report;  ///< Ceres' FullReport
+  /// Per self-calibrated camera: its decentering, the test's p-value, kept or held.
+  std::string decentering_report;
 
   std::string BriefReport() const;
   std::string FullReport() const;
