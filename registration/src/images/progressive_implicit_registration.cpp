@@ -173,6 +173,23 @@ void addPairs(const std::vector<std::pair<int, int>>& local, const std::vector<i
   for (const auto& [a, b] : local) out->emplace_back(map_a[a], map_b[b]);
 }
 
+// The fixed date's own tracks as pairs of its images, in \p block's numbering (\p block_index of each of
+// its images, -1 when left out): a cross-date tie point then carries every observation the fixed date has
+// of it, not only those of the images a new image matched directly, and is placed by the fixed date as
+// well as the joint adjustment places it.
+void addFixedTracks(const ImageBlock& fixed, const std::vector<int>& block_index, ImageBlock* block) {
+  std::map<std::pair<int, int>, FeatureMatches> pairs;
+  for (const auto& p : fixed.points) {
+    const Observation* first = nullptr;
+    for (const auto& o : p.observations) {
+      if (block_index[o.image] < 0) continue;
+      if (!first) first = &o;
+      else pairs[{block_index[first->image], block_index[o.image]}].emplace_back(first->feature, o.feature);
+    }
+  }
+  for (auto& [ab, matches] : pairs) block->pairs.push_back({ab.first, ab.second, std::move(matches)});
+}
+
 // The free network onto the GPS: a robust similarity from the registered centres to their priors.
 void putOnGps(ImageBlock& block, DateSummary* summary) {
   std::vector<Eigen::Vector3d> from, to;
@@ -238,10 +255,12 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
     cam.fixed = true;
     block.cameras.push_back(cam);
   }
-  std::vector<int> old_images, new_images;
-  for (const auto& im : previous.images) {
+  std::vector<int> old_images, new_images, old_index(previous.images.size(), -1);
+  for (std::size_t i = 0; i < previous.images.size(); ++i) {
+    const BlockImage& im = previous.images[i];
     if (!im.registered) continue;
-    old_images.push_back(static_cast<int>(block.images.size()));
+    old_index[i] = static_cast<int>(block.images.size());
+    old_images.push_back(old_index[i]);
     block.images.push_back(im);
     block.images.back().fixed = true;
   }
@@ -259,6 +278,7 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
   addPairs(nearestPairsWithin(new_centres, options_.neighbours_within), new_images, new_images, &pairs);
   addPairs(nearestPairsAcross(new_centres, old_centres, options_.neighbours_across), new_images, old_images, &pairs);
   matchPairs(block, pairs, summary);
+  addFixedTracks(previous, old_index, &block);
   buildTracks(block);
   ReconstructionSummary rec = reconstructIncrementally(block, options_.reconstruction);
   summary->checks = checkPoses(block, options_.checks, options_.reconstruction);
