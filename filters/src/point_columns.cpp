@@ -155,12 +155,19 @@ const Eigen::Vector3f* lowerByHeight(const Eigen::Vector3f* begin, const Eigen::
 
 float PointColumns::nearestDistance(const Eigen::Vector3f& p, float max_distance) const {
   float best2 = max_distance * max_distance;
-  forColumnsAround(p, max_distance, [&](std::size_t b, std::size_t e) {
-    const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - max_distance);
-    for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + max_distance; ++q)
-      best2 = std::min(best2, (*q - p).squaredNorm());
-    return true;
-  });
+  const auto search = [&](float radius) {
+    forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
+      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - radius);
+      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q)
+        best2 = std::min(best2, (*q - p).squaredNorm());
+      return true;
+    });
+  };
+  // Within one column first, where the nearest point mostly is: found there, no nearer one lies
+  // farther out, and the wide search (max_distance is a leaf, a few columns) is not needed.
+  const float near = std::min(max_distance, 1.0f / inverse_cell_);
+  search(near);
+  if (best2 > near * near) search(max_distance);
   return std::sqrt(best2);
 }
 
