@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -90,7 +91,35 @@ ConstraintStrength constraintStrength(const std::vector<Eigen::Vector3f>& points
   if (!(top > 0.0)) return s;
   s.ratio = std::max(0.0, eig.eigenvalues()(0)) / top;
   s.weakest = eig.eigenvectors().col(0);
+  s.radius = radius;
+  s.eigenvalues = eig.eigenvalues();
+  s.eigenvectors = eig.eigenvectors();
   return s;
+}
+
+Eigen::Matrix<double, 6, 1> ConstraintStrength::predictedDeviation(double sigma) const {
+  Eigen::Matrix<double, 6, 1> variance = Eigen::Matrix<double, 6, 1>::Zero();
+  const double top = eigenvalues(5);
+  for (int j = 0; j < 6; ++j) {
+    // Rounding leaves a blind motion a tiny eigenvalue rather than none.
+    const double inverse = eigenvalues(j) > 1e-12 * top ? 1.0 / eigenvalues(j) : HUGE_VAL;
+    for (int k = 0; k < 6; ++k) {
+      const double share = eigenvectors(k, j) * eigenvectors(k, j);
+      if (share > 0.0) variance(k) += share * inverse;
+    }
+  }
+  if (!(top > 0.0)) variance.setConstant(HUGE_VAL);
+  Eigen::Matrix<double, 6, 1> deviation = sigma * variance.cwiseSqrt();
+  deviation.head<3>() /= radius;  // the information was on rotations scaled by the radius
+  return deviation;
+}
+
+std::string ConstraintStrength::describePredictedDeviation(double sigma) const {
+  const Eigen::Matrix<double, 6, 1> d = predictedDeviation(sigma);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "x %.1f mm, y %.1f mm, z %.1f mm, roll %.4f, pitch %.4f, yaw %.4f deg", 1e3 * d(3),
+                1e3 * d(4), 1e3 * d(5), d(0) * 180.0 / M_PI, d(1) * 180.0 / M_PI, d(2) * 180.0 / M_PI);
+  return buf;
 }
 
 }  // namespace volchange::registration::detail

@@ -42,6 +42,16 @@ struct ConstraintStrength {
   Eigen::Matrix<double, 6, 1> weakest = Eigen::Matrix<double, 6, 1>::Zero();  ///< (rotation, translation)
   /// Human-readable name of the weakest direction, e.g. "translation along (0.71, 0.71, 0.00)".
   std::string describe() const;
+  /// Standard deviation of (roll, pitch, yaw) in radians and (x, y, z) in metres about the points'
+  /// centroid that residuals of scale \p sigma leave (sigma^2 times the inverse information); infinite
+  /// along a motion the surfaces do not see at all.
+  Eigen::Matrix<double, 6, 1> predictedDeviation(double sigma) const;
+  /// The same as text: "x 3.1 mm, y 2.9 mm, z 0.2 mm, roll 0.0010, pitch 0.0011, yaw 0.0520 deg".
+  std::string describePredictedDeviation(double sigma) const;
+
+  double radius = 0.0;  ///< RMS distance of the points from their centroid: the rotations' scale, m
+  Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();  ///< ascending, radius-scaled
+  Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Zero();
 };
 ConstraintStrength constraintStrength(const std::vector<Eigen::Vector3f>& points,
                                       const std::vector<Eigen::Vector3f>& normals,

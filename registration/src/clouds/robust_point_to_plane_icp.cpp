@@ -255,12 +255,15 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
   s.rms = std::sqrt(ss / double(s.used));
   const detail::ConstraintStrength strength = detail::constraintStrength(used_points, used_normals, used_weights);
   s.constraint_ratio = strength.ratio;
+  s.predicted_deviation = strength.predictedDeviation(s.sigma);
+  s.predicted_deviation.head<3>() *= 180.0 / M_PI;
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (strength.ratio < options_.min_constraint_ratio)
     throw Error("fine alignment: degenerate geometry: the stable surfaces do not constrain the " +
                 strength.describe() + " (constraint ratio " + std::to_string(strength.ratio) + ", at least " +
-                std::to_string(options_.min_constraint_ratio) + " needed); a planar or single-surface scene "
-                "cannot be aligned");
+                std::to_string(options_.min_constraint_ratio) + " needed; at the residuals' scale the stable "
+                "surfaces would leave standard deviations of " + strength.describePredictedDeviation(s.sigma) +
+                "); a planar or single-surface scene cannot be aligned");
   result.transform = t;
   reportProgress(options_.progress, "fine alignment", 1.0);
   return result;
@@ -282,6 +285,9 @@ std::string RobustPointToPlaneIcp::Summary::FullReport() const {
     << "  robust sigma        " << sigma << " m\n"
     << "  rms (used samples)  " << rms << " m\n"
     << "  constraint ratio    " << constraint_ratio << "\n"
+    << "  predicted sd        x " << 1e3 * predicted_deviation(3) << ", y " << 1e3 * predicted_deviation(4) << ", z "
+    << 1e3 * predicted_deviation(5) << " mm; roll " << predicted_deviation(0) << ", pitch " << predicted_deviation(1)
+    << ", yaw " << predicted_deviation(2) << " deg\n"
     << "  time                " << seconds << " s\n";
   return s.str();
 }

@@ -81,6 +81,10 @@ class RobustPointToPlaneIcp {
     double sigma = 0.0;               ///< robust residual scale (1.4826 MAD), m
     double rms = 0.0;                 ///< RMS point-to-plane residual of the used samples, m
     double constraint_ratio = 0.0;    ///< see Options::min_constraint_ratio
+    /// What the used surfaces leave of each motion at the residuals' scale (sigma^2 times the inverse
+    /// information, on the constraint check's wide planes): roll, pitch, yaw in degrees, then x, y, z in
+    /// m, about the used samples' centroid. A lower bound on the error: a bias adds to it.
+    Eigen::Matrix<double, 6, 1> predicted_deviation = Eigen::Matrix<double, 6, 1>::Zero();
     double reference_voxel = 0.0;     ///< voxel of the reference planes, m
     double seconds = 0.0;
     std::string BriefReport() const;
