@@ -156,6 +156,11 @@ class DateSurface {
         if (!std::isnan(v)) sum += v, ++n;
       return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
     }
+    /// The fraction of the samples seen.
+    double seen() const {
+      const auto n = std::count_if(z.begin(), z.end(), [](double v) { return !std::isnan(v); });
+      return z.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(z.size());
+    }
   };
 
   /// Samples per side that cell (ix, iy) needs for this date: about two per point spacing (and per
@@ -276,29 +281,19 @@ class DateSurface {
 
   /// Area-weighted mean over the cell of the date's surface clipped to [lo, hi]: surface points above hi
   /// are ignored (an unchanged roof over a removed wall), and where the surface lies below lo it counts as
-  /// lo (a cell half on a removed roof, half on unchanged ground, counts the roof half only). The high end
-  /// of the wall points when the extent holds walls only; a hole when the cell holds nothing.
+  /// lo (a cell half on a removed roof, half on unchanged ground, counts the roof half only). A hole
+  /// when the cell holds no surface point: walls alone have no ground area, and giving the cell their top
+  /// (a facade's foot seen where the ground beside it is a hole) makes a storey of a sliver.
   Height surfaceWithin(int ix, int iy, double lo, double hi, int m) const {
     Height h;
     const auto* own = bucket(ix, iy);
     if (!own) return h;
     auto usable = [&](std::uint32_t j) { return !outlier_[j] && z(j) <= hi; };
-    std::vector<std::uint32_t> surface, wall;
+    std::vector<std::uint32_t> surface;
     for (std::uint32_t j : *own)
-      if (usable(j)) {
-        if (!off_surface_[j]) surface.push_back(j);
-        else if (z(j) > lo) wall.push_back(j);
-      }
-    if (surface.empty() && wall.empty()) return h;
+      if (usable(j) && !off_surface_[j]) surface.push_back(j);
+    if (surface.empty()) return h;
     h.found = Found::Surface;
-    if (surface.empty()) {
-      std::vector<double> zs;
-      for (std::uint32_t j : wall) zs.push_back(z(j));
-      std::sort(zs.begin(), zs.end());
-      h.z.assign(static_cast<std::size_t>(m) * m, zs[static_cast<std::size_t>(0.9 * (zs.size() - 1))]);
-      h.top_points = zs.size();
-      return h;
-    }
     // The cell's height is the mean of the surface over its area, each point standing for the area
     // nearest to it (samples on a lattice finer than the leaf, each taking its nearest surface point,
     // points of the neighbouring cells included). A plain mean of the points would give the points where
@@ -475,6 +470,16 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       };
       heightOf(reference, heights[0], m.cell.reference_height, m.cell.reference_filled, m.reference_used);
       heightOf(target, heights[1], m.cell.target_height, m.cell.target_filled, m.target_used);
+      // A date with a hole over the whole cell has a height from its neighbours but none per sample: at
+      // the samples the other date does not see either, nothing shows a change (a cell mostly under a
+      // roof above the extent, with a hole in the ground beside the building in one date).
+      double* height[2] = {&m.cell.reference_height, &m.cell.target_height};
+      const bool filled[2] = {m.cell.reference_filled, m.cell.target_filled};
+      for (int d = 0; d < 2; ++d)
+        if (filled[1 - d] && !filled[d] && !m.left_out) {
+          const double seen = heights[d].seen();
+          *height[d] = seen * *height[d] + (1.0 - seen) * *height[1 - d];
+        }
     }
   });
   int min_ix = std::numeric_limits<int>::max(), min_iy = min_ix, max_ix = std::numeric_limits<int>::min(),

@@ -37,9 +37,10 @@
 ///   in the nearest ring of cells that has any (up to Options::hole_fill_rings rings, clipped to this
 ///   cell's extent, not across a wall of that date), or the cell is left out and counted in
 ///   Summary::cells_left_out. A hole is never a drop to zero.
-/// - Only walls in the extent (a wall under an overhang, no surface seen) count up to the high end of
-///   their points. A 2.5D grid counts thin walls and parapets as thick as a cell: that is the limit of
-///   any projection to a ground grid.
+/// - Walls have no ground area: a cell whose date holds only wall points in the extent is a hole of that
+///   date (its top would make a storey of the sliver a facade's foot covers). A 2.5D grid counts thin
+///   walls and parapets by the cells their top surface covers: that is the limit of any projection to a
+///   ground grid.
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
