@@ -60,6 +60,16 @@ Volume::Summary run(const Pair& p, double grid_size = 0.0, int threads = 0) {
   return volume.compute();
 }
 
+/// The voxels of the points \p s sampled as changed, then the removed volume within 2% of \p truth and
+/// almost nothing added.
+void expectRemovedFromTheLabels(Pair& p, SiteSampler& s, double truth) {
+  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
+  const Volume::Summary v = run(p);
+  std::cout << v.FullReport();
+  EXPECT_NEAR(v.removed_m3, truth, 0.02 * truth);
+  EXPECT_LT(v.added_m3, 0.01 * truth);
+}
+
 TEST(VolumeFromChangedVoxels, RemovedBoxWithinAFractionOfTheEdgeCellsQuantisation) {
   const Eigen::Vector2d min(7.13, 9.37), max(17.13, 17.37);  // 10 x 8 m, off the lattice
   const double height = 6.0, truth = 10.0 * 8.0 * height;
@@ -161,11 +171,7 @@ TEST(VolumeFromChangedVoxels, RemovedBlockUnderAnUnchangedOverhang) {
   }
   s.box(p.reference, bmin, bmax, 0.0, 4.0, true);
   s.horizontal(p.target, bmin, bmax, 0.0, true);
-  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
-  const Volume::Summary v = run(p);
-  std::cout << v.FullReport();
-  EXPECT_NEAR(v.removed_m3, 64.0, 0.02 * 64.0);
-  EXPECT_LT(v.added_m3, 0.01 * 64.0);
+  expectRemovedFromTheLabels(p, s, 64.0);
 }
 
 TEST(VolumeFromChangedVoxels, AStoreyRemovedBesideAHoleAtTheFacadesFootCountsItsFootprintOnly) {
@@ -188,11 +194,7 @@ TEST(VolumeFromChangedVoxels, AStoreyRemovedBesideAHoleAtTheFacadesFootCountsIts
   }
   s.horizontal(p.reference, bmin, bmax, 6.0, true);
   s.horizontal(p.target, bmin, bmax, 3.0, true);
-  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
-  const Volume::Summary v = run(p);
-  std::cout << v.FullReport();
-  EXPECT_NEAR(v.removed_m3, 300.0, 0.02 * 300.0);
-  EXPECT_LT(v.added_m3, 0.01 * 300.0);
+  expectRemovedFromTheLabels(p, s, 300.0);
 }
 
 TEST(VolumeFromChangedVoxels, OutliersDoNotRaiseTheSurface) {
