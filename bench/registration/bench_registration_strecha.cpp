@@ -86,9 +86,15 @@ Eigen::Matrix3d truthK(const std::string& set) {
 struct Errors {
   double median_centre_m = -1.0;
   double median_rotation_deg = -1.0;
+  /// The rotation of each image relative to its nearest date-1 image against the true one: free of the
+  /// similarity's rotation, which 4-6 centres nearly on a line leave weakly determined about that line.
+  double median_relative_rotation_deg = -1.0;
   int registered = 0;
+  struct PerImage {
+    double centre_m, rotation_deg, relative_rotation_deg;
+  };
   /// Per evaluated image: a median over 4-5 cameras moves with any one of them.
-  std::map<std::string, std::pair<double, double>> per_image;  ///< centre error m, rotation error deg
+  std::map<std::string, PerImage> per_image;
 };
 
 double median(std::vector<double> v) {
@@ -109,15 +115,22 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const std::map<s
   Errors e;
   if (from.size() < 3) return e;
   const Similarity s = estimateSimilarity(from, to);
-  std::vector<double> c, r;
+  std::vector<double> c, r, rr;
   for (const auto& n : evaluated) {
     if (!poses.count(n)) continue;
     c.push_back((s.apply(poses.at(n).centre()) - truth.at(n).C).norm());
     r.push_back(rotationAngleDegrees(poses.at(n).rotation() * s.rotation.transpose(), truth.at(n).R_w2c));
-    e.per_image[n] = {c.back(), r.back()};
+    std::string nearest;
+    for (const auto& m : reference)
+      if (poses.count(m) && (nearest.empty() || (truth.at(m).C - truth.at(n).C).norm() < (truth.at(nearest).C - truth.at(n).C).norm()))
+        nearest = m;
+    rr.push_back(rotationAngleDegrees(poses.at(n).rotation() * poses.at(nearest).rotation().transpose(),
+                                      truth.at(n).R_w2c * truth.at(nearest).R_w2c.transpose()));
+    e.per_image[n] = {c.back(), r.back(), rr.back()};
   }
   e.median_centre_m = median(c);
   e.median_rotation_deg = median(r);
+  e.median_relative_rotation_deg = median(rr);
   e.registered = static_cast<int>(c.size());
   return e;
 }
@@ -244,18 +257,24 @@ int main(int argc, char** argv) {
   }
   std::printf("\n%s, %zu images (date 1: %zu even, date 2: %zu odd), working size %d px\n", set.c_str(), all.size(),
               even.size(), odd.size(), max_size);
-  std::printf("%-28s %12s %14s %10s %8s\n", "", "date-2 reg.", "median C err", "median R", "seconds");
-  std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %8.1f\n", ("volchange " + strategy + " " + decentering).c_str(), e_ours.registered, odd.size(),
-              e_ours.median_centre_m, e_ours.median_rotation_deg, ours_seconds);
-  std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %8.1f\n", "COLMAP 3.8 mapper (all)", e_colmap.registered, odd.size(),
-              e_colmap.median_centre_m, e_colmap.median_rotation_deg, colmap_seconds);
-  std::printf("\nper date-2 image: centre error mm / rotation error deg\n%-14s %22s %22s\n", "image", "volchange", "COLMAP");
+  std::printf("%-28s %12s %14s %10s %14s %8s\n", "", "date-2 reg.", "median C err", "median R", "median rel. R",
+              "seconds");
+  auto row = [&](const std::string& label, const Errors& e, double seconds) {
+    std::printf("%-28s %8d/%-3zu %12.4f m %8.4f deg %10.4f deg %8.1f\n", label.c_str(), e.registered, odd.size(),
+                e.median_centre_m, e.median_rotation_deg, e.median_relative_rotation_deg, seconds);
+  };
+  row("volchange " + strategy + " " + decentering, e_ours, ours_seconds);
+  row("COLMAP 3.8 mapper (all)", e_colmap, colmap_seconds);
+  std::printf("\nper date-2 image: centre error mm / rotation error deg / relative rotation error deg\n%-14s %32s %32s\n",
+              "image", "volchange", "COLMAP");
   for (const auto& n : odd) {
     auto cell = [&](const Errors& e) {
       char b[64];
       const auto it = e.per_image.find(n);
-      if (it == e.per_image.end()) std::snprintf(b, sizeof b, "%22s", "not registered");
-      else std::snprintf(b, sizeof b, "%9.1f mm %7.3f deg", 1000.0 * it->second.first, it->second.second);
+      if (it == e.per_image.end()) std::snprintf(b, sizeof b, "%32s", "not registered");
+      else
+        std::snprintf(b, sizeof b, "%9.1f mm %7.3f deg %7.3f deg", 1000.0 * it->second.centre_m, it->second.rotation_deg,
+                      it->second.relative_rotation_deg);
       return std::string(b);
     };
     std::printf("%-14s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
