@@ -570,9 +570,14 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     return wallOver(r) || wallOver(2 * r);
   };
   // Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
+  // Over one when two reach the other date's wall beside p (the floor by a removed box's wall, whose
+  // lowest points over p are the wall's, not the roof's).
   const auto roofAbove = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
-    const auto cover = other.firstSurfaceAbove(p, 2 * r);
-    return cover.planar && std::abs(cover.normal.z()) >= kVertical;
+    const auto roof = [&](float radius) {
+      const auto cover = other.firstSurfaceAbove(p, radius);
+      return cover.planar && std::abs(cover.normal.z()) >= kVertical;
+    };
+    return roof(2 * r) || roof(r);
   };
   const auto surfaceMoved = [&](const detail::PointColumns& other, const detail::PointColumns& own,
                                 const Eigen::Vector3f& p) {
