@@ -6,6 +6,7 @@
 // for a slab sample. A wall, seen from above, is a line of its points: a fine grid of the squares that
 // hold wall points tells whether a way passes over one.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
