@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace reg = volchange::registration;
@@ -46,6 +47,11 @@ TEST(AlignCli, AlignsWritesTransformJsonAndKeepsFields) {
   for (const char* key : {"matrix", "translation", "rotation_degrees", "scale", "rms_stable_m", "fraction_used", "iterations"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_GT(j["fraction_used"].get<double>(), 0.2);
+  // The precision the fit claims is on the scale of what it reached: under the targets, not zero.
+  const auto& sd = j["predicted_standard_deviation"];
+  EXPECT_GT(sd["yaw_degrees"].get<double>(), 0.0) << sd;
+  EXPECT_LT(sd["yaw_degrees"].get<double>(), 0.01) << sd;
+  EXPECT_LT(std::max({sd["x_m"].get<double>(), sd["y_m"].get<double>(), sd["z_m"].get<double>()}), 0.02) << sd;
 
   const volchange::PointCloud aligned = volchange::readCloud(dir.file("out/aligned.ply"));
   ASSERT_EQ(aligned.size(), target.size());

@@ -160,9 +160,16 @@ TEST_F(DemolitionFirstToLast, RecoversFifteenMetresAndFiveDegreesWithTheNeighbou
   const double noise = series_->options.noise_sigma;
   EXPECT_LT(r.rms, 1.5 * noise) << r.FullReport();
   EXPECT_GT(r.rms, 0.5 * noise) << r.FullReport();
+  // The precision the fit reports for itself: every motion pinned well under the target, and no more
+  // optimistic than the Cramer-Rao bound on the exact normals (yaw 0.003 deg, x and y 0.9 mm).
+  const auto& predicted = r.fine.back().predicted_deviation;
+  EXPECT_LT(predicted(2), 0.01) << r.FullReport();
+  EXPECT_GT(predicted(2), 0.002) << r.FullReport();
+  EXPECT_LT(predicted.tail<3>().maxCoeff(), 0.02) << r.FullReport();
+  EXPECT_GT(predicted.head<2>().minCoeff(), 0.0) << r.FullReport();
   std::cout << "first -> last date, neighbour kept: " << 100.0 * changed << "% changed; translation error "
-            << 1000.0 * e.translation << " mm, rotation error " << e.rotation_degrees << " deg; " << r.BriefReport()
-            << "\n";
+            << 1000.0 * e.translation << " mm, rotation error " << e.rotation_degrees << " deg (predicted sd: yaw "
+            << predicted(2) << " deg, x " << 1000.0 * predicted(3) << " mm); " << r.BriefReport() << "\n";
 }
 
 TEST(DemolitionSeriesAlignment, AccuracyReproducesTheInjectedRegistrationResidual) {

@@ -38,6 +38,12 @@ void writeTransformJson(const std::string& path, const AlignmentResult& r) {
   j["fraction_in_changed_space"] = r.changed_fraction;
   j["iterations"] = {{"coarse", r.coarse.iterations}, {"fine", r.fine_iterations}, {"rounds", r.rounds}};
   j["converged"] = r.converged;
+  if (!r.fine.empty()) {
+    // What the stable surfaces leave of each motion: a floor under the error, not its measure.
+    const auto& d = r.fine.back().predicted_deviation;
+    j["predicted_standard_deviation"] = {{"x_m", d(3)},          {"y_m", d(4)},         {"z_m", d(5)},
+                                         {"roll_degrees", d(0)}, {"pitch_degrees", d(1)}, {"yaw_degrees", d(2)}};
+  }
   if (r.coarse.voxel > 0.0)
     j["coarse"] = {{"voxel_m", r.coarse.voxel},
                    {"matches", r.coarse.correspondences},
