@@ -21,6 +21,7 @@
 #include <functional>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace reg = volchange::registration;
@@ -78,6 +79,8 @@ reg::SimilarityTransform fromPcl(const Eigen::Matrix4f& m) {
 }
 
 struct Row {
+  Row(std::string displacement_name, std::string method_name)
+      : displacement(std::move(displacement_name)), method(std::move(method_name)) {}
   std::string displacement, method;
   double translation_mm = 0, rotation_deg = 0, rms_mm = 0, seconds = 0;
   bool failed = false;
