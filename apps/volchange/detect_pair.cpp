@@ -31,6 +31,11 @@ void addDetectOptions(po::options_description& options) {
        "smallest connected change kept, in finest voxels")
       ("surface-distance", po::value<double>()->default_value(o.surface_distance),
        "distance under which a point has a counterpart in the other date, m; 0 = automatic")
+      ("plane-distance", po::value<double>()->default_value(o.plane_distance),
+       "distance from the other date's local plane beyond which a point is changed, m; 0 = automatic (the "
+       "dates' noise and registration residual)")
+      ("max-hole-size", po::value<double>()->default_value(o.max_hole_size),
+       "widest hole in one date's surface, m, bridged where the other date saw it; 0 = none bridged")
       ("grid-size", po::value<double>()->default_value(vo.grid_size),
        "ground cell of the volume raster, m; 0 = chosen from the voxel size and the point density")
       ("threads,j", po::value<int>()->default_value(o.threads),
@@ -46,6 +51,8 @@ PairChangeOptions detectOptionsFrom(const po::variables_map& vm) {
   o.detection.threshold = vm["threshold"].as<double>();
   o.detection.min_component = vm["min-component"].as<int>();
   o.detection.surface_distance = vm["surface-distance"].as<double>();
+  o.detection.plane_distance = vm["plane-distance"].as<double>();
+  o.detection.max_hole_size = vm["max-hole-size"].as<double>();
   o.detection.threads = vm["threads"].as<int>();
   o.volume.threads = o.detection.threads;
   o.volume.grid_size = vm["grid-size"].as<double>();
@@ -93,6 +100,8 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
   j["threshold_automatic"] = options.detection.threshold == 0.0;
   j["density_ratio"] = d.density_ratio;
   j["surface_distance_m"] = d.surface_distance;
+  j["plane_distance_m"] = d.plane_distance;
+  j["max_hole_size_m"] = options.detection.max_hole_size;
   j["changed_voxels"] = d.finest_changed_voxels;
   j["components_kept"] = d.components_kept;
   j["components_dropped"] = d.components_dropped;

@@ -173,6 +173,27 @@ TEST(CliSeries, VolumesMatchTheAnalyticSeriesAndEveryOutputIsThere) {
   }
 }
 
+TEST(CliDetect, TolerancesGivenOnTheCommandLineAreUsedAndRecorded) {
+  TempDir dir;
+  const SmallSeries s = writeSmallSeries(dir.path());
+  const std::string out = dir.file("det");
+  const RunResult r = runVolchange({"detect", dir.file("clouds/a.ply"), dir.file("clouds/c.ply"), "-o", out, "--quiet",
+                                    "--surface-distance", "0.3", "--plane-distance", "0.08", "--max-hole-size", "0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto changes = nlohmann::json::parse(readText(out + "/changes.json"));
+  EXPECT_DOUBLE_EQ(changes.at("surface_distance_m").get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(changes.at("plane_distance_m").get<double>(), 0.08);
+  EXPECT_DOUBLE_EQ(changes.at("max_hole_size_m").get<double>(), 0.0);
+  const double removed = s.removed[0] + s.removed[1];  // the whole building, first to last date
+  EXPECT_NEAR(changes.at("removed_m3").get<double>(), removed, 0.05 * removed);
+
+  const RunResult bad = runVolchange({"detect", dir.file("clouds/a.ply"), dir.file("clouds/c.ply"), "-o",
+                                      dir.file("bad"), "--quiet", "--plane-distance", "-1"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("plane_distance"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir.file("bad/changes.json")));
+}
+
 TEST(CliSeries, BadManifestLineIsAnErrorWithItsLineNumber) {
   TempDir dir;
   std::ofstream(dir.file("manifest.csv")) << "date,path\n2022-05-02,a.ply\n2022-13-40,b.ply\n";
