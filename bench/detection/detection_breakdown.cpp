@@ -103,6 +103,12 @@ int main(int argc, char** argv) {
     target_errors.add(comparator.targetChanged(), truth.target_changed, to.point_class);
     std::printf("pair %d->%d (%zu + %zu points, %.2f s): %s\n  %s\n", truth.from, truth.to, from.cloud.size(),
                 to.cloud.size(), seconds, accuracy.report().c_str(), summary.BriefReport().c_str());
+    std::printf("  plane distance %.4f m from the spread: cross-date median %.4f m, own noise %.4f m (ratio %.2f)\n",
+                summary.plane_distance, summary.cross_plane_median, summary.own_plane_median,
+                summary.own_plane_median > 0.0 ? summary.cross_plane_median / summary.own_plane_median : 0.0);
+    for (const auto& d : summary.depths)
+      std::printf("  depth %d (%.3f m): %zu examined, %zu changed\n", d.depth, d.leaf_size, d.nodes_examined, d.nodes_changed);
+    for (const std::string& w : summary.warnings) std::printf("  warning: %s\n", w.c_str());
     std::printf("  %-20s %10s %10s %10s %10s\n", "class", "ref FP", "ref FN", "tgt FP", "tgt FN");
     for (int c = 0; c < kClasses; ++c) {
       if (reference_errors.points[c] + target_errors.points[c] == 0) continue;

@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <ostream>
 
 namespace volchange {
@@ -194,6 +196,58 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
+constexpr double kMadToSigma = 1.4826;
+
+/// |distance| from a sample of \p points (at most \p samples) to the local planes of \p columns within
+/// \p radius, where they are planes.
+std::vector<double> planeDistances(const std::vector<Eigen::Vector3f>& points, const detail::PointColumns& columns,
+                                   float radius, std::size_t samples, int threads) {
+  samples = std::min(samples, points.size());
+  const std::size_t stride = points.size() / samples;
+  std::vector<double> distances(samples, -1.0);
+  parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const auto s = columns.surfaceNear(points[i * stride], radius);
+      if (s.planar) distances[i] = std::abs(s.distance);
+    }
+  });
+  distances.erase(std::remove(distances.begin(), distances.end(), -1.0), distances.end());
+  return distances;
+}
+
+/// How far the dates' points stand off each other's planes on stable surfaces (the noise of both
+/// dates plus the registration residual). The cross-date median is that spread when most of the
+/// scene is stable. Each date's own points about its own planes measure the noise without the
+/// residual: on the generated series (seeds 1-3, 0.25 and 0.3 m spacing) the cross median is 0.96 to
+/// 1.89 times the own one, so a cross median beyond kMaxCrossToOwnNoise times it is not noise but a scene that mostly
+/// changed (the real Autzen pair: 0.89 m against 0.14 m). There no part of the cross distances can be
+/// told stable (a mixture whose stable share is small has no robust mode: the median of the distances
+/// within the bound, tried on Autzen, is 0.29 m, most of the bound), so the own noise stands for the
+/// spread: the registration residual is then assumed no larger than the noise, which the summary's
+/// warning says.
+struct PlaneSpread {
+  double cross_median = 0.0, own_median = 0.0, stable_median = 0.0;  // 0 = too few planes
+  bool mostly_changed = false;
+};
+constexpr double kMaxCrossToOwnNoise = 3.0;
+constexpr std::size_t kMinPlaneSamples = 100;
+
+PlaneSpread planeSpread(const std::vector<Eigen::Vector3f>& ref_pts, const std::vector<Eigen::Vector3f>& tgt_pts,
+                        const detail::PointColumns& ref_columns, const detail::PointColumns& tgt_columns, float radius,
+                        int threads) {
+  PlaneSpread spread;
+  std::vector<double> cross = planeDistances(ref_pts, tgt_columns, radius, 20000, threads);
+  if (cross.size() < kMinPlaneSamples) return spread;
+  spread.cross_median = spread.stable_median = median(std::move(cross));
+  const std::vector<double> own_ref = planeDistances(ref_pts, ref_columns, radius, 5000, threads);
+  const std::vector<double> own_tgt = planeDistances(tgt_pts, tgt_columns, radius, 5000, threads);
+  if (own_ref.size() < kMinPlaneSamples || own_tgt.size() < kMinPlaneSamples) return spread;
+  spread.own_median = std::hypot(median(own_ref), median(own_tgt));
+  spread.mostly_changed = spread.cross_median > kMaxCrossToOwnNoise * spread.own_median;
+  if (spread.mostly_changed) spread.stable_median = spread.own_median;
+  return spread;
+}
+
 }  // namespace
 
 bool HierarchicalOctreeComparator::Options::IsValid(std::string* error) const {
@@ -207,8 +261,8 @@ bool HierarchicalOctreeComparator::Options::IsValid(std::string* error) const {
   if (depth < 0 || depth > max_depth)
     return fail("depth must be 0 (automatic) or 1.." + std::to_string(max_depth) + " with " +
                 std::to_string(subvoxels) + " sub-voxels (got " + std::to_string(depth) + ")");
-  if (coarse_depth < 1 || coarse_depth > max_depth)
-    return fail("coarse_depth must be in 1.." + std::to_string(max_depth) + " (got " + std::to_string(coarse_depth) + ")");
+  if (coarse_depth < 0 || coarse_depth > max_depth)
+    return fail("coarse_depth must be 0 (automatic) or 1.." + std::to_string(max_depth) + " (got " + std::to_string(coarse_depth) + ")");
   if (!(leaf_size >= 0.0) || !std::isfinite(leaf_size)) return fail("leaf_size must be >= 0 (0 = from depth)");
   if (!(threshold >= 0.0) || !std::isfinite(threshold)) return fail("threshold must be >= 0 (0 = automatic)");
   if (!(surface_distance >= 0.0) || !std::isfinite(surface_distance))
@@ -317,7 +371,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     }
   }
   const int finest = depth + levels;  // the tree's leaf depth
-  const int coarse = std::min(opt.coarse_depth, depth);
+  const int coarse = opt.coarse_depth > 0 ? std::min(opt.coarse_depth, depth) : std::max(1, depth - kAutoCoarseLevels);
   summary.depth = depth;
   summary.coarse_depth = coarse;
   const double leaf = cube_size / std::ldexp(1.0, depth);
@@ -496,22 +550,25 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   const float r = static_cast<float>(surface_distance);
   double plane_distance = opt.plane_distance;
   if (plane_distance <= 0.0) {
-    // Distances of a sample of reference points to the target's local plane, where it is one: mostly
-    // stable surfaces, so their median is the noise of both dates plus the registration residual.
-    const std::size_t samples = std::min<std::size_t>(ref_pts.size(), 20000);
-    const std::size_t stride = ref_pts.size() / samples;
-    std::vector<double> distances(samples, -1.0);
-    parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) {
-        const auto s = tgt_columns->surfaceNear(ref_pts[i * stride], r);
-        if (s.planar) distances[i] = std::abs(s.distance);
-      }
-    });
-    distances.erase(std::remove(distances.begin(), distances.end(), -1.0), distances.end());
-    constexpr double kMadToSigma = 1.4826;
-    plane_distance = distances.size() >= 100 ? kPlaneDistanceFactor * kMadToSigma * median(std::move(distances))
-                                             : surface_distance;
-    plane_distance = std::min(plane_distance, surface_distance);
+    const PlaneSpread spread = planeSpread(ref_pts, tgt_pts, *ref_columns, *tgt_columns, r, threads);
+    summary.cross_plane_median = spread.cross_median;
+    summary.own_plane_median = spread.own_median;
+    summary.stable_plane_median = spread.stable_median;
+    plane_distance = spread.stable_median > 0.0 ? kPlaneDistanceFactor * kMadToSigma * spread.stable_median : surface_distance;
+    if (spread.stable_median <= 0.0)
+      summary.warnings.push_back("too few planar neighbourhoods to measure the noise: plane distance = surface distance");
+    else if (spread.mostly_changed) {
+      std::ostringstream w;
+      w << std::setprecision(3) << "the dates stand off each other's planes by a median " << spread.cross_median
+        << " m, " << spread.cross_median / spread.own_median << " times their own noise (" << spread.own_median
+        << " m): most of the scene changed; the plane distance comes from the own noise, assuming a registration "
+           "residual no larger: check it";
+      summary.warnings.push_back(w.str());
+    }
+    if (plane_distance > surface_distance) {
+      plane_distance = surface_distance;
+      summary.warnings.push_back("the plane distance is capped at the surface distance: the noise is as large as the spacing");
+    }
   }
   summary.plane_distance = plane_distance;
   const float plane_threshold = static_cast<float>(plane_distance);

@@ -72,9 +72,16 @@ class ChangeOcTree;
 class HierarchicalOctreeComparator {
  public:
   struct Options {
-    /// First depth at which every occupied node is scored. Coarser = fewer nodes to score but a small
-    /// change must then stand out of a larger node. Clamped to the finest depth.
-    int coarse_depth = 7;
+    /// First depth at which every occupied node is scored; clamped to the finest depth. 0 = automatic:
+    /// kAutoCoarseLevels depths above the finest. Why two: at the automatic finest depth a sub-voxel on
+    /// a surface holds a median of at least kAutoDepthMedianPoints points, so a leaf (4 of its 8
+    /// sub-voxels on a level surface) n >= 16, and a node L levels up 4^L leaves, 2 n 4^L points of both
+    /// dates. The smallest change the components keep, k = min_component leaves, spread over the 4
+    /// occupied sub-voxels of the node, scores (n k)^2 / 4 against a bar of kAutoThresholdFactor x 2 n 4^L
+    /// (Poisson): it stands out while 4^L < n k^2 / 24, i.e. L = 2 for n = 16, k = 9 (54 > 16, and
+    /// L = 3 fails: 64). Coarser = fewer nodes to score but a small change must stand out of a larger
+    /// node; finer = the hierarchy does less. The paper's 7 (with depth 11) is had by setting both.
+    int coarse_depth = 0;
     /// Finest depth (root = bounding cube = 0, at most 15 minus the sub-voxel levels). 0 = automatic:
     /// the largest depth at which the occupied sub-voxels of each date hold a median of at least
     /// kAutoDepthMedianPoints points, so that a sub-voxel emptied by change differs from its Poisson
@@ -114,8 +121,9 @@ class HierarchicalOctreeComparator {
     /// in vegetation nearness alone decides. 0 = automatic: kPlaneDistanceFactor robust standard
     /// deviations (1.4826 x the median) of the distances from a sample of reference points to the
     /// target's local planes, capped at the surface distance: the noise of both dates and the
-    /// registration residual, measured on the mostly stable data. Smaller = finer changes found, more
-    /// noise flagged.
+    /// registration residual, measured on the mostly stable data. When that median exceeds three times
+    /// the dates' own noise (each date's points about its own planes), the scene mostly changed and the
+    /// own noise stands for it (the registration residual assumed no larger; Summary::warnings says so). Smaller = finer changes found, more noise flagged.
     double plane_distance = 0.0;
     /// Widest hole in metres that a date's surface can have where the other date saw the surface: the
     /// other date's surface going on on both sides of a point within this distance (along the point's own
@@ -133,6 +141,7 @@ class HierarchicalOctreeComparator {
   };
 
   static constexpr double kAutoDepthMedianPoints = 4.0;
+  static constexpr int kAutoCoarseLevels = 2;
   static constexpr double kAutoThresholdFactor = 3.0;
   static constexpr double kAutoRefineSigmas = 0.5;
   static constexpr double kSurfaceDistanceFactor = 3.0;
@@ -162,16 +171,16 @@ class HierarchicalOctreeComparator {
     double cube_size = 0.0;
     double density_ratio = 1.0;     ///< reference density / target density on space both dates hold
     double surface_distance = 0.0;
-    /// Distance in metres from the other date's local plane beyond which a point that does have
-    /// neighbours of the other date within the surface distance is still changed (the lowest decimetres
-    /// of a removed wall over the slab that stays, the ground at the foot of a new heap). Only where
-    /// the other date's neighbourhood is a plane (PointColumns' planarity test): at edges, corners and
-    /// in vegetation nearness alone decides. 0 = automatic: kPlaneDistanceFactor robust standard
-    /// deviations (1.4826 x the median) of the distances from a sample of reference points to the
-    /// target's local planes, capped at the surface distance: the noise of both dates and the
-    /// registration residual, measured on the mostly stable data. Smaller = finer changes found, more
-    /// noise flagged.
+    /// Plane distance used: kPlaneDistanceFactor robust standard deviations (1.4826 x the median)
+    /// of the stable spread, capped at the surface distance (see Options::plane_distance).
     double plane_distance = 0.0;  ///< m
+    /// The spread behind the automatic plane distance (0 when it was given): median distance of the
+    /// reference points to the target's planes, of each date's points to its own planes (the two
+    /// combined in quadrature: the noise without the registration residual), and the one the plane
+    /// distance was taken from (the cross median unless most of the scene changed, then the own).
+    double cross_plane_median = 0.0, own_plane_median = 0.0, stable_plane_median = 0.0;
+    /// Automatic choices that are doubtful on these data (one line each, in FullReport).
+    std::vector<std::string> warnings;
     std::size_t tree_nodes = 0;
     std::size_t finest_changed_voxels = 0;
     std::size_t components_kept = 0;
