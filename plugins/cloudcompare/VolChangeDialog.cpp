@@ -39,7 +39,8 @@ VolChangeDialog::VolChangeDialog(const QString& reference, const QString& target
   depth_->setSpecialValueText("automatic");
   depth_->setValue(defaults.depth);
   coarse_depth_ = new QSpinBox;
-  coarse_depth_->setRange(1, 15);
+  coarse_depth_->setRange(0, 15);
+  coarse_depth_->setSpecialValueText("automatic");
   coarse_depth_->setValue(defaults.coarse_depth);
   leaf_size_ = metres(1000.0, 3, "from the depth");
   subvoxels_ = new QComboBox;
