@@ -109,6 +109,33 @@ TEST(HierarchicalOctreeComparator, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
+// The method is coarse to fine by default: kAutoCoarseLevels depths above the automatic finest, finer
+// depths only examining the children of changed nodes, and nothing of a 4 m box lost against scoring
+// every node of the finest depth. An explicit coarse depth is kept as given.
+TEST(HierarchicalOctreeComparator, TheDefaultRunsCoarseToFine) {
+  const LabelledCloud reference = siteWithBox(1);
+  const LabelledCloud target = siteWithoutBox(2);
+  HierarchicalOctreeComparator hierarchy;
+  const auto summary = compare(hierarchy, reference.cloud, target.cloud);
+  EXPECT_TRUE(summary.warnings.empty()) << summary.FullReport();
+  ASSERT_EQ(summary.coarse_depth, summary.depth - HierarchicalOctreeComparator::kAutoCoarseLevels);
+  ASSERT_EQ(summary.depths.size(), static_cast<std::size_t>(HierarchicalOctreeComparator::kAutoCoarseLevels + 1));
+  for (const auto& d : summary.depths) {
+    EXPECT_GT(d.nodes_changed, 0u) << "depth " << d.depth;
+    if (d.depth > summary.coarse_depth) EXPECT_LT(d.nodes_examined, d.nodes_occupied) << "depth " << d.depth;
+  }
+  HierarchicalOctreeComparator single;
+  HierarchicalOctreeComparator::Options options;
+  options.coarse_depth = summary.depth;
+  const auto flat = compare(single, reference.cloud, target.cloud, options);
+  ASSERT_EQ(flat.coarse_depth, summary.depth);
+  ASSERT_EQ(flat.depths.size(), 1u);
+  EXPECT_NEAR(test::flaggedFraction(hierarchy.referenceChanged(), reference.label, isChanged),
+              test::flaggedFraction(single.referenceChanged(), reference.label, isChanged), 0.01);
+  EXPECT_NEAR(test::flaggedFraction(hierarchy.targetChanged(), target.label, isChanged),
+              test::flaggedFraction(single.targetChanged(), target.label, isChanged), 0.01);
+}
+
 // Not met yet (measured 2026-12-13, session 3): recall of the removed box 0.946 (0.97 wanted), the shortfall
 // above; the two shifts flag the same points within the 0.1% asked. Disabled so the suite stays green.
 TEST(HierarchicalOctreeComparator, DISABLED_WorksInTheReferenceShiftWhenTheShiftsDiffer) {
