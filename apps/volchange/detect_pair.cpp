@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <future>
 #include <ostream>
 
@@ -21,7 +22,8 @@ void addDetectOptions(po::options_description& options) {
   options.add_options()
       ("depth", po::value<int>()->default_value(o.depth),
        "finest octree depth (root = bounding cube = 0); 0 = automatic from the point density")
-      ("coarse-depth", po::value<int>()->default_value(o.coarse_depth), "depth at which every occupied node is scored")
+      ("coarse-depth", po::value<int>()->default_value(o.coarse_depth),
+       "depth at which every occupied node is scored; 0 = automatic: two depths above the finest")
       ("leaf-size", po::value<double>()->default_value(o.leaf_size),
        "finest voxel edge in m (overrides --depth); 0 = from the depth")
       ("subvoxels", po::value<int>()->default_value(o.subvoxels), "sub-voxels per node: 1, 8 or 64")
@@ -102,6 +104,7 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
   j["surface_distance_m"] = d.surface_distance;
   j["plane_distance_m"] = d.plane_distance;
   j["max_hole_size_m"] = options.detection.max_hole_size;
+  j["warnings"] = d.warnings;
   j["changed_voxels"] = d.finest_changed_voxels;
   j["components_kept"] = d.components_kept;
   j["components_dropped"] = d.components_dropped;
@@ -128,6 +131,8 @@ PairChange detectPair(const PointCloud& reference, const PointCloud& target, con
                       const std::string& outdir, const std::string& reference_path, const std::string& target_path,
                       std::chrono::steady_clock::time_point started) {
   PairChange r = comparePair(reference, target, options);
+  // Doubtful automatic choices are printed whatever --quiet says: they are about the result, not progress.
+  for (const std::string& w : r.detection.warnings) std::cerr << "volchange: warning: " << w << "\n";
   if (outdir.empty()) return r;
 
   namespace fs = std::filesystem;

@@ -32,6 +32,8 @@ vc_status runDetect(const vc_run_args* args, vc_result* result) {
     o.detection.threshold = in.number("threshold");
     o.detection.min_component = static_cast<int>(in.integer("min_component"));
     o.detection.surface_distance = in.number("surface_distance");
+    o.detection.plane_distance = in.number("plane_distance");
+    o.detection.max_hole_size = in.number("max_hole_size");
     o.detection.threads = static_cast<int>(in.integer("threads"));
     o.volume.grid_size = in.number("grid_size");
     o.detection.progress = o.volume.progress = in.progress();
@@ -58,7 +60,9 @@ const VolumeFromChangedVoxels::Options kVolume;
 const std::string kDepth = std::to_string(kDetection.depth), kCoarse = std::to_string(kDetection.coarse_depth),
                   kLeaf = std::to_string(kDetection.leaf_size), kSub = std::to_string(kDetection.subvoxels),
                   kThreshold = std::to_string(kDetection.threshold), kMin = std::to_string(kDetection.min_component),
-                  kSurface = std::to_string(kDetection.surface_distance), kGrid = std::to_string(kVolume.grid_size),
+                  kSurface = std::to_string(kDetection.surface_distance),
+                  kPlane = std::to_string(kDetection.plane_distance), kHole = std::to_string(kDetection.max_hole_size),
+                  kGrid = std::to_string(kVolume.grid_size),
                   kThreads = std::to_string(kDetection.threads);
 
 const vc_param_desc kParams[] = {
@@ -69,6 +73,10 @@ const vc_param_desc kParams[] = {
     {"threshold", VC_PARAM_DOUBLE, kThreshold.c_str(), 0, 1e300, "change threshold on the score, 1/m^6; 0 = automatic"},
     {"min_component", VC_PARAM_INT, kMin.c_str(), 1, 1e9, "drop connected changes of fewer finest voxels"},
     {"surface_distance", VC_PARAM_DOUBLE, kSurface.c_str(), 0, 1e4, "distance under which a point has a counterpart, m; 0 = automatic"},
+    {"plane_distance", VC_PARAM_DOUBLE, kPlane.c_str(), 0, 1e4,
+     "distance from the other date's local plane beyond which a point is changed, m; 0 = automatic"},
+    {"max_hole_size", VC_PARAM_DOUBLE, kHole.c_str(), 0, 1e4,
+     "widest hole in one date's surface bridged where the other date saw it, m; 0 = none"},
     {"grid_size", VC_PARAM_DOUBLE, kGrid.c_str(), 0, 1e4, "volume ground cell, m; 0 = from the voxels"},
     {"threads", VC_PARAM_INT, kThreads.c_str(), 0, 4096, "worker threads, 0 = all cores (same result whatever the number)"},
 };

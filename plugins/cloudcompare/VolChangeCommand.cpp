@@ -42,6 +42,8 @@ const std::map<QString, Setter>& subOptions() {
       {"LEAF_SIZE", number(&O::leaf_size)},
       {"THRESHOLD", number(&O::threshold)},
       {"SURFACE_DISTANCE", number(&O::surface_distance)},
+      {"PLANE_DISTANCE", number(&O::plane_distance)},
+      {"MAX_HOLE_SIZE", number(&O::max_hole_size)},
       {"GRID_SIZE",
        [](qvolchange::Parameters& p, const QString& text) {
          bool ok = false;
