@@ -7,6 +7,7 @@
 #include "morton_code.h"
 #include <volchange/common/parallel_for.h>
 #include "point_columns.h"
+#include "point_verdict.h"
 #include "radix_sort.h"
 #include "voxel_components.h"
 
@@ -576,117 +577,21 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   reference_changed_.assign(ref_pts.size(), 0);
   target_changed_.assign(tgt_pts.size(), 0);
   std::vector<std::uint64_t> without_evidence(candidates.size(), 0);
-  // p sits in a hole of the other date's surface when that surface goes on, on both sides of p, within
-  // the largest hole: along p's own plane where p is on one (a hole in a roof, in the ground under a
-  // tree, in a facade), else at p's height along x or along y.
-  const auto bracketed = [&](const detail::PointColumns& other, const detail::PointColumns& own, const Eigen::Vector3f& p) {
-    if (opt.max_hole_size <= 0.0) return false;
-    const auto mine = own.surfaceNear(p, 2 * r);
-    if (mine.planar) {
-      const Eigen::Vector3f& n = mine.normal;
-      Eigen::Vector3f along = Eigen::Vector3f::UnitZ().cross(n);  // level, in the plane
-      if (along.squaredNorm() < 0.1f) along = Eigen::Vector3f::UnitX() - n * n.x();  // a level plane
-      along.normalize();
-      const Eigen::Vector3f across = n.cross(along).normalized();
-      const Eigen::Vector3f foot = p - n * mine.distance;  // p on its own plane
-      const int steps = static_cast<int>(std::ceil(opt.max_hole_size / r));
-      const auto goesOn = [&](const Eigen::Vector3f& direction) {
-        for (int i = 1; i <= steps; ++i)
-          if (other.hasPointWithin(foot + direction * (r * static_cast<float>(i)), r)) return true;
-        return false;
-      };
-      return (goesOn(along) && goesOn(-along)) || (goesOn(across) && goesOn(-across));
-    }
-    const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
-    const int reach = static_cast<int>(std::ceil(opt.max_hole_size / column_size));
-    const auto side = [&](int sx, int sy) {
-      for (int i = 1; i <= reach; ++i)
-        if (other.anyInHeightRange(cx + sx * i, cy + sy * i, p.z() - r, p.z() + r)) return true;
-      return false;
-    };
-    return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
-  };
-  // The other date's surface moved away from p (rather than missing there): see the header.
-  constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper than 60 degrees)
-  // A hole at the foot of a wall (occlusion by a tree, a texture-poor base) leaves the other date with its
-  // wall above p and nothing else: "the other date only above" then says nothing of free space when p
-  // sits on a wall and the other date's first surface above p is that same wall going on upwards. A
-  // roof over p (a revealed slab), or a wall over a point that is not on a wall, stay evidence.
-  // p's own neighbourhood need only face sideways, not be a plane: by a building's corner or at the
-  // wall's foot it bends onto the other wall or the ground, but its best plane stays the wall's. Both
-  // are looked at over two surface distances when one holds too few points for a plane: facades are
-  // sampled more sparsely than roofs (oblique views).
-  const auto wallGoesOnAbove = [&](const detail::PointColumns& other, const detail::PointColumns& own,
-                                   const Eigen::Vector3f& p) {
-    const auto mine = own.surfaceNear(p, 2 * r);
-    if (mine.points < detail::PointColumns::kMinPlanePoints || std::abs(mine.normal.z()) >= kVertical) return false;
-    const auto wallOver = [&](float radius) {
-      const auto cover = other.firstSurfaceAbove(p, radius);
-      return cover.planar && std::abs(cover.normal.z()) < kVertical && std::abs(cover.distance) < r;
-    };
-    return wallOver(r) || wallOver(2 * r);
-  };
-  // Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
-  // Over one when two reach the other date's wall beside p (the floor by a removed box's wall, whose
-  // lowest points over p are the wall's, not the roof's).
-  const auto roofAbove = [&](const detail::PointColumns& other, const Eigen::Vector3f& p) {
-    const auto roof = [&](float radius) {
-      const auto cover = other.firstSurfaceAbove(p, radius);
-      return cover.planar && std::abs(cover.normal.z()) >= kVertical;
-    };
-    return roof(2 * r) || roof(r);
-  };
-  const auto surfaceMoved = [&](const detail::PointColumns& other, const detail::PointColumns& own,
-                                const Eigen::Vector3f& p) {
-    detail::PointColumns::HeightCounts counts;
-    const std::int32_t cx = other.cellOf(p.x(), 0), cy = other.cellOf(p.y(), 1);
-    counts = other.countByHeight(cx, cy, p.z(), r);
-    // A column holding fewer points than the evidence needs says nothing either way (a surface's points
-    // fall into columns by chance: with a few a column, one in twenty holds a single one).
-    if (counts.total() < kEvidencePoints) {
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          if (dx != 0 || dy != 0) counts += other.countByHeight(cx + dx, cy + dy, p.z(), r);
-    }
-    const bool above = counts.above >= kEvidencePoints, below = counts.below >= kEvidencePoints;
-    if (counts.level != 0) return false;
-    // A roof of the other date over p hid it (a new container or heap over the ground, the old roof
-    // over a revealed slab): evidence however narrow the roof, so no bracket test.
-    if (!below && roofAbove(other, p)) return true;
-    if (above == below) return false;
-    return !bracketed(other, own, p) && (!above || !wallGoesOnAbove(other, own, p));
-  };
   struct DateView {
     const std::vector<KeyedIndex>* sorted;
     const std::vector<Eigen::Vector3f>* points;
-    const detail::PointColumns* other;
-    const detail::PointColumns* own;
+    detail::PointVerdict verdict;
     std::vector<std::uint8_t>* changed;
   };
-  const DateView dates[2] = {{&ref_sorted, &ref_pts, tgt_columns.get(), ref_columns.get(), &reference_changed_},
-                             {&tgt_sorted, &tgt_pts, ref_columns.get(), tgt_columns.get(), &target_changed_}};
-  enum class Verdict { Unchanged, Changed, NoEvidence };
-  const auto judge = [&](const DateView& date, const Eigen::Vector3f& p) {
-    // A counterpart closer than the plane distance: p is on the other date's surface (and the plane
-    // fits below, the costly part, are skipped for most stable points).
-    if (date.other->hasPointWithin(p, plane_threshold)) return Verdict::Unchanged;
-    // The other date's surface passes within the surface distance: p is changed only when that surface
-    // is a plane and p stands off it (the foot of a removed wall over the slab left).
-    const auto near = date.other->surfaceNear(p, r);
-    if (near.points > 0)
-      return near.planar && std::abs(near.distance) > plane_threshold ? Verdict::Changed : Verdict::Unchanged;
-    // The same a little farther out: a plane of the other date that p stands off by more than the plane
-    // distance (a slab revealed beside the old facade, the ground beside a new container).
-    const auto wide = date.other->surfaceNear(p, 2 * r);
-    if (wide.planar && std::abs(wide.distance) > plane_threshold) return Verdict::Changed;
-    return surfaceMoved(*date.other, *date.own, p) ? Verdict::Changed : Verdict::NoEvidence;
-  };
-  // Clutter that moves and has holes (crowns in the wind, outlier clusters): p's own date fills a volume
-  // around p rather than a surface, and the other date holds points within a voxel of p. A removed
-  // corner, whose neighbourhood can look as scattered, has the other date farther away.
-  const auto movingClutter = [&](const DateView& date, const Eigen::Vector3f& p) {
-    return date.own->surfaceNear(p, 2 * r).scattered() && date.other->hasPointWithin(p, static_cast<float>(leaf));
-  };
+  detail::PointStepScales scales;
+  scales.surface_distance = r;
+  scales.plane_distance = plane_threshold;
+  scales.leaf = static_cast<float>(leaf);
+  scales.max_hole_size = opt.max_hole_size;
+  scales.column_size = column_size;
+  scales.evidence_points = kEvidencePoints;
+  const DateView dates[2] = {{&ref_sorted, &ref_pts, {*ref_columns, *tgt_columns, scales}, &reference_changed_},
+                             {&tgt_sorted, &tgt_pts, {*tgt_columns, *ref_columns, scales}, &target_changed_}};
   parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) {
       for (const DateView& date : dates) {
@@ -694,9 +599,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         for (std::size_t j = pb; j < pe; ++j) {
           const std::uint32_t idx = (*date.sorted)[j].index;
           const Eigen::Vector3f& p = (*date.points)[idx];
-          const Verdict verdict = judge(date, p);
-          if (verdict == Verdict::NoEvidence) ++without_evidence[c];
-          if (verdict == Verdict::Changed && !movingClutter(date, p)) (*date.changed)[idx] = 1;
+          const auto result = date.verdict.judge(p);
+          if (result.verdict == detail::Verdict::NoEvidence) ++without_evidence[c];
+          if (result.changed) (*date.changed)[idx] = 1;
         }
       }
     }

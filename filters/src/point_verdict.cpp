@@ -1,0 +1,151 @@
+#include "point_verdict.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace volchange::detail {
+
+namespace {
+constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper than 60 degrees)
+}  // namespace
+
+class PointVerdict::OwnSurface {
+ public:
+  OwnSurface(const PointColumns& own, const Eigen::Vector3f& p, float radius) : own_(own), p_(p), radius_(radius) {}
+  const PointColumns::LocalSurface& get() {
+    if (!fitted_) surface_ = own_.surfaceNear(p_, radius_), fitted_ = true;
+    return surface_;
+  }
+
+ private:
+  const PointColumns& own_;
+  const Eigen::Vector3f& p_;
+  float radius_;
+  bool fitted_ = false;
+  PointColumns::LocalSurface surface_;
+};
+
+PointVerdict::PointVerdict(const PointColumns& own, const PointColumns& other, const PointStepScales& scales)
+    : own_(own),
+      other_(other),
+      s_(scales),
+      hole_steps_(static_cast<int>(std::ceil(scales.max_hole_size / scales.surface_distance))),
+      hole_columns_(static_cast<int>(std::ceil(scales.max_hole_size / scales.column_size))) {}
+
+PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
+  const float r = s_.surface_distance;
+  OwnSurface mine(own_, p, 2 * r);
+  const auto verdict = [&] {
+    // A counterpart closer than the plane distance: p is on the other date's surface (and the plane
+    // fits below, the costly part, are skipped for most stable points).
+    if (other_.hasPointWithin(p, s_.plane_distance)) return Verdict::Unchanged;
+    // The other date's surface passes within the surface distance: p is changed only when that surface
+    // is a plane and p stands off it (the foot of a removed wall over the slab left).
+    const auto near = other_.surfaceNear(p, r);
+    if (near.points > 0)
+      return near.planar && std::abs(near.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+    // The same a little farther out: a plane of the other date that p stands off by more than the plane
+    // distance (a slab revealed beside the old facade, the ground beside a new container).
+    const auto wide = other_.surfaceNear(p, 2 * r);
+    if (wide.planar && std::abs(wide.distance) > s_.plane_distance) return Verdict::Changed;
+    return surfaceMoved(p, mine) ? Verdict::Changed : Verdict::NoEvidence;
+  }();
+  return {verdict, verdict == Verdict::Changed && !movingClutter(p, mine)};
+}
+
+// The other date's surface moved away from p (rather than missing there): see the header.
+bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine) const {
+  const float r = s_.surface_distance;
+  const std::int32_t cx = other_.cellOf(p.x(), 0), cy = other_.cellOf(p.y(), 1);
+  PointColumns::HeightCounts counts = other_.countByHeight(cx, cy, p.z(), r);
+  // A column holding fewer points than the evidence needs says nothing either way (a surface's points
+  // fall into columns by chance: with a few a column, one in twenty holds a single one).
+  if (counts.total() < s_.evidence_points) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        if (dx != 0 || dy != 0) counts += other_.countByHeight(cx + dx, cy + dy, p.z(), r);
+  }
+  const bool above = counts.above >= s_.evidence_points, below = counts.below >= s_.evidence_points;
+  if (counts.level != 0) return false;
+  // A roof of the other date over p hid it (a new container or heap over the ground, the old roof
+  // over a revealed slab): evidence however narrow the roof, so no bracket test.
+  if (!below && roofAbove(p)) return true;
+  if (above == below) return false;
+  // The wall test first: a few fits where the hole test makes up to four walks of hasPointWithin.
+  if (above && wallGoesOnAbove(p, mine.get())) return false;
+  return s_.max_hole_size <= 0.0 || !bracketed(p, mine.get());
+}
+
+// p sits in a hole of the other date's surface when that surface goes on, on both sides of p, within
+// the largest hole: along p's own plane where p is on one (a hole in a roof, in the ground under a
+// tree, in a facade), else at p's height along x or along y.
+bool PointVerdict::bracketed(const Eigen::Vector3f& p, const PointColumns::LocalSurface& mine) const {
+  return mine.planar ? bracketedAlongPlane(mine, p) : bracketedAtHeight(p);
+}
+
+bool PointVerdict::bracketedAlongPlane(const PointColumns::LocalSurface& mine, const Eigen::Vector3f& p) const {
+  const float r = s_.surface_distance;
+  const Eigen::Vector3f& n = mine.normal;
+  Eigen::Vector3f along = Eigen::Vector3f::UnitZ().cross(n);  // level, in the plane
+  if (along.squaredNorm() < 0.1f) along = Eigen::Vector3f::UnitX() - n * n.x();  // a level plane
+  along.normalize();
+  const Eigen::Vector3f across = n.cross(along).normalized();
+  const Eigen::Vector3f foot = p - n * mine.distance;  // p on its own plane
+  const auto goesOn = [&](const Eigen::Vector3f& direction) {
+    for (int i = 1; i <= hole_steps_; ++i)
+      if (other_.hasPointWithin(foot + direction * (r * static_cast<float>(i)), r)) return true;
+    return false;
+  };
+  return (goesOn(along) && goesOn(-along)) || (goesOn(across) && goesOn(-across));
+}
+
+bool PointVerdict::bracketedAtHeight(const Eigen::Vector3f& p) const {
+  const float r = s_.surface_distance;
+  const std::int32_t cx = other_.cellOf(p.x(), 0), cy = other_.cellOf(p.y(), 1);
+  const auto side = [&](int sx, int sy) {
+    for (int i = 1; i <= hole_columns_; ++i)
+      if (other_.anyInHeightRange(cx + sx * i, cy + sy * i, p.z() - r, p.z() + r)) return true;
+    return false;
+  };
+  return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
+}
+
+// A hole at the foot of a wall (occlusion by a tree, a texture-poor base) leaves the other date with its
+// wall above p and nothing else: "the other date only above" then says nothing of free space when p
+// sits on a wall and the other date's first surface above p is that same wall going on upwards. A
+// roof over p (a revealed slab), or a wall over a point that is not on a wall, stay evidence.
+// p's own neighbourhood need only face sideways, not be a plane: by a building's corner or at the
+// wall's foot it bends onto the other wall or the ground, but its best plane stays the wall's. Both
+// are looked at over two surface distances when one holds too few points for a plane: facades are
+// sampled more sparsely than roofs (oblique views).
+bool PointVerdict::wallGoesOnAbove(const Eigen::Vector3f& p, const PointColumns::LocalSurface& mine) const {
+  const float r = s_.surface_distance;
+  if (mine.points < PointColumns::kMinPlanePoints || std::abs(mine.normal.z()) >= kVertical) return false;
+  const auto wallOver = [&](float radius) {
+    const auto cover = other_.firstSurfaceAbove(p, radius);
+    return cover.planar && std::abs(cover.normal.z()) < kVertical && std::abs(cover.distance) < r;
+  };
+  return wallOver(r) || wallOver(2 * r);
+}
+
+// Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
+// Over one when two reach the other date's wall beside p (the floor by a removed box's wall, whose
+// lowest points over p are the wall's, not the roof's).
+bool PointVerdict::roofAbove(const Eigen::Vector3f& p) const {
+  const float r = s_.surface_distance;
+  const auto roof = [&](float radius) {
+    const auto cover = other_.firstSurfaceAbove(p, radius);
+    return cover.planar && std::abs(cover.normal.z()) >= kVertical;
+  };
+  return roof(2 * r) || roof(r);
+}
+
+// Clutter that moves and has holes (crowns in the wind, outlier clusters): p's own date fills a volume
+// around p rather than a surface, and the other date holds points within a voxel of p. A removed
+// corner, whose neighbourhood can look as scattered, has the other date farther away.
+bool PointVerdict::movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const {
+  return mine.get().scattered() && other_.hasPointWithin(p, s_.leaf);
+}
+
+}  // namespace volchange::detail

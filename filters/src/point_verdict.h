@@ -1,0 +1,57 @@
+#pragma once
+// The point step of the detector: whether a point of one date is changed, judged from the other date's
+// points around it (the rules are in hierarchical_octree_comparator.h).
+
+#include "point_columns.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+
+namespace volchange::detail {
+
+/// The distances of the point step, m.
+struct PointStepScales {
+  float surface_distance = 0.0f;  ///< r
+  float plane_distance = 0.0f;
+  float leaf = 0.0f;              ///< the finest voxel's edge
+  double max_hole_size = 0.0;     ///< 0 = no hole test
+  float column_size = 0.0f;
+  std::size_t evidence_points = 0;
+};
+
+enum class Verdict { Unchanged, Changed, NoEvidence };
+
+/// Judges the points of one date (\p own) against the other date (\p other). Each point's own plane
+/// fit, which the hole, wall and clutter tests all look at, is computed once and only when one of
+/// them is reached.
+class PointVerdict {
+ public:
+  PointVerdict(const PointColumns& own, const PointColumns& other, const PointStepScales& scales);
+
+  struct Result {
+    Verdict verdict = Verdict::Unchanged;
+    bool changed = false;  ///< Changed and not moving clutter
+  };
+  Result judge(const Eigen::Vector3f& p) const;
+
+ private:
+  /// p's own neighbourhood over two surface distances, fitted on first use.
+  class OwnSurface;
+
+  bool surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine) const;
+  bool bracketed(const Eigen::Vector3f& p, const PointColumns::LocalSurface& mine) const;
+  bool bracketedAlongPlane(const PointColumns::LocalSurface& mine, const Eigen::Vector3f& p) const;
+  bool bracketedAtHeight(const Eigen::Vector3f& p) const;
+  bool wallGoesOnAbove(const Eigen::Vector3f& p, const PointColumns::LocalSurface& mine) const;
+  bool roofAbove(const Eigen::Vector3f& p) const;
+  bool movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const;
+
+  const PointColumns& own_;
+  const PointColumns& other_;
+  PointStepScales s_;
+  int hole_steps_;    // surface distances along the plane that span the largest hole
+  int hole_columns_;  // columns that span it
+};
+
+}  // namespace volchange::detail
