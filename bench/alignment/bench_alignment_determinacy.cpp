@@ -195,18 +195,23 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < tgt.size(); ++i)
       if (tstable[i] && scene::PointClass(tclass[i]) != scene::PointClass::Vegetation)
         ts.push_back(tgt.points[i]);
-    reg::RobustPointToPlaneIcp icp;
-    icp.options().min_constraint_ratio = 0.0;  // the error itself, even where the check would refuse
-    try {
-      icp.setReference(rs);
-      const auto fit = icp.align(ts, reg::SimilarityTransform());
-      const Eigen::Vector3d e = fit.transform.eulerAnglesDegrees();
-      const Eigen::Vector3d dt = fit.transform(c) - c;
-      std::printf("  fine fit from the truth, true mask: x %.2f y %.2f z %.2f mm | roll %.5f pitch %.5f yaw %.5f deg"
-                  " | %s\n",
-                  1e3 * dt.x(), 1e3 * dt.y(), 1e3 * dt.z(), e.x(), e.y(), e.z(), fit.summary.BriefReport().c_str());
-    } catch (const std::exception& ex) {
-      std::printf("  fine fit from the truth, true mask: %s\n", ex.what());
+    for (const bool plane_weights : {false, true}) {
+      reg::RobustPointToPlaneIcp icp;
+      icp.options().min_constraint_ratio = 0.0;  // the error itself, even where the check would refuse
+      icp.options().plane_uncertainty_weights = plane_weights;
+      const char* what = plane_weights ? "weights from the plane's uncertainty" : "equal plane weights";
+      try {
+        icp.setReference(rs);
+        const auto fit = icp.align(ts, reg::SimilarityTransform());
+        const Eigen::Vector3d e = fit.transform.eulerAnglesDegrees();
+        const Eigen::Vector3d dt = fit.transform(c) - c;
+        std::printf("  fine fit from the truth, true mask, %s: x %.2f y %.2f z %.2f mm | roll %.5f pitch %.5f "
+                    "yaw %.5f deg | %s\n",
+                    what, 1e3 * dt.x(), 1e3 * dt.y(), 1e3 * dt.z(), e.x(), e.y(), e.z(),
+                    fit.summary.BriefReport().c_str());
+      } catch (const std::exception& ex) {
+        std::printf("  fine fit from the truth, true mask, %s: %s\n", what, ex.what());
+      }
     }
 
     if (!with_alignment) continue;

@@ -30,6 +30,10 @@ LocalPlane fitPlane(const std::vector<Eigen::Vector3f>& points, const std::vecto
   plane.normal = eig.eigenvectors().col(0);
   plane.variation = l(0) / sum;
   plane.valid = true;
+  plane.count = double(indices.size());
+  plane.misfit = l(0) / plane.count;
+  for (int k = 1; k < 3; ++k)
+    plane.tilt += (plane.misfit / l(k)) * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
   return plane;
 }
 

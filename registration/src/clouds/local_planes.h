@@ -18,6 +18,17 @@ struct LocalPlane {
   /// isotropic scatter (vegetation, noise).
   double variation = 1.0;
   bool valid = false;  ///< at least three neighbours not all on one line
+  /// The fitted points' mean squared distance from the plane (m^2): noise and any misfit (an edge, a
+  /// step, curvature) alike.
+  double misfit = 0.0;
+  /// How uncertain the plane is at q: the variance of its offset along the normal there (m^2), the
+  /// centroid's share misfit / n plus the tilt's, which grows with the distance from the centroid along
+  /// each in-plane axis as misfit / (that axis' scatter). Zero for an invalid plane.
+  double offsetVariance(const Eigen::Vector3d& q) const {
+    return valid ? misfit / count + (q - centroid).dot(tilt * (q - centroid)) : 0.0;
+  }
+  double count = 0.0;                              ///< points fitted
+  Eigen::Matrix3d tilt = Eigen::Matrix3d::Zero();  ///< misfit * sum over in-plane axes e e^T / scatter
 };
 
 /// Least-squares plane (PCA, in double, about the centroid) through points[indices].

@@ -35,6 +35,8 @@ struct RobustPointToPlaneIcp::Reference {
   std::vector<Eigen::Vector3d> centres;  // plane through each anchor's neighbourhood: point ...
   std::vector<Eigen::Vector3d> normals;  // ... and normal
   std::vector<std::uint8_t> planar;      // smooth enough to measure against
+  std::vector<float> offset_variance;    // the plane's uncertainty at its centre (LocalPlane::offsetVariance) ...
+  std::vector<Eigen::Matrix3f> tilt;     // ... and how it grows away from it
   std::unique_ptr<detail::PointSearch> search;
   // The same surfaces at kConstraintVoxels: what the constraint check measures on.
   std::vector<Eigen::Vector3f> wide_anchors;
@@ -80,6 +82,8 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   ref->centres.resize(n);
   ref->normals.resize(n);
   ref->planar.assign(n, 0);
+  ref->offset_variance.assign(n, 0.0f);
+  ref->tilt.assign(n, Eigen::Matrix3f::Zero());
   parallelForEach(n, 512, 0, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
@@ -88,6 +92,8 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
     ref->centres[i] = plane.valid ? plane.centroid : ref->anchors[i].cast<double>();
     ref->normals[i] = plane.normal;
     ref->planar[i] = plane.valid && plane.variation <= options_.max_surface_variation;
+    ref->offset_variance[i] = float(plane.offsetVariance(plane.centroid));
+    ref->tilt[i] = plane.tilt.cast<float>();
   });
   if (std::count(ref->planar.begin(), ref->planar.end(), 1) < std::ptrdiff_t(kMinPlanes))
     throw Error("fine alignment: the reference has almost no smooth surface to measure against");
@@ -140,7 +146,7 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
   const int dof = with_scale ? 7 : 6;
   SimilarityTransform t = initial;
   double max_distance = options_.initial_max_distance > 0.0 ? options_.initial_max_distance : 3.0 * ref.voxel;
-  std::vector<double> residual(samples.size()), weight(samples.size());
+  std::vector<double> residual(samples.size()), weight(samples.size()), plane_variance(samples.size(), 0.0);
   std::vector<Eigen::Vector3d> moved(samples.size()), normal(samples.size());
   std::vector<std::uint8_t> state(samples.size());  // 0 no plane, 1 matched, 2 excluded
 
@@ -156,7 +162,10 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
       const int j = ref.search->nearest(moved[i].cast<float>(), &sq);
       if (j < 0 || double(sq) > max_distance * max_distance || !usable[j]) return;
       normal[i] = ref.normals[j];
-      residual[i] = normal[i].dot(moved[i] - ref.centres[j]);
+      const Eigen::Vector3d d = moved[i] - ref.centres[j];
+      residual[i] = normal[i].dot(d);
+      if (options_.plane_uncertainty_weights)
+        plane_variance[i] = ref.offset_variance[j] + d.dot(ref.tilt[j].cast<double>() * d);
       state[i] = 1;
     });
   };
@@ -173,14 +182,19 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     for (std::size_t i = 0; i < samples.size(); ++i) {
       weight[i] = 0.0;
       if (state[i] != 1) continue;
+      // The residual's variance is the sample's noise plus the plane's own uncertainty there: a plane
+      // that straddles an edge or a step, or a point far out on a plane's tilt, weighs less (as in GICP).
+      const double scale2 = sigma * sigma + plane_variance[i];
+      const double scale = std::sqrt(scale2);
       const double r = std::abs(residual[i]);
       if (options_.loss == RobustLoss::Tukey) {
-        const double c = kTukeyC * sigma;
+        const double c = kTukeyC * scale;
         if (r < c) weight[i] = std::pow(1.0 - (r / c) * (r / c), 2);
       } else {
-        const double k = kHuberK * sigma;
+        const double k = kHuberK * scale;
         weight[i] = r <= k ? 1.0 : k / r;
       }
+      weight[i] *= sigma * sigma / scale2;
       used += weight[i] > 0.0;
     }
     return used;

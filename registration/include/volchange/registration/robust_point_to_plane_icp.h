@@ -51,6 +51,10 @@ class RobustPointToPlaneIcp {
     int plane_neighbours = 12;
     /// Reference planes rougher than this surface variation (vegetation, edges) are not used.
     double max_surface_variation = 0.05;
+    /// Weigh each correspondence by 1 / (sigma^2 + the reference plane's own variance at the point):
+    /// planes fitted across an edge, a step or a curve, and points far out on a plane's tilt, pull less.
+    /// Costs nothing measurable; off gives every matched plane the same trust.
+    bool plane_uncertainty_weights = true;
     /// Correspondences further apart than this at the start are ignored (m); 0 takes 3 reference voxels.
     /// The coarse stage's working voxel is a good value: its error is about one voxel.
     double initial_max_distance = 0.0;
