@@ -25,6 +25,11 @@ class PointColumns {
 
   /// Whether some point lies within \p radius of \p p.
   bool hasPointWithin(const Eigen::Vector3f& p, float radius) const;
+  /// Whether some point lies within \p radius of one of the steps start + direction * (spacing * i), i
+  /// = 1..steps: hasPointWithin of each step in one pass over the columns the walk reaches, each column
+  /// searched once (the steps' spheres overlap), nearest the start first.
+  bool hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::Vector3f& direction, float spacing, int steps,
+                         float radius) const;
   /// Distance to the nearest point if it is closer than \p max_distance, else max_distance.
   float nearestDistance(const Eigen::Vector3f& p, float max_distance) const;
   /// The points within \p radius of \p p as a surface: their count, whether they are a plane (the

@@ -93,9 +93,7 @@ bool PointVerdict::bracketedAlongPlane(const PointColumns::LocalSurface& mine, c
   const Eigen::Vector3f across = n.cross(along).normalized();
   const Eigen::Vector3f foot = p - n * mine.distance;  // p on its own plane
   const auto goesOn = [&](const Eigen::Vector3f& direction) {
-    for (int i = 1; i <= hole_steps_; ++i)
-      if (other_.hasPointWithin(foot + direction * (r * static_cast<float>(i)), r)) return true;
-    return false;
+    return other_.hasPointNearSteps(foot, direction, r, hole_steps_, r);
   };
   return (goesOn(along) && goesOn(-along)) || (goesOn(across) && goesOn(-across));
 }
