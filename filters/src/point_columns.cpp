@@ -189,49 +189,51 @@ bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const 
 
 bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::Vector3f& direction, float spacing,
                                      int steps, float radius) const {
+  if (steps <= 0) return false;
   struct Step {
     Eigen::Vector3f centre;
-    std::int32_t cx;
+    float z_low, z_high;  // hasPointWithin's height band about the centre
+    std::int32_t cx, cy;
   };
-  std::vector<Step> walk(static_cast<std::size_t>(std::max(steps, 0)));
-  std::int32_t x_low = cells_, x_high = -1;
+  std::vector<Step> walk(static_cast<std::size_t>(steps));
   for (int i = 0; i < steps; ++i) {
     Step& s = walk[static_cast<std::size_t>(i)];
     s.centre = start + direction * (spacing * static_cast<float>(i + 1));
-    s.cx = cellOf(s.centre.x(), 0);
-    x_low = std::min(x_low, s.cx), x_high = std::max(x_high, s.cx);
+    s.z_low = s.centre.z() - radius, s.z_high = s.centre.z() + radius;
+    s.cx = cellOf(s.centre.x(), 0), s.cy = cellOf(s.centre.y(), 1);
   }
   const std::int32_t reach = static_cast<std::int32_t>(std::ceil(radius * inverse_cell_));
   const float r2 = radius * radius;
-  x_low = std::max(0, x_low - reach), x_high = std::min(cells_ - 1, x_high + reach);
-  // The steps whose square of columns (as hasPointWithin searches) takes in column x.
-  std::vector<const Step*> near;
+  // Along a line every coordinate of the centres, and so their columns and bands, runs one way: the
+  // steps whose square of columns takes in row x are a run of them, and their bounds those of its ends.
+  const bool rising = direction.x() >= 0.0f;
   const auto row = [&](std::int32_t x) {
-    near.clear();
-    std::int32_t y_low = cells_, y_high = -1;
-    float z_low = std::numeric_limits<float>::infinity(), z_high = -z_low;
-    for (const Step& s : walk) {
-      if (std::abs(s.cx - x) > reach) continue;
-      near.push_back(&s);
-      const std::int32_t cy = cellOf(s.centre.y(), 1);
-      y_low = std::min(y_low, cy - reach), y_high = std::max(y_high, cy + reach);
-      z_low = std::min(z_low, s.centre.z() - radius), z_high = std::max(z_high, s.centre.z() + radius);
-    }
-    if (near.empty()) return true;
-    return forColumnsOfRow(x, y_low, y_high, [&](std::size_t b, std::size_t e) {
-      const Eigen::Vector3f* end = points_.data() + e;
-      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + b, end, z_low); q != end && q->z() <= z_high; ++q)
-        for (const Step* s : near)  // hasPointWithin's test about each step's centre, bit for bit
-          if (q->z() >= s->centre.z() - radius && q->z() <= s->centre.z() + radius && (*q - s->centre).squaredNorm() <= r2)
-            return false;
+    const auto first = std::partition_point(walk.begin(), walk.end(), [&](const Step& s) {
+      return rising ? s.cx < x - reach : s.cx > x + reach;
+    });
+    const auto last = std::partition_point(first, walk.end(), [&](const Step& s) {
+      return rising ? s.cx <= x + reach : s.cx >= x - reach;
+    });
+    if (first == last) return true;
+    const Step& a = *first;
+    const Step& b = *(last - 1);
+    const float z_low = std::min(a.z_low, b.z_low), z_high = std::max(a.z_high, b.z_high);
+    return forColumnsOfRow(x, std::min(a.cy, b.cy) - reach, std::max(a.cy, b.cy) + reach, [&](std::size_t cb, std::size_t ce) {
+      const Eigen::Vector3f* end = points_.data() + ce;
+      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + cb, end, z_low); q != end && q->z() <= z_high; ++q)
+        for (auto s = first; s != last; ++s)  // hasPointWithin's test about each step's centre, bit for bit
+          if (q->z() >= s->z_low && q->z() <= s->z_high && (*q - s->centre).squaredNorm() <= r2) return false;
       return true;
     });
   };
-  if (direction.x() >= 0.0f) {
-    for (std::int32_t x = x_low; x <= x_high; ++x)
+  // Nearest the start first: where the surface goes on, it mostly does at the first steps.
+  const std::int32_t x_begin = std::max(0, std::min(walk.front().cx, walk.back().cx) - reach);
+  const std::int32_t x_end = std::min(cells_ - 1, std::max(walk.front().cx, walk.back().cx) + reach);
+  if (rising) {
+    for (std::int32_t x = x_begin; x <= x_end; ++x)
       if (!row(x)) return true;
   } else {
-    for (std::int32_t x = x_high; x >= x_low; --x)
+    for (std::int32_t x = x_end; x >= x_begin; --x)
       if (!row(x)) return true;
   }
   return false;
