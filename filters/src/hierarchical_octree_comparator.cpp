@@ -66,21 +66,49 @@ std::vector<KeyedIndex> sortedCodes(const std::vector<Eigen::Vector3f>& points, 
   return records;
 }
 
-/// Median number of points in the occupied voxels of \p depth.
-double medianOccupiedCount(const std::vector<KeyedIndex>& sorted, int depth) {
+/// The occupied voxels of one depth with their point counts, in Morton order.
+struct OccupiedVoxels {
+  std::vector<std::uint64_t> codes;
   std::vector<std::uint32_t> counts;
-  for (std::size_t i = 0; i < sorted.size();) {
-    const std::uint64_t c = detail::codeAtDepth(sorted[i].key, depth);
-    std::size_t j = i + 1;
-    while (j < sorted.size() && detail::codeAtDepth(sorted[j].key, depth) == c) ++j;
-    counts.push_back(static_cast<std::uint32_t>(j - i));
-    i = j;
+
+  static OccupiedVoxels finest(const std::vector<KeyedIndex>& sorted) {
+    OccupiedVoxels v;
+    v.reserve(sorted.size());
+    for (const KeyedIndex& rec : sorted) v.add(rec.key, 1);
+    return v;
   }
-  if (counts.empty()) return 0.0;
-  auto mid = counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2);
-  std::nth_element(counts.begin(), mid, counts.end());
-  return *mid;
-}
+  /// Those of the depth above: each parent's children are consecutive in Morton order.
+  OccupiedVoxels parents() const {
+    OccupiedVoxels v;
+    v.reserve(codes.size());
+    for (std::size_t i = 0; i < codes.size(); ++i) v.add(codes[i] >> 3, counts[i]);
+    return v;
+  }
+  /// The counts are small integers (the largest at most the points): the middle one by counting them,
+  /// a third of the instructions of nth_element.
+  double medianCount() const {
+    if (counts.empty()) return 0.0;
+    std::vector<std::uint32_t> histogram(*std::max_element(counts.begin(), counts.end()) + std::size_t{1}, 0);
+    for (const std::uint32_t c : counts) ++histogram[c];
+    std::size_t up_to = 0;
+    for (std::size_t v = 0;; ++v)
+      if ((up_to += histogram[v]) > counts.size() / 2) return static_cast<double>(v);
+  }
+
+ private:
+  void reserve(std::size_t n) {
+    codes.reserve(n);
+    counts.reserve(n);
+  }
+  void add(std::uint64_t code, std::uint32_t count) {
+    if (!codes.empty() && codes.back() == code) {
+      counts.back() += count;
+      return;
+    }
+    codes.push_back(code);
+    counts.push_back(count);
+  }
+};
 
 /// [begin, end) of the points of node \p code at \p depth in a sorted code array.
 std::pair<std::size_t, std::size_t> pointRange(const std::vector<KeyedIndex>& sorted, std::uint64_t code, int depth) {
@@ -364,8 +392,11 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
 
   if (depth == 0) {
     depth = 1;
+    // Each depth's counts from the finer one's: one pass over the points, not one a depth.
+    OccupiedVoxels ref_voxels = OccupiedVoxels::finest(ref_sorted), tgt_voxels = OccupiedVoxels::finest(tgt_sorted);
     for (int f = kMaxKeyDepth; f > levels; --f) {
-      if (std::min(medianOccupiedCount(ref_sorted, f), medianOccupiedCount(tgt_sorted, f)) >= kAutoDepthMedianPoints) {
+      if (f < kMaxKeyDepth) ref_voxels = ref_voxels.parents(), tgt_voxels = tgt_voxels.parents();
+      if (ref_voxels.medianCount() >= kAutoDepthMedianPoints && tgt_voxels.medianCount() >= kAutoDepthMedianPoints) {
         depth = f - levels;
         break;
       }
