@@ -11,7 +11,6 @@
 #include "radix_sort.h"
 #include "voxel_components.h"
 
-#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <chrono>
