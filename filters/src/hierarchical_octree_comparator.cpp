@@ -596,10 +596,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
            "residual no larger: check it";
       summary.warnings.push_back(w.str());
     }
-    if (plane_distance > surface_distance) {
-      plane_distance = surface_distance;
-      summary.warnings.push_back("the plane distance is capped at the surface distance: the noise is as large as the spacing");
-    }
+    // Dense clouds, spacing under the noise: the plane rule cannot reach past nearness; not doubtful, so no warning.
+    plane_distance = std::min(plane_distance, surface_distance);
   }
   summary.plane_distance = plane_distance;
   const float plane_threshold = static_cast<float>(plane_distance);

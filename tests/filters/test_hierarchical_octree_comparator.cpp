@@ -144,7 +144,9 @@ TEST(HierarchicalOctreeComparator, TheDefaultRunsCoarseToFine) {
   ASSERT_EQ(summary.depths.size(), static_cast<std::size_t>(HierarchicalOctreeComparator::kAutoCoarseLevels + 1));
   for (const auto& d : summary.depths) {
     EXPECT_GT(d.nodes_changed, 0u) << "depth " << d.depth;
-    if (d.depth > summary.coarse_depth) EXPECT_LT(d.nodes_examined, d.nodes_occupied) << "depth " << d.depth;
+    if (d.depth > summary.coarse_depth) {
+      EXPECT_LT(d.nodes_examined, d.nodes_occupied) << "depth " << d.depth;
+    }
   }
   HierarchicalOctreeComparator single;
   HierarchicalOctreeComparator::Options options;

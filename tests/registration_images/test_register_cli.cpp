@@ -77,8 +77,11 @@ TEST(RegisterCli, WritesColmapModelPosesTiePointsAndReport) {
       std::getline(s, cell, ',');
       c[k] = std::stod(cell);
     }
-    for (const auto& im : model.images)
-      if (im.name == name) EXPECT_LT((im.pose.centre() - c).norm(), 1e-6) << name;
+    for (const auto& im : model.images) {
+      if (im.name == name) {
+        EXPECT_LT((im.pose.centre() - c).norm(), 1e-6) << name;
+      }
+    }
     ++rows;
   }
   EXPECT_EQ(rows, static_cast<int>(model.images.size()));
