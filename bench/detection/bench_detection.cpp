@@ -6,7 +6,8 @@
 //  sweeps pick the best F1 per pair, the most favourable setting for the anchors.
 //  Speed: the whole `volchange detect` process (reading, detecting, volumes, writing) on a pair of
 //  --points points per cloud against PCL's change detector both ways at a 0.25 m leaf in memory on the
-//  same clouds; the process's peak memory (getrusage of the child); then the same at --large points.
+//  same clouds, --repeat rounds alternating the two, medians compared; the process's peak memory
+//  (getrusage of the child); then the same at --large points.
 
 #include <volchange/common/cloud_io.h>
 #include <volchange/filters/change_accuracy.h>
@@ -20,6 +21,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -28,6 +30,7 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <vector>
 
 extern char** environ;
 
@@ -167,9 +170,32 @@ void accuracyTable(int threads) {
   std::printf("volchange's F1 beats both anchors on every pair: %s\n", volchange_wins ? "yes" : "NO");
 }
 
+/// Times of one side over the repetitions; the median is what the ratios use (one slow run, a page
+/// cache miss or another job's burst, moves neither side).
+struct Timings {
+  std::vector<double> seconds, cpu_seconds;
+  double median() const { return medianOf(seconds); }
+  double medianCpu() const { return medianOf(cpu_seconds); }
+  std::string list() const {
+    std::string out;
+    char t[32];
+    for (double s : seconds) std::snprintf(t, sizeof t, "%s%.3f", out.empty() ? "" : " ", s), out += t;
+    return out;
+  }
+
+ private:
+  static double medianOf(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
+};
+
 struct SpeedResult {
-  Run detect;
-  double pcl_seconds = 0.0, pcl_cpu_seconds = 0.0;
+  Timings detect, pcl;
+  long peak_kb = 0;
+  bool all_exited_zero = true;
 };
 
 double threadCpuSeconds() {
@@ -178,31 +204,40 @@ double threadCpuSeconds() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, int threads) {
+/// The pair is generated and written once; then \p repeat rounds, each one `volchange detect` process and
+/// (with_pcl) one PCL run, alternating, so that both sides see the same machine state.
+SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, int threads, int repeat) {
   scene::SceneOptions options;
   const scene::Series pair = scene::generateDemolitionPair(options, points);
   const std::string dir = work + "/pair_" + std::to_string(points);
   std::filesystem::create_directories(dir);
   writeCloud(dir + "/reference.ply", pair.dates[0].cloud);
   writeCloud(dir + "/target.ply", pair.dates[1].cloud);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr a, b;
+  if (with_pcl) a = toPcl(pair.dates[0].cloud), b = toPcl(pair.dates[1].cloud);
   SpeedResult r;
-  r.detect = runProcess({std::string(VOLCHANGE_BINARY_DIR) + "/bin/volchange", "detect", dir + "/reference.ply",
-                         dir + "/target.ply", "-o", dir + "/out", "--quiet", "--threads", std::to_string(threads)});
-  if (with_pcl) {
-    const auto a = toPcl(pair.dates[0].cloud), b = toPcl(pair.dates[1].cloud);
-    const auto t0 = Clock::now();
-    const double cpu0 = threadCpuSeconds();
-    const auto added = pclNewPoints(a, b, 0.25);
-    const auto removed = pclNewPoints(b, a, 0.25);
-    r.pcl_seconds = since(t0);
-    r.pcl_cpu_seconds = threadCpuSeconds() - cpu0;
+  for (int round = 0; round < repeat; ++round) {
+    const Run detect = runProcess({std::string(VOLCHANGE_BINARY_DIR) + "/bin/volchange", "detect", dir + "/reference.ply",
+                                   dir + "/target.ply", "-o", dir + "/out", "--quiet", "--threads", std::to_string(threads)});
+    r.detect.seconds.push_back(detect.seconds);
+    r.detect.cpu_seconds.push_back(detect.cpu_seconds);
+    r.peak_kb = std::max(r.peak_kb, detect.peak_kb);
+    r.all_exited_zero = r.all_exited_zero && detect.exit_code == 0;
+    if (with_pcl) {
+      const auto t0 = Clock::now();
+      const double cpu0 = threadCpuSeconds();
+      const auto added = pclNewPoints(a, b, 0.25);
+      const auto removed = pclNewPoints(b, a, 0.25);
+      r.pcl.seconds.push_back(since(t0));
+      r.pcl.cpu_seconds.push_back(threadCpuSeconds() - cpu0);
+    }
   }
-  std::printf("%zu + %zu points: volchange detect process %.3f s, cpu %.3f s (exit %d, peak %.1f MB)",
-              pair.dates[0].cloud.size(), pair.dates[1].cloud.size(), r.detect.seconds, r.detect.cpu_seconds,
-              r.detect.exit_code, r.detect.peak_kb / 1024.0);
+  std::printf("%zu + %zu points, %d rounds: volchange detect process %s s (median %.3f, cpu %.3f; peak %.1f MB%s)\n",
+              pair.dates[0].cloud.size(), pair.dates[1].cloud.size(), repeat, r.detect.list().c_str(),
+              r.detect.median(), r.detect.medianCpu(), r.peak_kb / 1024.0, r.all_exited_zero ? "" : "; A RUN FAILED");
   if (with_pcl)
-    std::printf("; PCL change detector both ways, 0.25 m, in memory %.3f s, cpu %.3f s", r.pcl_seconds, r.pcl_cpu_seconds);
-  std::printf("\n");
+    std::printf("  PCL change detector both ways, 0.25 m, in memory %s s (median %.3f, cpu %.3f)\n", r.pcl.list().c_str(),
+                r.pcl.median(), r.pcl.medianCpu());
   std::filesystem::remove_all(dir);
   return r;
 }
@@ -212,7 +247,7 @@ SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, in
 int main(int argc, char** argv) {
   namespace po = boost::program_options;
   std::size_t points = 500000, large = 5000000, huge = 0;
-  int threads = 0;
+  int threads = 0, repeat = 3;
   std::string work = (std::filesystem::temp_directory_path() / "bench_detection").string();
   po::options_description desc("bench_detection options");
   desc.add_options()("help,h", "this help")
@@ -220,6 +255,7 @@ int main(int argc, char** argv) {
     ("large", po::value(&large)->default_value(large), "points per cloud of the scaling pair (0: skip)")
     ("huge", po::value(&huge)->default_value(huge), "points per cloud of a memory run, e.g. 20000000 (0: skip)")
     ("threads", po::value(&threads)->default_value(threads), "threads for volchange (0: all cores)")
+    ("repeat", po::value(&repeat)->default_value(repeat), "timed rounds of each speed run (medians are compared)")
     ("work", po::value(&work)->default_value(work), "scratch folder")
     ("skip-accuracy", "skip the accuracy table")("skip-speed", "skip the speed runs");
   po::variables_map vm;
@@ -233,25 +269,26 @@ int main(int argc, char** argv) {
   if (!vm.count("skip-accuracy")) accuracyTable(threads);
   if (!vm.count("skip-speed")) {
     std::printf("\nSpeed (the whole `volchange detect` process, with I/O, vs PCL's detector in memory)\n");
-    const SpeedResult base = speed(points, true, work, threads);
-    const double ratio = base.detect.seconds / base.pcl_seconds;
-    std::printf("ratio volchange / PCL = %.3f (must be <= 1): %s; peak memory %.1f MB (must be < 1024): %s\n", ratio,
-                ratio <= 1.0 ? "ok" : "NO", base.detect.peak_kb / 1024.0, base.detect.peak_kb < 1024 * 1024 ? "ok" : "NO");
+    if (repeat < 1) throw po::error("--repeat must be at least 1");
+    const SpeedResult base = speed(points, true, work, threads, repeat);
+    const double ratio = base.detect.median() / base.pcl.median();
+    std::printf("ratio volchange / PCL = %.3f (medians; must be <= 1): %s; peak memory %.1f MB (must be < 1024): %s\n",
+                ratio, ratio <= 1.0 ? "ok" : "NO", base.peak_kb / 1024.0, base.peak_kb < 1024 * 1024 ? "ok" : "NO");
     // Wall time is the target; on a machine other jobs load, CPU time says how much work each side did.
     std::printf("cpu-time ratio volchange / PCL = %.3f (volchange uses all cores: wall < cpu when they are free)\n",
-                base.detect.cpu_seconds / base.pcl_cpu_seconds);
-    ok = ok && ratio <= 1.0 && base.detect.exit_code == 0;
+                base.detect.medianCpu() / base.pcl.medianCpu());
+    ok = ok && ratio <= 1.0 && base.all_exited_zero;
     if (large > 0) {
-      const SpeedResult big = speed(large, false, work, threads);
-      const double scaling = big.detect.seconds / base.detect.seconds;
-      std::printf("%zu vs %zu points: %.2fx the time (must be <= 12): %s; %.2fx the cpu time\n", large, points, scaling,
-                  scaling <= 12.0 ? "ok" : "NO", big.detect.cpu_seconds / base.detect.cpu_seconds);
-      ok = ok && scaling <= 12.0 && big.detect.exit_code == 0;
+      const SpeedResult big = speed(large, false, work, threads, repeat);
+      const double scaling = big.detect.median() / base.detect.median();
+      std::printf("%zu vs %zu points: %.2fx the time (medians; must be <= 12): %s; %.2fx the cpu time\n", large, points,
+                  scaling, scaling <= 12.0 ? "ok" : "NO", big.detect.medianCpu() / base.detect.medianCpu());
+      ok = ok && scaling <= 12.0 && big.all_exited_zero;
     }
     if (huge > 0) {
-      const SpeedResult h = speed(huge, false, work, threads);
-      std::printf("%zu points: peak %.2f GB (must be < 24): %s\n", huge, h.detect.peak_kb / 1048576.0,
-                  h.detect.exit_code == 0 && h.detect.peak_kb < 24L * 1048576 ? "ok" : "NO");
+      const SpeedResult h = speed(huge, false, work, threads, 1);
+      std::printf("%zu points: peak %.2f GB (must be < 24): %s\n", huge, h.peak_kb / 1048576.0,
+                  h.all_exited_zero && h.peak_kb < 24L * 1048576 ? "ok" : "NO");
     }
   }
   return ok ? 0 : 1;
