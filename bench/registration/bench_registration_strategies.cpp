@@ -2,7 +2,13 @@
 // fraction of the building removed between the two dates grows, over several flights (seeds: other
 // stations, headings and GPS noise over the same site).
 //
-//   bench_registration_strategies [WORKDIR] [SEEDS] [FRACTION ...]     (default 3 seeds, fractions 0.2 0.5 0.8)
+//   bench_registration_strategies [WORKDIR] [SEEDS] [FRACTION ...] [date2-focal-truth] [no-gps]
+//                                 (default 3 seeds, fractions 0.2 0.5 0.8)
+//
+// date2-focal-truth starts date 2 (and later dates) at their true focal length and holds it there, the
+// rest of the calibration still self-calibrated: what is left of the date's shared shift when the focal
+// length cannot trade off against the flying height. no-gps leaves out the independent-GPS strategy
+// (two metres off in every run; it only costs time when the question is progressive against joint).
 //
 // Besides the date-2 camera errors after aligning date 1 to the truth (which carry date 1's own error),
 // "d2 rel. C" is what a change detection between the dates sees: the error of each date-2 centre relative
@@ -45,10 +51,17 @@ int main(int argc, char** argv) {
       argc > 1 ? argv[1] : (std::filesystem::temp_directory_path() / "volchange-bench-strategies").string();
   const int seeds = argc > 2 ? std::atoi(argv[2]) : 3;
   std::vector<double> fractions;
-  for (int i = 3; i < argc; ++i) fractions.push_back(std::atof(argv[i]));
+  bool later_focal_truth = false, with_gps = true;
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "date2-focal-truth") later_focal_truth = true;
+    else if (a == "no-gps") with_gps = false;
+    else fractions.push_back(std::atof(argv[i]));
+  }
   if (fractions.empty()) fractions = {0.2, 0.5, 0.8};
-  const std::vector<RegistrationStrategy> strategies = {RegistrationStrategy::Progressive, RegistrationStrategy::JointAdjustment,
-                                                        RegistrationStrategy::IndependentGps};
+  std::vector<RegistrationStrategy> strategies = {RegistrationStrategy::Progressive, RegistrationStrategy::JointAdjustment};
+  if (with_gps) strategies.push_back(RegistrationStrategy::IndependentGps);
+  if (later_focal_truth) std::printf("dates after the first: focal length held at the truth\n");
   std::map<std::pair<double, int>, Spread> mean_error, relative_error, date1_error;
   std::printf("%-8s %-5s %-16s %12s %12s %12s %12s %12s %8s %8s  %s\n", "removed", "seed", "strategy", "d2 mean C",
               "d2 max C", "d2 median R", "d2 rel. C", "d1 mean C", "reg.", "seconds", "d2 mean offset x y z (mm)");
@@ -68,7 +81,17 @@ int main(int argc, char** argv) {
         opt.neighbours_within = opt.neighbours_across = 6;
         reg.setOptions(opt);
         double seconds = 0.0;
-        for (const auto& d : survey.dates) seconds += reg.addDate(d.input).seconds;
+        for (std::size_t d = 0; d < survey.dates.size(); ++d) {
+          DateInput input = survey.dates[d].input;
+          if (d > 0 && later_focal_truth) {
+            // The joint strategy then holds date 1's focal at its date-1 estimate too: it is left as it is.
+            opt.reconstruction.bundle.refine_focal = false;
+            reg.setOptions(opt);
+            for (std::size_t i = 0; i < input.images.size(); ++i)
+              input.images[i].focal_px = survey.dates[d].truth[i].intrinsics.atOriginalSize().focal();
+          }
+          seconds += reg.addDate(input).seconds;
+        }
         const auto acc = accuracyAfterDate1Similarity(reg, survey);
         mean_error[{f, static_cast<int>(k)}].values.push_back(acc[1].mean_centre_error_m);
         relative_error[{f, static_cast<int>(k)}].values.push_back(acc[1].mean_relative_centre_error_m);

@@ -94,8 +94,12 @@ Eigen::Vector3d omegaPhiKappaDegrees(const Eigen::Matrix3d& R_world_to_cam) {
 }
 
 double rotationAngleDegrees(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  const double c = std::clamp(((a.transpose() * b).trace() - 1.0) * 0.5, -1.0, 1.0);
-  return std::acos(c) * 180.0 / M_PI;
+  // acos of the trace loses small angles (cos is flat at 0) and reads 0 whenever a matrix given to six
+  // digits is orthonormal only to 1e-6; the sine from the skew part keeps them.
+  const Eigen::Matrix3d r = a.transpose() * b;
+  const double s = 0.5 * Eigen::Vector3d(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1)).norm();
+  const double c = (r.trace() - 1.0) * 0.5;
+  return std::atan2(s, c) * 180.0 / M_PI;
 }
 
 }  // namespace volchange::registration
