@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace volchange::detail {
@@ -37,9 +38,17 @@ class NearestInPlane {
 
   /// The position in the points of the nearest to (x, y); the points must not be empty.
   std::size_t nearest(double x, double y) const {
+    return *nearestAccepted(x, y, std::numeric_limits<double>::infinity(), [](std::size_t) { return true; });
+  }
+
+  /// The nearest to (x, y) of the points within squared distance \p max_d2 that \p accept(position)
+  /// takes, or none. \p accept is asked only about a point nearer than the best taken so far: a costly
+  /// test (does the way there cross a wall?) runs for a few points, not for every one in reach.
+  template <typename Accept>
+  std::optional<std::size_t> nearestAccepted(double x, double y, double max_d2, Accept&& accept) const {
     const int cx = column(x, x0_), cy = column(y, y0_);
     double best = std::numeric_limits<double>::infinity();
-    std::size_t best_index = 0;
+    std::optional<std::size_t> best_index;
     const auto offer = [&](int bx, int by) {
       if (bx < 0 || by < 0 || bx >= n_ || by >= n_) return;
       const std::size_t b = index(bx, by);
@@ -47,7 +56,7 @@ class NearestInPlane {
         const std::uint32_t i = order_[k];
         const Eigen::Vector3d& q = points_[i];
         const double d2 = (q.x() - x) * (q.x() - x) + (q.y() - y) * (q.y() - y);
-        if (d2 < best || (d2 == best && i < best_index)) best = d2, best_index = i;
+        if ((d2 < best || (d2 == best && i < *best_index)) && d2 <= max_d2 && accept(i)) best = d2, best_index = i;
       }
     };
     // Points on a bucket's border may have been rounded into the next one: the bound is kept short by
@@ -63,7 +72,7 @@ class NearestInPlane {
       const double bound = std::min({x - (x0_ + (cx - r) * bucket_), x0_ + (cx + r + 1) * bucket_ - x,
                                      y - (y0_ + (cy - r) * bucket_), y0_ + (cy + r + 1) * bucket_ - y}) -
                            margin;
-      if (bound > 0.0 && best < bound * bound) break;
+      if (bound > 0.0 && std::min(best, max_d2) < bound * bound) break;
     }
     return best_index;
   }

@@ -2,6 +2,7 @@
 
 #include <volchange/common/error.h>
 
+#include "cell_table.h"
 #include "grid_neighbours.h"
 #include "nearest_in_plane.h"
 #include "wall_crossing.h"
@@ -100,23 +101,24 @@ double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vec
   for (int k = 1; k <= kMaxMultiple; ++k) {
     const Lattice lattice{lattice_origin.x(), lattice_origin.y(), k * leaf};
     const auto extents = changeExtents(voxels, lattice);
-    std::unordered_map<CellKey, std::pair<int, const Extent*>> counts[2];
+    std::vector<Extent> extent;
+    extent.reserve(extents.size());
+    detail::CellTable<std::uint32_t> cell_of(extents.size());
     for (const auto& [ij, e] : extents) {
-      counts[0][keyOf(ij.second, ij.first)] = {0, &e};
-      counts[1][keyOf(ij.second, ij.first)] = {0, &e};
+      cell_of.emplace(ij.second, ij.first, static_cast<std::uint32_t>(extent.size()));
+      extent.push_back(e);
     }
+    std::vector<int> counts[2];
     const PointCloud* clouds[2] = {&reference, &target};
     for (int d = 0; d < 2; ++d) {
+      counts[d].assign(extent.size(), 0);
       for (const auto& p : clouds[d]->points) {
-        auto it = counts[d].find(keyOf(lattice.ix(p.x()), lattice.iy(p.y())));
-        if (it == counts[d].end()) continue;
-        const Extent& e = *it->second.second;
-        if (p.z() >= e.lo - leaf && p.z() <= e.hi + leaf) ++it->second.first;
+        const std::uint32_t* c = cell_of.find(lattice.ix(p.x()), lattice.iy(p.y()));
+        if (c && p.z() >= extent[*c].lo - leaf && p.z() <= extent[*c].hi + leaf) ++counts[d][*c];
       }
     }
-    std::vector<double> fewest;
-    fewest.reserve(extents.size());
-    for (const auto& [key, c] : counts[0]) fewest.push_back(std::min(c.first, counts[1].at(key).first));
+    std::vector<double> fewest(extent.size());
+    for (std::size_t c = 0; c < extent.size(); ++c) fewest[c] = std::min(counts[0][c], counts[1][c]);
     if (median(fewest) >= min_points || k == kMaxMultiple) return lattice.s;
   }
   return leaf * kMaxMultiple;
@@ -204,7 +206,9 @@ class DateSurface {
       const Eigen::Vector3d q = cloud_.points[index_[j->index]].cast<double>() - mean;
       cov += q * q.transpose();
     }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    // The closed-form 3x3 solver: the iterative one cost more than the neighbour searches.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(cov);
     return {eig.eigenvectors().col(0), mean};
   }
 
@@ -315,26 +319,18 @@ class DateSurface {
           for (std::uint32_t j : *b)
             if (usable(j) && !off_surface_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
     const detail::NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
-    // Only points within two cells stand in: a sample farther from this date's surface on its side of
-    // the wall lies in a hole of it (and the search stays bounded where a wall has much on its far side).
-    std::vector<std::pair<double, std::size_t>> by_distance;
-    const auto onThisSide = [&](double x, double y) -> std::optional<std::size_t> {
-      by_distance.clear();
-      for (std::size_t q = 0; q < near.size(); ++q) {
-        const double d2 = (near[q].x() - x) * (near[q].x() - x) + (near[q].y() - y) * (near[q].y() - y);
-        if (d2 <= 4.0 * s * s) by_distance.push_back({d2, q});
-      }
-      std::sort(by_distance.begin(), by_distance.end());
-      for (const auto& [d2, q] : by_distance)
-        if (!walls.crosses(x, y, near[q].x(), near[q].y())) return q;
-      return std::nullopt;
-    };
     h.z.resize(static_cast<std::size_t>(m) * m);
     for (int b = 0; b < m; ++b)
       for (int a = 0; a < m; ++a) {
         const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
         std::optional<std::size_t> q = nearest.nearest(x, y);
-        if (walls.crosses(x, y, near[*q].x(), near[*q].y())) q = onThisSide(x, y);
+        // Only points within two cells stand in: a sample farther from this date's surface on its side
+        // of the wall lies in a hole of it (and the search stays bounded where a wall has much on its
+        // far side).
+        if (walls.crosses(x, y, near[*q].x(), near[*q].y()))
+          q = nearest.nearestAccepted(x, y, 4.0 * s * s, [&](std::size_t i) {
+            return !walls.crosses(x, y, near[i].x(), near[i].y());
+          });
         h.z[static_cast<std::size_t>(b) * m + a] =
             q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
       }
