@@ -19,7 +19,16 @@ constexpr double kPointsPerCell = 6.0;
 /// No cell has this key: its coordinates would exceed kMaxCellsPerAxis.
 constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 
-std::uint64_t hashKey(std::uint64_t key) { return (key * 0x9E3779B97F4A7C15ull) >> 20; }
+/// MurmurHash3's finalizer: the table takes the low bits, and every bit of the key must reach them. A
+/// product shifted right by a fixed amount left x (the key's high bits) out of the low bits, so all the
+/// cells of one (y, z) row fell into one run of slots and a lookup probed hundreds.
+std::uint64_t hashKey(std::uint64_t key) {
+  key ^= key >> 33;
+  key *= 0xff51afd7ed558ccdull;
+  key ^= key >> 33;
+  key *= 0xc4ceb9fe1a85ec53ull;
+  return key ^ (key >> 33);
+}
 
 /// FLANN's L2_Simple order: ((0 + dx^2) + dy^2) + dz^2, in float.
 float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
