@@ -387,6 +387,18 @@ int main(int argc, char** argv) {
   }
   std::printf("\n%s, %zu images (date 1: %zu even, date 2: %zu odd), working size %d px; cameras %.2f m from the "
               "scene\n", set.c_str(), all.size(), even.size(), odd.size(), max_size, lever_m);
+  {
+    // How weakly the date-1 centres fix the rotation about their own line: a millimetre of centre error
+    // across it turns the fitted similarity by 1 mm / this spread.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& n : even) mean += truth.at(n).C / static_cast<double>(even.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& n : even) cov += (truth.at(n).C - mean) * (truth.at(n).C - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / static_cast<double>(even.size()));
+    const double across = std::sqrt(eig.eigenvalues()(0) + eig.eigenvalues()(1)), along = std::sqrt(eig.eigenvalues()(2));
+    std::printf("date-1 centres: %.2f m along their line, %.3f m RMS across it: 1 mm across turns the fit by %.3f deg "
+                "about the line\n", along, across, 0.001 / across * 180.0 / M_PI);
+  }
   const std::string ours_label = "volchange " + strategy + " " + decentering;
   for (const Protocol protocol : {Protocol::Centres, Protocol::CentresAndOrientations}) {
     const Errors e_ours = evaluate(ours, truth, even, odd, protocol, lever_m);
