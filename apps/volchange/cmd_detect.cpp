@@ -30,11 +30,8 @@ int runDetect(const std::vector<std::string>& args) {
     const PairChangeOptions detect = detectOptionsFrom(vm);
     const std::string reference_path = vm["REFERENCE"].as<std::string>();
     const std::string target_path = vm["TARGET"].as<std::string>();
-    ReadOptions read;
-    const PointCloud reference = readCloud(reference_path, read);
+    const auto [reference, target] = readCloudPair(reference_path, target_path, {}, detect.detection.threads);
     if (reference.empty()) throw FileError(reference_path, "", "the cloud holds no point");
-    read.shift = ShiftPolicy::fixed(reference.shift);
-    const PointCloud target = readCloud(target_path, read);
     if (target.empty()) throw FileError(target_path, "", "the cloud holds no point");
     for (const PointCloud* c : {&reference, &target})
       for (const auto& w : c->source.warnings) std::cerr << "volchange detect: warning: " << c->source.path << ": " << w << "\n";

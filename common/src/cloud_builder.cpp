@@ -30,6 +30,7 @@ bool CloudBuilder::add(const Eigen::Vector3d& p, std::uint64_t number) {
   if (!shift_chosen_) {
     cloud_.shift = options_.shift.shiftFor(p);
     shift_chosen_ = true;
+    if (options_.on_shift_chosen) options_.on_shift_chosen(cloud_.shift);
   }
   const Eigen::Vector3f local = (p - cloud_.shift).cast<float>();
   max_abs_local_ = std::max(max_abs_local_, local.cwiseAbs().maxCoeff());

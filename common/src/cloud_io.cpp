@@ -3,6 +3,7 @@
 #include <volchange/common/atomic_file.h>
 #include <volchange/common/error.h>
 #include <volchange/common/las_io.h>
+#include <volchange/common/parallel_for.h>
 #include <volchange/common/pcd_io.h>
 #include <volchange/common/ply_io.h>
 #include <volchange/common/xyz_io.h>
@@ -11,6 +12,7 @@
 #include <cctype>
 #include <cstring>
 #include <fstream>
+#include <future>
 
 namespace volchange {
 
@@ -78,6 +80,43 @@ PointCloud readCloud(const std::string& path, const ReadOptions& options) {
     case CloudFormat::Unknown: break;
   }
   throw FileError(path, "", "unknown point-cloud format: expected .ply, .las, .pcd, .xyz, .txt, .csv or .asc");
+}
+
+std::pair<PointCloud, PointCloud> readCloudPair(const std::string& reference_path, const std::string& target_path,
+                                                const ReadOptions& options, int threads) {
+  if (resolveThreads(threads) == 1) {
+    PointCloud reference = readCloud(reference_path, options);
+    ReadOptions same_shift = options;
+    same_shift.shift = ShiftPolicy::fixed(reference.shift);
+    return {std::move(reference), readCloud(target_path, same_shift)};
+  }
+  // The promise is kept whatever happens to the reference's read (a shift, its final shift when it held no
+  // valid point, or its error), so the target's thread never waits for ever.
+  std::promise<Eigen::Vector3d> shift_promise;
+  std::future<Eigen::Vector3d> shift = shift_promise.get_future();
+  bool shift_given = false;
+  ReadOptions reference_options = options;
+  reference_options.on_shift_chosen = [&](const Eigen::Vector3d& s) {
+    if (options.on_shift_chosen) options.on_shift_chosen(s);
+    shift_promise.set_value(s);
+    shift_given = true;
+  };
+  std::future<PointCloud> target = std::async(std::launch::async, [&] {
+    ReadOptions same_shift = options;
+    same_shift.on_shift_chosen = nullptr;
+    same_shift.shift = ShiftPolicy::fixed(shift.get());
+    return readCloud(target_path, same_shift);
+  });
+  PointCloud reference;
+  try {
+    reference = readCloud(reference_path, reference_options);
+  } catch (...) {
+    if (!shift_given) shift_promise.set_exception(std::current_exception());
+    target.wait();
+    throw;
+  }
+  if (!shift_given) shift_promise.set_value(reference.shift);
+  return {std::move(reference), target.get()};
 }
 
 void writeCloud(const std::string& path, const PointCloud& cloud, const WriteOptions& options) {

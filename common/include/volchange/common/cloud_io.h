@@ -13,7 +13,9 @@
 #include <volchange/common/coordinate_shift.h>
 #include <volchange/common/point_cloud.h>
 
+#include <functional>
 #include <string>
+#include <utility>
 
 namespace volchange {
 
@@ -33,6 +35,9 @@ struct ReadOptions {
   /// Points with a NaN or infinite coordinate are skipped (and counted in the warnings) when true;
   /// when false they are an error naming the point.
   bool skip_invalid_points = true;
+  /// Called once, on the reading thread, as soon as the shift is chosen (at the first valid point), long
+  /// before the read ends: it lets another cloud's read start in the same shift (see readCloudPair).
+  std::function<void(const Eigen::Vector3d& shift)> on_shift_chosen;
 };
 
 struct WriteOptions {
@@ -45,6 +50,13 @@ struct WriteOptions {
 
 /// Reads any supported file. Throws FileError naming the file, where, and what was expected.
 PointCloud readCloud(const std::string& path, const ReadOptions& options = {});
+
+/// Reads \p reference_path, and \p target_path in the reference's shift (chosen by \p options.shift), the
+/// two on two threads unless \p threads is 1: the target's read starts once the reference's first valid
+/// point fixed the shift. The clouds are those of two readCloud calls one after the other; an error of
+/// either read is thrown (the reference's first).
+std::pair<PointCloud, PointCloud> readCloudPair(const std::string& reference_path, const std::string& target_path,
+                                                const ReadOptions& options = {}, int threads = 0);
 
 /// Writes \p cloud in the format of \p path's extension, with global coordinates restored. The data go
 /// to a temporary file beside \p path that is renamed over it only when complete.
