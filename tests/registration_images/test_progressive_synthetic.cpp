@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -66,6 +67,21 @@ TEST(CameraModel, MatchesOpenCvProjectPoints) {
   }
 }
 
+
+// Ground-truth rotations given to six digits (Strecha's) are orthonormal to ~1e-6 only, which shifts the
+// trace as much as a few hundredths of a degree does: the angle must still come out.
+TEST(CameraModel, SmallRotationAngleSurvivesSixDigitRounding) {
+  const Eigen::Matrix3d a =
+      Eigen::AngleAxisd(0.9, Eigen::Vector3d(0.3, -1.0, 0.2).normalized()).toRotationMatrix();
+  for (const double degrees : {0.0, 0.02, 0.05, 0.3}) {
+    const Eigen::Matrix3d b =
+        a * Eigen::AngleAxisd(degrees * M_PI / 180.0, Eigen::Vector3d(1.0, 0.5, -0.4).normalized()).toRotationMatrix();
+    Eigen::Matrix3d rounded;
+    for (int i = 0; i < 9; ++i) rounded(i / 3, i % 3) = std::round(b(i / 3, i % 3) * 1e6) / 1e6;
+    EXPECT_NEAR(rotationAngleDegrees(a, b), degrees, 1e-9);
+    EXPECT_NEAR(rotationAngleDegrees(a, rounded), degrees, 0.001) << degrees << " deg";
+  }
+}
 TEST(SimilarityDatum, GpsOutlierDoesNotTiltTheBlock) {
   std::vector<Eigen::Vector3d> from, to;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.3, 1.0).normalized()).toRotationMatrix();
