@@ -5,10 +5,9 @@
 #include "cell_table.h"
 #include "grid_neighbours.h"
 #include "nearest_in_plane.h"
+#include "plane_from_moments.h"
 #include "wall_crossing.h"
 #include <volchange/common/parallel_for.h>
-
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <chrono>
@@ -206,10 +205,7 @@ class DateSurface {
       const Eigen::Vector3d q = cloud_.points[index_[j->index]].cast<double>() - mean;
       cov += q * q.transpose();
     }
-    // The closed-form 3x3 solver: the iterative one cost more than the neighbour searches.
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(cov);
-    return {eig.eigenvectors().col(0), mean};
+    return {detail::planeFromCovariance(cov).normal, mean};
   }
 
   /// Outliers (statistical test on the mean neighbour distance), wall points (normal near horizontal),
