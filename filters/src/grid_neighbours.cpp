@@ -186,15 +186,21 @@ void GridNeighbours::searchFrom(const Eigen::Vector3f& query, const Eigen::Vecto
   }
 }
 
-std::vector<Neighbour> GridNeighbours::nearestOfEach(int k, int threads) const {
+std::vector<Neighbour> GridNeighbours::nearestOf(const std::vector<std::uint32_t>& queries, int k, int threads) const {
   k = std::min<int>(k, static_cast<int>(sorted_.size()));
-  std::vector<Neighbour> out(sorted_.size() * static_cast<std::size_t>(std::max(k, 0)));
-  if (k <= 0) return out;
+  std::vector<Neighbour> out(queries.size() * static_cast<std::size_t>(std::max(k, 0)));
+  if (k <= 0 || queries.empty()) return out;
+  constexpr std::uint32_t kNotQueried = ~std::uint32_t{0};
+  std::vector<std::uint32_t> row_of(sorted_.size(), kNotQueried);
+  for (std::size_t r = 0; r < queries.size(); ++r) row_of[queries[r]] = static_cast<std::uint32_t>(r);
   constexpr std::size_t kCellsPerChunk = 512;
   parallelFor(keys_.size(), kCellsPerChunk, threads, [&](std::size_t first, std::size_t last) {
     std::vector<Neighbour> best;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> block;  // the cells within one of this cell
     for (std::size_t i = first; i < last; ++i) {
+      if (std::all_of(sorted_.begin() + starts_[i], sorted_.begin() + starts_[i + 1],
+                      [&](std::uint32_t j) { return row_of[j] == kNotQueried; }))
+        continue;
       const Eigen::Vector3i c = cellOfKey(keys_[i]);
       // The own cell first: the best k fill with near points early and later candidates mostly fail
       // the first comparison.
@@ -206,7 +212,8 @@ std::vector<Neighbour> GridNeighbours::nearestOfEach(int k, int threads) const {
             if (r.first != r.second && (dx | dy | dz) != 0) block.push_back(r);
           }
       for (std::uint32_t s = starts_[i]; s < starts_[i + 1]; ++s) {
-        const std::uint32_t j = sorted_[s];
+        const std::uint32_t row = row_of[sorted_[s]];
+        if (row == kNotQueried) continue;
         const Eigen::Vector3f& query = sorted_points_[s];
         // Every point of the block, then the k smallest: cheaper than keeping them sorted one by one.
         best.clear();
@@ -219,7 +226,7 @@ std::vector<Neighbour> GridNeighbours::nearestOfEach(int k, int threads) const {
         }
         std::sort(best.begin(), best.end());
         if (!complete(query, c, 1, k, best)) searchFrom(query, c, 2, k, best);
-        std::copy(best.begin(), best.end(), out.begin() + static_cast<std::ptrdiff_t>(j) * k);
+        std::copy(best.begin(), best.end(), out.begin() + static_cast<std::ptrdiff_t>(row) * k);
       }
     }
   });

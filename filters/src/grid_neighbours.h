@@ -24,10 +24,12 @@ class GridNeighbours {
   /// \p cell_hint: a length of the data's scale (the voxel size): the
   /// cell is derived from it and from the points' density so that an occupied cell holds a few points.
   GridNeighbours(const std::vector<Eigen::Vector3f>& points, double cell_hint);
+  GridNeighbours() = default;  ///< no point
 
-  /// For every point i, its min(k, size) nearest points (i itself included), nearest first, ties by
-  /// index: entries [i * k', (i + 1) * k') with k' = min(k, size). The same whatever \p threads.
-  std::vector<Neighbour> nearestOfEach(int k, int threads) const;
+  /// For each point queries[r] (positions in the points, each at most once), its min(k, size) nearest
+  /// points (itself included), nearest first, ties by index: entries [r * k', (r + 1) * k') with
+  /// k' = min(k, size). All the points stay candidates, whichever are queried. The same whatever \p threads.
+  std::vector<Neighbour> nearestOf(const std::vector<std::uint32_t>& queries, int k, int threads) const;
 
  private:
   using Key = std::uint64_t;

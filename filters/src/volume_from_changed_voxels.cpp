@@ -10,6 +10,7 @@
 #include <volchange/common/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -19,7 +20,6 @@
 #include <map>
 #include <numeric>
 #include <optional>
-#include <unordered_map>
 
 namespace volchange {
 
@@ -28,11 +28,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 /// Area samples per cell side: enough for sub-leaf weights, bounded for very coarse cells.
 constexpr int kMaxSamplesPerSide = 32;
-
-using CellKey = std::int64_t;
-CellKey keyOf(int ix, int iy) {
-  return (static_cast<std::int64_t>(ix) << 32) ^ static_cast<std::int64_t>(static_cast<std::uint32_t>(iy));
-}
 
 /// Vertical interval [lo, hi] of a column.
 struct Extent {
@@ -48,8 +43,13 @@ struct Extent {
 /// The ground lattice: cell (ix, iy) covers [x0 + ix s, x0 + (ix+1) s) x [y0 + iy s, ...).
 struct Lattice {
   double x0 = 0, y0 = 0, s = 1;
-  int ix(double x) const { return static_cast<int>(std::floor((x - x0) / s)); }
-  int iy(double y) const { return static_cast<int>(std::floor((y - y0) / s)); }
+  int ix(double x) const { return floorToInt((x - x0) / s); }
+  int iy(double y) const { return floorToInt((y - y0) / s); }
+  /// std::floor's value: without SSE4.1 it is a library call, and every point of both clouds asks for two.
+  static int floorToInt(double v) {
+    const int t = static_cast<int>(v);
+    return t - (v < t);
+  }
 };
 
 /// The change extent of every cell a changed voxel overlaps (an open overlap: touching edges don't count).
@@ -126,21 +126,42 @@ double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vec
 /// One date's points around the change with what the height rule needs to know about each.
 class DateSurface {
  public:
-  DateSurface(const PointCloud& cloud, const Lattice& lattice, const std::unordered_map<CellKey, double>& gather_top,
+  DateSurface(const PointCloud& cloud, const Lattice& lattice, const detail::CellTable<double>& gather_top,
               const VolumeFromChangedVoxels::Options& options, double leaf)
-      : cloud_(cloud), lattice_(lattice), leaf_(leaf) {
+      : cloud_(cloud), lattice_(lattice), leaf_(leaf), options_(options) {
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       const auto& p = cloud.points[i];
-      const CellKey key = keyOf(lattice.ix(p.x()), lattice.iy(p.y()));
-      const auto it = gather_top.find(key);
-      if (it == gather_top.end() || p.z() > it->second) continue;
-      buckets_[key].push_back(static_cast<std::uint32_t>(index_.size()));
+      const int ix = lattice.ix(p.x()), iy = lattice.iy(p.y());
+      const double* top = gather_top.find(ix, iy);
+      if (!top || p.z() > *top) continue;
+      const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(buckets_.size()));
+      if (fresh) buckets_.emplace_back();
+      buckets_[*b].push_back(static_cast<std::uint32_t>(index_.size()));
       index_.push_back(i);
     }
-    classify(options);
+    const std::size_t n = index_.size();
+    std::vector<Eigen::Vector3f> pts(n);
+    for (std::size_t j = 0; j < n; ++j) pts[j] = cloud_.points[index_[j]];
+    grid_ = detail::GridNeighbours(pts, leaf_);
+    outlier_.assign(n, 0);
+    vertical_.assign(n, 0);
+    off_surface_.assign(n, 0);
+    flagged_.assign(n, 0);
+    judged_.assign(n, 0);
   }
 
   std::size_t outliers() const { return static_cast<std::size_t>(std::count(outlier_.begin(), outlier_.end(), 1)); }
+
+  /// Classifies the points of \p cells (ix, iy) not classified yet, and the neighbours they are judged
+  /// by (see classify()). The heights read only the classes of the points in and around the cells they
+  /// measure: most points gathered, there for the neighbour searches and the holes' rings, need none.
+  void classifyCells(const std::vector<std::pair<int, int>>& cells) {
+    std::vector<std::uint8_t> wanted(index_.size(), 0);
+    for (const auto& [ix, iy] : cells)
+      if (const auto* b = bucket(ix, iy))
+        for (std::uint32_t j : *b) wanted[j] = !judged_[j];
+    classify(ascending(wanted));
+  }
 
   enum class Found { Surface, Hole };
   struct Height {
@@ -212,47 +233,43 @@ class DateSurface {
   /// and the points where a wall meets a floor or a roof: their normals tilt halfway, but they sit off the
   /// plane of their non-wall neighbours by more than half a leaf. Counting those as surface would give
   /// every footprint edge the weight of a strip of wall at the wall's foot and top, biasing edge cells.
-  void classify(const VolumeFromChangedVoxels::Options& options) {
-    const std::size_t n = index_.size();
-    outlier_.assign(n, 0);
-    vertical_.assign(n, 0);
-    off_surface_.assign(n, 0);
-    if (n == 0) return;
-    std::vector<Eigen::Vector3f> pts(n);
-    for (std::size_t j = 0; j < n; ++j) pts[j] = cloud_.points[index_[j]];
-    const std::size_t k = static_cast<std::size_t>(std::min<int>(options.neighbours + 1, static_cast<int>(n)));
-    const std::vector<detail::Neighbour> nearest = detail::GridNeighbours(pts, leaf_).nearestOfEach(static_cast<int>(k), options.threads);
-    std::vector<double> mean_distance(n, 0.0);
-    const double min_nz = std::sin(options.vertical_surface_angle_deg * kPi / 180.0);
-    // Each point's own entries only: the same whatever the threads.
-    constexpr std::size_t kChunk = 4096;
-    parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
-      for (std::size_t j = first; j < last; ++j) {
-        double sum = 0.0;
-        const detail::Neighbour* own = &nearest[j * k];  // point j's k nearest, itself first
-        for (std::size_t a = 0; a < k; ++a) sum += std::sqrt(static_cast<double>(own[a].d2));
-        mean_distance[j] = k > 1 ? sum / static_cast<double>(k - 1) : std::numeric_limits<double>::infinity();
-        if (k >= 3) vertical_[j] = std::abs(plane(own, own + k).first.z()) < min_nz;
-      }
-    });
-    double sum = 0.0, sum2 = 0.0;
-    std::size_t finite = 0;
-    for (double d : mean_distance)
-      if (std::isfinite(d)) sum += d, sum2 += d * d, ++finite;
-    if (finite == 0) return;
-    const double mu = sum / finite, sigma = std::sqrt(std::max(0.0, sum2 / finite - mu * mu));
-    const double limit = mu + options.outlier_std_ratio * sigma;
-    for (std::size_t j = 0; j < n; ++j) outlier_[j] = !(mean_distance[j] <= limit);
+  /// Judges the points \p judge (ascending, not judged yet) and flags (outlier, wall) their neighbours.
+  /// The outlier limit comes from the first points judged: those of the measured cells and their ring,
+  /// the surfaces the heights are taken from.
+  void classify(const std::vector<std::uint32_t>& judge) {
+    const auto& options = options_;
+    if (judge.empty()) return;
+    const std::size_t k = static_cast<std::size_t>(std::min<int>(options.neighbours + 1, static_cast<int>(index_.size())));
+    const std::vector<detail::Neighbour> nearest = grid_.nearestOf(judge, static_cast<int>(k), options.threads);
+    // The junction test reads the flags of every neighbour of a judged point.
+    for (std::uint32_t j : judge) judged_[j] = 1;
+    std::vector<std::uint8_t> unflagged(index_.size(), 0);
+    for (const auto& q : nearest) unflagged[q.index] = !flagged_[q.index] && !judged_[q.index];
+    const std::vector<std::uint32_t> flag_only = ascending(unflagged);
+    const std::vector<detail::Neighbour> flag_nearest = grid_.nearestOf(flag_only, static_cast<int>(k), options.threads);
+    const std::vector<double> judged_distance = flag(judge, nearest, k);
+    if (std::isnan(outlier_limit_)) {
+      double sum = 0.0, sum2 = 0.0;
+      std::size_t finite = 0;
+      for (double d : judged_distance)
+        if (std::isfinite(d)) sum += d, sum2 += d * d, ++finite;
+      const double mu = finite ? sum / finite : 0.0, sigma = finite ? std::sqrt(std::max(0.0, sum2 / finite - mu * mu)) : 0.0;
+      outlier_limit_ = finite ? mu + options.outlier_std_ratio * sigma : -std::numeric_limits<double>::infinity();
+    }
+    for (std::size_t r = 0; r < judge.size(); ++r) outlier_[judge[r]] = !(judged_distance[r] <= outlier_limit_);
+    const std::vector<double> flag_distance = flag(flag_only, flag_nearest, k);
+    for (std::size_t r = 0; r < flag_only.size(); ++r) outlier_[flag_only[r]] = !(flag_distance[r] <= outlier_limit_);
 
-    std::vector<std::uint8_t> junction(n, 0);
-    parallelFor(n, kChunk, options.threads, [&](std::size_t first, std::size_t last) {
+    constexpr std::size_t kChunk = 4096;
+    parallelFor(judge.size(), kChunk, options.threads, [&](std::size_t first, std::size_t last) {
       std::vector<detail::Neighbour> support;
       std::vector<double> residuals;
-      for (std::size_t j = first; j < last; ++j) {
+      for (std::size_t r = first; r < last; ++r) {
+        const std::uint32_t j = judge[r];
         if (vertical_[j] || outlier_[j]) continue;
         support.clear();
         for (std::size_t a = 0; a < k; ++a) {
-          const detail::Neighbour& q = nearest[j * k + a];
+          const detail::Neighbour& q = nearest[r * k + a];
           if (!vertical_[q.index] && !outlier_[q.index]) support.push_back(q);
         }
         if (support.size() < 3 || support.size() == k) continue;  // no wall nearby
@@ -264,15 +281,44 @@ class DateSurface {
         for (const auto& q : support)
           residuals.push_back(std::abs(normal.dot(cloud_.points[index_[q.index]].cast<double>() - centroid)));
         const double sigma = 1.4826 * median(residuals);
-        junction[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
+        off_surface_[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
       }
     });
-    for (std::size_t j = 0; j < n; ++j) off_surface_[j] = vertical_[j] || junction[j];
+    for (std::uint32_t j : judge) off_surface_[j] = off_surface_[j] || vertical_[j];
+  }
+
+  /// The positions where \p marks is set, ascending: cheaper than sorting the marks' many duplicates.
+  static std::vector<std::uint32_t> ascending(const std::vector<std::uint8_t>& marks) {
+    std::vector<std::uint32_t> out;
+    for (std::size_t j = 0; j < marks.size(); ++j)
+      if (marks[j]) out.push_back(static_cast<std::uint32_t>(j));
+    return out;
+  }
+
+  /// Sets the wall flag of \p points from their \p nearest (k per point) and returns their mean
+  /// neighbour distances, for the outlier test.
+  std::vector<double> flag(const std::vector<std::uint32_t>& points, const std::vector<detail::Neighbour>& nearest,
+                           std::size_t k) {
+    std::vector<double> mean_distance(points.size(), 0.0);
+    const double min_nz = std::sin(options_.vertical_surface_angle_deg * kPi / 180.0);
+    // Each point's own entries only: the same whatever the threads.
+    constexpr std::size_t kChunk = 4096;
+    parallelFor(points.size(), kChunk, options_.threads, [&](std::size_t first, std::size_t last) {
+      for (std::size_t r = first; r < last; ++r) {
+        double sum = 0.0;
+        const detail::Neighbour* own = &nearest[r * k];  // the point's k nearest, itself first
+        for (std::size_t a = 0; a < k; ++a) sum += std::sqrt(static_cast<double>(own[a].d2));
+        mean_distance[r] = k > 1 ? sum / static_cast<double>(k - 1) : std::numeric_limits<double>::infinity();
+        if (k >= 3) vertical_[points[r]] = std::abs(plane(own, own + k).first.z()) < min_nz;
+        flagged_[points[r]] = 1;
+      }
+    });
+    return mean_distance;
   }
 
   const std::vector<std::uint32_t>* bucket(int ix, int iy) const {
-    const auto it = buckets_.find(keyOf(ix, iy));
-    return it == buckets_.end() ? nullptr : &it->second;
+    const std::uint32_t* b = bucket_of_.find(ix, iy);
+    return b ? &buckets_[*b] : nullptr;
   }
 
   double z(std::uint32_t j) const { return cloud_.points[index_[j]].z(); }
@@ -338,10 +384,14 @@ class DateSurface {
   Lattice lattice_;
   double leaf_;
   std::vector<std::size_t> index_;  // gathered point -> cloud index
-  std::unordered_map<CellKey, std::vector<std::uint32_t>> buckets_;
+  detail::CellTable<std::uint32_t> bucket_of_;  // cell -> its bucket
+  std::vector<std::vector<std::uint32_t>> buckets_;  // the gathered points of each cell, ascending
+  VolumeFromChangedVoxels::Options options_;
+  detail::GridNeighbours grid_;  // over every gathered point: the candidates of every search
+  double outlier_limit_ = std::numeric_limits<double>::quiet_NaN();  // set by the first points judged
   // Bytes: written from several threads. vertical_: on a wall (by the normal); off_surface_: on a wall
-  // or where one meets a floor or a roof.
-  std::vector<std::uint8_t> outlier_, vertical_, off_surface_;
+  // or where one meets a floor or a roof; flagged_: outlier_ and vertical_ set; judged_: off_surface_ too.
+  std::vector<std::uint8_t> outlier_, vertical_, off_surface_, flagged_, judged_;
 };
 
 }  // namespace
@@ -383,34 +433,50 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
 
   // Every cell a hole may take its height from is gathered, up to the top of the change extents it serves.
   const int reach = options_.hole_fill_rings + 1;
-  std::unordered_map<CellKey, double> gather_top;
+  detail::CellTable<double> gather_top(extents.size() * (2 * reach + 1));
   for (const auto& [ij, e] : extents)
     for (int dy = -reach; dy <= reach; ++dy)
       for (int dx = -reach; dx <= reach; ++dx) {
-        auto [it, fresh] = gather_top.emplace(keyOf(ij.second + dx, ij.first + dy), e.hi);
-        if (!fresh) it->second = std::max(it->second, e.hi);
+        // 3 leaves above the extent: neighbours for the normals of its top points.
+        auto [top, fresh] = gather_top.emplace(ij.second + dx, ij.first + dy, e.hi + 3.0 * leaf);
+        if (!fresh) *top = std::max(*top, e.hi + 3.0 * leaf);
       }
-  for (auto& [key, top] : gather_top) top += 3.0 * leaf;  // neighbours for normals above the extent
+  // The heights read the classes of the points in the measured cells and their ring only.
+  std::vector<std::pair<int, int>> measured_cells;
+  for (const auto& [ij, e] : extents)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) measured_cells.emplace_back(ij.second + dx, ij.first + dy);
+  std::sort(measured_cells.begin(), measured_cells.end());
+  measured_cells.erase(std::unique(measured_cells.begin(), measured_cells.end()), measured_cells.end());
   reportProgress(options_.progress, "volume: surfaces", 0.1);
   // The two dates' surfaces share nothing: the target's is built beside the reference's (their serial
   // parts, gathering and sorting, would otherwise leave a core idle), unless one thread is asked for.
-  const auto surfaceOf = [&](const PointCloud& cloud) { return DateSurface(cloud, lattice, gather_top, options_, leaf); };
+  const auto surfaceOf = [&](const PointCloud& cloud) {
+    DateSurface surface(cloud, lattice, gather_top, options_, leaf);
+    surface.classifyCells(measured_cells);
+    return surface;
+  };
   std::future<DateSurface> target_surface;
   if (options_.threads != 1) target_surface = std::async(std::launch::async, surfaceOf, std::cref(*target_));
-  const DateSurface reference = surfaceOf(*reference_);
+  DateSurface reference = surfaceOf(*reference_);
   reportProgress(options_.progress, "volume: surfaces", 0.4);
-  const DateSurface target = target_surface.valid() ? target_surface.get() : surfaceOf(*target_);
-  summary.outliers_rejected = reference.outliers() + target.outliers();
+  DateSurface target = target_surface.valid() ? target_surface.get() : surfaceOf(*target_);
   reportProgress(options_.progress, "volume: heights", 0.7);
 
-  // Every cell is measured on its own (in parallel), then gathered in the extents' order.
+  // Every cell is measured on its own (in parallel), then gathered in the extents' order. A date with a
+  // hole in a cell takes its height from the rings around it, measured once their points are classified.
   struct Measured {
     Cell cell;
     bool left_out = false;
-    std::size_t reference_used = 0, target_used = 0;
+    int samples = 0;
+    bool hole[2] = {false, false};
+    double seen[2] = {0.0, 0.0};  // the fraction of the samples the date sees
+    std::size_t used[2] = {0, 0};
   };
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
+  DateSurface* dates[2] = {&reference, &target};
+  const auto heightsOf = [](Measured& m) { return std::array<double*, 2>{&m.cell.reference_height, &m.cell.target_height}; };
   constexpr std::size_t kCellsPerChunk = 16;
   parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
     for (std::size_t c = first; c < last; ++c) {
@@ -420,8 +486,9 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       Measured& m = measured[c];
       m.cell.ix = ix;
       m.cell.iy = iy;
-      const int samples = std::max(reference.samplesPerSide(ix, iy, hi), target.samplesPerSide(ix, iy, hi));
-      DateSurface::Height heights[2] = {reference.measure(ix, iy, lo, hi, samples), target.measure(ix, iy, lo, hi, samples)};
+      m.samples = std::max(reference.samplesPerSide(ix, iy, hi), target.samplesPerSide(ix, iy, hi));
+      DateSurface::Height heights[2] = {reference.measure(ix, iy, lo, hi, m.samples),
+                                        target.measure(ix, iy, lo, hi, m.samples)};
       // Where one date sees its surface at a sample and the other does not (its surface there lies
       // across a wall from a hole), nothing shows a change at that sample: missing data is not change.
       if (heights[0].found == DateSurface::Found::Surface && heights[1].found == DateSurface::Found::Surface)
@@ -431,17 +498,45 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           if (std::isnan(r)) r = t;
           else if (std::isnan(t)) t = r;
         }
-      auto heightOf = [&](const DateSurface& date, const DateSurface::Height& h, double& height, bool& filled,
-                          std::size_t& used) {
-        if (h.found == DateSurface::Found::Surface && !std::isnan(h.mean())) {
-          height = h.mean();
-          used += h.top_points;
-          return;
-        }
+      const auto height = heightsOf(m);
+      for (int d = 0; d < 2; ++d) {
+        m.seen[d] = heights[d].seen();
+        const double mean =
+            heights[d].found == DateSurface::Found::Surface ? heights[d].mean() : std::numeric_limits<double>::quiet_NaN();
+        m.hole[d] = std::isnan(mean);
+        if (!m.hole[d]) *height[d] = mean, m.used[d] = heights[d].top_points;
+      }
+    }
+  });
+  // A hole's rings are measured cells' neighbours up to hole_fill_rings away, each with its own ring.
+  const int fill_reach = options_.hole_fill_rings + 1;
+  for (int d = 0; d < 2; ++d) {
+    std::vector<std::pair<int, int>> cells;
+    for (const Measured& m : measured)
+      if (m.hole[d])
+        for (int dy = -fill_reach; dy <= fill_reach; ++dy)
+          for (int dx = -fill_reach; dx <= fill_reach; ++dx) cells.emplace_back(m.cell.ix + dx, m.cell.iy + dy);
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    dates[d]->classifyCells(cells);
+  }
+  summary.outliers_rejected = reference.outliers() + target.outliers();
+  parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
+    for (std::size_t c = first; c < last; ++c) {
+      Measured& m = measured[c];
+      if (!m.hole[0] && !m.hole[1]) continue;
+      const int ix = m.cell.ix, iy = m.cell.iy;
+      const Extent& e = ordered[c].second;
+      const double lo = e.lo - leaf, hi = e.hi + leaf;
+      const auto height = heightsOf(m);
+      bool filled[2] = {false, false};
+      for (int d = 0; d < 2 && !m.left_out; ++d) {
+        if (!m.hole[d]) continue;
         // Nor from across a wall: the ground beside a building takes no height from its roof.
+        const DateSurface& date = *dates[d];
         const double s = lattice.s;
         const detail::WallCrossing walls = date.wallsAround(ix, iy, options_.hole_fill_rings, lo, hi, 0.25 * s);
-        for (int ring = 1; ring <= options_.hole_fill_rings; ++ring) {
+        for (int ring = 1; ring <= options_.hole_fill_rings && !filled[d]; ++ring) {
           double sum = 0.0;
           int n = 0;
           for (int dy = -ring; dy <= ring; ++dy)
@@ -449,36 +544,28 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
               if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
               const double cx = lattice.x0 + (ix + 0.5) * s, cy = lattice.y0 + (iy + 0.5) * s;
               if (walls.crosses(cx, cy, cx + dx * s, cy + dy * s)) continue;
-              const double z = date.measure(ix + dx, iy + dy, lo, hi, samples).mean();
+              const double z = date.measure(ix + dx, iy + dy, lo, hi, m.samples).mean();
               if (!std::isnan(z)) sum += z, ++n;
             }
-          if (n > 0) {
-            height = sum / n;
-            filled = true;
-            return;
-          }
+          if (n > 0) *height[d] = sum / n, filled[d] = true;
         }
-        m.left_out = true;
-      };
-      heightOf(reference, heights[0], m.cell.reference_height, m.cell.reference_filled, m.reference_used);
-      heightOf(target, heights[1], m.cell.target_height, m.cell.target_filled, m.target_used);
+        m.left_out = !filled[d];
+      }
+      m.cell.reference_filled = filled[0];
+      m.cell.target_filled = filled[1];
+      if (m.left_out) continue;
       // A date with a hole over the whole cell has a height from its neighbours but none per sample: at
       // the samples the other date does not see either, nothing shows a change (a cell mostly under a
       // roof above the extent, with a hole in the ground beside the building in one date).
-      double* height[2] = {&m.cell.reference_height, &m.cell.target_height};
-      const bool filled[2] = {m.cell.reference_filled, m.cell.target_filled};
       for (int d = 0; d < 2; ++d)
-        if (filled[1 - d] && !filled[d] && !m.left_out) {
-          const double seen = heights[d].seen();
-          *height[d] = seen * *height[d] + (1.0 - seen) * *height[1 - d];
-        }
+        if (filled[1 - d] && !filled[d]) *height[d] = m.seen[d] * *height[d] + (1.0 - m.seen[d]) * *height[1 - d];
     }
   });
   int min_ix = std::numeric_limits<int>::max(), min_iy = min_ix, max_ix = std::numeric_limits<int>::min(),
       max_iy = max_ix;
   for (Measured& m : measured) {
-    summary.reference_points_used += m.reference_used;
-    summary.target_points_used += m.target_used;
+    summary.reference_points_used += m.used[0];
+    summary.target_points_used += m.used[1];
     if (m.left_out) {
       ++summary.cells_left_out;
       continue;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <random>
 
 namespace volchange::detail {
@@ -37,25 +38,30 @@ TEST(GridNeighbours, EveryPointsNearestAreTheBruteForceOnesWhateverTheThreads) {
   const int k = 13;
   for (double hint : {0.5, 0.05, 3.0}) {  // the cell adapts to the density whatever the hint
     const GridNeighbours grid(pts, hint);
-    const auto found = grid.nearestOfEach(k, 1);
-    EXPECT_EQ(found.size(), pts.size() * k);
+    // Every seventh point, in a shuffled order: rows follow the queries, the others stay candidates.
+    std::vector<std::uint32_t> queries;
+    for (std::uint32_t i = 0; i < pts.size(); i += 7) queries.push_back(i);
+    std::shuffle(queries.begin(), queries.end(), std::mt19937(3));
+    const auto found = grid.nearestOf(queries, k, 1);
+    EXPECT_EQ(found.size(), queries.size() * k);
     std::vector<Neighbour> all(pts.size());
-    for (std::size_t i = 0; i < pts.size(); i += 7) {
+    for (std::size_t r = 0; r < queries.size(); ++r) {
+      const std::size_t i = queries[r];
       for (std::size_t j = 0; j < pts.size(); ++j) all[j] = {squaredDistance(pts[i], pts[j]), static_cast<std::uint32_t>(j)};
       std::partial_sort(all.begin(), all.begin() + k, all.end());
       for (int a = 0; a < k; ++a) {
-        ASSERT_EQ(found[i * k + a].index, all[a].index) << "point " << i << " neighbour " << a << " hint " << hint;
-        ASSERT_EQ(found[i * k + a].d2, all[a].d2);
+        ASSERT_EQ(found[r * k + a].index, all[a].index) << "point " << i << " neighbour " << a << " hint " << hint;
+        ASSERT_EQ(found[r * k + a].d2, all[a].d2);
       }
     }
-    const auto threaded = grid.nearestOfEach(k, 3);
+    const auto threaded = grid.nearestOf(queries, k, 3);
     for (std::size_t i = 0; i < found.size(); ++i) ASSERT_EQ(threaded[i].index, found[i].index);
   }
 }
 
 TEST(GridNeighbours, FewerPointsThanAsked) {
   const std::vector<Eigen::Vector3f> pts = {{0, 0, 0}, {1, 0, 0}, {0, 3, 0}};
-  const auto found = GridNeighbours(pts, 1.0).nearestOfEach(13, 1);
+  const auto found = GridNeighbours(pts, 1.0).nearestOf({0, 1, 2}, 13, 1);
   ASSERT_EQ(found.size(), 9u);
   EXPECT_EQ(found[0].index, 0u);
   EXPECT_EQ(found[1].index, 1u);
@@ -82,6 +88,32 @@ TEST(NearestInPlane, SameAnswerAsComparingEveryPoint) {
       }
       ASSERT_EQ(nearest.nearest(x, y), best_i) << x << " " << y;
     }
+}
+
+TEST(NearestInPlane, NearestAcceptedIsTheBruteForceOneWithinReach) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 3.0);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 300; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  for (int i = 0; i < 20; ++i) pts.push_back(pts[static_cast<std::size_t>(i) * 13]);  // ties
+  const NearestInPlane nearest(pts, 0.0, 0.0, 3.0);
+  // Accepts only points right of a line through the square (a wall seen from above).
+  const auto right = [&](std::size_t i) { return pts[i].x() + 0.3 * pts[i].y() > 1.6; };
+  int none = 0;
+  for (double reach : {0.1, 0.4, 5.0})
+    for (int b = 0; b < 32; ++b)
+      for (int a = 0; a < 32; ++a) {
+        const double x = (a + 0.5) * 3.0 / 32, y = (b + 0.5) * 3.0 / 32;
+        std::optional<std::size_t> expected;
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          const double d2 = (pts[i].x() - x) * (pts[i].x() - x) + (pts[i].y() - y) * (pts[i].y() - y);
+          if (d2 < best && d2 <= reach * reach && right(i)) best = d2, expected = i;
+        }
+        none += !expected;
+        ASSERT_EQ(nearest.nearestAccepted(x, y, reach * reach, right), expected) << x << " " << y << " " << reach;
+      }
+  EXPECT_GT(none, 0);  // samples left of the line with nothing accepted in reach
 }
 
 }  // namespace
