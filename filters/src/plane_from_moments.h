@@ -32,11 +32,10 @@ struct PointMoments {
   Eigen::Vector3d mean() const { return Eigen::Vector3d(sx, sy, sz) / static_cast<double>(n); }
   /// The covariance of the points (divided by n); n must not be 0.
   Eigen::Matrix3d covariance() const {
-    const double inv = 1.0 / static_cast<double>(n);
     const Eigen::Vector3d m = mean();
     Eigen::Matrix3d c;
     c << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-    return c * inv - m * m.transpose();
+    return c / static_cast<double>(n) - m * m.transpose();
   }
 };
 

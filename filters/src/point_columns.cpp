@@ -1,8 +1,7 @@
 #include "point_columns.h"
 
+#include "plane_from_moments.h"
 #include "radix_sort.h"
-
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <limits>
@@ -29,21 +28,24 @@ PointColumns::PointColumns(const std::vector<Eigen::Vector3f>& points, const Eig
       // Above the float rounding of a point's column, (x - origin) * inverse_cell_ (a few ulps of
       // cells_), and of the offsets from a query (a few ulps of the coordinates).
       margin_(1e-6 * (cells_ * cell_ + origin.cwiseAbs().maxCoeff())) {
-  std::vector<KeyedIndex> records(points.size());
+  // Column key (cx << 16 | cy) over the point's index in one word: half the memory of a KeyedIndex,
+  // and the sort, stable, keeps equal columns in input order.
+  std::vector<std::uint64_t> records(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const std::uint32_t cx = static_cast<std::uint32_t>(cellOf(points[i].x(), 0));
-    const std::uint32_t cy = static_cast<std::uint32_t>(cellOf(points[i].y(), 1));
-    records[i] = {(std::uint64_t{cx} << 16) | cy, static_cast<std::uint32_t>(i)};
+    const std::uint64_t cx = static_cast<std::uint32_t>(cellOf(points[i].x(), 0));
+    const std::uint64_t cy = static_cast<std::uint32_t>(cellOf(points[i].y(), 1));
+    records[i] = (((cx << 16) | cy) << 32) | i;
   }
-  radixSort(records, 32);
+  radixSortBy(records, 32, [](std::uint64_t r) { return r >> 32; });
   points_.resize(points.size());
   std::vector<std::uint32_t> keys;  // the occupied columns, cx << 16 | cy, in order
   for (std::size_t i = 0; i < records.size(); ++i) {
-    if (i == 0 || records[i].key != records[i - 1].key) {
-      keys.push_back(static_cast<std::uint32_t>(records[i].key));
+    const std::uint32_t key = static_cast<std::uint32_t>(records[i] >> 32);
+    if (i == 0 || key != keys.back()) {
+      keys.push_back(key);
       column_begin_.push_back(static_cast<std::uint32_t>(i));
     }
-    points_[i] = points[records[i].index];
+    points_[i] = points[records[i] & 0xFFFFFFFFu];
   }
   column_begin_.push_back(static_cast<std::uint32_t>(points_.size()));
   // Ties in height keep input order (stable), so the layout is the same on every run. A column holds a
@@ -204,6 +206,10 @@ bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::
   }
   const std::int32_t reach = static_cast<std::int32_t>(std::ceil(radius * inverse_cell_));
   const float r2 = radius * radius;
+  // Positions along the walk in steps, and how many steps a radius spans.
+  const float step_length = spacing * direction.norm();
+  const float per_step = 1.0f / (spacing * direction.squaredNorm());
+  const float reach_steps = radius / step_length;
   // Along a line every coordinate of the centres, and so their columns and bands, runs one way: the
   // steps whose square of columns takes in row x are a run of them, and their bounds those of its ends.
   const bool rising = direction.x() >= 0.0f;
@@ -218,11 +224,21 @@ bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::
     const Step& a = *first;
     const Step& b = *(last - 1);
     const float z_low = std::min(a.z_low, b.z_low), z_high = std::max(a.z_high, b.z_high);
+    const std::ptrdiff_t run_first = first - walk.begin(), run_last = last - walk.begin();
     return forColumnsOfRow(x, std::min(a.cy, b.cy) - reach, std::max(a.cy, b.cy) + reach, [&](std::size_t cb, std::size_t ce) {
       const Eigen::Vector3f* end = points_.data() + ce;
-      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + cb, end, z_low); q != end && q->z() <= z_high; ++q)
-        for (auto s = first; s != last; ++s)  // hasPointWithin's test about each step's centre, bit for bit
-          if (q->z() >= s->z_low && q->z() <= s->z_high && (*q - s->centre).squaredNorm() <= r2) return false;
+      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + cb, end, z_low); q != end && q->z() <= z_high; ++q) {
+        // A centre within radius of q lies within radius of q's position along the walk: only the few
+        // steps about that position can hold q (one more each side covers the rounding), where testing
+        // the whole run made a long walk's cost grow with the square of its steps.
+        const float along = (*q - start).dot(direction) * per_step - 1.0f;
+        const std::ptrdiff_t from = std::max(run_first, static_cast<std::ptrdiff_t>(std::floor(along - reach_steps)) - 1);
+        const std::ptrdiff_t to = std::min(run_last, static_cast<std::ptrdiff_t>(std::ceil(along + reach_steps)) + 2);
+        for (std::ptrdiff_t i = from; i < to; ++i) {  // hasPointWithin's test about each step's centre, bit for bit
+          const Step& s = walk[static_cast<std::size_t>(i)];
+          if (q->z() >= s.z_low && q->z() <= s.z_high && (*q - s.centre).squaredNorm() <= r2) return false;
+        }
+      }
       return true;
     });
   };
@@ -243,33 +259,26 @@ PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, fl
                                                     bool sphere) const {
   const float r2 = radius * radius;
   LocalSurface surface;
-  // Moments about p (well conditioned: the offsets are small), the six distinct second moments only.
-  double sx = 0.0, sy = 0.0, sz = 0.0, xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
+  // Moments about p: well conditioned, the offsets are small.
+  PointMoments moments;
   forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
     const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
     for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
       const Eigen::Vector3f d = *q - p;
       if ((sphere ? d.squaredNorm() : d.head<2>().squaredNorm()) > r2) continue;
-      const double x = d.x(), y = d.y(), z = d.z();
-      sx += x, sy += y, sz += z;
-      xx += x * x, xy += x * y, xz += x * z, yy += y * y, yz += y * z, zz += z * z;
-      ++surface.points;
+      moments.add(d.x(), d.y(), d.z());
     }
     return true;
   });
+  surface.points = moments.n;
   if (surface.points < kMinPlanePoints) return surface;
-  const double n = static_cast<double>(surface.points);
-  const Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / n;
-  Eigen::Matrix3d outer;
-  outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-  const Eigen::Matrix3d covariance = outer / n - mean * mean.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
-  const Eigen::Vector3d values = eigen.eigenvalues();  // ascending
-  surface.planar = values(0) <= kPlanarity * values(1);
-  surface.spread = values.cast<float>();
-  surface.normal = eigen.eigenvectors().col(0).cast<float>();
+  const Eigen::Vector3d mean = moments.mean();
+  const PlaneFromMoments plane = planeFromCovariance(moments.covariance());
+  surface.planar = plane.spread(0) <= kPlanarity * plane.spread(1);
+  surface.spread = plane.spread.cast<float>();
+  surface.normal = plane.normal.cast<float>();
   // p is the origin of the offsets: its distance to the plane through the mean.
-  surface.distance = static_cast<float>(-mean.dot(eigen.eigenvectors().col(0)));
+  surface.distance = static_cast<float>(-mean.dot(plane.normal));
   return surface;
 }
 

@@ -42,9 +42,13 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
     if (other_.hasPointWithin(p, s_.plane_distance)) return Verdict::Unchanged;
     // The other date's surface passes within the surface distance: p is changed only when that surface
     // is a plane and p stands off it (the foot of a removed wall over the slab left).
-    const auto near = other_.surfaceNear(p, r);
-    if (near.points > 0)
-      return near.planar && std::abs(near.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+    // (None passes there when the plane distance reaches the surface distance, as on clouds denser than
+    // their noise: the search is skipped.)
+    if (s_.plane_distance < r) {
+      const auto near = other_.surfaceNear(p, r);
+      if (near.points > 0)
+        return near.planar && std::abs(near.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+    }
     // The same a little farther out: a plane of the other date that p stands off by more than the plane
     // distance (a slab revealed beside the old facade, the ground beside a new container).
     const auto wide = other_.surfaceNear(p, 2 * r);

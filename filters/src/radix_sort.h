@@ -15,15 +15,16 @@ struct KeyedIndex {
   std::uint32_t index;
 };
 
-/// Sorts \p records by key; only the low \p key_bits bits of the keys may be non-zero.
-inline void radixSort(std::vector<KeyedIndex>& records, int key_bits) {
+/// Sorts \p records by key(record), of which only the low \p key_bits bits may be non-zero.
+template <typename Record, typename Key>
+void radixSortBy(std::vector<Record>& records, int key_bits, Key key) {
   constexpr int kDigitBits = 11;
   constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
-  std::vector<KeyedIndex> buffer(records.size());
+  std::vector<Record> buffer;
   for (int shift = 0; shift < key_bits; shift += kDigitBits) {
     std::array<std::size_t, kBuckets> offsets{};
-    for (const auto& r : records) ++offsets[(r.key >> shift) & (kBuckets - 1)];
-    if (offsets[(records.empty() ? 0 : (records.front().key >> shift) & (kBuckets - 1))] == records.size())
+    for (const auto& r : records) ++offsets[(key(r) >> shift) & (kBuckets - 1)];
+    if (offsets[(records.empty() ? 0 : (key(records.front()) >> shift) & (kBuckets - 1))] == records.size())
       continue;  // every key has the same digit here: the pass would copy in order
     std::size_t sum = 0;
     for (auto& o : offsets) {
@@ -31,9 +32,16 @@ inline void radixSort(std::vector<KeyedIndex>& records, int key_bits) {
       o = sum;
       sum += count;
     }
-    for (const auto& r : records) buffer[offsets[(r.key >> shift) & (kBuckets - 1)]++] = r;
+    // Allocated on the first pass that moves anything: a fresh buffer costs a page fault every 4 kB.
+    buffer.resize(records.size());
+    for (const auto& r : records) buffer[offsets[(key(r) >> shift) & (kBuckets - 1)]++] = r;
     records.swap(buffer);
   }
+}
+
+/// Sorts \p records by key; only the low \p key_bits bits of the keys may be non-zero.
+inline void radixSort(std::vector<KeyedIndex>& records, int key_bits) {
+  radixSortBy(records, key_bits, [](const KeyedIndex& r) { return r.key; });
 }
 
 }  // namespace volchange::detail
