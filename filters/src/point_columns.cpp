@@ -153,13 +153,21 @@ namespace {
 const Eigen::Vector3f* lowerByHeight(const Eigen::Vector3f* begin, const Eigen::Vector3f* end, float z) {
   return std::lower_bound(begin, end, z, [](const Eigen::Vector3f& p, float v) { return p.z() < v; });
 }
+/// The first point of [begin, end) with height in [z_low, z_high], or where none is, a point over z_high
+/// or end. Most columns a search visits lie wholly above or below its band (a walk over a removed roof,
+/// the ground under a query on a wall), and a column's lowest and highest points say so without the
+/// binary search.
+const Eigen::Vector3f* firstInBand(const Eigen::Vector3f* begin, const Eigen::Vector3f* end, float z_low, float z_high) {
+  if (begin == end || (end - 1)->z() < z_low || begin->z() > z_high) return end;
+  return begin->z() >= z_low ? begin : lowerByHeight(begin, end, z_low);
+}
 }  // namespace
 
 float PointColumns::nearestDistance(const Eigen::Vector3f& p, float max_distance) const {
   float best2 = max_distance * max_distance;
   const auto search = [&](float radius) {
     forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
-      const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - radius);
+      const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, p.z() - radius, p.z() + radius);
       for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q)
         best2 = std::min(best2, (*q - p).squaredNorm());
       return true;
@@ -177,7 +185,7 @@ bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const 
   const float r2 = radius * radius;
   bool found = false;
   const auto search = [&](std::size_t b, std::size_t e) {
-    const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, p.z() - radius);
+    const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, p.z() - radius, p.z() + radius);
     for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q)
       if ((*q - p).squaredNorm() <= r2) return !(found = true);
     return true;
@@ -197,7 +205,9 @@ bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::
     float z_low, z_high;  // hasPointWithin's height band about the centre
     std::int32_t cx, cy;
   };
-  std::vector<Step> walk(static_cast<std::size_t>(steps));
+  // One buffer a thread: the walks are many and short, their allocation a tenth of their cost.
+  thread_local std::vector<Step> walk;
+  walk.resize(static_cast<std::size_t>(steps));
   for (int i = 0; i < steps; ++i) {
     Step& s = walk[static_cast<std::size_t>(i)];
     s.centre = start + direction * (spacing * static_cast<float>(i + 1));
@@ -212,14 +222,13 @@ bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::
   const float reach_steps = radius / step_length;
   // Along a line every coordinate of the centres, and so their columns and bands, runs one way: the
   // steps whose square of columns takes in row x are a run of them, and their bounds those of its ends.
+  // The rows come in the walk's direction, so both ends of the run only move on.
   const bool rising = direction.x() >= 0.0f;
+  auto first = walk.begin(), last = walk.begin();
   const auto row = [&](std::int32_t x) {
-    const auto first = std::partition_point(walk.begin(), walk.end(), [&](const Step& s) {
-      return rising ? s.cx < x - reach : s.cx > x + reach;
-    });
-    const auto last = std::partition_point(first, walk.end(), [&](const Step& s) {
-      return rising ? s.cx <= x + reach : s.cx >= x - reach;
-    });
+    while (first != walk.end() && (rising ? first->cx < x - reach : first->cx > x + reach)) ++first;
+    if (last < first) last = first;
+    while (last != walk.end() && (rising ? last->cx <= x + reach : last->cx >= x - reach)) ++last;
     if (first == last) return true;
     const Step& a = *first;
     const Step& b = *(last - 1);
@@ -227,7 +236,7 @@ bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::
     const std::ptrdiff_t run_first = first - walk.begin(), run_last = last - walk.begin();
     return forColumnsOfRow(x, std::min(a.cy, b.cy) - reach, std::max(a.cy, b.cy) + reach, [&](std::size_t cb, std::size_t ce) {
       const Eigen::Vector3f* end = points_.data() + ce;
-      for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + cb, end, z_low); q != end && q->z() <= z_high; ++q) {
+      for (const Eigen::Vector3f* q = firstInBand(points_.data() + cb, end, z_low, z_high); q != end && q->z() <= z_high; ++q) {
         // A centre within radius of q lies within radius of q's position along the walk: only the few
         // steps about that position can hold q (one more each side covers the rounding), where testing
         // the whole run made a long walk's cost grow with the square of its steps.
@@ -262,7 +271,7 @@ PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, fl
   // Moments about p: well conditioned, the offsets are small.
   PointMoments moments;
   forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
-    const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
+    const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, z_low, z_high);
     for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
       const Eigen::Vector3f d = *q - p;
       if ((sphere ? d.squaredNorm() : d.head<2>().squaredNorm()) > r2) continue;
@@ -290,7 +299,7 @@ float PointColumns::lowestAbove(const Eigen::Vector3f& p, float radius, float z)
   float lowest = std::numeric_limits<float>::infinity();
   const float r2 = radius * radius;
   forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
-    for (const Eigen::Vector3f* q = lowerByHeight(points_.data() + b, points_.data() + e, z);
+    for (const Eigen::Vector3f* q = firstInBand(points_.data() + b, points_.data() + e, z, lowest);
          q != points_.data() + e && q->z() < lowest; ++q)
       if (q->z() > z && (*q - p).head<2>().squaredNorm() <= r2) lowest = q->z();
     return true;
@@ -321,7 +330,7 @@ PointColumns::HeightCounts PointColumns::countByHeight(std::int32_t cx, std::int
 bool PointColumns::anyInHeightRange(std::int32_t cx, std::int32_t cy, float z_low, float z_high) const {
   const auto [b, e] = column(cx, cy);
   if (b == e) return false;
-  const Eigen::Vector3f* first = lowerByHeight(points_.data() + b, points_.data() + e, z_low);
+  const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, z_low, z_high);
   return first != points_.data() + e && first->z() <= z_high;
 }
 

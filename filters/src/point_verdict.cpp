@@ -26,6 +26,26 @@ class PointVerdict::OwnSurface {
   PointColumns::LocalSurface surface_;
 };
 
+// The other date's first surface over p within r and within 2r, each found on first use: the roof
+// test and the wall test both look at them.
+class PointVerdict::CoverAbove {
+ public:
+  CoverAbove(const PointColumns& other, const Eigen::Vector3f& p, float r) : other_(other), p_(p), r_(r) {}
+  /// Within \p radii (1 or 2) surface distances.
+  const PointColumns::LocalSurface& within(int radii) {
+    const std::size_t i = radii == 1 ? 0 : 1;
+    if (!found_[i]) cover_[i] = other_.firstSurfaceAbove(p_, static_cast<float>(radii) * r_), found_[i] = true;
+    return cover_[i];
+  }
+
+ private:
+  const PointColumns& other_;
+  const Eigen::Vector3f& p_;
+  float r_;
+  bool found_[2] = {false, false};
+  PointColumns::LocalSurface cover_[2];
+};
+
 PointVerdict::PointVerdict(const PointColumns& own, const PointColumns& other, const PointStepScales& scales)
     : own_(own),
       other_(other),
@@ -72,12 +92,13 @@ bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine) cons
   }
   const bool above = counts.above >= s_.evidence_points, below = counts.below >= s_.evidence_points;
   if (counts.level != 0) return false;
+  CoverAbove cover(other_, p, r);
   // A roof of the other date over p hid it (a new container or heap over the ground, the old roof
   // over a revealed slab): evidence however narrow the roof, so no bracket test.
-  if (!below && roofAbove(p)) return true;
+  if (!below && roofAbove(cover)) return true;
   if (above == below) return false;
   // The wall test first: a few fits where the hole test makes up to four walks of hasPointWithin.
-  if (above && wallGoesOnAbove(p, mine.get())) return false;
+  if (above && wallGoesOnAbove(cover, mine.get())) return false;
   return s_.max_hole_size <= 0.0 || !bracketed(p, mine.get());
 }
 
@@ -121,26 +142,25 @@ bool PointVerdict::bracketedAtHeight(const Eigen::Vector3f& p) const {
 // wall's foot it bends onto the other wall or the ground, but its best plane stays the wall's. Both
 // are looked at over two surface distances when one holds too few points for a plane: facades are
 // sampled more sparsely than roofs (oblique views).
-bool PointVerdict::wallGoesOnAbove(const Eigen::Vector3f& p, const PointColumns::LocalSurface& mine) const {
+bool PointVerdict::wallGoesOnAbove(CoverAbove& cover, const PointColumns::LocalSurface& mine) const {
   const float r = s_.surface_distance;
   if (mine.points < PointColumns::kMinPlanePoints || std::abs(mine.normal.z()) >= kVertical) return false;
-  const auto wallOver = [&](float radius) {
-    const auto cover = other_.firstSurfaceAbove(p, radius);
-    return cover.planar && std::abs(cover.normal.z()) < kVertical && std::abs(cover.distance) < r;
+  const auto wallOver = [&](int radii) {
+    const auto& c = cover.within(radii);
+    return c.planar && std::abs(c.normal.z()) < kVertical && std::abs(c.distance) < r;
   };
-  return wallOver(r) || wallOver(2 * r);
+  return wallOver(1) || wallOver(2);
 }
 
 // Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
 // Over one when two reach the other date's wall beside p (the floor by a removed box's wall, whose
 // lowest points over p are the wall's, not the roof's).
-bool PointVerdict::roofAbove(const Eigen::Vector3f& p) const {
-  const float r = s_.surface_distance;
-  const auto roof = [&](float radius) {
-    const auto cover = other_.firstSurfaceAbove(p, radius);
-    return cover.planar && std::abs(cover.normal.z()) >= kVertical;
+bool PointVerdict::roofAbove(CoverAbove& cover) const {
+  const auto roof = [&](int radii) {
+    const auto& c = cover.within(radii);
+    return c.planar && std::abs(c.normal.z()) >= kVertical;
   };
-  return roof(2 * r) || roof(r);
+  return roof(2) || roof(1);
 }
 
 // Clutter that moves and has holes (crowns in the wind, outlier clusters): p's own date fills a volume

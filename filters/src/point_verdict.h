@@ -38,13 +38,15 @@ class PointVerdict {
  private:
   /// p's own neighbourhood over two surface distances, fitted on first use.
   class OwnSurface;
+  /// The other date's first surface over p, found on first use.
+  class CoverAbove;
 
   bool surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine) const;
   bool bracketed(const Eigen::Vector3f& p, const PointColumns::LocalSurface& mine) const;
   bool bracketedAlongPlane(const PointColumns::LocalSurface& mine, const Eigen::Vector3f& p) const;
   bool bracketedAtHeight(const Eigen::Vector3f& p) const;
-  bool wallGoesOnAbove(const Eigen::Vector3f& p, const PointColumns::LocalSurface& mine) const;
-  bool roofAbove(const Eigen::Vector3f& p) const;
+  bool wallGoesOnAbove(CoverAbove& cover, const PointColumns::LocalSurface& mine) const;
+  bool roofAbove(CoverAbove& cover) const;
   bool movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const;
 
   const PointColumns& own_;
