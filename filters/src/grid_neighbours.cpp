@@ -211,21 +211,39 @@ std::vector<Neighbour> GridNeighbours::nearestOf(const std::vector<std::uint32_t
             const auto r = range(c + Eigen::Vector3i(dx, dy, dz));
             if (r.first != r.second && (dx | dy | dz) != 0) block.push_back(r);
           }
+      // The previous query of this cell, when its nearest all came from this block: they lie within
+      // previous_reach of it, so within previous_reach + |step| of the next query, and at least k
+      // candidates of the block pass that bound: the k nearest are among them. The bound keeps most of
+      // the block out of the selection.
+      const Eigen::Vector3f* previous = nullptr;
+      double previous_reach = 0.0;
       for (std::uint32_t s = starts_[i]; s < starts_[i + 1]; ++s) {
         const std::uint32_t row = row_of[sorted_[s]];
         if (row == kNotQueried) continue;
         const Eigen::Vector3f& query = sorted_points_[s];
-        // Every point of the block, then the k smallest: cheaper than keeping them sorted one by one.
+        float bound2 = std::numeric_limits<float>::infinity();
+        if (previous) {
+          // The margins cover the float rounding of the squared distances.
+          const double reach = (previous_reach + (query - *previous).cast<double>().norm()) * (1.0 + 1e-5) + 1e-6;
+          bound2 = static_cast<float>(reach * reach);
+        }
+        // The block's points within the bound, then the k smallest: cheaper than keeping them sorted
+        // one by one.
         best.clear();
         for (const auto& [begin, end] : block)
-          for (std::uint32_t p = begin; p < end; ++p)
-            best.push_back({squaredDistance(query, sorted_points_[p]), sorted_[p]});
+          for (std::uint32_t p = begin; p < end; ++p) {
+            const float d2 = squaredDistance(query, sorted_points_[p]);
+            if (d2 <= bound2) best.push_back({d2, sorted_[p]});
+          }
         if (static_cast<int>(best.size()) > k) {
           std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
           best.resize(k);
         }
         std::sort(best.begin(), best.end());
-        if (!complete(query, c, 1, k, best)) searchFrom(query, c, 2, k, best);
+        const bool in_block = complete(query, c, 1, k, best);
+        if (!in_block) searchFrom(query, c, 2, k, best);
+        previous = in_block ? &query : nullptr;
+        previous_reach = best.empty() ? 0.0 : std::sqrt(static_cast<double>(best.back().d2));
         std::copy(best.begin(), best.end(), out.begin() + static_cast<std::ptrdiff_t>(row) * k);
       }
     }
