@@ -5,6 +5,8 @@
 // on a square grid are searched ring by ring instead, with the same answer: the smallest squared
 // distance, computed the same way, and among equal distances the point given first.
 
+#include "floor_to_int.h"
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -80,7 +82,7 @@ class NearestInPlane {
  private:
   /// The bucket column of \p v along an axis starting at \p origin, clamped into the grid.
   int column(double v, double origin) const {
-    return static_cast<int>(std::clamp(std::floor((v - origin) / bucket_), 0.0, static_cast<double>(n_ - 1)));
+    return std::clamp(floorToInt((v - origin) / bucket_), 0, n_ - 1);
   }
   std::size_t index(int bx, int by) const { return static_cast<std::size_t>(by) * n_ + bx; }
 

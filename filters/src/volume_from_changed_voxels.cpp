@@ -3,6 +3,7 @@
 #include <volchange/common/error.h>
 
 #include "cell_table.h"
+#include "floor_to_int.h"
 #include "grid_neighbours.h"
 #include "nearest_in_plane.h"
 #include "plane_from_moments.h"
@@ -43,13 +44,8 @@ struct Extent {
 /// The ground lattice: cell (ix, iy) covers [x0 + ix s, x0 + (ix+1) s) x [y0 + iy s, ...).
 struct Lattice {
   double x0 = 0, y0 = 0, s = 1;
-  int ix(double x) const { return floorToInt((x - x0) / s); }
-  int iy(double y) const { return floorToInt((y - y0) / s); }
-  /// std::floor's value: without SSE4.1 it is a library call, and every point of both clouds asks for two.
-  static int floorToInt(double v) {
-    const int t = static_cast<int>(v);
-    return t - (v < t);
-  }
+  int ix(double x) const { return detail::floorToInt((x - x0) / s); }
+  int iy(double y) const { return detail::floorToInt((y - y0) / s); }
 };
 
 /// The change extent of every cell a changed voxel overlaps (an open overlap: touching edges don't count).

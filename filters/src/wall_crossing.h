@@ -6,6 +6,8 @@
 // for a slab sample. A wall, seen from above, is a line of its points: a fine grid of the squares that
 // hold wall points tells whether a way passes over one.
 
+#include "floor_to_int.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -47,7 +49,7 @@ class WallCrossing {
   }
 
  private:
-  int square(double v, double v0) const { return static_cast<int>(std::floor((v - v0) / step_)); }
+  int square(double v, double v0) const { return floorToInt((v - v0) / step_); }
 
   double x0_, y0_, step_;
   int n_;
