@@ -55,7 +55,7 @@ std::vector<KeyedIndex> sortedCodes(const std::vector<Eigen::Vector3f>& points, 
   parallelFor(points.size(), 1 << 16, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const Eigen::Vector3d k =
-          ((points[i].cast<double>() - cube_min) * inverse_cell).array().floor().max(0.0).min(max_key);
+          ((points[i].cast<double>() - cube_min) * inverse_cell).array().max(0.0).min(max_key);  // floored by the cast: non-negative
       records[i] = {detail::mortonEncode(static_cast<std::uint32_t>(k.x()), static_cast<std::uint32_t>(k.y()),
                                          static_cast<std::uint32_t>(k.z())),
                     static_cast<std::uint32_t>(i)};

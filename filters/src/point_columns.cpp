@@ -142,7 +142,7 @@ void PointColumns::forColumnsAround(const Eigen::Vector3f& p, float radius, Visi
     const double half = std::sqrt(within * within - gap * gap);
     const auto cell = [&](double y) {
       return static_cast<std::int32_t>(
-          std::clamp(std::floor((y - origin_.y()) / cell_), 0.0, static_cast<double>(cells_ - 1)));
+          std::clamp((y - origin_.y()) / cell_, 0.0, static_cast<double>(cells_ - 1)));  // truncated: see cellOf
     };
     if (!forColumnsOfRow(x, std::max(cy - reach, cell(p.y() - half)), std::min(cy + reach, cell(p.y() + half)), visit))
       return;
@@ -241,8 +241,9 @@ bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::
         // steps about that position can hold q (one more each side covers the rounding), where testing
         // the whole run made a long walk's cost grow with the square of its steps.
         const float along = (*q - start).dot(direction) * per_step - 1.0f;
-        const std::ptrdiff_t from = std::max(run_first, static_cast<std::ptrdiff_t>(std::floor(along - reach_steps)) - 1);
-        const std::ptrdiff_t to = std::min(run_last, static_cast<std::ptrdiff_t>(std::ceil(along + reach_steps)) + 2);
+        // (Truncation for floor and ceil: a step more or less each side, and none before the start.)
+        const std::ptrdiff_t from = std::max(run_first, static_cast<std::ptrdiff_t>(along - reach_steps) - 1);
+        const std::ptrdiff_t to = std::min(run_last, static_cast<std::ptrdiff_t>(along + reach_steps) + 3);
         for (std::ptrdiff_t i = from; i < to; ++i) {  // hasPointWithin's test about each step's centre, bit for bit
           const Step& s = walk[static_cast<std::size_t>(i)];
           if (q->z() >= s.z_low && q->z() <= s.z_high && (*q - s.centre).squaredNorm() <= r2) return false;
