@@ -195,11 +195,11 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < tgt.size(); ++i)
       if (tstable[i] && scene::PointClass(tclass[i]) != scene::PointClass::Vegetation)
         ts.push_back(tgt.points[i]);
-    for (const bool plane_weights : {false, true}) {
+    for (const bool symmetric : {false, true}) {
       reg::RobustPointToPlaneIcp icp;
       icp.options().min_constraint_ratio = 0.0;  // the error itself, even where the check would refuse
-      icp.options().plane_uncertainty_weights = plane_weights;
-      const char* what = plane_weights ? "weights from the plane's uncertainty" : "equal plane weights";
+      icp.options().symmetric = symmetric;
+      const char* what = symmetric ? "symmetric" : "target to reference only";
       try {
         icp.setReference(rs);
         const auto fit = icp.align(ts, reg::SimilarityTransform());

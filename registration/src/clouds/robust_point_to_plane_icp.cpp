@@ -29,7 +29,9 @@ constexpr double kMadToSigma = 1.4826;
 constexpr double kConstraintVoxels = 4.0;
 }  // namespace
 
-struct RobustPointToPlaneIcp::Reference {
+namespace {
+/// Planes through a cloud's voxel centroids: what the other date's samples are measured against.
+struct PlaneSet {
   double voxel = 0.0;
   std::vector<Eigen::Vector3f> anchors;  // voxel centroids: what the nearest-neighbour search runs on
   std::vector<Eigen::Vector3d> centres;  // plane through each anchor's neighbourhood: point ...
@@ -38,6 +40,58 @@ struct RobustPointToPlaneIcp::Reference {
   std::vector<float> offset_variance;    // the plane's uncertainty at its centre (LocalPlane::offsetVariance) ...
   std::vector<Eigen::Matrix3f> tilt;     // ... and how it grows away from it
   std::unique_ptr<detail::PointSearch> search;
+
+  /// The plane's own variance along its normal at \p q (LocalPlane::offsetVariance).
+  double variance(int j, const Eigen::Vector3d& q) const {
+    const Eigen::Vector3d d = q - centres[j];
+    return offset_variance[j] + d.dot(tilt[j].cast<double>() * d);
+  }
+};
+
+PlaneSet fitPlaneSet(const std::vector<Eigen::Vector3f>& points, double voxel, int neighbours, double max_variation) {
+  PlaneSet set;
+  set.voxel = voxel;
+  set.anchors = detail::voxelCentroids(points, voxel);
+  set.search = std::make_unique<detail::PointSearch>(set.anchors);
+  const std::size_t n = set.anchors.size();
+  set.centres.resize(n);
+  set.normals.resize(n);
+  set.planar.assign(n, 0);
+  set.offset_variance.assign(n, 0.0f);
+  set.tilt.assign(n, Eigen::Matrix3f::Zero());
+  parallelForEach(n, 512, 0, [&](std::size_t i) {
+    std::vector<int> idx;
+    std::vector<float> sq;
+    set.search->nearestK(set.anchors[i], neighbours, idx, sq);
+    const detail::LocalPlane plane = detail::fitPlane(set.anchors, idx);
+    set.centres[i] = plane.valid ? plane.centroid : set.anchors[i].cast<double>();
+    set.normals[i] = plane.normal;
+    set.planar[i] = plane.valid && plane.variation <= max_variation;
+    set.offset_variance[i] = float(plane.offsetVariance(plane.centroid));
+    set.tilt[i] = plane.tilt.cast<float>();
+  });
+  return set;
+}
+
+/// Raw points, one per voxel, about \p count of them: real samples keep the data's own noise.
+std::vector<Eigen::Vector3d> samplesOf(const std::vector<Eigen::Vector3f>& points, std::size_t count) {
+  const double spacing = detail::medianSpacing(points);
+  const double voxel = detail::voxelForCount(points, count, std::max(spacing, 1e-4));
+  std::vector<Eigen::Vector3d> samples;
+  for (std::size_t i : detail::voxelRepresentatives(points, voxel)) samples.push_back(points[i].cast<double>());
+  return samples;
+}
+
+/// The reference voxel: two spacings or more, so that each centroid averages a few samples and the
+/// planes are less noisy than the points measured against them.
+double planeVoxel(const std::vector<Eigen::Vector3f>& points, std::size_t count) {
+  return detail::voxelForCount(points, count, std::max(2.0 * detail::medianSpacing(points), 1e-4));
+}
+}  // namespace
+
+struct RobustPointToPlaneIcp::Reference {
+  PlaneSet planes;
+  std::vector<Eigen::Vector3d> samples;  // measured against the target's planes in a symmetric fit
   // The same surfaces at kConstraintVoxels: what the constraint check measures on.
   std::vector<Eigen::Vector3f> wide_anchors;
   std::vector<Eigen::Vector3f> wide_normals;
@@ -72,32 +126,12 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   if (reference.size() < kMinPlanes)
     throw Error("fine alignment: the reference has fewer than " + std::to_string(kMinPlanes) + " points");
   auto ref = std::make_unique<Reference>();
-  const double spacing = detail::medianSpacing(reference);
-  // Two spacings or more per voxel: each centroid averages a few samples, so the planes are less noisy
-  // than the points measured against them.
-  ref->voxel = detail::voxelForCount(reference, options_.reference_points, std::max(2.0 * spacing, 1e-4));
-  ref->anchors = detail::voxelCentroids(reference, ref->voxel);
-  ref->search = std::make_unique<detail::PointSearch>(ref->anchors);
-  const std::size_t n = ref->anchors.size();
-  ref->centres.resize(n);
-  ref->normals.resize(n);
-  ref->planar.assign(n, 0);
-  ref->offset_variance.assign(n, 0.0f);
-  ref->tilt.assign(n, Eigen::Matrix3f::Zero());
-  parallelForEach(n, 512, 0, [&](std::size_t i) {
-    std::vector<int> idx;
-    std::vector<float> sq;
-    ref->search->nearestK(ref->anchors[i], options_.plane_neighbours, idx, sq);
-    const detail::LocalPlane plane = detail::fitPlane(ref->anchors, idx);
-    ref->centres[i] = plane.valid ? plane.centroid : ref->anchors[i].cast<double>();
-    ref->normals[i] = plane.normal;
-    ref->planar[i] = plane.valid && plane.variation <= options_.max_surface_variation;
-    ref->offset_variance[i] = float(plane.offsetVariance(plane.centroid));
-    ref->tilt[i] = plane.tilt.cast<float>();
-  });
-  if (std::count(ref->planar.begin(), ref->planar.end(), 1) < std::ptrdiff_t(kMinPlanes))
+  ref->planes = fitPlaneSet(reference, planeVoxel(reference, options_.reference_points), options_.plane_neighbours,
+                            options_.max_surface_variation);
+  if (std::count(ref->planes.planar.begin(), ref->planes.planar.end(), 1) < std::ptrdiff_t(kMinPlanes))
     throw Error("fine alignment: the reference has almost no smooth surface to measure against");
-  ref->wide_anchors = detail::voxelCentroids(ref->anchors, kConstraintVoxels * ref->voxel);
+  if (options_.symmetric) ref->samples = samplesOf(reference, options_.target_points);
+  ref->wide_anchors = detail::voxelCentroids(ref->planes.anchors, kConstraintVoxels * ref->planes.voxel);
   ref->wide_search = std::make_unique<detail::PointSearch>(ref->wide_anchors);
   ref->wide_normals.assign(ref->wide_anchors.size(), Eigen::Vector3f::UnitZ());
   ref->wide_planar.assign(ref->wide_anchors.size(), 0.0);
@@ -129,43 +163,58 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     throw Error("fine alignment: the target has fewer than " + std::to_string(kMinPlanes) + " points");
   Result result;
   Summary& s = result.summary;
-  s.reference_voxel = ref.voxel;
+  s.reference_voxel = ref.planes.voxel;
 
-  std::vector<std::uint8_t> usable = ref.planar;
+  std::vector<std::uint8_t> usable = ref.planes.planar;
   if (exclude)
     parallelForEach(usable.size(), 512, 0, [&](std::size_t i) {
-      if (usable[i] && exclude(ref.centres[i])) usable[i] = 0;
+      if (usable[i] && exclude(ref.planes.centres[i])) usable[i] = 0;
     });
-  const double target_spacing = detail::medianSpacing(target);
-  const double sample_voxel = detail::voxelForCount(target, options_.target_points, std::max(target_spacing, 1e-4));
-  std::vector<Eigen::Vector3d> samples;
-  for (std::size_t i : detail::voxelRepresentatives(target, sample_voxel)) samples.push_back(target[i].cast<double>());
+  // Target samples [0, forward) against the reference's planes; in a symmetric fit the reference's
+  // samples after them, against the target's planes carried by the transform.
+  std::vector<Eigen::Vector3d> samples = samplesOf(target, options_.target_points);
+  const std::size_t forward = samples.size();
+  PlaneSet target_planes;
+  if (options_.symmetric) {
+    target_planes = fitPlaneSet(target, planeVoxel(target, options_.reference_points), options_.plane_neighbours,
+                                options_.max_surface_variation);
+    samples.insert(samples.end(), ref.samples.begin(), ref.samples.end());
+  }
   s.samples = samples.size();
 
   const bool with_scale = options_.model == TransformModel::Similarity;
   const int dof = with_scale ? 7 : 6;
   SimilarityTransform t = initial;
-  double max_distance = options_.initial_max_distance > 0.0 ? options_.initial_max_distance : 3.0 * ref.voxel;
+  double max_distance = options_.initial_max_distance > 0.0 ? options_.initial_max_distance : 3.0 * ref.planes.voxel;
   std::vector<double> residual(samples.size()), weight(samples.size()), plane_variance(samples.size(), 0.0);
+  // moved: where the sample's residual is taken, in the reference frame (a reference sample stays put).
   std::vector<Eigen::Vector3d> moved(samples.size()), normal(samples.size());
   std::vector<std::uint8_t> state(samples.size());  // 0 no plane, 1 matched, 2 excluded
 
   auto match = [&](const SimilarityTransform& tr) {
+    const SimilarityTransform back = tr.inverse();
     parallelForEach(samples.size(), 512, 0, [&](std::size_t i) {
-      moved[i] = tr(samples[i]);
+      const bool is_target = i < forward;
+      moved[i] = is_target ? tr(samples[i]) : samples[i];
       state[i] = 0;
       if (exclude && exclude(moved[i])) {
         state[i] = 2;
         return;
       }
+      const PlaneSet& planes = is_target ? ref.planes : target_planes;
+      // Searched in the planes' own frame; the gate compares distances in the reference frame.
+      const Eigen::Vector3d q = is_target ? moved[i] : back(samples[i]);
+      const double scale = is_target ? 1.0 : tr.scale;
       float sq = 0.0f;
-      const int j = ref.search->nearest(moved[i].cast<float>(), &sq);
-      if (j < 0 || double(sq) > max_distance * max_distance || !usable[j]) return;
-      normal[i] = ref.normals[j];
-      const Eigen::Vector3d d = moved[i] - ref.centres[j];
-      residual[i] = normal[i].dot(d);
-      if (options_.plane_uncertainty_weights)
-        plane_variance[i] = ref.offset_variance[j] + d.dot(ref.tilt[j].cast<double>() * d);
+      const int j = planes.search->nearest(q.cast<float>(), &sq);
+      if (j < 0 || scale * scale * double(sq) > max_distance * max_distance || !planes.planar[j]) return;
+      if (is_target ? !usable[j] : exclude && exclude(tr(planes.centres[j]))) return;
+      // A reference point against a moved target plane is, to first order, the plane's centre moving
+      // against a fixed plane through the point: the same Jacobian on (moved[i], normal[i]), the
+      // residual's sign turned.
+      normal[i] = is_target ? planes.normals[j] : tr.rotation * planes.normals[j];
+      residual[i] = (is_target ? 1.0 : -1.0) * planes.normals[j].dot(q - planes.centres[j]) * scale;
+      if (options_.plane_uncertainty_weights) plane_variance[i] = scale * scale * planes.variance(j, q);
       state[i] = 1;
     });
   };
@@ -238,7 +287,7 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     step.translation = g + delta.segment<3>(3) - step.scale * (step.rotation * g);
     t = step * t;
     ++s.iterations;
-    max_distance = std::min(max_distance, 2.0 * ref.voxel + kTukeyC * sigma);
+    max_distance = std::min(max_distance, 2.0 * ref.planes.voxel + kTukeyC * sigma);
     const double motion = delta.segment<3>(3).norm() +
                           (omega.norm() + (with_scale ? std::abs(delta(6)) : 0.0)) * std::sqrt(radius2);
     if (motion < options_.tolerance) {
@@ -267,6 +316,7 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     used_weights.push_back(weight[i]);
   }
   s.rms = std::sqrt(ss / double(s.used));
+
   const detail::ConstraintStrength strength = detail::constraintStrength(used_points, used_normals, used_weights);
   s.constraint_ratio = strength.ratio;
   s.predicted_deviation = strength.predictedDeviation(s.sigma);

@@ -44,7 +44,7 @@ class RobustPointToPlaneIcp {
     /// Reference planes: the reference is thinned to voxel centroids so that about this many remain.
     /// Centroids average the surface noise away; more of them follow finer detail, at more memory.
     std::size_t reference_points = 250000;
-    /// Target samples in the fit. Precision grows as sqrt(count): 40k samples at 2 cm noise pin the
+    /// Target samples in the fit (and as many reference samples when symmetric). Precision grows as sqrt(count): 40k samples at 2 cm noise pin the
     /// translation to ~0.1 mm, far under what the surfaces themselves allow.
     std::size_t target_points = 40000;
     /// Neighbours per reference plane.
@@ -55,6 +55,11 @@ class RobustPointToPlaneIcp {
     /// planes fitted across an edge, a step or a curve, and points far out on a plane's tilt, pull less.
     /// Costs nothing measurable; off gives every matched plane the same trust.
     bool plane_uncertainty_weights = true;
+    /// Also measure the reference's samples against the target's own planes, in the same robust solve.
+    /// Each date's plane errors (noise, an edge rounded by the voxel centroids, a plane that straddles a
+    /// step) then pull both ways and largely cancel, where a one-sided fit takes them all from the
+    /// reference. Costs the target's planes and twice the correspondences per iteration.
+    bool symmetric = true;
     /// Correspondences further apart than this at the start are ignored (m); 0 takes 3 reference voxels.
     /// The coarse stage's working voxel is a good value: its error is about one voxel.
     double initial_max_distance = 0.0;
@@ -79,9 +84,9 @@ class RobustPointToPlaneIcp {
   struct Summary {
     int iterations = 0;
     bool converged = false;
-    std::size_t samples = 0;          ///< target samples offered
-    std::size_t used = 0;             ///< with non-zero weight in the last step
-    std::size_t excluded = 0;         ///< rejected by the stable-space predicate
+    std::size_t samples = 0;          ///< samples offered: the target's, and the reference's when symmetric
+    std::size_t used = 0;             ///< of them, with non-zero weight in the last step
+    std::size_t excluded = 0;         ///< of them, rejected by the stable-space predicate
     double sigma = 0.0;               ///< robust residual scale (1.4826 MAD), m
     double rms = 0.0;                 ///< RMS point-to-plane residual of the used samples, m
     double constraint_ratio = 0.0;    ///< see Options::min_constraint_ratio
