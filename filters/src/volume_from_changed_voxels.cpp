@@ -331,10 +331,9 @@ class DateSurface {
     const auto* own = bucket(ix, iy);
     if (!own) return h;
     auto usable = [&](std::uint32_t j) { return !outlier_[j] && z(j) <= hi; };
-    std::vector<std::uint32_t> surface;
-    for (std::uint32_t j : *own)
-      if (usable(j) && !off_surface_[j]) surface.push_back(j);
-    if (surface.empty()) return h;
+    const std::size_t surface = static_cast<std::size_t>(
+        std::count_if(own->begin(), own->end(), [&](std::uint32_t j) { return usable(j) && !off_surface_[j]; }));
+    if (surface == 0) return h;
     h.found = Found::Surface;
     // The cell's height is the mean of the surface over its area, each point standing for the area
     // nearest to it (samples on a lattice finer than the leaf, each taking its nearest surface point,
@@ -348,14 +347,18 @@ class DateSurface {
     const double s = lattice_.s;
     const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
     // Squares of half the points' spacing: a wall's points, seen from above, leave no gap in its line.
-    const double spacing = s / std::sqrt(static_cast<double>(surface.size()));
+    const double spacing = s / std::sqrt(static_cast<double>(surface));
     const detail::WallCrossing walls = wallsAround(ix, iy, 1, lo, hi, std::max(0.5 * spacing, s / m));
+    const std::vector<std::uint32_t>* around[9] = {};  // the cell and its ring, row by row
+    std::size_t candidates = 0;
+    for (int a = 0; a < 9; ++a)
+      if ((around[a] = bucket(ix + a % 3 - 1, iy + a / 3 - 1))) candidates += around[a]->size();
     std::vector<Eigen::Vector3d> near;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (const auto* b = bucket(ix + dx, iy + dy))
-          for (std::uint32_t j : *b)
-            if (usable(j) && !off_surface_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
+    near.reserve(candidates);
+    for (const auto* b : around)
+      if (b)
+        for (std::uint32_t j : *b)
+          if (usable(j) && !off_surface_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
     const detail::NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
     h.z.resize(static_cast<std::size_t>(m) * m);
     for (int b = 0; b < m; ++b)
@@ -372,7 +375,7 @@ class DateSurface {
         h.z[static_cast<std::size_t>(b) * m + a] =
             q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
       }
-    h.top_points = surface.size();
+    h.top_points = surface;
     return h;
   }
 

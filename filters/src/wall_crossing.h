@@ -37,7 +37,7 @@ class WallCrossing {
   bool crosses(double ax, double ay, double bx, double by) const {
     if (!any_) return false;
     const int ai = square(ax, x0_), aj = square(ay, y0_);
-    const double length = std::hypot(bx - ax, by - ay);
+    const double length = std::sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay));  // no overflow to guard
     const int steps = static_cast<int>(std::ceil(2.0 * length / step_));
     for (int k = 1; k <= steps; ++k) {
       const double t = static_cast<double>(k) / steps;
