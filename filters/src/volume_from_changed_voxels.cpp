@@ -214,15 +214,14 @@ class DateSurface {
  private:
   /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
   std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const detail::Neighbour* first, const detail::Neighbour* last) const {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto* j = first; j != last; ++j) mean += cloud_.points[index_[j->index]].cast<double>();
-    mean /= static_cast<double>(last - first);
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    // Moments of the offsets from the first point: one pass, well conditioned.
+    const Eigen::Vector3d origin = cloud_.points[index_[first->index]].cast<double>();
+    detail::PointMoments moments;
     for (const auto* j = first; j != last; ++j) {
-      const Eigen::Vector3d q = cloud_.points[index_[j->index]].cast<double>() - mean;
-      cov += q * q.transpose();
+      const Eigen::Vector3d q = cloud_.points[index_[j->index]].cast<double>() - origin;
+      moments.add(q.x(), q.y(), q.z());
     }
-    return {detail::planeFromCovariance(cov).normal, mean};
+    return {detail::planeFromCovariance(moments.covariance()).normal, origin + moments.mean()};
   }
 
   /// Outliers (statistical test on the mean neighbour distance), wall points (normal near horizontal),
