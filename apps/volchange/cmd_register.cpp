@@ -104,6 +104,7 @@ nlohmann::json dateJson(const DateSummary& s, const ImageBlock& model) {
           {"seconds", s.seconds},
           {"pairs_matched", s.pairs_matched},
           {"pairs_tried", s.pairs_tried},
+          {"datum_rotation_sigma_deg", s.datum_rotation_sigma_deg},
           {"images_re_estimated", s.checks.re_estimated},
           {"images_rejected_by_checks", s.checks.unregistered},
           {"images", images}};

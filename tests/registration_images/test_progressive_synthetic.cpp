@@ -5,6 +5,7 @@
 
 #include <volchange/registration/similarity_datum.h>
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/calib3d.hpp>
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <string>
 
 namespace volchange::registration {
@@ -99,6 +101,37 @@ TEST(SimilarityDatum, GpsOutlierDoesNotTiltTheBlock) {
   EXPECT_LT(rotationAngleDegrees(fit.transform.rotation, R), 0.05);
   const Similarity plain = estimateSimilarity(from, to);
   EXPECT_GT(rotationAngleDegrees(plain.rotation, R), 0.5) << "a plain fit is tilted by the outlier";
+}
+
+// The predicted 1-sigma roll of a datum fitted to noisy positions, against the spread of the rolls of
+// 2000 such fits: 3 cm on centres near a line (Herz-Jesus' date 1) roll it 3 degrees, a grid 0.08. (At
+// tens of degrees, 0.3 m on the line, the prediction is linear and low by a quarter.)
+TEST(SimilarityDatum, WeakestRotationSigmaMatchesTheFitsSpread) {
+  const double sigma = 0.03;
+  const std::vector<std::vector<Eigen::Vector3d>> layouts = {
+      {{-6.7, -14.3, 0.3}, {-5.2, -10.2, 0.3}, {-4.6, -5.8, 0.3}, {-3.4, -0.1, 0.9}},
+      {{0, 0, 30}, {10, 0, 30}, {20, 0, 31}, {0, 9, 30}, {10, 9, 29}, {20, 9, 30}, {0, 18, 30}, {10, 18, 31}, {20, 18, 30}}};
+  std::mt19937 rng(3);
+  std::normal_distribution<double> gps(0.0, sigma);
+  for (const auto& truth : layouts) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : truth) mean += p / static_cast<double>(truth.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const auto& p : truth) scatter += (p - mean) * (p - mean).transpose();
+    const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(2);
+    double sum2 = 0.0;
+    const int trials = 2000;
+    for (int t = 0; t < trials; ++t) {
+      std::vector<Eigen::Vector3d> noisy;
+      for (const auto& p : truth) noisy.push_back(p + Eigen::Vector3d(gps(rng), gps(rng), gps(rng)));
+      const Eigen::AngleAxisd r(estimateSimilarity(truth, noisy).rotation);
+      const double roll = r.angle() * r.axis().dot(axis) * 180.0 / M_PI;
+      sum2 += roll * roll;
+    }
+    const double predicted = weakestRotationSigmaDegrees(truth, sigma), measured = std::sqrt(sum2 / trials);
+    std::printf("%zu positions: roll sigma predicted %.3f deg, measured %.3f deg\n", truth.size(), predicted, measured);
+    EXPECT_NEAR(measured / predicted, 1.0, 0.1);
+  }
 }
 
 struct StrategyResult {

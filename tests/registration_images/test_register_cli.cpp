@@ -7,6 +7,7 @@
 #include <volchange/common/cloud_io.h>
 #include <volchange/registration/colmap_text.h>
 #include <volchange/registration/image_priors.h>
+#include <volchange/registration/similarity_datum.h>
 
 #include <test_support.h>
 
@@ -59,6 +60,13 @@ TEST(RegisterCli, WritesColmapModelPosesTiePointsAndReport) {
     EXPECT_GT(d["tie_points"].get<int>(), 500);
   }
   EXPECT_GT(report["dates"][1]["cross_date_tie_points"].get<int>(), 100);
+  // Date 1 is put on its 2 m GPS: 12 stations over 27 x 18 m fix its tilt to a few degrees only, as the
+  // true stations predict; date 2 rests on date 1, not on a datum of its own.
+  std::vector<Eigen::Vector3d> stations;
+  for (const auto& c : survey.dates[0].truth) stations.push_back(c.pose.centre());
+  EXPECT_NEAR(report["dates"][0]["datum_rotation_sigma_deg"].get<double>(), weakestRotationSigmaDegrees(stations, 2.0),
+              0.2 * weakestRotationSigmaDegrees(stations, 2.0));
+  EXPECT_EQ(report["dates"][1]["datum_rotation_sigma_deg"].get<double>(), 0.0);
 
   // The COLMAP model read back gives the camera centres poses.csv states, in global coordinates.
   const ImageBlock model = readColmapText(out + "/d2/sparse", survey.dates[1].folder, Eigen::Vector3d::Zero());

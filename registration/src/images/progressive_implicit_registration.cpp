@@ -36,7 +36,15 @@ std::string DateSummary::BriefReport() const {
 std::string DateSummary::FullReport() const {
   std::ostringstream s;
   s << BriefReport() << "\n  pairs: " << pairs_matched << " of " << pairs_tried << " matched\n  " << reconstruction << "\n";
-  if (gps_inliers > 0) s << "  datum: " << gps_inliers << " GPS positions kept, RMSE " << gps_rmse_m << " m\n";
+  if (gps_inliers > 0) {
+    s << "  datum: " << gps_inliers << " GPS positions kept, RMSE " << gps_rmse_m << " m, rotation fixed to "
+      << datum_rotation_sigma_deg << " deg (1 sigma) about the weakest axis\n";
+    // A degree tilts heights by 1.7 cm a metre from the axis: more shows in the volumes of a wide site.
+    if (datum_rotation_sigma_deg > 1.0)
+      s << "  warning: the GPS positions fix the block's tilt about their longest spread poorly (GPS noise over "
+           "too narrow a block, or a single flight line): heights tilt with it across the site; a wider block or "
+           "ground control fixes it\n";
+  }
   s << "  pose checks: " << checks.checked << " checked, " << checks.re_estimated << " re-estimated, "
     << checks.unregistered << " not registered\n";
   for (const auto& m : checks.messages) s << "    " << m << "\n";
@@ -209,6 +217,10 @@ void putOnGps(ImageBlock& block, DateSummary* summary) {
   applySimilarity(fit.transform, &block);
   summary->gps_inliers = fit.inlier_count;
   summary->gps_rmse_m = fit.inlier_rmse;
+  std::vector<Eigen::Vector3d> kept;
+  for (std::size_t i = 0; i < to.size(); ++i)
+    if (fit.inliers[i]) kept.push_back(to[i]);
+  summary->datum_rotation_sigma_deg = weakestRotationSigmaDegrees(kept, sigmas[sigmas.size() / 2]);
 }
 
 void finishSummary(const ImageBlock& block, int date, const ReconstructionSummary& rec, DateSummary* summary) {

@@ -1,5 +1,6 @@
 #include <volchange/registration/similarity_datum.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
@@ -111,6 +112,19 @@ RobustSimilarity estimateRobustSimilarity(const std::vector<Eigen::Vector3d>& fr
   }
   best.valid = best.inlier_count >= 3;
   return best;
+}
+
+double weakestRotationSigmaDegrees(const std::vector<Eigen::Vector3d>& positions, double sigma_m) {
+  if (positions.size() < 2) return 180.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : positions) mean += p / static_cast<double>(positions.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& p : positions) scatter += (p - mean) * (p - mean).transpose();
+  // A small rotation about axis e moves each position by the angle times its distance from e: the summed
+  // squared distances are the information on the angle, least about the axis of the largest spread.
+  const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues();
+  const double lever2 = std::max(spread(0) + spread(1), 0.0);
+  return lever2 > 0.0 ? std::min(180.0, sigma_m / std::sqrt(lever2) * 180.0 / M_PI) : 180.0;
 }
 
 void applySimilarity(const Similarity& s, ImageBlock* block) {

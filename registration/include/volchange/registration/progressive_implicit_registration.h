@@ -68,6 +68,9 @@ struct DateSummary {
   double seconds = 0.0;
   int gps_inliers = 0;            ///< images the datum similarity kept (date 1, independent strategy)
   double gps_rmse_m = 0.0;
+  /// The datum's rotation about the axis the kept GPS positions fix worst, 1 sigma in degrees
+  /// (weakestRotationSigmaDegrees at the priors' median sigma): a single flight line leaves its roll to this.
+  double datum_rotation_sigma_deg = 0.0;
   PoseCheckResult checks;
   /// Positions of the accepted cross-date tie points, for the change-aware checks of callers and tests.
   std::vector<Eigen::Vector3d> cross_date_points;

@@ -41,6 +41,13 @@ struct RobustSimilarity {
 RobustSimilarity estimateRobustSimilarity(const std::vector<Eigen::Vector3d>& from,
                                           const std::vector<Eigen::Vector3d>& to, double threshold_m);
 
+/// How well positions each known to \p sigma_m fix a similarity's rotation: the 1-sigma angle in degrees
+/// about the axis they fix worst, sigma over the root of the summed squared distances from that axis
+/// (through their centroid, along their longest spread). Camera centres on one flight line leave the
+/// block's roll about the line to this: 4 centres 0.25 m off a line with 3 cm noise, 3.3 degrees (with
+/// 0.3 m, 34 by this linear estimate, about 41 in fact).
+double weakestRotationSigmaDegrees(const std::vector<Eigen::Vector3d>& positions, double sigma_m);
+
 /// Moves every registered pose and triangulated point of \p block by \p s.
 void applySimilarity(const Similarity& s, ImageBlock* block);
 
