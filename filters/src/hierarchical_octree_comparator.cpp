@@ -525,7 +525,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
                                                     static_cast<std::uint32_t>(n.z())));
         }
   }
-  std::sort(candidates.begin(), candidates.end());
+  detail::radixSortBy(candidates, 3 * depth, [](std::uint64_t code) { return code; });
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
 
   // Columns are the sub-voxels' footprints: fine enough that a column's points describe one surface
@@ -622,7 +622,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         const std::uint64_t code = detail::codeAtDepth(rec.key, depth);
         if (changed_codes.empty() || changed_codes.back() != code) changed_codes.push_back(code);
       }
-  std::sort(changed_codes.begin(), changed_codes.end());
+  detail::radixSortBy(changed_codes, 3 * depth, [](std::uint64_t code) { return code; });
   changed_codes.erase(std::unique(changed_codes.begin(), changed_codes.end()), changed_codes.end());
   const std::vector<std::uint32_t> component = detail::connectedComponents26(changed_codes);
   const std::uint32_t components = component.empty() ? 0 : *std::max_element(component.begin(), component.end()) + 1;
