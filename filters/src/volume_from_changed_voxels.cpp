@@ -467,7 +467,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     Cell cell;
     bool left_out = false;
     int samples = 0;
-    bool hole[2] = {false, false};
+    bool hole[2] = {false, false};  // the date has no height of its own here
+    bool filled[2] = {false, false};  // ... and took one from a ring of cells around
     double seen[2] = {0.0, 0.0};  // the fraction of the samples the date sees
     std::size_t used[2] = {0, 0};
   };
@@ -506,59 +507,60 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       }
     }
   });
-  // A hole's rings are measured cells' neighbours up to hole_fill_rings away, each with its own ring.
-  const int fill_reach = options_.hole_fill_rings + 1;
-  for (int d = 0; d < 2; ++d) {
-    std::vector<std::pair<int, int>> cells;
-    for (const Measured& m : measured)
-      if (m.hole[d])
-        for (int dy = -fill_reach; dy <= fill_reach; ++dy)
-          for (int dx = -fill_reach; dx <= fill_reach; ++dx) cells.emplace_back(m.cell.ix + dx, m.cell.iy + dy);
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    dates[d]->classifyCells(cells);
-  }
-  summary.outliers_rejected = reference.outliers() + target.outliers();
-  parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
-    for (std::size_t c = first; c < last; ++c) {
-      Measured& m = measured[c];
-      if (!m.hole[0] && !m.hole[1]) continue;
-      const int ix = m.cell.ix, iy = m.cell.iy;
-      const Extent& e = ordered[c].second;
-      const double lo = e.lo - leaf, hi = e.hi + leaf;
-      const auto height = heightsOf(m);
-      bool filled[2] = {false, false};
-      for (int d = 0; d < 2 && !m.left_out; ++d) {
-        if (!m.hole[d]) continue;
-        // Nor from across a wall: the ground beside a building takes no height from its roof.
-        const DateSurface& date = *dates[d];
-        const double s = lattice.s;
-        const detail::WallCrossing walls = date.wallsAround(ix, iy, options_.hole_fill_rings, lo, hi, 0.25 * s);
-        for (int ring = 1; ring <= options_.hole_fill_rings && !filled[d]; ++ring) {
+  // A hole takes its height from the nearest ring of cells that has any, ring by ring: each ring's cells
+  // and their own rings are classified only for the holes the rings before left unfilled (most fill
+  // from the first ring).
+  const double s = lattice.s;
+  for (int ring = 1; ring <= options_.hole_fill_rings; ++ring) {
+    for (int d = 0; d < 2; ++d) {
+      std::vector<std::pair<int, int>> cells;
+      for (const Measured& m : measured)
+        if (m.hole[d] && !m.filled[d])
+          for (int dy = -ring - 1; dy <= ring + 1; ++dy)
+            for (int dx = -ring - 1; dx <= ring + 1; ++dx) cells.emplace_back(m.cell.ix + dx, m.cell.iy + dy);
+      std::sort(cells.begin(), cells.end());
+      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+      dates[d]->classifyCells(cells);
+    }
+    parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
+      for (std::size_t c = first; c < last; ++c) {
+        Measured& m = measured[c];
+        const int ix = m.cell.ix, iy = m.cell.iy;
+        const Extent& e = ordered[c].second;
+        const double lo = e.lo - leaf, hi = e.hi + leaf;
+        const double cx = lattice.x0 + (ix + 0.5) * s, cy = lattice.y0 + (iy + 0.5) * s;
+        for (int d = 0; d < 2; ++d) {
+          if (!m.hole[d] || m.filled[d]) continue;
+          // Nor from across a wall: the ground beside a building takes no height from its roof.
+          const DateSurface& date = *dates[d];
+          const detail::WallCrossing walls = date.wallsAround(ix, iy, ring, lo, hi, 0.25 * s);
           double sum = 0.0;
           int n = 0;
           for (int dy = -ring; dy <= ring; ++dy)
             for (int dx = -ring; dx <= ring; ++dx) {
               if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
-              const double cx = lattice.x0 + (ix + 0.5) * s, cy = lattice.y0 + (iy + 0.5) * s;
               if (walls.crosses(cx, cy, cx + dx * s, cy + dy * s)) continue;
               const double z = date.measure(ix + dx, iy + dy, lo, hi, m.samples).mean();
               if (!std::isnan(z)) sum += z, ++n;
             }
-          if (n > 0) *height[d] = sum / n, filled[d] = true;
+          if (n > 0) *heightsOf(m)[d] = sum / n, m.filled[d] = true;
         }
-        m.left_out = !filled[d];
       }
-      m.cell.reference_filled = filled[0];
-      m.cell.target_filled = filled[1];
-      if (m.left_out) continue;
-      // A date with a hole over the whole cell has a height from its neighbours but none per sample: at
-      // the samples the other date does not see either, nothing shows a change (a cell mostly under a
-      // roof above the extent, with a hole in the ground beside the building in one date).
-      for (int d = 0; d < 2; ++d)
-        if (filled[1 - d] && !filled[d]) *height[d] = m.seen[d] * *height[d] + (1.0 - m.seen[d]) * *height[1 - d];
-    }
-  });
+    });
+  }
+  summary.outliers_rejected = reference.outliers() + target.outliers();
+  for (Measured& m : measured) {
+    m.left_out = (m.hole[0] && !m.filled[0]) || (m.hole[1] && !m.filled[1]);
+    m.cell.reference_filled = m.filled[0];
+    m.cell.target_filled = m.filled[1];
+    if (m.left_out) continue;
+    // A date with a hole over the whole cell has a height from its neighbours but none per sample: at
+    // the samples the other date does not see either, nothing shows a change (a cell mostly under a
+    // roof above the extent, with a hole in the ground beside the building in one date).
+    const auto height = heightsOf(m);
+    for (int d = 0; d < 2; ++d)
+      if (m.filled[1 - d] && !m.filled[d]) *height[d] = m.seen[d] * *height[d] + (1.0 - m.seen[d]) * *height[1 - d];
+  }
   int min_ix = std::numeric_limits<int>::max(), min_iy = min_ix, max_ix = std::numeric_limits<int>::min(),
       max_iy = max_ix;
   for (Measured& m : measured) {
