@@ -2,13 +2,14 @@
 // fraction of the building removed between the two dates grows, over several flights (seeds: other
 // stations, headings and GPS noise over the same site).
 //
-//   bench_registration_strategies [WORKDIR] [SEEDS] [FRACTION ...] [date2-focal-truth] [no-gps]
-//                                 (default 3 seeds, fractions 0.2 0.5 0.8)
+//   bench_registration_strategies [WORKDIR] [SEEDS] [FRACTION ...] [progressive] [joint] [independent-gps]
+//                                 [focal-truth|date2-focal-truth]
+//                                 (default 3 seeds, fractions 0.2 0.5 0.8, all three strategies)
 //
-// date2-focal-truth starts date 2 (and later dates) at their true focal length and holds it there, the
-// rest of the calibration still self-calibrated: what is left of the date's shared shift when the focal
-// length cannot trade off against the flying height. no-gps leaves out the independent-GPS strategy
-// (two metres off in every run; it only costs time when the question is progressive against joint).
+// focal-truth starts every date at its true focal length and holds it there, date2-focal-truth the dates
+// after the first only; the rest of the calibration is still self-calibrated. They tell how much of a
+// date's shared shift comes from focal lengths trading off against the flying height ("f1", "f2": the
+// estimated focal lengths' relative errors).
 //
 // Besides the date-2 camera errors after aligning date 1 to the truth (which carry date 1's own error),
 // "d2 rel. C" is what a change detection between the dates sees: the error of each date-2 centre relative
@@ -51,20 +52,24 @@ int main(int argc, char** argv) {
       argc > 1 ? argv[1] : (std::filesystem::temp_directory_path() / "volchange-bench-strategies").string();
   const int seeds = argc > 2 ? std::atoi(argv[2]) : 3;
   std::vector<double> fractions;
-  bool later_focal_truth = false, with_gps = true;
+  std::vector<RegistrationStrategy> strategies;
+  int first_true_focal = -1;  // the first date whose focal length is held at the truth
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "date2-focal-truth") later_focal_truth = true;
-    else if (a == "no-gps") with_gps = false;
+    if (a == "focal-truth") first_true_focal = 0;
+    else if (a == "date2-focal-truth") first_true_focal = 1;
+    else if (a == "progressive") strategies.push_back(RegistrationStrategy::Progressive);
+    else if (a == "joint") strategies.push_back(RegistrationStrategy::JointAdjustment);
+    else if (a == "independent-gps") strategies.push_back(RegistrationStrategy::IndependentGps);
     else fractions.push_back(std::atof(argv[i]));
   }
   if (fractions.empty()) fractions = {0.2, 0.5, 0.8};
-  std::vector<RegistrationStrategy> strategies = {RegistrationStrategy::Progressive, RegistrationStrategy::JointAdjustment};
-  if (with_gps) strategies.push_back(RegistrationStrategy::IndependentGps);
-  if (later_focal_truth) std::printf("dates after the first: focal length held at the truth\n");
+  if (strategies.empty())
+    strategies = {RegistrationStrategy::Progressive, RegistrationStrategy::JointAdjustment, RegistrationStrategy::IndependentGps};
+  if (first_true_focal >= 0) std::printf("focal length held at the truth from date %d on\n", first_true_focal + 1);
   std::map<std::pair<double, int>, Spread> mean_error, relative_error, date1_error;
   std::printf("%-8s %-5s %-16s %12s %12s %12s %12s %12s %8s %8s  %s\n", "removed", "seed", "strategy", "d2 mean C",
-              "d2 max C", "d2 median R", "d2 rel. C", "d1 mean C", "reg.", "seconds", "d2 mean offset x y z (mm)");
+              "d2 max C", "d2 median R", "d2 rel. C", "d1 mean C", "reg.", "seconds", "d2 mean offset x y z (mm), f1 f2 (%)");
   for (double f : fractions)
     for (int seed = 0; seed < seeds; ++seed) {
       char folder[64];
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
         double seconds = 0.0;
         for (std::size_t d = 0; d < survey.dates.size(); ++d) {
           DateInput input = survey.dates[d].input;
-          if (d > 0 && later_focal_truth) {
+          if (first_true_focal >= 0 && static_cast<int>(d) >= first_true_focal) {
             // The joint strategy then holds date 1's focal at its date-1 estimate too: it is left as it is.
             opt.reconstruction.bundle.refine_focal = false;
             reg.setOptions(opt);
@@ -97,10 +102,14 @@ int main(int argc, char** argv) {
         relative_error[{f, static_cast<int>(k)}].values.push_back(acc[1].mean_relative_centre_error_m);
         date1_error[{f, static_cast<int>(k)}].values.push_back(acc[0].mean_centre_error_m);
         const Eigen::Vector3d offset_mm = 1000.0 * acc[1].mean_centre_offset_m;
-        std::printf("%-8.2f %-5d %-16s %10.4f m %10.4f m %8.4f deg %10.4f m %10.4f m %4d/%-3zu %8.1f  %.1f %.1f %.1f\n", f,
+        auto focalError = [&](int d) {
+          return 100.0 * (reg.date(d).cameras.front().intrinsics.atOriginalSize().focal() /
+                              survey.dates[d].truth.front().intrinsics.atOriginalSize().focal() - 1.0);
+        };
+        std::printf("%-8.2f %-5d %-16s %10.4f m %10.4f m %8.4f deg %10.4f m %10.4f m %4d/%-3zu %8.1f  %.1f %.1f %.1f, %+.3f %+.3f\n", f,
                     seed, strategyName(strategies[k]), acc[1].mean_centre_error_m, acc[1].max_centre_error_m,
                     acc[1].median_rotation_error_deg, acc[1].mean_relative_centre_error_m, acc[0].mean_centre_error_m,
-                    acc[1].registered, survey.dates[1].truth.size(), seconds, offset_mm.x(), offset_mm.y(), offset_mm.z());
+                    acc[1].registered, survey.dates[1].truth.size(), seconds, offset_mm.x(), offset_mm.y(), offset_mm.z(), focalError(0), focalError(1));
         std::fflush(stdout);
       }
     }

@@ -174,6 +174,15 @@ Similarity fitWithOrientations(const std::vector<Eigen::Vector3d>& from, const s
   return s;
 }
 
+// The positions' covariance, solved: eigenvector 2 is their line, the eigenvalues their spreads.
+Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spreadOf(const std::vector<Eigen::Vector3d>& positions) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : positions) mean += p / static_cast<double>(positions.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : positions) cov += (p - mean) * (p - mean).transpose() / static_cast<double>(positions.size());
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov);
+}
+
 Eigen::Vector3d rotationVector(const Eigen::Matrix3d& R) {
   const Eigen::AngleAxisd aa(R);
   return aa.angle() * aa.axis();
@@ -217,14 +226,7 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const std::map<s
 
   const Eigen::Matrix3d common = commonOf(evaluated);
   e.common_rotation_deg = rotationAngleDegrees(common, Eigen::Matrix3d::Identity());
-  {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& c : to) mean += c / static_cast<double>(to.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& c : to) cov += (c - mean) * (c - mean).transpose();
-    const Eigen::Vector3d line = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
-    e.common_about_line_deg = rotationVector(common).dot(line) * 180.0 / M_PI;
-  }
+  e.common_about_line_deg = rotationVector(common).dot(spreadOf(to).eigenvectors().col(2)) * 180.0 / M_PI;
   std::vector<double> c, r, rr, rest;
   for (const auto& n : evaluated) {
     if (!poses.count(n)) continue;
@@ -390,11 +392,9 @@ int main(int argc, char** argv) {
   {
     // How weakly the date-1 centres fix the rotation about their own line: a millimetre of centre error
     // across it turns the fitted similarity by 1 mm / this spread.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& n : even) mean += truth.at(n).C / static_cast<double>(even.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& n : even) cov += (truth.at(n).C - mean) * (truth.at(n).C - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / static_cast<double>(even.size()));
+    std::vector<Eigen::Vector3d> centres;
+    for (const auto& n : even) centres.push_back(truth.at(n).C);
+    const auto eig = spreadOf(centres);
     const double across = std::sqrt(eig.eigenvalues()(0) + eig.eigenvalues()(1)), along = std::sqrt(eig.eigenvalues()(2));
     std::printf("date-1 centres: %.2f m along their line, %.3f m RMS across it: 1 mm across turns the fit by %.3f deg "
                 "about the line\n", along, across, 0.001 / across * 180.0 / M_PI);
