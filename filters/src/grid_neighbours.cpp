@@ -57,10 +57,12 @@ GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, doubl
   // square of the cell, hence the square root.
   const double trial = std::max(cell_hint > 0.0 ? cell_hint : span / 256.0, smallest);
   cell_ = trial;
-  std::vector<std::uint64_t> trial_keys(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) trial_keys[i] = keyOf(cellOf(points[i]));
-  std::sort(trial_keys.begin(), trial_keys.end());
-  const double occupied = static_cast<double>(std::unique(trial_keys.begin(), trial_keys.end()) - trial_keys.begin());
+  std::vector<KeyedIndex> trial_keys(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) trial_keys[i] = {keyOf(cellOf(points[i])), 0};
+  radixSort(trial_keys, 3 * kAxisBits);  // std::sort's n log n comparisons cost most of the build at 5M points
+  double occupied = 0.0;
+  for (std::size_t i = 0; i < trial_keys.size(); ++i)
+    occupied += (i == 0 || trial_keys[i].key != trial_keys[i - 1].key) ? 1.0 : 0.0;
   cell_ = std::clamp(trial * std::sqrt(kPointsPerCell * occupied / points.size()), trial / 64.0, trial * 4.0);
   cell_ = std::max(cell_, smallest);
   for (int a = 0; a < 3; ++a) extent_[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / cell_)) + 1;
