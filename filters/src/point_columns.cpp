@@ -328,11 +328,34 @@ PointColumns::HeightCounts PointColumns::countByHeight(std::int32_t cx, std::int
   return counts;
 }
 
-bool PointColumns::anyInHeightRange(std::int32_t cx, std::int32_t cy, float z_low, float z_high) const {
-  const auto [b, e] = column(cx, cy);
-  if (b == e) return false;
-  const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, z_low, z_high);
-  return first != points_.data() + e && first->z() <= z_high;
+bool PointColumns::anyInHeightRangeAlong(std::int32_t cx, std::int32_t cy, int dx, int dy, int columns, float z_low,
+                                         float z_high) const {
+  // The steps that stay in the occupied rectangle, then the bit stepped by a fixed stride: a column's
+  // place without its bounds and its bit index computed anew, the bits before it counted only where
+  // it holds points.
+  int first = 1, last = columns;
+  const auto keepIn = [&](std::int32_t c, int d, std::int32_t low, std::int32_t size) {
+    if (d == 0) {
+      if (c < low || c >= low + size) last = 0;
+      return;
+    }
+    // low <= c + d i < low + size, d = +-1
+    const int a = d > 0 ? low - c : c - (low + size - 1), b = d > 0 ? low + size - 1 - c : c - low;
+    first = std::max(first, a), last = std::min(last, b);
+  };
+  keepIn(cx, dx, x0_, width_);
+  keepIn(cy, dy, y0_, height_);
+  if (first > last) return false;
+  const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(dx) * height_ + dy;
+  std::size_t bit = bitOf(cx + dx * first, cy + dy * first);
+  for (int i = first; i <= last; ++i, bit = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(bit) + stride)) {
+    if (!((occupied_[bit >> 6] >> (bit & 63)) & 1)) continue;
+    const std::size_t c = occupiedBefore(bit);
+    const Eigen::Vector3f* end = points_.data() + column_begin_[c + 1];
+    const Eigen::Vector3f* q = firstInBand(points_.data() + column_begin_[c], end, z_low, z_high);
+    if (q != end && q->z() <= z_high) return true;
+  }
+  return false;
 }
 
 }  // namespace volchange::detail

@@ -73,8 +73,10 @@ class PointColumns {
     }
   };
   HeightCounts countByHeight(std::int32_t cx, std::int32_t cy, float z, float band) const;
-  /// Whether column (cx, cy) holds a point with height in [z_low, z_high].
-  bool anyInHeightRange(std::int32_t cx, std::int32_t cy, float z_low, float z_high) const;
+  /// Whether one of the columns (cx + dx i, cy + dy i), i = 1..columns (dx, dy in -1, 0, 1), holds a
+  /// point with height in [z_low, z_high].
+  bool anyInHeightRangeAlong(std::int32_t cx, std::int32_t cy, int dx, int dy, int columns, float z_low,
+                             float z_high) const;
 
  private:
   /// The points of the columns within \p radius of p with height in [z_low, z_high], within \p radius of

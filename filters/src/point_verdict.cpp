@@ -126,11 +126,7 @@ bool PointVerdict::bracketedAlongPlane(const PointColumns::LocalSurface& mine, c
 bool PointVerdict::bracketedAtHeight(const Eigen::Vector3f& p) const {
   const float r = s_.surface_distance;
   const std::int32_t cx = other_.cellOf(p.x(), 0), cy = other_.cellOf(p.y(), 1);
-  const auto side = [&](int sx, int sy) {
-    for (int i = 1; i <= hole_columns_; ++i)
-      if (other_.anyInHeightRange(cx + sx * i, cy + sy * i, p.z() - r, p.z() + r)) return true;
-    return false;
-  };
+  const auto side = [&](int sx, int sy) { return other_.anyInHeightRangeAlong(cx, cy, sx, sy, hole_columns_, p.z() - r, p.z() + r); };
   return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
 }
 
