@@ -69,13 +69,19 @@ TEST(GridNeighbours, FewerPointsThanAsked) {
   EXPECT_EQ(found[2 * 3 + 1].index, 0u);  // (0, 3, 0): (0, 0, 0) at 9 before (1, 0, 0) at 10
 }
 
-TEST(NearestInPlane, SameAnswerAsComparingEveryPoint) {
-  std::mt19937 rng(7);
+/// \p n points spread over the square [0, 3)^2 and 20 exact duplicates of them (ties).
+std::vector<Eigen::Vector3d> squarePoints(std::uint32_t seed, int n) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 3.0);
   std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 400; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
-  for (int i = 0; i < 20; ++i) pts.push_back(pts[static_cast<std::size_t>(i) * 11]);  // ties
-  pts.emplace_back(3.0 - 1e-12, 3.0 - 1e-12, 0.0);                                 // on the far border
+  for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  for (int i = 0; i < 20; ++i) pts.push_back(pts[static_cast<std::size_t>(i) * (n / 30)]);
+  return pts;
+}
+
+TEST(NearestInPlane, SameAnswerAsComparingEveryPoint) {
+  std::vector<Eigen::Vector3d> pts = squarePoints(7, 400);
+  pts.emplace_back(3.0 - 1e-12, 3.0 - 1e-12, 0.0);  // on the far border
   const NearestInPlane nearest(pts, 0.0, 0.0, 3.0);
   for (int b = 0; b < 64; ++b)
     for (int a = 0; a < 64; ++a) {
@@ -91,11 +97,7 @@ TEST(NearestInPlane, SameAnswerAsComparingEveryPoint) {
 }
 
 TEST(NearestInPlane, NearestAcceptedIsTheBruteForceOneWithinReach) {
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(0.0, 3.0);
-  std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 300; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
-  for (int i = 0; i < 20; ++i) pts.push_back(pts[static_cast<std::size_t>(i) * 13]);  // ties
+  const std::vector<Eigen::Vector3d> pts = squarePoints(11, 300);
   const NearestInPlane nearest(pts, 0.0, 0.0, 3.0);
   // Accepts only points right of a line through the square (a wall seen from above).
   const auto right = [&](std::size_t i) { return pts[i].x() + 0.3 * pts[i].y() > 1.6; };
