@@ -74,8 +74,9 @@ class VolumeFromChangedVoxels {
     double vertical_surface_angle_deg = 20.0;
     /// Neighbours for the normals and the outlier test. More neighbours smooth normals across edges.
     int neighbours = 12;
-    /// A point whose mean distance to its neighbours exceeds the mean over its cloud by this many
-    /// standard deviations is an outlier. Smaller values also eat sparse but genuine surface points.
+    /// A point whose mean distance to its neighbours exceeds the mean by this many standard deviations
+    /// is an outlier (mean and deviation over its date's points in the cells under the change and their
+    /// ring: the surfaces the heights come from). Smaller values also eat sparse but genuine surface points.
     double outlier_std_ratio = 3.0;
     /// Worker threads for the neighbour searches, 0 = all cores. The result is the same whatever the number.
     int threads = 0;
