@@ -65,26 +65,21 @@ std::vector<KeyedIndex> sortedCodes(const std::vector<Eigen::Vector3f>& points, 
   return records;
 }
 
-/// The median point count of the occupied voxels of \p depth, from the runs of equal codes in one pass
-/// over the sorted points (materialising each depth's voxels cost 7% of a run). The counts are small
-/// integers: the middle one by counting them.
-double medianVoxelCount(const std::vector<KeyedIndex>& sorted, int depth, std::vector<std::size_t>& histogram) {
-  if (sorted.empty()) return 0.0;
-  histogram.clear();
+/// Whether the median point count of the occupied voxels of \p depth is at least \p k: whether at most
+/// half of them hold fewer, counted from the runs of equal codes in one pass over the sorted points
+/// (materialising each depth's voxels cost 7% of a run).
+bool medianVoxelCountAtLeast(const std::vector<KeyedIndex>& sorted, int depth, std::size_t k) {
   const int shift = 3 * (kMaxKeyDepth - depth);
-  std::size_t voxels = 0;
-  for (std::size_t i = 0; i < sorted.size();) {
-    const std::uint64_t code = sorted[i].key >> shift;
-    std::size_t j = i + 1;
-    while (j < sorted.size() && (sorted[j].key >> shift) == code) ++j;
-    if (j - i >= histogram.size()) histogram.resize(j - i + 1, 0);
-    ++histogram[j - i];
-    ++voxels;
-    i = j;
-  }
-  std::size_t up_to = 0;
-  for (std::size_t v = 0;; ++v)
-    if ((up_to += histogram[v]) > voxels / 2) return static_cast<double>(v);
+  std::size_t voxels = 0, fewer = 0, begin = 0;
+  for (std::size_t i = 1; i <= sorted.size(); ++i)
+    if (i == sorted.size() || (sorted[i].key >> shift) != (sorted[i - 1].key >> shift)) {
+      ++voxels;
+      fewer += i - begin < k;
+      begin = i;
+    }
+  // The median, the smallest count c with more than voxels / 2 counts up to c, is at least k when the
+  // counts under k are not more than voxels / 2.
+  return voxels > 0 && fewer <= voxels / 2;
 }
 
 /// [begin, end) of the points of node \p code at \p depth in a sorted code array.
@@ -369,10 +364,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
 
   if (depth == 0) {
     depth = 1;
-    std::vector<std::size_t> histogram;
+    const std::size_t at_least = static_cast<std::size_t>(std::ceil(kAutoDepthMedianPoints));  // counts are integers
     for (int f = kMaxKeyDepth; f > levels; --f) {
-      if (medianVoxelCount(ref_sorted, f, histogram) >= kAutoDepthMedianPoints &&
-          medianVoxelCount(tgt_sorted, f, histogram) >= kAutoDepthMedianPoints) {
+      if (medianVoxelCountAtLeast(ref_sorted, f, at_least) && medianVoxelCountAtLeast(tgt_sorted, f, at_least)) {
         depth = f - levels;
         break;
       }
