@@ -29,7 +29,7 @@ class PointColumns {
   bool hasPointWithin(const Eigen::Vector3f& p, float radius) const;
   /// Whether some point lies within \p radius of one of the steps start + direction * (spacing * i), i
   /// = 1..steps: hasPointWithin of each step in one pass over the columns the walk reaches, each column
-  /// searched once (the steps' spheres overlap), nearest the start first.
+  /// searched once (the steps' spheres overlap), nearest the start first. \p direction must not be zero.
   bool hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::Vector3f& direction, float spacing, int steps,
                          float radius) const;
   /// Distance to the nearest point if it is closer than \p max_distance, else max_distance.
