@@ -130,28 +130,34 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
 PairChange detectPair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options,
                       const std::string& outdir, const std::string& reference_path, const std::string& target_path,
                       std::chrono::steady_clock::time_point started) {
-  PairChange r = comparePair(reference, target, options);
+  namespace fs = std::filesystem;
+  const auto file = [&](const char* name) { return (fs::path(outdir) / name).string(); };
+  if (!outdir.empty()) {
+    std::error_code ec;
+    fs::create_directories(outdir, ec);
+    if (ec) throw FileError(outdir, "", "cannot create the folder: " + ec.message());
+  }
+  // The per-point outputs need only the detector's result: they are written while the volumes are computed,
+  // the two clouds on two threads (all in turn with --threads 1). Each task owns copies of the flags and
+  // scores: comparePair's result moves when it returns.
+  std::vector<std::future<void>> written;
+  const auto writePointOutputs = [&](const PairChange& d) {
+    if (outdir.empty()) return;
+    const auto launch = options.detection.threads == 1 ? std::launch::deferred : std::launch::async;
+    written.push_back(std::async(launch, [&, changed = d.reference_changed, scores = d.reference_scores] {
+      writeCloud(file("reference.ply"), withChangeFields(reference, changed, scores));
+    }));
+    written.push_back(std::async(launch, [&, changed = d.target_changed, scores = d.target_scores, voxels = d.voxels] {
+      writeCloud(file("target.ply"), withChangeFields(target, changed, scores));
+      writeCloud(file("changed_voxels.ply"), changedVoxelsToCloud(voxels, reference.shift, "scalar_"));
+    }));
+  };
+  PairChange r = comparePair(reference, target, options, writePointOutputs);
+  for (auto& w : written) w.get();  // runs the deferred ones; rethrows a write's FileError
   // Doubtful automatic choices are printed whatever --quiet says: they are about the result, not progress.
   for (const std::string& w : r.detection.warnings) std::cerr << "volchange: warning: " << w << "\n";
   if (outdir.empty()) return r;
 
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(outdir, ec);
-  if (ec) throw FileError(outdir, "", "cannot create the folder: " + ec.message());
-  const auto file = [&](const char* name) { return (fs::path(outdir) / name).string(); };
-  // The two largest outputs, one on another core unless --threads 1: they share nothing.
-  const auto writeTarget = [&] {
-    writeCloud(file("target.ply"), withChangeFields(target, r.target_changed, r.target_scores));
-  };
-  std::future<void> target_written;
-  if (options.detection.threads != 1) target_written = std::async(std::launch::async, writeTarget);
-  writeCloud(file("reference.ply"), withChangeFields(reference, r.reference_changed, r.reference_scores));
-  if (target_written.valid())
-    target_written.get();  // rethrows the target's FileError
-  else
-    writeTarget();
-  writeCloud(file("changed_voxels.ply"), changedVoxelsToCloud(r.voxels, reference.shift, "scalar_"));
   if (!r.volume.cells.empty()) writeHeightChangeGeoTiff(file("height_change.tif"), r.volume, reference.shift);
   writeHeightChangeCsv(file("height_change.csv"), r.volume, reference.shift);
   writeFileAtomically(file("report.txt"),

@@ -4,7 +4,8 @@
 
 namespace volchange {
 
-PairChange comparePair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options) {
+PairChange comparePair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options,
+                       const DetectionDone& detection_done) {
   if (reference.shift != target.shift)
     throw Error("the reference and the target must share one shift (re-express the target with setShift)");
   std::string why;
@@ -20,6 +21,7 @@ PairChange comparePair(const PointCloud& reference, const PointCloud& target, co
   r.target_changed = comparator.targetChanged();
   r.reference_scores = comparator.referenceScores();
   r.target_scores = comparator.targetScores();
+  if (detection_done) detection_done(r);
 
   VolumeFromChangedVoxels volume;
   volume.setOptions(options.volume);

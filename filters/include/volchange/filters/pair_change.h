@@ -14,6 +14,7 @@
 #include <volchange/filters/volume_from_changed_voxels.h>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace volchange {
@@ -32,7 +33,12 @@ struct PairChange {
   std::vector<float> reference_scores, target_scores;           ///< one per point
 };
 
+/// Called once the detector is done, before the volumes are computed, with everything but `volume` filled:
+/// a caller can write the per-point results while the volumes are computed.
+using DetectionDone = std::function<void(const PairChange&)>;
+
 /// \p reference and \p target must share one shift. Throws volchange::Error on invalid options or input.
-PairChange comparePair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options);
+PairChange comparePair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options,
+                       const DetectionDone& detection_done = {});
 
 }  // namespace volchange
