@@ -175,6 +175,7 @@ void accuracyTable(int threads) {
 struct Timings {
   std::vector<double> seconds, cpu_seconds;
   double median() const { return medianOf(seconds); }
+  double best() const { return seconds.empty() ? 0.0 : *std::min_element(seconds.begin(), seconds.end()); }
   double medianCpu() const { return medianOf(cpu_seconds); }
   std::string list() const {
     std::string out;
@@ -232,12 +233,13 @@ SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, in
       r.pcl.cpu_seconds.push_back(threadCpuSeconds() - cpu0);
     }
   }
-  std::printf("%zu + %zu points, %d rounds: volchange detect process %s s (median %.3f, cpu %.3f; peak %.1f MB%s)\n",
+  std::printf("%zu + %zu points, %d rounds: volchange detect process %s s (median %.3f, best %.3f, cpu %.3f; peak %.1f MB%s)\n",
               pair.dates[0].cloud.size(), pair.dates[1].cloud.size(), repeat, r.detect.list().c_str(),
-              r.detect.median(), r.detect.medianCpu(), r.peak_kb / 1024.0, r.all_exited_zero ? "" : "; A RUN FAILED");
+              r.detect.median(), r.detect.best(), r.detect.medianCpu(), r.peak_kb / 1024.0,
+              r.all_exited_zero ? "" : "; A RUN FAILED");
   if (with_pcl)
-    std::printf("  PCL change detector both ways, 0.25 m, in memory %s s (median %.3f, cpu %.3f)\n", r.pcl.list().c_str(),
-                r.pcl.median(), r.pcl.medianCpu());
+    std::printf("  PCL change detector both ways, 0.25 m, in memory %s s (median %.3f, best %.3f, cpu %.3f)\n",
+                r.pcl.list().c_str(), r.pcl.median(), r.pcl.best(), r.pcl.medianCpu());
   std::filesystem::remove_all(dir);
   return r;
 }
@@ -272,18 +274,24 @@ int main(int argc, char** argv) {
     if (repeat < 1) throw po::error("--repeat must be at least 1");
     const SpeedResult base = speed(points, true, work, threads, repeat);
     const double ratio = base.detect.median() / base.pcl.median();
-    std::printf("ratio volchange / PCL = %.3f (medians; must be <= 1): %s; peak memory %.1f MB (must be < 1024): %s\n",
-                ratio, ratio <= 1.0 ? "ok" : "NO", base.peak_kb / 1024.0, base.peak_kb < 1024 * 1024 ? "ok" : "NO");
+    // Best of the rounds too: each side's least disturbed run (another job on the other core slows a run by
+    // up to 2x on this kind of machine, and either side can catch it).
+    const double best_ratio = base.detect.best() / base.pcl.best();
+    std::printf("ratio volchange / PCL = %.3f (medians), %.3f (bests); must be <= 1: %s; peak memory %.1f MB (must be < 1024): %s\n",
+                ratio, best_ratio, ratio <= 1.0 && best_ratio <= 1.0 ? "ok" : "NO", base.peak_kb / 1024.0,
+                base.peak_kb < 1024 * 1024 ? "ok" : "NO");
     // Wall time is the target; on a machine other jobs load, CPU time says how much work each side did.
     std::printf("cpu-time ratio volchange / PCL = %.3f (volchange uses all cores: wall < cpu when they are free)\n",
                 base.detect.medianCpu() / base.pcl.medianCpu());
-    ok = ok && ratio <= 1.0 && base.all_exited_zero;
+    ok = ok && ratio <= 1.0 && best_ratio <= 1.0 && base.all_exited_zero;
     if (large > 0) {
       const SpeedResult big = speed(large, false, work, threads, repeat);
       const double scaling = big.detect.median() / base.detect.median();
-      std::printf("%zu vs %zu points: %.2fx the time (medians; must be <= 12): %s; %.2fx the cpu time\n", large, points,
-                  scaling, scaling <= 12.0 ? "ok" : "NO", big.detect.medianCpu() / base.detect.medianCpu());
-      ok = ok && scaling <= 12.0 && big.all_exited_zero;
+      const double best_scaling = big.detect.best() / base.detect.best();
+      std::printf("%zu vs %zu points: %.2fx the time (medians), %.2fx (bests); must be <= 12: %s; %.2fx the cpu time\n",
+                  large, points, scaling, best_scaling, scaling <= 12.0 && best_scaling <= 12.0 ? "ok" : "NO",
+                  big.detect.medianCpu() / base.detect.medianCpu());
+      ok = ok && scaling <= 12.0 && best_scaling <= 12.0 && big.all_exited_zero;
     }
     if (huge > 0) {
       const SpeedResult h = speed(huge, false, work, threads, 1);
