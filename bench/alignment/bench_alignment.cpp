@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -78,11 +79,22 @@ reg::SimilarityTransform fromPcl(const Eigen::Matrix4f& m) {
   return t;
 }
 
+/// Wall and CPU time (all threads) since construction: on a loaded machine only the CPU time compares.
+struct Stopwatch {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  std::clock_t cpu = std::clock();
+  template <class R>
+  void stop(R& row) const {
+    row.seconds = secondsSince(wall);
+    row.cpu_seconds = double(std::clock() - cpu) / CLOCKS_PER_SEC;
+  }
+};
+
 struct Row {
   Row(std::string displacement_name, std::string method_name)
       : displacement(std::move(displacement_name)), method(std::move(method_name)) {}
   std::string displacement, method;
-  double translation_mm = 0, rotation_deg = 0, rms_mm = 0, seconds = 0;
+  double translation_mm = 0, rotation_deg = 0, rms_mm = 0, seconds = 0, cpu_seconds = 0;
   bool failed = false;
   std::string note;
 };
@@ -141,14 +153,14 @@ int main(int argc, char** argv) {
 
     {
       Row row{d.name, "volchange align"};
-      const auto t = std::chrono::steady_clock::now();
+      const Stopwatch watch;
       try {
         const reg::AlignmentResult r = reg::alignToReference(reference, target);
-        row.seconds = secondsSince(t);
+        watch.stop(row);
         row.note = std::to_string(r.rounds) + " rounds";
         score(row, r.transform);  // origin = shift: site frame
       } catch (const std::exception& e) {
-        row.seconds = secondsSince(t);
+        watch.stop(row);
         row.failed = true;
         row.note = e.what();
         rows.push_back(row);
@@ -166,9 +178,9 @@ int main(int argc, char** argv) {
       r.setMaximumIterations(100);
       r.setTransformationEpsilon(1e-10);
       pcl::PointCloud<pcl::PointXYZ> out;
-      const auto t = std::chrono::steady_clock::now();
+      const Stopwatch watch;
       r.align(out);
-      row.seconds = secondsSince(t);
+      watch.stop(row);
       row.note = r.hasConverged() ? "converged" : "not converged";
       score(row, fromPcl(r.getFinalTransformation()));
     };
@@ -178,15 +190,15 @@ int main(int argc, char** argv) {
     runPcl("PCL GICP", gicp);
   }
 
-  std::printf("\n| displacement | method | translation error (mm) | rotation error (deg) | stable RMS (mm) | time (s) | note |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---|\n");
+  std::printf("\n| displacement | method | translation error (mm) | rotation error (deg) | stable RMS (mm) | time (s) | CPU (s) | note |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---|\n");
   for (const Row& r : rows) {
     if (r.failed)
-      std::printf("| %s | %s | failed | failed | - | %.1f | %s |\n", r.displacement.c_str(), r.method.c_str(), r.seconds,
-                  r.note.c_str());
+      std::printf("| %s | %s | failed | failed | - | %.1f | %.1f | %s |\n", r.displacement.c_str(), r.method.c_str(),
+                  r.seconds, r.cpu_seconds, r.note.c_str());
     else
-      std::printf("| %s | %s | %.1f | %.4f | %.1f | %.1f | %s |\n", r.displacement.c_str(), r.method.c_str(),
-                  r.translation_mm, r.rotation_deg, r.rms_mm, r.seconds, r.note.c_str());
+      std::printf("| %s | %s | %.1f | %.4f | %.1f | %.1f | %.1f | %s |\n", r.displacement.c_str(), r.method.c_str(),
+                  r.translation_mm, r.rotation_deg, r.rms_mm, r.seconds, r.cpu_seconds, r.note.c_str());
   }
   return 0;
 }

@@ -110,6 +110,8 @@ bool RobustPointToPlaneIcp::Options::IsValid(std::string* error) const {
   if (reference_points < kMinPlanes) return fail("reference_points must be at least " + std::to_string(kMinPlanes));
   if (target_points < kMinPlanes) return fail("target_points must be at least " + std::to_string(kMinPlanes));
   if (plane_neighbours < 3) return fail("plane_neighbours must be at least 3");
+  if (plane_candidates < 1) return fail("plane_candidates must be at least 1");
+  if (!(min_normal_agreement >= 0.0 && min_normal_agreement <= 1.0)) return fail("min_normal_agreement must be in [0, 1]");
   if (!(max_surface_variation > 0.0 && max_surface_variation <= 1.0 / 3.0))
     return fail("max_surface_variation must be in (0, 1/3]");
   if (!(initial_max_distance >= 0.0)) return fail("initial_max_distance must be >= 0");
@@ -175,11 +177,10 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
   std::vector<Eigen::Vector3d> samples = samplesOf(target, options_.target_points);
   const std::size_t forward = samples.size();
   PlaneSet target_planes;
-  if (options_.symmetric) {
+  if (options_.symmetric || options_.plane_candidates > 1)
     target_planes = fitPlaneSet(target, planeVoxel(target, options_.reference_points), options_.plane_neighbours,
                                 options_.max_surface_variation);
-    samples.insert(samples.end(), ref.samples.begin(), ref.samples.end());
-  }
+  if (options_.symmetric) samples.insert(samples.end(), ref.samples.begin(), ref.samples.end());
   s.samples = samples.size();
 
   const bool with_scale = options_.model == TransformModel::Similarity;
@@ -191,6 +192,18 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
   std::vector<Eigen::Vector3d> moved(samples.size()), normal(samples.size());
   std::vector<std::uint8_t> state(samples.size());  // 0 no plane, 1 matched, 2 excluded
 
+  // Each sample's own surface orientation (in its own frame), from its own date's planes.
+  const bool by_orientation = options_.plane_candidates > 1;
+  std::vector<Eigen::Vector3d> own_normal(samples.size(), Eigen::Vector3d::UnitZ());
+  std::vector<std::uint8_t> own_valid(samples.size(), 0);
+  if (by_orientation)
+    parallelForEach(samples.size(), 512, 0, [&](std::size_t i) {
+      const PlaneSet& own = i < forward ? target_planes : ref.planes;
+      const int j = own.search->nearest(samples[i].cast<float>(), nullptr);
+      if (j < 0 || !own.planar[j]) return;
+      own_normal[i] = own.normals[j];
+      own_valid[i] = 1;
+    });
   auto match = [&](const SimilarityTransform& tr) {
     const SimilarityTransform back = tr.inverse();
     parallelForEach(samples.size(), 512, 0, [&](std::size_t i) {
@@ -207,14 +220,32 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
       const double scale = is_target ? 1.0 : tr.scale;
       float sq = 0.0f;
       const int j = planes.search->nearest(q.cast<float>(), &sq);
-      if (j < 0 || scale * scale * double(sq) > max_distance * max_distance || !planes.planar[j]) return;
-      if (is_target ? !usable[j] : exclude && exclude(tr(planes.centres[j]))) return;
+      if (j < 0 || scale * scale * double(sq) > max_distance * max_distance) return;
+      auto allowed = [&](int k) {
+        return planes.planar[k] && (is_target ? usable[k] != 0 : !(exclude && exclude(tr(planes.centres[k]))));
+      };
+      int chosen = -1;
+      if (by_orientation && own_valid[i]) {
+        // The nearest plane of the sample's own face: near an edge or a low step the nearest plane is
+        // often the other face's, along which the sample would slide.
+        const Eigen::Vector3d own = (is_target ? tr.rotation : back.rotation) * own_normal[i];
+        thread_local std::vector<int> near;
+        thread_local std::vector<float> near_sq;
+        planes.search->nearestK(q.cast<float>(), options_.plane_candidates, near, near_sq);
+        for (std::size_t m = 0; m < near.size() && chosen < 0; ++m)
+          if (scale * scale * double(near_sq[m]) <= max_distance * max_distance && allowed(near[m]) &&
+              std::abs(planes.normals[near[m]].dot(own)) >= options_.min_normal_agreement)
+            chosen = near[m];
+      } else if (allowed(j)) {
+        chosen = j;
+      }
+      if (chosen < 0) return;
       // A reference point against a moved target plane is, to first order, the plane's centre moving
       // against a fixed plane through the point: the same Jacobian on (moved[i], normal[i]), the
       // residual's sign turned.
-      normal[i] = is_target ? planes.normals[j] : tr.rotation * planes.normals[j];
-      residual[i] = (is_target ? 1.0 : -1.0) * planes.normals[j].dot(q - planes.centres[j]) * scale;
-      if (options_.plane_uncertainty_weights) plane_variance[i] = scale * scale * planes.variance(j, q);
+      normal[i] = is_target ? planes.normals[chosen] : Eigen::Vector3d(tr.rotation * planes.normals[chosen]);
+      residual[i] = (is_target ? 1.0 : -1.0) * planes.normals[chosen].dot(q - planes.centres[chosen]) * scale;
+      if (options_.plane_uncertainty_weights) plane_variance[i] = scale * scale * planes.variance(chosen, q);
       state[i] = 1;
     });
   };

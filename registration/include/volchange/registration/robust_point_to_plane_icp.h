@@ -44,11 +44,22 @@ class RobustPointToPlaneIcp {
     /// Reference planes: the reference is thinned to voxel centroids so that about this many remain.
     /// Centroids average the surface noise away; more of them follow finer detail, at more memory.
     std::size_t reference_points = 250000;
-    /// Target samples in the fit (and as many reference samples when symmetric). Precision grows as sqrt(count): 40k samples at 2 cm noise pin the
-    /// translation to ~0.1 mm, far under what the surfaces themselves allow.
+    /// Target samples in the fit (and as many reference samples when symmetric). Precision grows as
+    /// sqrt(count): 40k samples at 2 cm noise pin the translation to ~0.1 mm, far under what the surfaces
+    /// themselves allow.
     std::size_t target_points = 40000;
     /// Neighbours per reference plane.
     int plane_neighbours = 12;
+    /// Each sample is matched to the nearest of its this many nearest planes whose normal agrees with the
+    /// sample's own surface (min_normal_agreement), from its own date's planes; 1 takes the nearest plane
+    /// whatever its orientation. Near an edge or a low step (a slab's 0.3 m side under a 0.4 m voxel) the
+    /// nearest plane is often the other face's: the sample then slides along it, and the sideways hold
+    /// that small faces give the yaw is lost. More candidates find a face's plane further off, at the cost
+    /// of a k-nearest search per sample and iteration.
+    int plane_candidates = 6;
+    /// Cosine of the largest angle between a sample's own normal and its plane's (0.8: 37 degrees). Far
+    /// above the normals' noise, far below the angle between two faces.
+    double min_normal_agreement = 0.8;
     /// Reference planes rougher than this surface variation (vegetation, edges) are not used.
     double max_surface_variation = 0.05;
     /// Weigh each correspondence by 1 / (sigma^2 + the reference plane's own variance at the point):
