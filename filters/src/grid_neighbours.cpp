@@ -16,20 +16,6 @@ constexpr int kMaxCellsPerAxis = (1 << kAxisBits) - 1;
 /// Points an occupied cell should hold: ring 1 around a surface point then holds a few times k = 13.
 constexpr double kPointsPerCell = 6.0;
 
-/// No cell has this key: its coordinates would exceed kMaxCellsPerAxis.
-constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-
-/// MurmurHash3's finalizer: the table takes the low bits, and every bit of the key must reach them. A
-/// product shifted right by a fixed amount left x (the key's high bits) out of the low bits, so all the
-/// cells of one (y, z) row fell into one run of slots and a lookup probed hundreds.
-std::uint64_t hashKey(std::uint64_t key) {
-  key ^= key >> 33;
-  key *= 0xff51afd7ed558ccdull;
-  key ^= key >> 33;
-  key *= 0xc4ceb9fe1a85ec53ull;
-  return key ^ (key >> 33);
-}
-
 /// FLANN's L2_Simple order: ((0 + dx^2) + dy^2) + dz^2, in float.
 float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   float result = 0.0f;
@@ -82,14 +68,8 @@ GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, doubl
     }
   }
   starts_.push_back(static_cast<std::uint32_t>(records.size()));
-  std::size_t slots = 16;
-  while (slots < 2 * keys_.size()) slots *= 2;
-  table_.assign(slots, Slot{kEmpty, 0, 0});
-  for (std::size_t i = 0; i < keys_.size(); ++i) {
-    std::size_t s = hashKey(keys_[i]) & (slots - 1);
-    while (table_[s].key != kEmpty) s = (s + 1) & (slots - 1);
-    table_[s] = {keys_[i], starts_[i], starts_[i + 1]};
-  }
+  table_ = decltype(table_)(keys_.size());
+  for (std::size_t i = 0; i < keys_.size(); ++i) table_.emplace(keys_[i], {starts_[i], starts_[i + 1]});
 }
 
 Eigen::Vector3i GridNeighbours::cellOf(const Eigen::Vector3f& p) const {
@@ -107,13 +87,9 @@ GridNeighbours::Key GridNeighbours::keyOf(const Eigen::Vector3i& c) const {
 }
 
 std::pair<std::uint32_t, std::uint32_t> GridNeighbours::range(const Eigen::Vector3i& c) const {
-  if ((c.array() < 0).any() || (c.array() >= extent_.array()).any() || table_.empty()) return {0, 0};
-  const Key key = keyOf(c);
-  for (std::size_t s = hashKey(key) & (table_.size() - 1);; s = (s + 1) & (table_.size() - 1)) {
-    const Slot& slot = table_[s];
-    if (slot.key == key) return {slot.begin, slot.end};
-    if (slot.key == kEmpty) return {0, 0};
-  }
+  if ((c.array() < 0).any() || (c.array() >= extent_.array()).any()) return {0, 0};
+  const auto* cell = table_.find(keyOf(c));
+  return cell ? *cell : std::pair<std::uint32_t, std::uint32_t>{0, 0};
 }
 
 Eigen::Vector3i GridNeighbours::cellOfKey(Key key) const {

@@ -5,6 +5,8 @@
 // ignored --threads. Survey points lie on surfaces, where a point's neighbours are in the cells around
 // its own, and the points of one cell share those cells: they are looked up once per cell.
 
+#include "flat_key_table.h"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -55,13 +57,9 @@ class GridNeighbours {
   std::vector<Eigen::Vector3f> sorted_points_;        ///< the points in that order (scanned contiguously)
   std::vector<Key> keys_;                             ///< the occupied cells, sorted
   std::vector<std::uint32_t> starts_;                 ///< first position in sorted_ of each key, + end
-  /// Open-addressing hash of the occupied cells, each slot holding its cell's range: one memory access
-  /// per lookup, which is what the searches wait for on large clouds.
-  struct Slot {
-    Key key;
-    std::uint32_t begin, end;
-  };
-  std::vector<Slot> table_;
+  /// The occupied cells' ranges in sorted_, hashed: one memory access per lookup, which is what the
+  /// searches wait for on large clouds. No cell key has every bit set (kAxisBits per axis < 64 / 3).
+  FlatKeyTable<std::pair<std::uint32_t, std::uint32_t>, ~std::uint64_t{0}> table_;
 };
 
 }  // namespace volchange::detail
