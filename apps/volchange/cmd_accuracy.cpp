@@ -71,10 +71,7 @@ int runAccuracy(const std::vector<std::string>& args) {
     std::filesystem::create_directories(dir, ec);
     if (!std::filesystem::is_directory(dir)) throw FileError(dir, "", "cannot create the output folder");
 
-    const PointCloud reference = readCloud(vm["REFERENCE"].as<std::string>());
-    ReadOptions same_shift;
-    same_shift.shift = ShiftPolicy::fixed(reference.shift);
-    const PointCloud cloud = readCloud(vm["CLOUD"].as<std::string>(), same_shift);
+    const auto [reference, cloud] = readCloudPair(vm["REFERENCE"].as<std::string>(), vm["CLOUD"].as<std::string>());
     accuracy.setInputCloud(cloud);
     accuracy.setReferenceCloud(reference);
     const auto summary = accuracy.compute();

@@ -54,10 +54,7 @@ int runAlign(const std::vector<std::string>& args) {
     opt.detect_change = !vm.count("no-change-detection");
     opt.progress = terminalProgress(showProgress(vm));
 
-    const PointCloud reference = readCloud(reference_path);
-    ReadOptions same_shift;
-    same_shift.shift = ShiftPolicy::fixed(reference.shift);
-    const PointCloud target = readCloud(target_path, same_shift);
+    const auto [reference, target] = readCloudPair(reference_path, target_path);
     for (const auto* c : {&reference, &target})
       for (const auto& w : c->source.warnings) std::cerr << "volchange align: warning: " << c->source.path << ": " << w << "\n";
 
