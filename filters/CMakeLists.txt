@@ -4,5 +4,5 @@ if(FILTERS_SOURCES)
   volchange_add_library(filters
     SOURCES ${FILTERS_SOURCES}
     PUBLIC_DEPS volchange::common volchange_pcl volchange_octomap
-    PRIVATE_DEPS GDAL::GDAL Threads::Threads)
+    PRIVATE_DEPS Threads::Threads)
 endif()

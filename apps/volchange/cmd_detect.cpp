@@ -5,6 +5,7 @@
 
 #include <volchange/common/cloud_io.h>
 #include <volchange/common/error.h>
+#include <volchange/common/geotiff.h>
 
 #include <chrono>
 #include <iostream>
@@ -28,6 +29,7 @@ int runDetect(const std::vector<std::string>& args) {
                options, {{"REFERENCE", 1}, {"TARGET", 1}}, args, vm))
       return 0;
     const PairChangeOptions detect = detectOptionsFrom(vm);
+    loadGeoTiffWriterInBackground();  // GDAL's libraries load while the clouds are read and compared
     const std::string reference_path = vm["REFERENCE"].as<std::string>();
     const std::string target_path = vm["TARGET"].as<std::string>();
     const auto [reference, target] = readCloudPair(reference_path, target_path, {}, detect.detection.threads);

@@ -9,6 +9,7 @@
 
 #include <volchange/common/cloud_io.h>
 #include <volchange/common/error.h>
+#include <volchange/common/geotiff.h>
 #include <volchange/registration/alignment_report.h>
 #include <volchange/registration/change_robust_alignment.h>
 
@@ -39,6 +40,7 @@ int runSeries(const std::vector<std::string>& args) {
       return 0;
     const std::vector<SurveyEntry> entries = readManifest(vm["MANIFEST"].as<std::string>());
     const PairChangeOptions detect = detectOptionsFrom(vm);
+    loadGeoTiffWriterInBackground();  // GDAL's libraries load while the clouds are read and compared
     const bool verbose = showProgress(vm);
     const std::filesystem::path outdir(vm["output"].as<std::string>());
     std::error_code ec;

@@ -4,57 +4,29 @@
 
 #include <volchange/common/atomic_file.h>
 #include <volchange/common/error.h>
-
-#include <cpl_conv.h>
-#include <cpl_error.h>
-#include <gdal_priv.h>
+#include <volchange/common/geotiff.h>
 
 #include <cstdio>
-#include <memory>
 #include <ostream>
-#include <vector>
 
 namespace volchange {
-
-namespace {
-struct DatasetCloser {
-  void operator()(GDALDataset* d) const { GDALClose(d); }
-};
-}  // namespace
 
 void writeHeightChangeGeoTiff(const std::string& path, const VolumeFromChangedVoxels::Summary& s,
                               const Eigen::Vector3d& shift) {
   if (s.cells.empty() || s.nx <= 0 || s.ny <= 0)
     throw FileError(path, "", "no changed cells: nothing to write as a raster");
-  GDALAllRegister();
-  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
-  if (!driver) throw FileError(path, "", "GDAL has no GTiff driver");
-  AtomicFile file(path);
-  {
-    char** create_options = nullptr;
-    create_options = CSLSetNameValue(create_options, "COMPRESS", "DEFLATE");
-    create_options = CSLSetNameValue(create_options, "TILED", "YES");
-    CPLPushErrorHandler(CPLQuietErrorHandler);  // GDAL's message goes into the exception, not on stderr
-    std::unique_ptr<GDALDataset, DatasetCloser> ds(
-        driver->Create(file.tempPath().c_str(), s.nx, s.ny, 1, GDT_Float32, create_options));
-    CPLPopErrorHandler();
-    CSLDestroy(create_options);
-    if (!ds) throw FileError(path, "", std::string("GDAL cannot create the file: ") + CPLGetLastErrorMsg());
-    // Row 0 is the northern edge: y runs downwards in the raster.
-    double transform[6] = {s.origin.x() + shift.x(), s.grid_size, 0.0,
-                           s.origin.y() + shift.y() + s.ny * s.grid_size, 0.0, -s.grid_size};
-    ds->SetGeoTransform(transform);
-    std::vector<float> values(static_cast<std::size_t>(s.nx) * s.ny, kHeightChangeNodata);
-    for (const auto& c : s.cells)
-      values[static_cast<std::size_t>(s.ny - 1 - c.iy) * s.nx + c.ix] = static_cast<float>(c.height_change);
-    GDALRasterBand* band = ds->GetRasterBand(1);
-    band->SetNoDataValue(kHeightChangeNodata);
-    band->SetDescription("height change (target - reference), m");
-    if (band->RasterIO(GF_Write, 0, 0, s.nx, s.ny, values.data(), s.nx, s.ny, GDT_Float32, 0, 0) != CE_None)
-      throw FileError(path, "", std::string("GDAL write failed: ") + CPLGetLastErrorMsg());
-    ds->FlushCache();
-  }  // closed before the rename: GDAL writes the directory on close
-  file.commit();
+  FloatRaster raster;
+  raster.width = s.nx;
+  raster.height = s.ny;
+  // Row 0 is the northern edge: y runs downwards in the raster.
+  raster.geotransform = {s.origin.x() + shift.x(), s.grid_size, 0.0, s.origin.y() + shift.y() + s.ny * s.grid_size,
+                         0.0, -s.grid_size};
+  raster.nodata = kHeightChangeNodata;
+  raster.description = "height change (target - reference), m";
+  raster.values.assign(static_cast<std::size_t>(s.nx) * s.ny, kHeightChangeNodata);
+  for (const auto& c : s.cells)
+    raster.values[static_cast<std::size_t>(s.ny - 1 - c.iy) * s.nx + c.ix] = static_cast<float>(c.height_change);
+  writeGeoTiff(path, raster);
 }
 
 void writeHeightChangeCsv(const std::string& path, const VolumeFromChangedVoxels::Summary& s,

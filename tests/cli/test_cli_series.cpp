@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -192,6 +193,22 @@ TEST(CliDetect, TolerancesGivenOnTheCommandLineAreUsedAndRecorded) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("plane_distance"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir.file("bad/changes.json")));
+}
+
+// GDAL is a module loaded at run time (volchange/common/geotiff.h): without it the raster fails with the folder
+// looked in, and leaves neither a raster nor a changes.json that would pass for a complete run.
+TEST(CliDetect, WithoutItsGdalModuleTheRasterIsAnErrorNamingWhereItWasLookedFor) {
+  TempDir dir;
+  writeSmallSeries(dir.path());
+  const std::string out = dir.file("det");
+  ASSERT_EQ(setenv("VOLCHANGE_MODULE_DIR", dir.file("no-modules-here").c_str(), 1), 0);
+  const RunResult r = runVolchange({"detect", dir.file("clouds/a.ply"), dir.file("clouds/c.ply"), "-o", out, "--quiet"});
+  unsetenv("VOLCHANGE_MODULE_DIR");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("libvolchange_gdal.so"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no-modules-here"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/height_change.tif"));
+  EXPECT_FALSE(fs::exists(out + "/changes.json"));
 }
 
 TEST(CliSeries, BadManifestLineIsAnErrorWithItsLineNumber) {
