@@ -91,8 +91,15 @@ double median(std::vector<double> v) {
 /// change extent (median over the cells under the change). Walls and outliers are counted too: this
 /// only sizes the grid, it does not measure heights.
 double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vector2d& lattice_origin,
-                      const PointCloud& reference, const PointCloud& target, int min_points) {
+                      const PointCloud& reference, const PointCloud& target, int min_points, int threads) {
   constexpr int kMaxMultiple = 64;
+  const PointCloud* clouds[2] = {&reference, &target};
+  // Each chunk of points counts into its own tally, summed after: the lookups run in parallel and the
+  // counts are the same whatever the threads. At most kMaxTallies chunks, so the tallies stay small.
+  constexpr std::size_t kMaxTallies = 32;
+  const std::size_t chunk = std::max<std::size_t>(
+      1 << 16, (std::max(reference.size(), target.size()) + kMaxTallies - 1) / kMaxTallies);
+  std::vector<std::vector<int>> tallies(kMaxTallies);
   for (int k = 1; k <= kMaxMultiple; ++k) {
     const Lattice lattice{lattice_origin.x(), lattice_origin.y(), k * leaf};
     const auto extents = changeExtents(voxels, lattice);
@@ -104,13 +111,21 @@ double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vec
       extent.push_back(e);
     }
     std::vector<int> counts[2];
-    const PointCloud* clouds[2] = {&reference, &target};
     for (int d = 0; d < 2; ++d) {
+      const auto& points = clouds[d]->points;
+      const std::size_t chunks = (points.size() + chunk - 1) / chunk;
+      parallelFor(points.size(), chunk, threads, [&](std::size_t first, std::size_t last) {
+        std::vector<int>& tally = tallies[first / chunk];
+        tally.assign(extent.size(), 0);
+        for (std::size_t i = first; i < last; ++i) {
+          const Eigen::Vector3f& p = points[i];
+          const std::uint32_t* c = cell_of.find(lattice.ix(p.x()), lattice.iy(p.y()));
+          if (c && p.z() >= extent[*c].lo - leaf && p.z() <= extent[*c].hi + leaf) ++tally[*c];
+        }
+      });
       counts[d].assign(extent.size(), 0);
-      for (const auto& p : clouds[d]->points) {
-        const std::uint32_t* c = cell_of.find(lattice.ix(p.x()), lattice.iy(p.y()));
-        if (c && p.z() >= extent[*c].lo - leaf && p.z() <= extent[*c].hi + leaf) ++counts[d][*c];
-      }
+      for (std::size_t t = 0; t < chunks; ++t)
+        for (std::size_t c = 0; c < extent.size(); ++c) counts[d][c] += tallies[t][c];
     }
     std::vector<double> fewest(extent.size());
     for (std::size_t c = 0; c < extent.size(); ++c) fewest[c] = std::min(counts[0][c], counts[1][c]);
@@ -423,7 +438,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   reportProgress(options_.progress, "volume: grid", 0.0);
   if (summary.grid_size <= 0.0) {
     summary.grid_size =
-        chooseGridSize(voxels_, leaf, lattice_origin, *reference_, *target_, options_.min_points_per_cell);
+        chooseGridSize(voxels_, leaf, lattice_origin, *reference_, *target_, options_.min_points_per_cell,
+                       options_.threads);
     summary.grid_size_automatic = true;
   }
   const Lattice lattice{lattice_origin.x(), lattice_origin.y(), summary.grid_size};
