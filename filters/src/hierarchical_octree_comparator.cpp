@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <ostream>
 
@@ -28,7 +29,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-constexpr std::size_t kChunk = 4096;
+/// Nodes per chunk of the per-depth loops: a coarse depth has a few thousand nodes, each standing for
+/// hundreds of points, which chunks of thousands would leave to one thread.
+constexpr std::size_t kNodesPerChunk = 128;
+/// Points per chunk of the loops over every point.
+constexpr std::size_t kPointsPerChunk = 1 << 16;
 constexpr octomap::key_type kCubeKeyOffset = 32768;  // OctoMap's key of coordinate 0
 
 int subvoxelLevels(int subvoxels) { return subvoxels == 64 ? 2 : subvoxels == 8 ? 1 : 0; }
@@ -40,10 +45,38 @@ struct LocalPoints {
   std::vector<Eigen::Vector3f> shifted_target;  // filled when the shifts differ
 };
 
-void requireFinite(const std::vector<Eigen::Vector3f>& points, const char* which) {
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (!points[i].allFinite())
-      throw Error(std::string(which) + " cloud: point " + std::to_string(i) + " has a non-finite coordinate");
+/// The box around \p points, which must be finite: the first point with a non-finite coordinate is
+/// named. Fixed chunks in parallel, each with its own box and first bad point: the same whatever the threads.
+struct Box {
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+  Eigen::Vector3f hi = -lo;
+  void extend(const Box& b) {
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+};
+Box finiteBox(const std::vector<Eigen::Vector3f>& points, const char* which, int threads) {
+  const std::size_t chunks = (points.size() + kPointsPerChunk - 1) / kPointsPerChunk;
+  std::vector<Box> boxes(chunks);
+  std::vector<std::size_t> first_bad(chunks, points.size());
+  parallelFor(points.size(), kPointsPerChunk, threads, [&](std::size_t b, std::size_t e) {
+    Box& box = boxes[b / kPointsPerChunk];
+    for (std::size_t i = b; i < e; ++i) {
+      if (!points[i].allFinite()) {
+        first_bad[b / kPointsPerChunk] = i;
+        return;
+      }
+      box.lo = box.lo.cwiseMin(points[i]);
+      box.hi = box.hi.cwiseMax(points[i]);
+    }
+  });
+  Box box;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    if (first_bad[c] < points.size())
+      throw Error(std::string(which) + " cloud: point " + std::to_string(first_bad[c]) + " has a non-finite coordinate");
+    box.extend(boxes[c]);
+  }
+  return box;
 }
 
 /// Points quantised to the depth-15 voxels of the cube, sorted by Morton code (ties in input order).
@@ -52,7 +85,7 @@ std::vector<KeyedIndex> sortedCodes(const std::vector<Eigen::Vector3f>& points, 
   std::vector<KeyedIndex> records(points.size());
   const double inverse_cell = static_cast<double>(1 << kMaxKeyDepth) / cube_size;
   const double max_key = (1 << kMaxKeyDepth) - 1;
-  parallelFor(points.size(), 1 << 16, threads, [&](std::size_t b, std::size_t e) {
+  parallelFor(points.size(), kPointsPerChunk, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const Eigen::Vector3d k =
           ((points[i].cast<double>() - cube_min) * inverse_cell).array().max(0.0).min(max_key);  // floored by the cast: non-negative
@@ -66,20 +99,41 @@ std::vector<KeyedIndex> sortedCodes(const std::vector<Eigen::Vector3f>& points, 
 }
 
 /// Whether the median point count of the occupied voxels of \p depth is at least \p k: whether at most
-/// half of them hold fewer, counted from the runs of equal codes in one pass over the sorted points
-/// (materialising each depth's voxels cost 7% of a run).
-bool medianVoxelCountAtLeast(const std::vector<KeyedIndex>& sorted, int depth, std::size_t k) {
+/// half of them hold fewer, counted from the runs of equal codes over the sorted points (materialising
+/// each depth's voxels cost 7% of a run). Fixed chunks of points count the runs that start in them,
+/// in parallel: integer sums, the same whatever the threads.
+bool medianVoxelCountAtLeast(const std::vector<KeyedIndex>& sorted, int depth, std::size_t k, int threads) {
   const int shift = 3 * (kMaxKeyDepth - depth);
-  std::size_t voxels = 0, fewer = 0, begin = 0;
-  for (std::size_t i = 1; i <= sorted.size(); ++i)
-    if (i == sorted.size() || (sorted[i].key >> shift) != (sorted[i - 1].key >> shift)) {
-      ++voxels;
-      fewer += i - begin < k;
-      begin = i;
+  const std::size_t n = sorted.size();
+  const std::size_t chunks = (n + kPointsPerChunk - 1) / kPointsPerChunk;
+  std::vector<std::size_t> voxels(chunks, 0), fewer(chunks, 0);
+  parallelFor(n, kPointsPerChunk, threads, [&](std::size_t first, std::size_t last) {
+    // The runs that start in [first, last), the last one followed to its end in the next chunks.
+    std::size_t v = 0, f = 0, begin = 0;
+    bool open = false;
+    std::uint64_t previous = first > 0 ? sorted[first - 1].key >> shift : 0;
+    for (std::size_t i = first; i < last; ++i) {
+      const std::uint64_t code = sorted[i].key >> shift;
+      if (i == 0 || code != previous) {
+        if (open) ++v, f += i - begin < k;
+        begin = i;
+        open = true;
+      }
+      previous = code;
     }
+    if (open) {
+      std::size_t end = last;
+      while (end < n && (sorted[end].key >> shift) == previous) ++end;
+      ++v, f += end - begin < k;
+    }
+    voxels[first / kPointsPerChunk] = v;
+    fewer[first / kPointsPerChunk] = f;
+  });
+  std::size_t total = 0, total_fewer = 0;
+  for (std::size_t c = 0; c < chunks; ++c) total += voxels[c], total_fewer += fewer[c];
   // The median, the smallest count c with more than voxels / 2 counts up to c, is at least k when the
   // counts under k are not more than voxels / 2.
-  return voxels > 0 && fewer <= voxels / 2;
+  return total > 0 && total_fewer <= total / 2;
 }
 
 /// [begin, end) of the points of node \p code at \p depth in a sorted code array.
@@ -314,8 +368,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   }
   const auto& ref_pts = *local.reference;
   const auto& tgt_pts = *local.target;
-  requireFinite(ref_pts, "reference");
-  requireFinite(tgt_pts, "target");
+  Box box = finiteBox(ref_pts, "reference", threads);
+  box.extend(finiteBox(tgt_pts, "target", threads));
 
   Summary summary;
   summary.reference_points = ref_pts.size();
@@ -323,12 +377,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   summary.subvoxels = opt.subvoxels;
 
   // The cube.
-  Eigen::Vector3f lo = ref_pts.front(), hi = ref_pts.front();
-  for (const auto* pts : {&ref_pts, &tgt_pts})
-    for (const auto& p : *pts) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
+  const Eigen::Vector3f lo = box.lo, hi = box.hi;
   const Eigen::Vector3d center = 0.5 * (lo.cast<double>() + hi.cast<double>());
   // A margin so that no point sits on the far faces, where float rounding could push it out.
   const double extent = std::max((hi - lo).cast<double>().maxCoeff() * (1.0 + 1e-4), 1e-3);
@@ -366,7 +415,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     depth = 1;
     const std::size_t at_least = static_cast<std::size_t>(std::ceil(kAutoDepthMedianPoints));  // counts are integers
     for (int f = kMaxKeyDepth; f > levels; --f) {
-      if (medianVoxelCountAtLeast(ref_sorted, f, at_least) && medianVoxelCountAtLeast(tgt_sorted, f, at_least)) {
+      if (medianVoxelCountAtLeast(ref_sorted, f, at_least, threads) &&
+          medianVoxelCountAtLeast(tgt_sorted, f, at_least, threads)) {
         depth = f - levels;
         break;
       }
@@ -450,7 +500,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const double fixed_threshold = opt.threshold > 0.0 ? opt.threshold * std::pow(leaf / ds.leaf_size, 4.0) : 0.0;
     std::vector<std::uint8_t> changed(nodes.size(), 0);
     std::vector<double> thresholds(nodes.size(), fixed_threshold);
-    parallelFor(nodes.size(), kChunk, threads, [&](std::size_t b, std::size_t e) {
+    parallelFor(nodes.size(), kNodesPerChunk, threads, [&](std::size_t b, std::size_t e) {
       std::vector<ChangeNodeData> scratch;
       for (std::size_t i = b; i < e; ++i) {
         const NodeScore s = scoreNode(tree, nodes[i].node, levels, ratio, inverse_volume, scratch);
@@ -492,7 +542,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   target_scores_.assign(tgt_pts.size(), 0.0f);
   for (int d = coarse; d <= depth; ++d) {
     const auto& nodes = examined[static_cast<std::size_t>(d)];
-    parallelFor(nodes.size(), kChunk, threads, [&](std::size_t b, std::size_t e) {
+    parallelFor(nodes.size(), kNodesPerChunk, threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
         const float s = nodes[i].node->getValue().score;
         for (auto [sorted, scores] : {std::pair{&ref_sorted, &reference_scores_}, std::pair{&tgt_sorted, &target_scores_}}) {
@@ -506,19 +556,27 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   // Point level: candidates in or next to the finest changed voxels.
   const std::int32_t cells_per_axis = 1 << depth;
   const auto& finest_changed = per_depth_[static_cast<std::size_t>(depth)];
-  std::vector<std::uint64_t> candidates;
-  candidates.reserve(finest_changed.size() * 27);
-  for (const ChangedVoxel& v : finest_changed) {
-    const Eigen::Vector3d k = ((v.center - cube_min) / leaf).array().floor();
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const Eigen::Vector3i n = k.cast<int>() + Eigen::Vector3i(dx, dy, dz);
-          if ((n.array() < 0).any() || (n.array() >= cells_per_axis).any()) continue;
-          candidates.push_back(detail::mortonEncode(static_cast<std::uint32_t>(n.x()), static_cast<std::uint32_t>(n.y()),
-                                                    static_cast<std::uint32_t>(n.z())));
-        }
-  }
+  // 27 entries per voxel, filled in parallel; a neighbour outside the cube repeats the voxel's own code,
+  // which the deduplication removes.
+  constexpr std::size_t kBlock = 27;
+  std::vector<std::uint64_t> candidates(finest_changed.size() * kBlock);
+  parallelFor(finest_changed.size(), 256, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Eigen::Vector3i k = ((finest_changed[i].center - cube_min) / leaf).array().floor().cast<int>();
+      const std::uint64_t own = detail::mortonEncode(static_cast<std::uint32_t>(k.x()), static_cast<std::uint32_t>(k.y()),
+                                                     static_cast<std::uint32_t>(k.z()));
+      std::uint64_t* out = &candidates[i * kBlock];
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const Eigen::Vector3i n = k + Eigen::Vector3i(dx, dy, dz);
+            const bool inside = (n.array() >= 0).all() && (n.array() < cells_per_axis).all();
+            *out++ = inside ? detail::mortonEncode(static_cast<std::uint32_t>(n.x()), static_cast<std::uint32_t>(n.y()),
+                                                   static_cast<std::uint32_t>(n.z()))
+                            : own;
+          }
+    }
+  });
   detail::radixSortBy(candidates, 3 * depth, [](std::uint64_t code) { return code; });
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
 
@@ -609,13 +667,21 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   reportProgress(opt.progress, "points", 0.7);
 
   // The finest voxels holding changed points, then their connected components.
+  // Each chunk of sorted points collects its changed points' voxels (sorted, so repeats are adjacent).
   std::vector<std::uint64_t> changed_codes;
-  for (const DateView& date : dates)
-    for (const KeyedIndex& rec : *date.sorted)
-      if ((*date.changed)[rec.index]) {
-        const std::uint64_t code = detail::codeAtDepth(rec.key, depth);
-        if (changed_codes.empty() || changed_codes.back() != code) changed_codes.push_back(code);
-      }
+  for (const DateView& date : dates) {
+    const std::vector<KeyedIndex>& sorted = *date.sorted;
+    std::vector<std::vector<std::uint64_t>> per_chunk((sorted.size() + kPointsPerChunk - 1) / kPointsPerChunk);
+    parallelFor(sorted.size(), kPointsPerChunk, threads, [&](std::size_t b, std::size_t e) {
+      std::vector<std::uint64_t>& codes = per_chunk[b / kPointsPerChunk];
+      for (std::size_t i = b; i < e; ++i)
+        if ((*date.changed)[sorted[i].index]) {
+          const std::uint64_t code = detail::codeAtDepth(sorted[i].key, depth);
+          if (codes.empty() || codes.back() != code) codes.push_back(code);
+        }
+    });
+    for (const auto& codes : per_chunk) changed_codes.insert(changed_codes.end(), codes.begin(), codes.end());
+  }
   detail::radixSortBy(changed_codes, 3 * depth, [](std::uint64_t code) { return code; });
   changed_codes.erase(std::unique(changed_codes.begin(), changed_codes.end()), changed_codes.end());
   const std::vector<std::uint32_t> component = detail::connectedComponents26(changed_codes);

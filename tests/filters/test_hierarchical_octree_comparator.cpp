@@ -8,6 +8,7 @@
 
 #include <octomap/AbstractOcTree.h>
 
+#include <limits>
 #include <memory>
 
 using namespace volchange;
@@ -211,4 +212,28 @@ TEST(HierarchicalOctreeComparator, RefusesBadOptionsAndEmptyClouds) {
   comparator.setReferenceCloud(empty);
   comparator.setTargetCloud(some.cloud);
   EXPECT_THROW(comparator.compute(), Error);
+}
+
+TEST(HierarchicalOctreeComparator, NamesTheFirstNonFinitePointWhateverTheThreads) {
+  // Bad points in two of the bounds' chunks (65536 points each), the later chunk's found first by a thread.
+  PointCloud good, bad;
+  for (int i = 0; i < 150000; ++i) good.points.emplace_back(static_cast<float>(i % 400) * 0.1f, static_cast<float>(i / 400) * 0.1f, 0.0f);
+  bad = good;
+  bad.points[140000].y() = std::numeric_limits<float>::infinity();
+  bad.points[70001].z() = std::numeric_limits<float>::quiet_NaN();
+  for (int threads : {1, 2, 3}) {
+    HierarchicalOctreeComparator comparator;
+    HierarchicalOctreeComparator::Options options;
+    options.threads = threads;
+    comparator.setOptions(options);
+    comparator.setReferenceCloud(good);
+    comparator.setTargetCloud(bad);
+    try {
+      comparator.compute();
+      ADD_FAILURE() << "no error at " << threads << " threads";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("target cloud: point 70001 has a non-finite coordinate"), std::string::npos)
+          << e.what();
+    }
+  }
 }
