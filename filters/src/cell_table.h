@@ -28,7 +28,7 @@ class CellTable {
   static std::uint64_t keyOf(int ix, int iy) {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(ix)) << 32) | static_cast<std::uint32_t>(iy);
   }
-  FlatKeyTable<Value, 0x8000000080000000ull> table_;
+  FlatKeyTable<Value, 0x8000000080000000ull, FibonacciSlot> table_;
 };
 
 }  // namespace volchange::detail

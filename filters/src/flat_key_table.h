@@ -11,8 +11,30 @@
 
 namespace volchange::detail {
 
-/// \p kEmpty is a key that is never inserted.
-template <typename Value, std::uint64_t kEmpty>
+/// A key's slot among 2^bits: the product by 2^64 / phi, its top bits (Fibonacci hashing). Every bit of
+/// the key reaches them in one multiplication: the ground cells' table, looked up several times per point
+/// of both clouds (the finalizer below cost the volume stage 3% more instructions).
+struct FibonacciSlot {
+  static std::size_t of(std::uint64_t key, int bits) {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+  }
+};
+
+/// MurmurHash3's finalizer, its low bits: the 3-D cells' keys, whose fields are bit ranges far apart (a
+/// product shifted by a fixed amount once left a packed key's high field out, and a row of cells probed
+/// hundreds of slots).
+struct MurmurSlot {
+  static std::size_t of(std::uint64_t key, int bits) {
+    key ^= key >> 33;
+    key *= 0xff51afd7ed558ccdull;
+    key ^= key >> 33;
+    key *= 0xc4ceb9fe1a85ec53ull;
+    return static_cast<std::size_t>(key ^ (key >> 33)) & ((std::size_t{1} << bits) - 1);
+  }
+};
+
+/// \p kEmpty is a key that is never inserted; \p SlotOf maps a key to its first slot (FibonacciSlot, MurmurSlot).
+template <typename Value, std::uint64_t kEmpty, typename SlotOf>
 class FlatKeyTable {
  public:
   /// Room for \p expected keys at most half full; more may be inserted (the table grows).
@@ -49,19 +71,13 @@ class FlatKeyTable {
     while (slots < 2 * n) slots *= 2;
     return slots;
   }
-  /// MurmurHash3's finalizer, its low bits: every bit of the key reaches them (a product shifted by a
-  /// fixed amount once left a packed key's high field out, and a row of cells probed hundreds of slots).
-  std::size_t slotOf(std::uint64_t key) const {
-    key ^= key >> 33;
-    key *= 0xff51afd7ed558ccdull;
-    key ^= key >> 33;
-    key *= 0xc4ceb9fe1a85ec53ull;
-    return static_cast<std::size_t>(key ^ (key >> 33)) & mask_;
-  }
+  std::size_t slotOf(std::uint64_t key) const { return SlotOf::of(key, bits_); }
   void rehash(std::size_t slots) {
     std::vector<Slot> old = std::move(slots_);
     slots_.assign(slots, Slot{kEmpty, Value{}});
     mask_ = slots - 1;
+    bits_ = 0;
+    while ((std::size_t{1} << bits_) < slots) ++bits_;
     size_ = 0;
     for (const Slot& slot : old)
       if (slot.key != kEmpty) {
@@ -74,6 +90,7 @@ class FlatKeyTable {
 
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
+  int bits_ = 0;  // slots = 2^bits_
   std::size_t size_ = 0;
 };
 

@@ -59,7 +59,7 @@ class GridNeighbours {
   std::vector<std::uint32_t> starts_;                 ///< first position in sorted_ of each key, + end
   /// The occupied cells' ranges in sorted_, hashed: one memory access per lookup, which is what the
   /// searches wait for on large clouds. No cell key has every bit set (kAxisBits per axis < 64 / 3).
-  FlatKeyTable<std::pair<std::uint32_t, std::uint32_t>, ~std::uint64_t{0}> table_;
+  FlatKeyTable<std::pair<std::uint32_t, std::uint32_t>, ~std::uint64_t{0}, MurmurSlot> table_;
 };
 
 }  // namespace volchange::detail
