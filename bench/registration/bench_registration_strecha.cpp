@@ -3,12 +3,14 @@
 // the rotation error are reported, beside Debian's COLMAP mapper on all images aligned the same way.
 //
 //   bench_registration_strecha SHARED/data/strecha/fountain-P11 [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap|reuse-colmap]
-//                              [progressive|joint] [test|test-pp|centre|free] [run|reuse-ours]
+//                              [progressive|joint] [test|test-pp|centre|free|no-radial] [run|reuse-ours]
 //
 // The joint strategy (both dates in one adjustment, as COLMAP's mapper has them) tells how much of a
-// difference to COLMAP comes from holding date 1 fixed at its own error. The sixth argument is how the
-// principal point and p1 p2 are treated: tested for significance (the default rule), held at the centre,
-// or always refined. The seventh, reuse-ours, evaluates the model an earlier run wrote to WORKDIR.
+// difference to COLMAP comes from holding date 1 fixed at its own error. The sixth argument is how k1 k2,
+// the principal point and p1 p2 are treated: each group tested for significance (test, the default rule),
+// p1 p2 held (test-pp), principal point and p1 p2 held at the centre and zero (centre), all refined (free),
+// or k1 k2 held at zero and the rest tested (no-radial; the Strecha images are published undistorted).
+// The seventh, reuse-ours, evaluates the model an earlier run wrote to WORKDIR.
 //
 // Two protocols put date 1 on the truth, both applied alike to ours and to COLMAP's:
 //  - centres: the similarity from the date-1 camera centres alone (the issue's protocol). Herz-Jesus has
@@ -132,6 +134,8 @@ struct Errors {
   double common_rotation_deg = -1.0, common_about_line_deg = 0.0, median_residual_rotation_deg = -1.0;
   double date1_median_rotation_deg = -1.0, date1_common_rotation_deg = -1.0;
   double date1_centre_rmse_m = -1.0;  ///< the date-1 centres' residual after the similarity
+  /// Its part across the date-1 line of centres: what turns the similarity about the line.
+  double date1_centre_across_rmse_m = -1.0;
   int registered = 0;
   struct PerImage {
     double centre_m, rotation_deg, relative_rotation_deg, residual_rotation_deg;
@@ -215,18 +219,24 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const std::map<s
       if (poses.count(n)) sum += worldError(n);
     return nearestRotation(sum);
   };
-  double sq = 0.0;
+  double sq = 0.0, sq_across = 0.0;
   std::vector<double> r1;
-  for (size_t i = 0; i < from.size(); ++i) sq += (s.apply(from[i]) - to[i]).squaredNorm();
+  const Eigen::Vector3d line = spreadOf(to).eigenvectors().col(2);
+  for (size_t i = 0; i < from.size(); ++i) {
+    const Eigen::Vector3d r = s.apply(from[i]) - to[i];
+    sq += r.squaredNorm();
+    sq_across += (r - r.dot(line) * line).squaredNorm();
+  }
   for (const auto& n : reference)
     if (poses.count(n)) r1.push_back(rotationAngleDegrees(worldError(n), Eigen::Matrix3d::Identity()));
   e.date1_centre_rmse_m = std::sqrt(sq / static_cast<double>(from.size()));
+  e.date1_centre_across_rmse_m = std::sqrt(sq_across / static_cast<double>(from.size()));
   e.date1_median_rotation_deg = median(r1);
   e.date1_common_rotation_deg = rotationAngleDegrees(commonOf(reference), Eigen::Matrix3d::Identity());
 
   const Eigen::Matrix3d common = commonOf(evaluated);
   e.common_rotation_deg = rotationAngleDegrees(common, Eigen::Matrix3d::Identity());
-  e.common_about_line_deg = rotationVector(common).dot(spreadOf(to).eigenvectors().col(2)) * 180.0 / M_PI;
+  e.common_about_line_deg = rotationVector(common).dot(line) * 180.0 / M_PI;
   std::vector<double> c, r, rr, rest;
   for (const auto& n : evaluated) {
     if (!poses.count(n)) continue;
@@ -260,7 +270,7 @@ int run(const std::string& command) {
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: bench_registration_strecha STRECHA_SET [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap|reuse-colmap] "
-                 "[progressive|joint] [test|test-pp|centre|free] [run|reuse-ours]\n";
+                 "[progressive|joint] [test|test-pp|centre|free|no-radial] [run|reuse-ours]\n";
     return 2;
   }
   const std::string set = argv[1];
@@ -285,20 +295,22 @@ int main(int argc, char** argv) {
     std::cerr << "strategy must be progressive or joint\n";
     return 2;
   }
-  const std::string decentering = argc > 6 ? argv[6] : "test";
-  if (decentering == "centre") {
+  const std::string calibration = argc > 6 ? argv[6] : "test";
+  if (calibration == "centre") {
     opt.reconstruction.bundle.refine_principal_point = opt.reconstruction.bundle.refine_tangential = false;
-  } else if (decentering == "test-pp") {
+  } else if (calibration == "test-pp") {
     opt.reconstruction.bundle.refine_tangential = false;
-  } else if (decentering == "free") {
-    opt.reconstruction.bundle.decentering_significance = 0.0;
-  } else if (decentering != "test") {
-    std::cerr << "the decentering rule must be test, test-pp, centre or free\n";
+  } else if (calibration == "free") {
+    opt.reconstruction.bundle.calibration_significance = 0.0;
+  } else if (calibration == "no-radial") {
+    opt.reconstruction.bundle.refine_radial = false;
+  } else if (calibration != "test") {
+    std::cerr << "the calibration rule must be test, test-pp, centre, free or no-radial\n";
     return 2;
   }
   reg.setOptions(opt);
   // Ours is kept as COLMAP text so that a change of the evaluation does not need the 3-4 minutes again.
-  const std::string ours_txt = work + "/volchange-" + strategy + "-" + decentering;
+  const std::string ours_txt = work + "/volchange-" + strategy + "-" + calibration;
   const bool reuse_ours = argc > 7 && std::string(argv[7]) == "reuse-ours" && fs::exists(ours_txt + "/odd/images.txt");
   std::map<std::string, CameraPose> ours;
   double ours_seconds = 0.0;
@@ -399,18 +411,19 @@ int main(int argc, char** argv) {
     std::printf("date-1 centres: %.2f m along their line, %.3f m RMS across it: 1 mm across turns the fit by %.3f deg "
                 "about the line\n", along, across, 0.001 / across * 180.0 / M_PI);
   }
-  const std::string ours_label = "volchange " + strategy + " " + decentering;
+  const std::string ours_label = "volchange " + strategy + " " + calibration;
   for (const Protocol protocol : {Protocol::Centres, Protocol::CentresAndOrientations}) {
     const Errors e_ours = evaluate(ours, truth, even, odd, protocol, lever_m);
     const Errors e_colmap = evaluate(colmap, truth, even, odd, protocol, lever_m);
     std::printf("\ndate 1 on the truth by its %s\n", protocolName(protocol));
-    std::printf("%-28s %9s %9s %9s %9s %11s %9s %9s %9s %9s %7s\n", "", "date-2", "median C", "median R", "common R",
-                "about line", "rest R", "rel. R", "d1 C rms", "d1 R", "seconds");
+    std::printf("%-28s %9s %9s %9s %9s %11s %9s %9s %9s %9s %9s %7s\n", "", "date-2", "median C", "median R", "common R",
+                "about line", "rest R", "rel. R", "d1 C rms", "d1 across", "d1 R", "seconds");
     auto row = [&](const std::string& label, const Errors& e, double seconds) {
-      std::printf("%-28s %7d/%zu %6.1f mm %5.3f deg %5.3f deg %+7.3f deg %5.3f deg %5.3f deg %6.1f mm %5.3f deg %7.1f\n",
+      std::printf("%-28s %7d/%zu %6.1f mm %5.3f deg %5.3f deg %+7.3f deg %5.3f deg %5.3f deg %6.1f mm %6.1f mm %5.3f deg %7.1f\n",
                   label.c_str(), e.registered, odd.size(), 1000.0 * e.median_centre_m, e.median_rotation_deg,
                   e.common_rotation_deg, e.common_about_line_deg, e.median_residual_rotation_deg,
-                  e.median_relative_rotation_deg, 1000.0 * e.date1_centre_rmse_m, e.date1_median_rotation_deg, seconds);
+                  e.median_relative_rotation_deg, 1000.0 * e.date1_centre_rmse_m, 1000.0 * e.date1_centre_across_rmse_m,
+                  e.date1_median_rotation_deg, seconds);
     };
     row(ours_label, e_ours, ours_seconds);
     row("COLMAP 3.8 mapper (all)", e_colmap, colmap_seconds);

@@ -1,6 +1,6 @@
-// The principal point is refined only when the block determines it: its predicted precision (the
-// marginal covariance) checked against the spread over repeated noise, and the significance rule against
-// a decentred and a centred lens. Tie points are projected, not rendered: the truth is exact.
+// The principal point and the distortion are refined only when the block determines them: the predicted
+// precision (the marginal covariance) checked against the spread over repeated noise, and the significance
+// rule against a decentred and a centred lens, a distorted and a distortion-free one. Tie points are projected, not rendered: the truth is exact.
 
 #include <volchange/registration/bundle_adjustment.h>
 #include <volchange/registration/intrinsics_precision.h>
@@ -22,19 +22,19 @@ struct SimulatedBlock {
 
 // Eight images on a ring 30 m above a 40 x 40 m site, tilted 30 degrees towards its centre (a convergent
 // UAV block), 800 tie points, observations with kNoisePx Gaussian noise. The adjustment starts from the
-// true poses and points with the principal point at the image centre and the focal length 2% off.
-SimulatedBlock simulate(const Eigen::Vector2d& principal_offset_px, unsigned seed) {
+// true poses, points and k1, with the principal point at the image centre and the focal length 2% off.
+SimulatedBlock simulate(const Eigen::Vector2d& principal_offset_px, unsigned seed, double k1 = -0.05) {
   SimulatedBlock s;
   s.truth = CameraIntrinsics::fromFocal(1000, 750, 900.0);
   s.truth.params[CameraIntrinsics::kCx] += principal_offset_px.x();
   s.truth.params[CameraIntrinsics::kCy] += principal_offset_px.y();
-  s.truth.params[CameraIntrinsics::kK1] = -0.05;
+  s.truth.params[CameraIntrinsics::kK1] = k1;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> site(-20.0, 20.0), height(0.0, 6.0);
   std::normal_distribution<double> noise(0.0, kNoisePx);
   BlockCamera camera;
   camera.intrinsics = CameraIntrinsics::fromFocal(1000, 750, 900.0 * 1.02);
-  camera.intrinsics.params[CameraIntrinsics::kK1] = -0.05;
+  camera.intrinsics.params[CameraIntrinsics::kK1] = k1;
   s.block.cameras.push_back(camera);
   for (int i = 0; i < 8; ++i) {
     const double a = 2.0 * M_PI * i / 8.0;
@@ -89,7 +89,7 @@ TEST(IntrinsicsPrecision, PredictsTheSpreadOfThePrincipalPoint) {
   for (int r = 0; r < runs; ++r) {
     SimulatedBlock s = simulate(offset, 100u + r);
     BundleAdjustmentOptions o = selfCalibration();
-    o.decentering_significance = 0.0;  // every estimate kept: the spread of the free estimate is measured
+    o.calibration_significance = 0.0;  // every estimate kept: the spread of the free estimate is measured
     adjustBundle(s.block, o);
     const Eigen::Vector2d error = principalOffset(s.block.cameras[0].intrinsics) - offset;
     sum_sq_x += error.x() * error.x();
@@ -115,17 +115,29 @@ TEST(IntrinsicsPrecision, PredictsTheSpreadOfThePrincipalPoint) {
 TEST(IntrinsicsPrecision, DecentredLensRefinedCentredLensHeld) {
   SimulatedBlock decentred = simulate(Eigen::Vector2d(12.0, -9.0), 7u);
   const BundleAdjustmentSummary a = adjustBundle(decentred.block, selfCalibration());
-  std::printf("%s", a.decentering_report.c_str());
+  std::printf("%s", a.calibration_report.c_str());
   const Eigen::Vector2d found = principalOffset(decentred.block.cameras[0].intrinsics);
   EXPECT_LT((found - Eigen::Vector2d(12.0, -9.0)).norm(), 1.0) << found.transpose();
 
   SimulatedBlock centred = simulate(Eigen::Vector2d::Zero(), 7u);
   const BundleAdjustmentSummary b = adjustBundle(centred.block, selfCalibration());
-  std::printf("%s", b.decentering_report.c_str());
+  std::printf("%s", b.calibration_report.c_str());
   EXPECT_EQ(principalOffset(centred.block.cameras[0].intrinsics), Eigen::Vector2d::Zero())
       << "a shift within the noise is not kept";
   EXPECT_EQ(centred.block.cameras[0].intrinsics.params[CameraIntrinsics::kP1], 0.0);
   EXPECT_LT(centred.block.reprojectionRmse(), 1.2 * kNoisePx);
+}
+
+TEST(IntrinsicsPrecision, DistortedLensRefinedDistortionFreeLensHeld) {
+  SimulatedBlock distorted = simulate(Eigen::Vector2d::Zero(), 11u, -0.05);
+  std::printf("%s", adjustBundle(distorted.block, selfCalibration()).calibration_report.c_str());
+  EXPECT_NEAR(distorted.block.cameras[0].intrinsics.params[CameraIntrinsics::kK1], -0.05, 0.005);
+
+  SimulatedBlock undistorted = simulate(Eigen::Vector2d::Zero(), 11u, 0.0);
+  std::printf("%s", adjustBundle(undistorted.block, selfCalibration()).calibration_report.c_str());
+  EXPECT_EQ(undistorted.block.cameras[0].intrinsics.params[CameraIntrinsics::kK1], 0.0) << "k1 within the noise is not kept";
+  EXPECT_EQ(undistorted.block.cameras[0].intrinsics.params[CameraIntrinsics::kK2], 0.0);
+  EXPECT_LT(undistorted.block.reprojectionRmse(), 1.2 * kNoisePx);
 }
 
 }  // namespace

@@ -22,8 +22,8 @@ bool BundleAdjustmentOptions::IsValid(std::string* error) const {
     *error = "loss_scale_px must be positive";
     return false;
   }
-  if (!(decentering_significance >= 0.0 && decentering_significance < 1.0)) {
-    *error = "decentering_significance must be in [0, 1)";
+  if (!(calibration_significance >= 0.0 && calibration_significance < 1.0)) {
+    *error = "calibration_significance must be in [0, 1)";
     return false;
   }
   if (max_iterations < 1 || num_threads < 1) {
@@ -42,7 +42,7 @@ std::string BundleAdjustmentSummary::BriefReport() const {
 }
 
 std::string BundleAdjustmentSummary::FullReport() const {
-  return BriefReport() + "\n" + decentering_report + solver_report;
+  return BriefReport() + "\n" + calibration_report + solver_report;
 }
 
 namespace {
@@ -66,21 +66,28 @@ std::vector<int> heldIntrinsics(const BundleAdjustmentOptions& o) {
   return held;
 }
 
-// The decentering parameters' values when not refined: the image centre, no tangential distortion.
+// The tested parameters' values when held: the image centre, no distortion.
 double heldValue(const CameraIntrinsics& c, int param) {
   if (param == CameraIntrinsics::kCx) return 0.5 * (c.width - 1);
   if (param == CameraIntrinsics::kCy) return 0.5 * (c.height - 1);
   return 0.0;
 }
 
-// P(chi-square with an even \p dof > m), in closed form.
-double chiSquareSurvivalEven(double m, int dof) {
-  double term = 1.0, sum = 1.0;
-  for (int j = 1; j < dof / 2; ++j) {
-    term *= 0.5 * m / j;
-    sum += term;
+// P(chi-square with \p dof degrees of freedom > m), in closed form (the odd case through erfc).
+double chiSquareSurvival(double m, int dof) {
+  double term, sum;
+  if (dof % 2 == 0) {
+    term = sum = std::exp(-0.5 * m);
+    for (int j = 1; j < dof / 2; ++j) sum += (term *= 0.5 * m / j);
+    return sum;
   }
-  return std::exp(-0.5 * m) * sum;
+  sum = std::erfc(std::sqrt(0.5 * m));
+  term = std::sqrt(2.0 * m / M_PI) * std::exp(-0.5 * m);
+  for (int j = 1; j <= dof / 2; ++j) {
+    sum += term;
+    term *= m / (2 * j + 1);
+  }
+  return sum;
 }
 
 struct Layout {
@@ -132,10 +139,10 @@ ceres::Solver::Summary solve(ImageBlock& block, const BundleAdjustmentOptions& o
   return summary;
 }
 
-// Tests each self-calibrated camera's principal point and p1 p2, one group at a time (see
-// BundleAdjustmentOptions::decentering_significance); a group not significant is put back and added to
-// the held parameters. Returns whether any was.
-bool holdInsignificantDecentering(ImageBlock& block, const BundleAdjustmentOptions& options, const Layout& layout,
+// Tests each self-calibrated camera's radial distortion, principal point and p1 p2, one group at a time
+// (see BundleAdjustmentOptions::calibration_significance); a group not significant is put back and added
+// to the held parameters. Returns whether any was.
+bool holdInsignificantCalibration(ImageBlock& block, const BundleAdjustmentOptions& options, const Layout& layout,
                                   std::vector<std::vector<int>>* held_of_camera, std::string* report) {
   const std::vector<int> held_by_options = heldIntrinsics(options);
   auto refinedByOptions = [&](int k) { return std::find(held_by_options.begin(), held_by_options.end(), k) == held_by_options.end(); };
@@ -143,8 +150,12 @@ bool holdInsignificantDecentering(ImageBlock& block, const BundleAdjustmentOptio
   for (int k = 0; k < CameraIntrinsics::kNumParams; ++k)
     if (refinedByOptions(k)) refined.push_back(k);
   std::vector<std::pair<const char*, std::vector<int>>> groups;
-  if (refinedByOptions(CameraIntrinsics::kCx)) groups.push_back({"principal point", {CameraIntrinsics::kCx, CameraIntrinsics::kCy}});
-  if (refinedByOptions(CameraIntrinsics::kP1)) groups.push_back({"p1 p2", {CameraIntrinsics::kP1, CameraIntrinsics::kP2}});
+  using I = CameraIntrinsics;
+  if (refinedByOptions(I::kK1))
+    groups.push_back({refinedByOptions(I::kK3) ? "k1 k2 k3" : "k1 k2",
+                      refinedByOptions(I::kK3) ? std::vector<int>{I::kK1, I::kK2, I::kK3} : std::vector<int>{I::kK1, I::kK2}});
+  if (refinedByOptions(I::kCx)) groups.push_back({"principal point", {I::kCx, I::kCy}});
+  if (refinedByOptions(I::kP1)) groups.push_back({"p1 p2", {I::kP1, I::kP2}});
   if (groups.empty()) return false;
   const std::vector<IntrinsicsPrecision> precision = intrinsicsPrecision(block, refined, options.loss_scale_px);
   bool any = false;
@@ -152,17 +163,25 @@ bool holdInsignificantDecentering(ImageBlock& block, const BundleAdjustmentOptio
   for (std::size_t c = 0; c < block.cameras.size(); ++c) {
     if (!layout.camera_used[c] || block.cameras[c].fixed) continue;
     CameraIntrinsics& cam = block.cameras[c].intrinsics;
-    s << "camera " << c << " (" << layout.free_images_of_camera[c] << " free images):";
+    s << "camera " << c << " (" << layout.free_images_of_camera[c] << " free images): focal " << cam.focal() << " (sigma "
+      << precision[c].sigma(CameraIntrinsics::kFocal) << ");";
     for (const auto& [label, group] : groups) {
-      Eigen::Vector2d shift(cam.params[group[0]] - heldValue(cam, group[0]), cam.params[group[1]] - heldValue(cam, group[1]));
+      const int m = static_cast<int>(group.size());
+      Eigen::VectorXd shift(m);
+      for (int k = 0; k < m; ++k) shift(k) = cam.params[group[k]] - heldValue(cam, group[k]);
       double p_value = 1.0;
       if (precision[c].valid) {
-        const Eigen::Matrix2d cov = precision[c].subCovariance(group);
-        if (cov.determinant() > 0.0) p_value = chiSquareSurvivalEven(shift.dot(cov.inverse() * shift), 2);
+        const Eigen::MatrixXd cov = precision[c].subCovariance(group);
+        const Eigen::LDLT<Eigen::MatrixXd> ldlt(cov);
+        if (ldlt.info() == Eigen::Success && ldlt.isPositive() && cov.determinant() > 0.0)
+          p_value = chiSquareSurvival(shift.dot(ldlt.solve(shift)), m);
       }
-      const bool keep = p_value < options.decentering_significance;
-      s << " " << label << " " << shift.x() << " " << shift.y() << " (sigma " << precision[c].sigma(group[0]) << " "
-        << precision[c].sigma(group[1]) << ", p " << p_value << (keep ? ", kept);" : ", held);");
+      const bool keep = p_value < options.calibration_significance;
+      s << " " << label;
+      for (int k = 0; k < m; ++k) s << " " << shift(k);
+      s << " (sigma";
+      for (int k = 0; k < m; ++k) s << " " << precision[c].sigma(group[k]);
+      s << ", p " << p_value << (keep ? ", kept);" : ", held);");
       if (keep) continue;
       any = true;
       auto& held = (*held_of_camera)[c];
@@ -212,8 +231,8 @@ BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOp
   summary.initial_rmse_px = block.reprojectionRmse();
   std::vector<std::vector<int>> held_of_camera(block.cameras.size(), heldIntrinsics(options));
   ceres::Solver::Summary ceres_summary = solve(block, options, layout, held_of_camera);
-  if (options.refine_intrinsics && options.decentering_significance > 0.0 &&
-      holdInsignificantDecentering(block, options, layout, &held_of_camera, &summary.decentering_report))
+  if (options.refine_intrinsics && options.calibration_significance > 0.0 &&
+      holdInsignificantCalibration(block, options, layout, &held_of_camera, &summary.calibration_report))
     ceres_summary = solve(block, options, layout, held_of_camera);
   summary.final_rmse_px = block.reprojectionRmse();
   summary.converged = ceres_summary.termination_type == ceres::CONVERGENCE;

@@ -28,14 +28,15 @@ struct BundleAdjustmentOptions {
   bool refine_radial = true;      ///< k1 k2
   bool refine_k3 = false;         ///< k3 only for wide-angle lenses: it overfits on others
   bool refine_tangential = true;  ///< p1 p2
-  /// The decentering parameters (principal point, p1 p2) trade off against the poses unless the block
-  /// determines them (convergent or rotated views, many images). After a self-calibrating adjustment
-  /// each camera's shift of them from the image centre and zero is tested against its marginal
-  /// covariance (chi-square at this level); a shift the block cannot tell from noise is put back
-  /// (centre, zero), held, and the block adjusted again. Smaller keeps fewer calibrations off the centre
-  /// (safer on a weak block, biased where the lens really is decentred, as a 15 px offset tilts every
-  /// pose by offset / focal); 0 keeps every estimate. One extra adjustment when a test fails.
-  double decentering_significance = 0.01;
+  /// The distortion and decentering parameters (k1 k2 (k3), principal point, p1 p2) trade off against
+  /// the poses unless the block determines them (convergent or rotated views, many images, tie points out
+  /// to the image corners). After a self-calibrating adjustment each camera's estimate of each group,
+  /// as a shift from its null value (no distortion, the image centre), is tested against its marginal
+  /// covariance (chi-square at this level); a shift the block cannot tell from noise is put back, held,
+  /// and the block adjusted again. Smaller keeps fewer groups (safer on a weak block, biased where the
+  /// lens really is distorted or decentred, as a 15 px offset tilts every pose by offset / focal); 0 keeps
+  /// every estimate. One extra adjustment when a test fails.
+  double calibration_significance = 0.01;
   int max_iterations = 100;
   /// Ceres threads. More is faster on large blocks, but the Schur complement is summed in an order that
   /// depends on the threads, so results are bit-identical only at 1.
@@ -54,8 +55,8 @@ struct BundleAdjustmentSummary {
   double seconds = 0.0;
   bool converged = false;
   std::string solver_report;  ///< Ceres' FullReport
-  /// Per self-calibrated camera: its decentering, the test's p-value, kept or held.
-  std::string decentering_report;
+  /// Per self-calibrated camera and tested group: its shift, standard deviations, p-value, kept or held.
+  std::string calibration_report;
 
   std::string BriefReport() const;
   std::string FullReport() const;
