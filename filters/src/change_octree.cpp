@@ -35,6 +35,22 @@ std::ostream& ChangeOcTreeNode::writeData(std::ostream& s) const {
   return s;
 }
 
+ChangeOcTreeNode* ChangeOcTreeNode::createUncountedChild(unsigned i) {
+  // As OcTreeBaseImpl::allocNodeChildren() and createNodeChild(), whose deleteNodeRecurs() frees them.
+  if (!children) {
+    children = new octomap::AbstractOcTreeNode*[8];
+    for (unsigned c = 0; c < 8; ++c) children[c] = nullptr;
+  }
+  auto* child = new ChangeOcTreeNode();
+  children[i] = child;
+  return child;
+}
+
+void ChangeOcTree::countNodes(std::size_t created) {
+  tree_size += created;
+  size_changed = true;
+}
+
 ChangeOcTree::ChangeOcTree(double resolution) : octomap::OcTreeBase<ChangeOcTreeNode>(resolution) {
   change_octree_member_init_.ensureLinking();
 }

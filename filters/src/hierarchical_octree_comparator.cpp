@@ -17,6 +17,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <numeric>
 #include <sstream>
 #include <ostream>
 
@@ -164,6 +165,25 @@ std::vector<Cell> mergeCells(const std::vector<KeyedIndex>& ref, const std::vect
     cells.push_back(cell);
   }
   return cells;
+}
+
+/// Levels below the cube down to which the tree is built on one thread; the subtrees under them (up to
+/// 8^3, a few hundred occupied) are built in parallel.
+constexpr unsigned kSplitDepth = 3;
+
+/// The first OctoMap depth whose node differs between consecutive cells \p code and \p previous (codes
+/// of the tree's leaf depth): the nodes from there down are new.
+unsigned firstNewLevel(std::uint64_t code, std::uint64_t previous, unsigned tree_depth) {
+  const unsigned digit = static_cast<unsigned>((63 - __builtin_clzll(code ^ previous)) / 3);
+  return tree_depth - 1 - digit;
+}
+
+/// OctoMap's key of the leaf of Morton code \p code.
+octomap::OcTreeKey octreeKey(std::uint64_t code) {
+  const detail::VoxelKey k = detail::mortonDecode(code);
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(kCubeKeyOffset + k.x),
+                            static_cast<octomap::key_type>(kCubeKeyOffset + k.y),
+                            static_cast<octomap::key_type>(kCubeKeyOffset + k.z));
 }
 
 /// A node of our depth d with its Morton code at d.
@@ -434,30 +454,52 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   const std::vector<Cell> cells = mergeCells(ref_sorted, tgt_sorted, finest);
   tree_ = std::make_unique<ChangeOcTree>(cube_size / std::ldexp(1.0, finest));
   ChangeOcTree& tree = *tree_;
-  std::array<ChangeOcTreeNode*, 17> path{};
-  path[0] = tree.ensureRoot();
   const unsigned tree_depth = tree.getTreeDepth();  // 16
   const unsigned root_level = tree_depth - static_cast<unsigned>(finest);
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    const detail::VoxelKey k = detail::mortonDecode(cells[c].code);
-    const octomap::OcTreeKey key(static_cast<octomap::key_type>(kCubeKeyOffset + k.x),
-                                 static_cast<octomap::key_type>(kCubeKeyOffset + k.y),
-                                 static_cast<octomap::key_type>(kCubeKeyOffset + k.z));
-    unsigned start = 0;
-    if (c > 0) {
-      const std::uint64_t diff = cells[c].code ^ cells[c - 1].code;
-      const unsigned digit = static_cast<unsigned>((63 - __builtin_clzll(diff)) / 3);
-      start = tree_depth - 1 - digit;
+  // The levels down to kSplitDepth below the cube first, then the subtrees under them in parallel: each
+  // holds a run of the cells and creates nodes only inside itself.
+  const unsigned split = root_level + std::min(kSplitDepth, static_cast<unsigned>(finest));
+  struct Subtree {
+    ChangeOcTreeNode* root;
+    std::size_t begin, end;  // its cells
+  };
+  std::vector<Subtree> subtrees;
+  ChangeOcTreeNode* cube_node = nullptr;
+  {
+    std::array<ChangeOcTreeNode*, 17> path{};
+    path[0] = tree.ensureRoot();
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const unsigned start = c == 0 ? 0 : firstNewLevel(cells[c].code, cells[c - 1].code, tree_depth);
+      if (start >= split) continue;  // in the subtree of the cell before
+      const octomap::OcTreeKey key = octreeKey(cells[c].code);
+      for (unsigned t = start; t < split; ++t)
+        path[t + 1] = tree.createNodeChild(path[t], octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - t)));
+      if (!subtrees.empty()) subtrees.back().end = c;
+      subtrees.push_back({path[split], c, cells.size()});
     }
-    for (unsigned t = start; t < tree_depth; ++t)
-      path[t + 1] = tree.createNodeChild(path[t], octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - t)));
-    ChangeNodeData leaf_data;
-    leaf_data.reference_points = cells[c].reference;
-    leaf_data.target_points = cells[c].target;
-    path[tree_depth]->setValue(leaf_data);
+    cube_node = path[root_level];
   }
-  sumCounts(tree, path[0]);
-  const NodeRef cube_root{path[root_level], 0};
+  std::vector<std::size_t> created(subtrees.size(), 0);
+  parallelFor(subtrees.size(), 4, threads, [&](std::size_t b, std::size_t e) {
+    std::array<ChangeOcTreeNode*, 17> path{};
+    for (std::size_t s = b; s < e; ++s) {
+      path[split] = subtrees[s].root;
+      for (std::size_t c = subtrees[s].begin; c < subtrees[s].end; ++c) {
+        const unsigned start = c == subtrees[s].begin ? split : firstNewLevel(cells[c].code, cells[c - 1].code, tree_depth);
+        const octomap::OcTreeKey key = octreeKey(cells[c].code);
+        for (unsigned t = start; t < tree_depth; ++t)
+          path[t + 1] = path[t]->createUncountedChild(octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - t)));
+        created[s] += tree_depth - start;
+        ChangeNodeData leaf_data;
+        leaf_data.reference_points = cells[c].reference;
+        leaf_data.target_points = cells[c].target;
+        path[tree_depth]->setValue(leaf_data);
+      }
+    }
+  });
+  tree.countNodes(std::accumulate(created.begin(), created.end(), std::size_t{0}));
+  sumCounts(tree, tree.getRoot());
+  const NodeRef cube_root{cube_node, 0};
   summary.tree_nodes = tree.size();
   reportProgress(opt.progress, "octree", 1.0);
 

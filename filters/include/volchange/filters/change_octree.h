@@ -13,6 +13,7 @@
 #include <octomap/OcTreeBase.h>
 #include <octomap/OcTreeDataNode.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <iosfwd>
 
@@ -37,6 +38,10 @@ class ChangeOcTreeNode : public octomap::OcTreeDataNode<ChangeNodeData> {
   /// Field by field, so that no padding byte reaches a file (the files are then byte-identical run to run).
   std::istream& readData(std::istream& s);
   std::ostream& writeData(std::ostream& s) const;
+  /// Child \p i, which must not exist yet, created as ChangeOcTree::createNodeChild() does but not counted
+  /// in the tree's size: disjoint subtrees can then be built on several threads, and counted after
+  /// (ChangeOcTree::countNodes()).
+  ChangeOcTreeNode* createUncountedChild(unsigned i);
 };
 
 class ChangeOcTree : public octomap::OcTreeBase<ChangeOcTreeNode> {
@@ -47,6 +52,8 @@ class ChangeOcTree : public octomap::OcTreeBase<ChangeOcTreeNode> {
 
   /// The root, created when the tree is empty.
   ChangeOcTreeNode* ensureRoot();
+  /// Adds \p created nodes, made by ChangeOcTreeNode::createUncountedChild(), to size().
+  void countNodes(std::size_t created);
 
  private:
   /// Registers the type with OctoMap's factory once, so that AbstractOcTree::read() can rebuild it.
