@@ -528,7 +528,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   // from the first ring).
   const double s = lattice.s;
   for (int ring = 1; ring <= options_.hole_fill_rings; ++ring) {
-    for (int d = 0; d < 2; ++d) {
+    // The dates' classifications share nothing: the target's runs beside the reference's, as above.
+    const auto classifyRing = [&](int d) {
       std::vector<std::pair<int, int>> cells;
       for (const Measured& m : measured)
         if (m.hole[d] && !m.filled[d])
@@ -537,7 +538,12 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       std::sort(cells.begin(), cells.end());
       cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
       dates[d]->classifyCells(cells);
-    }
+    };
+    std::future<void> target_classified;
+    if (options_.threads != 1) target_classified = std::async(std::launch::async, classifyRing, 1);
+    classifyRing(0);
+    if (target_classified.valid()) target_classified.get();
+    else classifyRing(1);
     parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
       for (std::size_t c = first; c < last; ++c) {
         Measured& m = measured[c];
