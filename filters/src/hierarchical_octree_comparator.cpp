@@ -152,18 +152,40 @@ struct Cell {
   std::uint32_t reference, target;
 };
 
-/// Occupied voxels of \p depth with both dates' counts, in Morton order.
-std::vector<Cell> mergeCells(const std::vector<KeyedIndex>& ref, const std::vector<KeyedIndex>& tgt, int depth) {
+/// Occupied voxels of \p depth with both dates' counts, in Morton order: the code range cut into fixed
+/// slices at the reference's points, each slice's two runs of points merged on its own (in parallel),
+/// the slices' voxels concatenated in order.
+std::vector<Cell> mergeCells(const std::vector<KeyedIndex>& ref, const std::vector<KeyedIndex>& tgt, int depth,
+                             int threads) {
+  constexpr std::size_t kSlices = 64;
+  std::vector<std::uint64_t> bounds{0};
+  for (std::size_t j = 1; j < kSlices && !ref.empty(); ++j)
+    bounds.push_back(detail::codeAtDepth(ref[j * ref.size() / kSlices].key, depth));
+  bounds.push_back(UINT64_MAX);  // above every code
+  const auto firstAtOrAbove = [depth](const std::vector<KeyedIndex>& sorted, std::uint64_t code) {
+    return static_cast<std::size_t>(
+        std::lower_bound(sorted.begin(), sorted.end(), code,
+                         [depth](const KeyedIndex& r, std::uint64_t c) { return detail::codeAtDepth(r.key, depth) < c; }) -
+        sorted.begin());
+  };
+  std::vector<std::vector<Cell>> slices(bounds.size() - 1);
+  parallelFor(slices.size(), 1, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t s = b; s < e; ++s) {
+      std::size_t i = firstAtOrAbove(ref, bounds[s]), j = firstAtOrAbove(tgt, bounds[s]);
+      const std::size_t i_end = firstAtOrAbove(ref, bounds[s + 1]), j_end = firstAtOrAbove(tgt, bounds[s + 1]);
+      std::vector<Cell>& cells = slices[s];
+      while (i < i_end || j < j_end) {
+        const std::uint64_t ci = i < i_end ? detail::codeAtDepth(ref[i].key, depth) : UINT64_MAX;
+        const std::uint64_t cj = j < j_end ? detail::codeAtDepth(tgt[j].key, depth) : UINT64_MAX;
+        Cell cell{std::min(ci, cj), 0, 0};
+        while (i < i_end && detail::codeAtDepth(ref[i].key, depth) == cell.code) ++i, ++cell.reference;
+        while (j < j_end && detail::codeAtDepth(tgt[j].key, depth) == cell.code) ++j, ++cell.target;
+        cells.push_back(cell);
+      }
+    }
+  });
   std::vector<Cell> cells;
-  std::size_t i = 0, j = 0;
-  while (i < ref.size() || j < tgt.size()) {
-    const std::uint64_t ci = i < ref.size() ? detail::codeAtDepth(ref[i].key, depth) : UINT64_MAX;
-    const std::uint64_t cj = j < tgt.size() ? detail::codeAtDepth(tgt[j].key, depth) : UINT64_MAX;
-    Cell cell{std::min(ci, cj), 0, 0};
-    while (i < ref.size() && detail::codeAtDepth(ref[i].key, depth) == cell.code) ++i, ++cell.reference;
-    while (j < tgt.size() && detail::codeAtDepth(tgt[j].key, depth) == cell.code) ++j, ++cell.target;
-    cells.push_back(cell);
-  }
+  for (const auto& slice : slices) cells.insert(cells.end(), slice.begin(), slice.end());
   return cells;
 }
 
@@ -451,7 +473,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
 
   // The tree: one entry per occupied sub-voxel, in Morton order so that consecutive entries share
   // their path down to where their codes first differ.
-  const std::vector<Cell> cells = mergeCells(ref_sorted, tgt_sorted, finest);
+  const std::vector<Cell> cells = mergeCells(ref_sorted, tgt_sorted, finest, threads);
   tree_ = std::make_unique<ChangeOcTree>(cube_size / std::ldexp(1.0, finest));
   ChangeOcTree& tree = *tree_;
   const unsigned tree_depth = tree.getTreeDepth();  // 16
