@@ -114,7 +114,9 @@ int runRegister(const std::vector<std::string>& args) {
   return guarded("register", [&] {
     po::options_description options("options");
     options.add_options()("output,o", po::value<std::string>()->required(), "output folder")(
-        "max-image-size", po::value<int>()->default_value(2000), "long side of the working images, px (0: original)")(
+        "max-image-size", po::value<int>()->default_value(2000),
+        "long side of the working images, px (0: original); unless given, a date of at most 3e8 pixels in all is "
+        "measured at its original size")(
         "max-features", po::value<int>()->default_value(8000), "SIFT features kept per image (the strongest)")(
         "neighbours", po::value<int>()->default_value(10),
         "each image is matched with this many nearest images (by GPS) of its date and of the previous one")(
@@ -140,6 +142,7 @@ int runRegister(const std::vector<std::string>& args) {
     else if (strategy == "independent-gps") opt.strategy = RegistrationStrategy::IndependentGps;
     else throw po::error("--strategy must be progressive, joint or independent-gps");
     opt.features.max_image_size = vm["max-image-size"].as<int>();
+    if (!vm["max-image-size"].defaulted()) opt.full_size_pixels = 0.0;  // the size asked for, on every date
     opt.features.max_features = vm["max-features"].as<int>();
     opt.neighbours_within = opt.neighbours_across = vm["neighbours"].as<int>();
     opt.num_threads = std::max(1, vm["threads"].as<int>());

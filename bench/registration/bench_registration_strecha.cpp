@@ -288,6 +288,7 @@ int main(int argc, char** argv) {
   ProgressiveImplicitRegistration reg;
   ProgressiveImplicitRegistration::Options opt;
   opt.features.max_image_size = max_size;
+  opt.full_size_pixels = 0.0;  // ours and COLMAP compared at the one working size
   opt.num_threads = 2;
   const std::string strategy = argc > 5 ? argv[5] : "progressive";
   if (strategy == "joint") opt.strategy = RegistrationStrategy::JointAdjustment;

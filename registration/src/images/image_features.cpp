@@ -28,9 +28,23 @@ bool FeatureOptions::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+cv::Mat readImage(const std::string& path, int flags) {
+  const cv::Mat image = cv::imread(path, flags);
+  if (image.empty()) throw FileError(path, "", "cannot read this image (missing, or not a format OpenCV decodes)");
+  return image;
+}
+
+}  // namespace
+
+double imagePixels(const std::string& path) {
+  const cv::Mat image = readImage(path, cv::IMREAD_GRAYSCALE);
+  return static_cast<double>(image.cols) * image.rows;
+}
+
 ImageFeatures extractFeatures(const std::string& path, const FeatureOptions& options) {
-  const cv::Mat color = cv::imread(path, cv::IMREAD_COLOR);
-  if (color.empty()) throw FileError(path, "", "cannot read this image (missing, or not a format OpenCV decodes)");
+  const cv::Mat color = readImage(path, cv::IMREAD_COLOR);
   ImageFeatures f;
   f.original_width = color.cols;
   f.original_height = color.rows;

@@ -62,6 +62,10 @@ bool ProgressiveImplicitRegistration::Options::IsValid(std::string* error) const
     *error = "default_focal_factor must be positive and num_threads at least 1";
     return false;
   }
+  if (!(full_size_pixels >= 0.0)) {
+    *error = "full_size_pixels must not be negative";
+    return false;
+  }
   return true;
 }
 
@@ -74,9 +78,14 @@ void ProgressiveImplicitRegistration::setOptions(const Options& options) {
 }
 
 void ProgressiveImplicitRegistration::extractFeatures(ImageBlock& block, const std::vector<int>& images) const {
+  if (images.empty()) return;
+  FeatureOptions features = options_.features;
+  if (features.max_image_size > 0 && options_.full_size_pixels > 0.0 &&
+      static_cast<double>(block.images.size()) * imagePixels(block.images[images.front()].path) <= options_.full_size_pixels)
+    features.max_image_size = 0;
   parallelForEach(
       images.size(), 1, options_.num_threads,
-      [&](int k) { block.images[images[k]].features = registration::extractFeatures(block.images[images[k]].path, options_.features); },
+      [&](int k) { block.images[images[k]].features = registration::extractFeatures(block.images[images[k]].path, features); },
       options_.progress, "feature extraction");
 }
 

@@ -94,6 +94,14 @@ class ProgressiveImplicitRegistration {
     int neighbours_within = 10;
     /// ... and with this many nearest images of the previous date.
     int neighbours_across = 10;
+    /// A date whose images hold at most this many pixels together (at their original size, judged from
+    /// its first image) is measured at the original size, whatever features.max_image_size says: a small
+    /// block rests on few tie points, and a tie point measured at full resolution is more precise
+    /// (Strecha Herz-Jesus, 4 images of 6.3 Mpx a date: date-2 rotation 0.766 -> 0.525 deg). A large date
+    /// keeps max_image_size, which bounds its time. The default is what 100 images of 2000 x 1500 px
+    /// hold, the size at which a 100-image date registers in 10 minutes on 2 cores; 0 applies
+    /// max_image_size to every date.
+    double full_size_pixels = 3.0e8;
     /// Initial focal length as a multiple of the long side when neither EXIF nor the user gives one
     /// (1.2: a 45-degree lens, typical of UAV cameras); self-calibration refines it.
     double default_focal_factor = 1.2;
@@ -122,6 +130,7 @@ class ProgressiveImplicitRegistration {
 
  private:
   ImageBlock makeNewDate(const DateInput& date, int date_index) const;
+  /// Extracts the features of \p images of \p block, all of one date (see Options::full_size_pixels).
   void extractFeatures(ImageBlock& block, const std::vector<int>& images) const;
   void matchPairs(ImageBlock& block, const std::vector<std::pair<int, int>>& pairs, DateSummary* summary) const;
   void registerAlone(ImageBlock& block, DateSummary* summary) const;
