@@ -222,5 +222,25 @@ TEST_F(SyntheticThreeDates, ProgressiveBeatsJointAndIndependentGps) {
   }
 }
 
+// A date of few pixels is measured at its original size whatever max_image_size says; one over the
+// budget is downscaled.
+TEST(WorkingSize, ADateWithinThePixelBudgetIsMeasuredAtItsOriginalSize) {
+  DateInput date = syntheticSurvey().dates.front().input;
+  date.images.resize(6);
+  const double pixels = 6 * 640.0 * 480.0;
+  auto workingWidth = [&](double full_size_pixels) {
+    ProgressiveImplicitRegistration::Options o = testOptions(RegistrationStrategy::Progressive);
+    o.features.max_image_size = 320;
+    o.full_size_pixels = full_size_pixels;
+    ProgressiveImplicitRegistration reg;
+    reg.setOptions(o);
+    reg.addDate(date);
+    return reg.date(0).cameras.front().intrinsics.width;
+  };
+  EXPECT_EQ(workingWidth(pixels), 640);
+  EXPECT_EQ(workingWidth(pixels - 1.0), 320);
+  EXPECT_EQ(workingWidth(0.0), 320) << "0: max_image_size on every date";
+}
+
 }  // namespace
 }  // namespace volchange::registration
