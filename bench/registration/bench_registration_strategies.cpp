@@ -3,8 +3,12 @@
 // stations, headings and GPS noise over the same site).
 //
 //   bench_registration_strategies [WORKDIR] [SEEDS] [FRACTION ...] [progressive] [joint] [independent-gps]
-//                                 [focal-truth|date2-focal-truth]
+//                                 [focal-truth|date2-focal-truth] [moved:DX,DY,DZ]
 //                                 (default 3 seeds, fractions 0.2 0.5 0.8, all three strategies)
+//
+// moved:DX,DY,DZ makes the demolished part re-appear displaced by that many metres with its texture
+// (SyntheticSceneOptions::demolished_part_offset): change whose tie points agree with each other but not
+// with date 1. "checks" is what the date-2 pose checks did: images re-estimated / not registered.
 //
 // focal-truth starts every date at its true focal length and holds it there, date2-focal-truth the dates
 // after the first only; the rest of the calibration is still self-calibrated. They tell how much of a
@@ -54,6 +58,7 @@ int main(int argc, char** argv) {
   std::vector<double> fractions;
   std::vector<RegistrationStrategy> strategies;
   int first_true_focal = -1;  // the first date whose focal length is held at the truth
+  SyntheticSceneOptions scene;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "focal-truth") first_true_focal = 0;
@@ -61,23 +66,36 @@ int main(int argc, char** argv) {
     else if (a == "progressive") strategies.push_back(RegistrationStrategy::Progressive);
     else if (a == "joint") strategies.push_back(RegistrationStrategy::JointAdjustment);
     else if (a == "independent-gps") strategies.push_back(RegistrationStrategy::IndependentGps);
+    else if (a.rfind("moved:", 0) == 0) {
+      Eigen::Vector3d& o = scene.demolished_part_offset;
+      if (std::sscanf(a.c_str() + 6, "%lf,%lf,%lf", &o.x(), &o.y(), &o.z()) != 3) {
+        std::fprintf(stderr, "bench_registration_strategies: %s is not moved:DX,DY,DZ\n", a.c_str());
+        return 1;
+      }
+    }
     else fractions.push_back(std::atof(argv[i]));
   }
   if (fractions.empty()) fractions = {0.2, 0.5, 0.8};
   if (strategies.empty())
     strategies = {RegistrationStrategy::Progressive, RegistrationStrategy::JointAdjustment, RegistrationStrategy::IndependentGps};
   if (first_true_focal >= 0) std::printf("focal length held at the truth from date %d on\n", first_true_focal + 1);
+  const Eigen::Vector3d& moved = scene.demolished_part_offset;
+  if (!moved.isZero())
+    std::printf("the demolished part re-appears displaced by %.2f %.2f %.2f m\n", moved.x(), moved.y(), moved.z());
   std::map<std::pair<double, int>, Spread> mean_error, relative_error, date1_error;
-  std::printf("%-8s %-5s %-16s %12s %12s %12s %12s %12s %8s %8s  %s\n", "removed", "seed", "strategy", "d2 mean C",
-              "d2 max C", "d2 median R", "d2 rel. C", "d1 mean C", "reg.", "seconds", "d2 mean offset x y z (mm), f1 f2 (%)");
+  std::printf("%-8s %-5s %-16s %12s %12s %12s %12s %12s %8s %7s %8s  %s\n", "removed", "seed", "strategy", "d2 mean C",
+              "d2 max C", "d2 median R", "d2 rel. C", "d1 mean C", "reg.", "checks", "seconds",
+              "d2 mean offset x y z (mm), f1 f2 (%)");
   for (double f : fractions)
     for (int seed = 0; seed < seeds; ++seed) {
-      char folder[64];
-      std::snprintf(folder, sizeof folder, "/removed-%.2f-seed-%d", f, seed);
+      char folder[96];
+      if (moved.isZero()) std::snprintf(folder, sizeof folder, "/removed-%.2f-seed-%d", f, seed);
+      else
+        std::snprintf(folder, sizeof folder, "/moved-%.2f-%.2f-%.2f-%.2f-seed-%d", moved.x(), moved.y(), moved.z(), f, seed);
       SyntheticBlockOptions flight;
       flight.seed = static_cast<unsigned>(seed);
       const SyntheticSurvey survey =
-          renderSurvey(work + folder, {0.0, f}, Eigen::Vector3d(2.0, 0.0, 0.0), 2.0, 42u + seed, flight);
+          renderSurvey(work + folder, {0.0, f}, Eigen::Vector3d(2.0, 0.0, 0.0), 2.0, 42u + seed, flight, 2, scene);
       for (std::size_t k = 0; k < strategies.size(); ++k) {
         ProgressiveImplicitRegistration reg;
         ProgressiveImplicitRegistration::Options opt;
@@ -106,10 +124,11 @@ int main(int argc, char** argv) {
           return 100.0 * (reg.date(d).cameras.front().intrinsics.atOriginalSize().focal() /
                               survey.dates[d].truth.front().intrinsics.atOriginalSize().focal() - 1.0);
         };
-        std::printf("%-8.2f %-5d %-16s %10.4f m %10.4f m %8.4f deg %10.4f m %10.4f m %4d/%-3zu %8.1f  %.1f %.1f %.1f, %+.3f %+.3f\n", f,
+        const PoseCheckResult& checks = reg.summaries()[1].checks;
+        std::printf("%-8.2f %-5d %-16s %10.4f m %10.4f m %8.4f deg %10.4f m %10.4f m %4d/%-3zu %3d/%-3d %8.1f  %.1f %.1f %.1f, %+.3f %+.3f\n", f,
                     seed, strategyName(strategies[k]), acc[1].mean_centre_error_m, acc[1].max_centre_error_m,
                     acc[1].median_rotation_error_deg, acc[1].mean_relative_centre_error_m, acc[0].mean_centre_error_m,
-                    acc[1].registered, survey.dates[1].truth.size(), seconds, offset_mm.x(), offset_mm.y(), offset_mm.z(), focalError(0), focalError(1));
+                    acc[1].registered, survey.dates[1].truth.size(), checks.re_estimated, checks.unregistered, seconds, offset_mm.x(), offset_mm.y(), offset_mm.z(), focalError(0), focalError(1));
         std::fflush(stdout);
       }
     }

@@ -38,10 +38,12 @@ struct SyntheticSurvey {
 
 /// Renders one date per entry of \p removed_fraction into \p root/d1, d2, ... (images already there are
 /// kept), the crate moved by \p crate_offset after date 1, priors with \p gps_sigma_m noise per axis, each
-/// date flown as \p flight says. Images render on \p num_threads threads (the same images whatever the count).
+/// date flown as \p flight says, over the site \p scene describes. Images render on \p num_threads threads
+/// (the same images whatever the count). \p root is the cache of one scene: give another scene another root.
 SyntheticSurvey renderSurvey(const std::string& root, const std::vector<double>& removed_fraction,
                              const Eigen::Vector3d& crate_offset, double gps_sigma_m, unsigned gps_seed,
-                             const SyntheticBlockOptions& flight = SyntheticBlockOptions(), int num_threads = 2);
+                             const SyntheticBlockOptions& flight = SyntheticBlockOptions(), int num_threads = 2,
+                             const SyntheticSceneOptions& scene = SyntheticSceneOptions());
 
 /// Camera-centre and rotation errors of each date after the similarity that best aligns date 1 to the
 /// truth (the only datum information a GPS-free reference would give).

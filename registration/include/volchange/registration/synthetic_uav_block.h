@@ -44,6 +44,11 @@ struct SyntheticSceneOptions {
   Eigen::Vector3d crate_min{10.0, 12.0, 0.0};
   Eigen::Vector3d crate_max{14.0, 15.0, 2.5};
   double ground_half_size = 45.0;
+  /// Zero: the demolished part is gone. Otherwise it re-appears displaced by this much, carrying its
+  /// texture (material moved, a facade rebuilt beside its old place): change whose tie points agree with
+  /// each other but not with the earlier date, which a joint adjustment can bend that date to fit. Keep
+  /// x >= 0 so that it stays clear of the remaining building.
+  Eigen::Vector3d demolished_part_offset = Eigen::Vector3d::Zero();
 };
 
 class SyntheticScene {
@@ -52,8 +57,8 @@ class SyntheticScene {
   double ground_half_size = 45.0;
   unsigned ground_seed = 7;
 
-  /// The site with the last \p removed_fraction of the building's length (along x) demolished and the
-  /// crate moved by \p crate_offset.
+  /// The site with the last \p removed_fraction of the building's length (along x) demolished (or moved,
+  /// SyntheticSceneOptions::demolished_part_offset) and the crate moved by \p crate_offset.
   static SyntheticScene demolition(const SyntheticSceneOptions& options, double removed_fraction,
                                    const Eigen::Vector3d& crate_offset = Eigen::Vector3d::Zero());
 

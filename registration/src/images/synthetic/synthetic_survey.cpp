@@ -14,8 +14,10 @@ namespace volchange::registration {
 
 SyntheticSurvey renderSurvey(const std::string& root, const std::vector<double>& removed_fraction,
                              const Eigen::Vector3d& crate_offset, double gps_sigma_m, unsigned gps_seed,
-                             const SyntheticBlockOptions& flight, int num_threads) {
+                             const SyntheticBlockOptions& flight, int num_threads,
+                             const SyntheticSceneOptions& scene_options) {
   SyntheticSurvey survey;
+  survey.scene = scene_options;
   survey.flight = flight;
   survey.root = root;
   survey.removed_fraction = removed_fraction;

@@ -88,6 +88,14 @@ SyntheticScene SyntheticScene::demolition(const SyntheticSceneOptions& options, 
   building.max.x() -= removed_fraction * (options.building_max.x() - options.building_min.x());
   building.texture_seed = 11;
   if (building.max.x() > building.min.x() + 1e-9) scene.boxes.push_back(building);
+  SyntheticBox part = removedPart(options, removed_fraction);
+  if (!options.demolished_part_offset.isZero() && part.max.x() > part.min.x() + 1e-9) {
+    part.min += options.demolished_part_offset;
+    part.max += options.demolished_part_offset;
+    part.texture_seed = building.texture_seed;
+    part.texture_origin = options.demolished_part_offset;
+    scene.boxes.push_back(part);
+  }
   SyntheticBox crate;
   crate.min = options.crate_min + crate_offset;
   crate.max = options.crate_max + crate_offset;
