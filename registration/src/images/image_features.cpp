@@ -30,6 +30,8 @@ bool FeatureOptions::IsValid(std::string* error) const {
 
 namespace {
 
+constexpr float kSiftUpscaleShiftPx = 0.25f;
+
 cv::Mat readImage(const std::string& path, int flags) {
   const cv::Mat image = cv::imread(path, flags);
   if (image.empty()) throw FileError(path, "", "cannot read this image (missing, or not a format OpenCV decodes)");
@@ -79,7 +81,11 @@ ImageFeatures extractFeatures(const std::string& path, const FeatureOptions& opt
   f.colors.reserve(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) {
     const cv::KeyPoint& kp = kps[order[k]];
-    f.keypoints.emplace_back(kp.pt.x, kp.pt.y);
+    // OpenCV 4.6 doubles the image for SIFT's first octave with INTER_LINEAR (doubled pixel j at j/2 - 1/4)
+    // and halves the coordinates back as if at j/2: every keypoint lies 1/4 pixel right of and below what
+    // it saw, at every octave (opencv/opencv#23123; blobs at known centres: +0.239 px). Removed here so that
+    // keypoints share the camera model's pixel centres, and the principal point is not biased by it.
+    f.keypoints.emplace_back(kp.pt.x - kSiftUpscaleShiftPx, kp.pt.y - kSiftUpscaleShiftPx);
     const float* src = desc.ptr<float>(order[k]);
     // RootSIFT (Arandjelovic & Zisserman 2012): L1-normalise then square-root, so that the Euclidean
     // distance between descriptors behaves as the Hellinger kernel, which matches better than L2 SIFT.
