@@ -6,8 +6,12 @@
 // candidate draws its noise), the 6x6 point-to-plane information matrix and the Cramer-Rao standard
 // deviation of x, y, z, roll, pitch, yaw it predicts at the scene's noise. Then the fine fit itself on
 // the same stable points, started from the truth: what it adds to that bound is the formulation's own
-// error; with --align also the whole alignment from a 15 m / 5 degree displacement.
+// error. Then the change detector's point verdicts on the truly aligned dates at the alignment's cell
+// against the true mask (the truly changed points it calls stable, by distance to the other surface and
+// to the nearest detected change), and the same fit on those verdicts. With --align also the whole
+// alignment from a 15 m / 5 degree displacement.
 
+#include <volchange/filters/hierarchical_octree_comparator.h>
 #include <volchange/registration/change_robust_alignment.h>
 #include <volchange/registration/point_to_plane_accuracy.h>
 #include <volchange/registration/robust_point_to_plane_icp.h>
@@ -16,10 +20,12 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace reg = volchange::registration;
@@ -58,20 +64,113 @@ void moveLocal(volchange::PointCloud& c, const reg::SimilarityTransform& t) {
   for (auto& p : c.points) p = t(p.cast<double>()).cast<float>();
 }
 
-/// Points closer than tau to the other cloud's (noise-free) surface: the true stable space.
-std::vector<std::uint8_t> stableMask(const volchange::PointCloud& clean, const volchange::PointCloud& other_clean,
-                                     const std::vector<std::uint8_t>& point_class, double tau) {
+/// Each point's distance to the other cloud's (noise-free) surface.
+std::vector<double> surfaceDistances(const volchange::PointCloud& clean, const volchange::PointCloud& other_clean) {
   reg::PointToPlaneAccuracy acc;
   acc.options().neighbours = 6;
   acc.setInputCloud(clean);
   acc.setReferenceCloud(other_clean);
   acc.compute();
-  std::vector<std::uint8_t> stable(clean.size(), 0);
-  for (std::size_t i = 0; i < clean.size(); ++i) {
-    const auto k = scene::PointClass(point_class[i]);
-    stable[i] = k != scene::PointClass::Outlier && std::abs(acc.distances()[i]) < tau;
-  }
+  return acc.distances();
+}
+
+/// Points closer than tau to the other cloud's surface: the true stable space.
+std::vector<std::uint8_t> stableMask(const std::vector<double>& distances, const std::vector<std::uint8_t>& point_class,
+                                     double tau) {
+  std::vector<std::uint8_t> stable(distances.size(), 0);
+  for (std::size_t i = 0; i < distances.size(); ++i)
+    stable[i] = scene::PointClass(point_class[i]) != scene::PointClass::Outlier && std::abs(distances[i]) < tau;
   return stable;
+}
+
+/// How the change detector's point verdicts, on the truly aligned dates at the alignment's cell, differ
+/// from the true mask: the truly changed points it calls stable, by their distance to the other surface.
+std::pair<std::vector<std::uint8_t>, std::vector<std::uint8_t>> compareVerdicts(const volchange::PointCloud& ref, const volchange::PointCloud& tgt,
+                     const std::vector<double>& rdist, const std::vector<double>& tdist,
+                     const std::vector<std::uint8_t>& rstable, const std::vector<std::uint8_t>& tstable,
+                     const std::vector<std::uint8_t>& rclass, const std::vector<std::uint8_t>& tclass, double cell) {
+  volchange::HierarchicalOctreeComparator comparator;
+  volchange::HierarchicalOctreeComparator::Options options;
+  options.leaf_size = cell;
+  comparator.setOptions(options);
+  comparator.setReferenceCloud(ref);
+  comparator.setTargetCloud(tgt);
+  comparator.compute();
+  auto tally = [&](const char* which, const std::vector<std::uint8_t>& verdict, const std::vector<double>& dist,
+                   const std::vector<std::uint8_t>& stable) {
+    std::size_t missed = 0, false_alarm = 0, changed = 0, bins[5] = {0, 0, 0, 0, 0};
+    for (std::size_t i = 0; i < verdict.size(); ++i) {
+      changed += !stable[i];
+      if (stable[i] && verdict[i]) ++false_alarm;
+      if (!stable[i] && !verdict[i]) {
+        ++missed;
+        const double d = std::abs(dist[i]);
+        ++bins[d < 0.12 ? 0 : d < 0.2 ? 1 : d < 0.5 ? 2 : d < 2.0 ? 3 : 4];
+      }
+    }
+    std::printf("  detector at %.2f m on the truth, %s: %zu truly changed, %zu of them called stable (|d| <0.12 "
+                "%zu, <0.2 %zu, <0.5 %zu, <2 %zu, more %zu), %zu truly stable called changed\n",
+                cell, which, changed, missed, bins[0], bins[1], bins[2], bins[3], bins[4], false_alarm);
+  };
+  tally("reference", comparator.referenceChanged(), rdist, rstable);
+  tally("target", comparator.targetChanged(), tdist, tstable);
+  // What a radius about the detected changed points (either date) would catch of the misses that a
+  // robust fit still weighs (within 0.2 m of the other surface), and what it would cost of the stable.
+  std::vector<Eigen::Vector3f> detected;
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    if (comparator.referenceChanged()[i]) detected.push_back(ref.points[i]);
+  for (std::size_t i = 0; i < tgt.size(); ++i)
+    if (comparator.targetChanged()[i]) detected.push_back(tgt.points[i]);
+  const double radii[] = {0.2, 0.4, 0.8, 1.2, 1.6, 3.2};
+  auto nearest = [&](const Eigen::Vector3f& q) {
+    float best = 1e30f;
+    for (const auto& d : detected) best = std::min(best, (d - q).squaredNorm());
+    return std::sqrt(best);
+  };
+  std::size_t leak[6] = {}, lost[6] = {}, leaks = 0, stables = 0, by_class[8][2] = {};
+  for (int date = 0; date < 2; ++date) {
+    const auto& cloud = date ? tgt : ref;
+    const auto& dist = date ? tdist : rdist;
+    const auto& stable = date ? tstable : rstable;
+    const auto& verdict = date ? comparator.targetChanged() : comparator.referenceChanged();
+    for (std::size_t i = 0; i < cloud.size(); i += (stable[i] ? 4 : 1)) {
+      if (verdict[i]) continue;
+      const bool weighed_leak = !stable[i] && std::abs(dist[i]) < 0.2;
+      if (!weighed_leak && !stable[i]) continue;
+      const double d = nearest(cloud.points[i]);
+      (weighed_leak ? leaks : stables)++;
+      if (weighed_leak) ++by_class[(date ? tclass : rclass)[i] & 7][date];
+      for (int k = 0; k < 6; ++k) (weighed_leak ? leak : lost)[k] += d <= radii[k];
+    }
+  }
+  std::printf("  misses within 0.2 m: %zu; within r of a detected change (r 0.2 0.4 0.8 1.2 1.6 3.2 m):", leaks);
+  for (int k = 0; k < 6; ++k) std::printf(" %zu", leak[k]);
+  std::printf("; truly stable (1 in 4) %zu, of them within r:", stables);
+  for (int k = 0; k < 6; ++k) std::printf(" %zu", lost[k]);
+  std::printf("\n  misses within 0.2 m by class (reference/target):");
+  for (int k = 0; k < 8; ++k)
+    if (by_class[k][0] + by_class[k][1])
+      std::printf(" %s %zu/%zu", scene::pointClassName(scene::PointClass(k)), by_class[k][0], by_class[k][1]);
+  std::printf("\n");
+  return {comparator.referenceChanged(), comparator.targetChanged()};
+}
+
+/// The symmetric fine fit on \p rs, \p ts from the truth: all it returns is its own error.
+void fitFromTruth(const std::vector<Eigen::Vector3f>& rs, const std::vector<Eigen::Vector3f>& ts,
+                  const Eigen::Vector3d& c, const char* what, bool symmetric = true) {
+  reg::RobustPointToPlaneIcp icp;
+  icp.options().min_constraint_ratio = 0.0;  // the error itself, even where the check would refuse
+  icp.options().symmetric = symmetric;
+  try {
+    icp.setReference(rs);
+    const auto fit = icp.align(ts, reg::SimilarityTransform());
+    const Eigen::Vector3d e = fit.transform.eulerAnglesDegrees();
+    const Eigen::Vector3d dt = fit.transform(c) - c;
+    std::printf("  fine fit from the truth, %s: x %.2f y %.2f z %.2f mm | roll %.5f pitch %.5f yaw %.5f deg | %s\n",
+                what, 1e3 * dt.x(), 1e3 * dt.y(), 1e3 * dt.z(), e.x(), e.y(), e.z(), fit.summary.BriefReport().c_str());
+  } catch (const std::exception& ex) {
+    std::printf("  fine fit from the truth, %s: %s\n", what, ex.what());
+  }
 }
 
 void report(const char* what, const Eigen::Matrix<double, 6, 6>& h, double sigma2) {
@@ -127,8 +226,8 @@ int main(int argc, char** argv) {
     for (std::size_t i : ti) tclass.push_back(t_noisy.point_class[i]);
     moveLocal(tgt, residual);
     moveLocal(tgt_clean, residual);
-    const auto tstable = stableMask(tgt_clean, ref_clean, tclass, tau);
-    const auto rstable = stableMask(ref_clean, tgt_clean, rclass, tau);
+    const auto tdist = surfaceDistances(tgt_clean, ref_clean), rdist = surfaceDistances(ref_clean, tgt_clean);
+    const auto tstable = stableMask(tdist, tclass, tau), rstable = stableMask(rdist, rclass, tau);
 
     std::size_t changed = 0;
     for (auto s : tstable) changed += !s;
@@ -195,25 +294,24 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < tgt.size(); ++i)
       if (tstable[i] && scene::PointClass(tclass[i]) != scene::PointClass::Vegetation)
         ts.push_back(tgt.points[i]);
-    for (const bool symmetric : {false, true}) {
-      reg::RobustPointToPlaneIcp icp;
-      icp.options().min_constraint_ratio = 0.0;  // the error itself, even where the check would refuse
-      icp.options().symmetric = symmetric;
-      const char* what = symmetric ? "symmetric" : "target to reference only";
-      try {
-        icp.setReference(rs);
-        const auto fit = icp.align(ts, reg::SimilarityTransform());
-        const Eigen::Vector3d e = fit.transform.eulerAnglesDegrees();
-        const Eigen::Vector3d dt = fit.transform(c) - c;
-        std::printf("  fine fit from the truth, true mask, %s: x %.2f y %.2f z %.2f mm | roll %.5f pitch %.5f "
-                    "yaw %.5f deg | %s\n",
-                    what, 1e3 * dt.x(), 1e3 * dt.y(), 1e3 * dt.z(), e.x(), e.y(), e.z(),
-                    fit.summary.BriefReport().c_str());
-      } catch (const std::exception& ex) {
-        std::printf("  fine fit from the truth, true mask, %s: %s\n", what, ex.what());
-      }
-    }
+    fitFromTruth(rs, ts, c, "true mask, target to reference only", false);
+    fitFromTruth(rs, ts, c, "true mask, symmetric");
 
+    const auto [rchanged, tchanged] =
+        compareVerdicts(ref, tgt, rdist, tdist, rstable, tstable, rclass, tclass, 8.0 * o.point_spacing);
+    // The same fit on the detector's point verdicts: all of them, then without its misses near the
+    // other surface (what a robust fit still weighs), then without every miss.
+    const std::pair<double, const char*> leave_outs[] = {{0.0, "detector's point verdicts"},
+                                                         {0.2, "detector's verdicts, misses within 0.2 m left out"},
+                                                         {1e30, "detector's verdicts, every miss left out"}};
+    for (const auto& [leave_out, what] : leave_outs) {
+      std::vector<Eigen::Vector3f> rv, tv;
+      for (std::size_t i = 0; i < ref.size(); ++i)
+        if (!rchanged[i] && (rstable[i] || std::abs(rdist[i]) >= leave_out)) rv.push_back(ref.points[i]);
+      for (std::size_t i = 0; i < tgt.size(); ++i)
+        if (!tchanged[i] && (tstable[i] || std::abs(tdist[i]) >= leave_out)) tv.push_back(tgt.points[i]);
+      fitFromTruth(rv, tv, c, what);
+    }
     if (!with_alignment) continue;
     // The whole alignment from a GPS-sized displacement (15 m, 5 degrees about every axis).
     const Eigen::Vector3d centre = ref.bounds().min * 0.5 + ref.bounds().max * 0.5 - ref.shift;  // local
