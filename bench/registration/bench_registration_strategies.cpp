@@ -8,7 +8,8 @@
 //
 // moved:DX,DY,DZ makes the demolished part re-appear displaced by that many metres with its texture
 // (SyntheticSceneOptions::demolished_part_offset): change whose tie points agree with each other but not
-// with date 1. "checks" is what the date-2 pose checks did: images re-estimated / not registered.
+// with date 1. "checks" is what the date-2 pose checks did: images re-estimated / not registered; each
+// date-2 image off the truth by more than 5 GSD is listed below its row with its prior distance and note.
 //
 // focal-truth starts every date at its true focal length and holds it there, date2-focal-truth the dates
 // after the first only; the rest of the calibration is still self-calibrated. They tell how much of a
@@ -115,7 +116,8 @@ int main(int argc, char** argv) {
           }
           seconds += reg.addDate(input).seconds;
         }
-        const auto acc = accuracyAfterDate1Similarity(reg, survey);
+        Similarity date1_to_truth;
+        const auto acc = accuracyAfterDate1Similarity(reg, survey, &date1_to_truth);
         mean_error[{f, static_cast<int>(k)}].values.push_back(acc[1].mean_centre_error_m);
         relative_error[{f, static_cast<int>(k)}].values.push_back(acc[1].mean_relative_centre_error_m);
         date1_error[{f, static_cast<int>(k)}].values.push_back(acc[0].mean_centre_error_m);
@@ -129,6 +131,16 @@ int main(int argc, char** argv) {
                     seed, strategyName(strategies[k]), acc[1].mean_centre_error_m, acc[1].max_centre_error_m,
                     acc[1].median_rotation_error_deg, acc[1].mean_relative_centre_error_m, acc[0].mean_centre_error_m,
                     acc[1].registered, survey.dates[1].truth.size(), checks.re_estimated, checks.unregistered, seconds, offset_mm.x(), offset_mm.y(), offset_mm.z(), focalError(0), focalError(1));
+        const double gsd = syntheticGsd(flight);
+        const auto& images = reg.date(1).images;
+        for (const auto& im : images)
+          for (std::size_t i = 0; i < survey.dates[1].truth.size(); ++i) {
+            if (!im.registered || im.fixed || survey.dates[1].input.images[i].name != im.name) continue;
+            const double e = (date1_to_truth.apply(im.pose.centre()) - survey.dates[1].truth[i].pose.centre()).norm();
+            if (e > 5.0 * gsd)
+              std::printf("    %s off by %.3f m, %.2f m from its prior: %s\n", im.name.c_str(), e,
+                          (im.pose.centre() - im.prior.centre).norm(), im.note.empty() ? "no note" : im.note.c_str());
+          }
         std::fflush(stdout);
       }
     }
