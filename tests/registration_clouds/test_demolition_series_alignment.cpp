@@ -109,6 +109,29 @@ class DemolitionFirstToLast : public ::testing::Test {
     return residual().rebased(-series_->origin, -series_->origin) * gps.inverse();
   }
 
+  /// Aligns the displaced target and checks the issue's targets (2 cm, 0.01 deg, RMS at the noise) and
+  /// the precision the fit reports for itself: every motion pinned well under the target, and no more
+  /// optimistic than the Cramer-Rao bound on the exact normals (yaw 0.003 deg, x and y 0.9 mm).
+  void expectIssueTargets(const char* what, double changed) {
+    const reg::SimilarityTransform truth = displaceTarget();
+    const reg::AlignmentResult r = reg::alignToReference(reference_, target_);
+    const auto e = volchange::test::compare(r.global(), truth, centre());
+    EXPECT_LT(e.translation, 0.02) << r.FullReport();
+    EXPECT_LT(e.rotation_degrees, 0.01) << r.FullReport();
+    // At the noise level: the scene's surface noise is 2 cm along the normal.
+    const double noise = series_->options.noise_sigma;
+    EXPECT_LT(r.rms, 1.5 * noise) << r.FullReport();
+    EXPECT_GT(r.rms, 0.5 * noise) << r.FullReport();
+    const auto& predicted = r.fine.back().predicted_deviation;
+    EXPECT_LT(predicted(2), 0.01) << r.FullReport();
+    EXPECT_GT(predicted(2), 0.002) << r.FullReport();
+    EXPECT_LT(predicted.tail<3>().maxCoeff(), 0.02) << r.FullReport();
+    EXPECT_GT(predicted.head<2>().minCoeff(), 0.0) << r.FullReport();
+    std::cout << "first -> last date, " << what << ": " << 100.0 * changed << "% changed; translation error "
+              << 1000.0 * e.translation << " mm, rotation error " << e.rotation_degrees << " deg (predicted sd: yaw "
+              << predicted(2) << " deg, x " << 1000.0 * predicted(3) << " mm); " << r.BriefReport() << "\n";
+  }
+
   Eigen::Vector3d centre() const { return reference_.bounds().min * 0.5 + reference_.bounds().max * 0.5; }
   static reg::SimilarityTransform residual() {
     return surveyError(series_->dates.front()) * surveyError(series_->dates.back()).inverse();
@@ -143,33 +166,23 @@ TEST_F(DemolitionFirstToLast, RefusesTheBuildingCropWhereOnlyTheSlabEdgeFixesThe
 }
 
 // The same dates with the neighbour building kept (2 m around both footprints): 54 % changed, and the
-// bound is x, y 0.9 mm, yaw 0.003 deg (seeds 1-3). Measured 3.3 / 4.6 / 4.8 mm and 0.0073 / 0.0088 /
-// 0.0067 deg (seeds 1 / 2 / 3): within the issue's 2 cm / 0.01 deg, but 2-3 times the bound in yaw:
-// the slab edge still adds nothing to the fit. With a 5 m band (40 % changed, trees and a car in)
-// seed 1 and 3 end 7 / 14 mm and 0.017 / 0.027 deg off, seed 2 3.7 mm / 0.006 deg.
+// bound is x, y 0.9 mm, yaw 0.003 deg (seeds 1-3). Measured (bench_alignment_determinacy --align SEED
+// 2n) 0.0052 / 0.0063 / 0.0066 deg (seeds 1 / 2 / 3), translation 2.4 / 1.7 / 1.3 mm.
 TEST_F(DemolitionFirstToLast, RecoversFifteenMetresAndFiveDegreesWithTheNeighbourKept) {
   crop({scene::PointClass::Building, scene::PointClass::NeighbourBuilding}, 2.0);
   const double changed = changedFraction();
   EXPECT_GE(changed, 0.4) << "the case is not as hard as the issue asks";
-  const reg::SimilarityTransform truth = displaceTarget();
-  const reg::AlignmentResult r = reg::alignToReference(reference_, target_);
-  const auto e = volchange::test::compare(r.global(), truth, centre());
-  EXPECT_LT(e.translation, 0.02) << r.FullReport();
-  EXPECT_LT(e.rotation_degrees, 0.01) << r.FullReport();
-  // At the noise level: the scene's surface noise is 2 cm along the normal.
-  const double noise = series_->options.noise_sigma;
-  EXPECT_LT(r.rms, 1.5 * noise) << r.FullReport();
-  EXPECT_GT(r.rms, 0.5 * noise) << r.FullReport();
-  // The precision the fit reports for itself: every motion pinned well under the target, and no more
-  // optimistic than the Cramer-Rao bound on the exact normals (yaw 0.003 deg, x and y 0.9 mm).
-  const auto& predicted = r.fine.back().predicted_deviation;
-  EXPECT_LT(predicted(2), 0.01) << r.FullReport();
-  EXPECT_GT(predicted(2), 0.002) << r.FullReport();
-  EXPECT_LT(predicted.tail<3>().maxCoeff(), 0.02) << r.FullReport();
-  EXPECT_GT(predicted.head<2>().minCoeff(), 0.0) << r.FullReport();
-  std::cout << "first -> last date, neighbour kept: " << 100.0 * changed << "% changed; translation error "
-            << 1000.0 * e.translation << " mm, rotation error " << e.rotation_degrees << " deg (predicted sd: yaw "
-            << predicted(2) << " deg, x " << 1000.0 * predicted(3) << " mm); " << r.BriefReport() << "\n";
+  expectIssueTargets("neighbour kept", changed);
+}
+
+// 5 m around both footprints: 40 % changed, trees and a car in, more stable ground beside the changes.
+// Measured (--align SEED 5n) 0.0065 / 0.0018 / 0.0054 deg (seeds 1 / 2 / 3), translation 3.1 / 1.7 /
+// 1.1 mm; with the changed cells grown by a margin (before) 0.012 / 0.010 / 0.011 deg.
+TEST_F(DemolitionFirstToLast, RecoversFifteenMetresAndFiveDegreesWithFiveMetresAround) {
+  crop({scene::PointClass::Building, scene::PointClass::NeighbourBuilding}, 5.0);
+  const double changed = changedFraction();
+  EXPECT_GE(changed, 0.4) << "the case is not as hard as the issue asks";
+  expectIssueTargets("5 m around both buildings", changed);
 }
 
 TEST(DemolitionSeriesAlignment, AccuracyReproducesTheInjectedRegistrationResidual) {

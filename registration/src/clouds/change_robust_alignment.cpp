@@ -16,9 +16,11 @@ namespace volchange::registration {
 namespace {
 
 constexpr std::size_t kMinPoints = 100;
-/// The change detector runs on thinned copies: its verdict is needed per coarse cell, not per point.
+/// The change detector runs on thinned copies: a point verdict every couple of spacings, grown by
+/// change_reach, says which space to leave out as well as one per input point would.
 constexpr std::size_t kDetectionPoints = 300000;
 constexpr double kChangeCellSpacings = 8.0;
+constexpr double kChangeReachSpacings = 2.0;
 
 void requireUsable(const PointCloud& cloud, const char* which) {
   if (cloud.empty()) throw Error(std::string("align: the ") + which + " cloud is empty");
@@ -65,6 +67,7 @@ bool AlignmentOptions::IsValid(std::string* error) const {
   };
   if (!(max_offset >= 0.0)) return fail("max_offset must be >= 0 (0: unbounded)");
   if (!(change_cell >= 0.0)) return fail("change_cell must be >= 0 (0: from the point spacing)");
+  if (!(change_reach >= 0.0)) return fail("change_reach must be >= 0 (0: from the point spacing)");
   if (max_rounds < 1) return fail("max_rounds must be at least 1");
   if (!(round_tolerance > 0.0)) return fail("round_tolerance must be positive");
   if (!(min_constraint_ratio >= 0.0 && min_constraint_ratio < 1.0)) return fail("min_constraint_ratio must be in [0, 1)");
@@ -145,21 +148,39 @@ AlignmentResult ChangeRobustAlignment::compute() const {
                                                                              : std::vector<Eigen::Vector3f>();
   const std::vector<Eigen::Vector3f> target_thin = options_.detect_change ? thinned(target, spacing)
                                                                           : std::vector<Eigen::Vector3f>();
+  const double reach = options_.change_reach > 0.0
+                          ? options_.change_reach
+                          : kChangeReachSpacings * std::max(spacing, detail::medianSpacing(reference_thin));
   RobustPointToPlaneIcp::Result last = fine.align(target, current);
   result.fine.push_back(last.summary);
   current = last.transform;
   result.rounds = 1;
   result.converged = !options_.detect_change;
   if (options_.detect_change) {
+    int unsettled_rounds = 0;
     // Later rounds start close: tighten the first correspondence gate to what the fit left.
     for (int round = 1; round < options_.max_rounds + 1; ++round) {
       reportProgress(options_.progress, "change-robust alignment", double(round) / (options_.max_rounds + 1));
       const detail::ChangedSpace changed =
-          detail::ChangedSpace::detect(reference_thin, moved(target_thin, current), cell, options_.progress);
+          detail::ChangedSpace::detect(reference_thin, moved(target_thin, current), cell, reach, options_.progress);
       fine_options.initial_max_distance = 2.0 * last.summary.reference_voxel + 6.0 * last.summary.sigma;
       fine.setOptions(fine_options);
       last = fine.align(target, current, [&](const Eigen::Vector3d& p) { return changed.contains(p); });
       result.fine.push_back(last.summary);
+      // A round starts where the last one ended: a fit that still moves at its iteration limit twice in a
+      // row slides along what the stable surfaces leave free, however well their planes seem to hold it (a
+      // single such round happens on well-held scenes too, while the changed space settles).
+      unsettled_rounds = last.summary.converged ? 0 : unsettled_rounds + 1;
+      if (unsettled_rounds == 2) {
+        const Eigen::Matrix<double, 6, 1>& sd = last.summary.predicted_deviation;
+        std::ostringstream m;
+        m << "align: degenerate scene: the fit on the stable surfaces does not settle (still moving after "
+          << last.summary.iterations << " iterations in rounds " << round - 1 << " and " << round
+          << "); at the residuals' scale they would leave standard deviations of x " << 1e3 * sd(3) << ", y "
+          << 1e3 * sd(4) << ", z " << 1e3 * sd(5) << " mm, roll " << sd(0) << ", pitch " << sd(1) << ", yaw " << sd(2)
+          << " deg";
+        throw Error(m.str());
+      }
       ++result.rounds;
       const double motion = largestDisagreement(current, last.transform, lo, hi);
       current = last.transform;

@@ -236,9 +236,13 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
           if (scale * scale * double(near_sq[m]) <= max_distance * max_distance && allowed(near[m]) &&
               std::abs(planes.normals[near[m]].dot(own)) >= options_.min_normal_agreement)
             chosen = near[m];
-      } else if (allowed(j)) {
+      } else if (!by_orientation && allowed(j)) {
         chosen = j;
       }
+      // A sample without a smooth surface of its own (a swaying crown, rubble, a corner) stays unmatched:
+      // the plane nearest to it is not its surface. Such points are much of what the change detector
+      // passes as stable within a few noise levels of the other date (crowns are clutter to it); on the
+      // 40%-changed crop, fitted from the truth, those misses alone turn 0.002 deg of yaw error into 0.024.
       if (chosen < 0) return;
       // A reference point against a moved target plane is, to first order, the plane's centre moving
       // against a fixed plane through the point: the same Jacobian on (moved[i], normal[i]), the

@@ -42,6 +42,17 @@ struct AlignmentOptions {
   /// Edge of the change detector's finest voxel (m) while aligning; 0 = 8 median point spacings of the
   /// reference. Coarse on purpose: the question is which space to leave out, not the volume.
   double change_cell = 0.0;
+  /// Space within this distance (m) of a point the detector found changed (its point-level verdicts, of
+  /// either date) is left out of the fit; 0 = 2 median spacings of the points it ran on, so that a sample
+  /// between two changed points is caught. Why not the changed cells, grown by a margin: on a mostly
+  /// changed site that margin drops much of the stable surface beside the changes (the walls and ground
+  /// next to a demolished part), and that surface is what pins the rotation (40%-changed crop of the
+  /// demolition series from 15 m / 5 deg, seeds 1-3: 0.010-0.012 deg of error with a one-cell margin,
+  /// 0.002-0.007 with these verdicts). What the margin also kept out, the detector's misses within a few
+  /// noise levels of the other date (swaying crowns, rubble), the fine fit leaves out by their own
+  /// roughness (RobustPointToPlaneIcp::Options::plane_candidates). Larger = the unflagged rim of a change
+  /// kept out too, at the cost of the stable surface beside it.
+  double change_reach = 0.0;
   /// Detection-and-refit rounds at most.
   int max_rounds = 4;
   /// A round that moves every target point by less than this (m) ends the alternation.
@@ -89,8 +100,9 @@ class ChangeRobustAlignment {
   void setTargetCloud(const PointCloud& target) { target_ = &target; }
 
   /// Throws volchange::Error on invalid options, empty or tiny clouds, non-finite points, clouds that do
-  /// not overlap, and a degenerate (e.g. planar) scene; the message says which. Never returns a
-  /// transform it could not verify.
+  /// not overlap, and a degenerate scene (planar; or stable surfaces that leave a motion so weakly held
+  /// that a refinement round's fit still moves at its iteration limit); the message says which. Never
+  /// returns a transform it could not verify.
   AlignmentResult compute() const;
 
  private:

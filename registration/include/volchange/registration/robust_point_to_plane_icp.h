@@ -55,7 +55,8 @@ class RobustPointToPlaneIcp {
     /// whatever its orientation. Near an edge or a low step (a slab's 0.3 m side under a 0.4 m voxel) the
     /// nearest plane is often the other face's: the sample then slides along it, and the sideways hold
     /// that small faces give the yaw is lost. More candidates find a face's plane further off, at the cost
-    /// of a k-nearest search per sample and iteration.
+    /// of a k-nearest search per sample and iteration. Above 1, a sample whose own surface is not smooth
+    /// (no planar own plane: crowns, rubble, corners) is not measured at all.
     int plane_candidates = 6;
     /// Cosine of the largest angle between a sample's own normal and its plane's (0.8: 37 degrees). Far
     /// above the normals' noise, far below the angle between two faces.
