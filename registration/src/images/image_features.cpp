@@ -2,6 +2,7 @@
 
 #include <volchange/common/error.h>
 
+#include <exiv2/exiv2.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -41,6 +42,15 @@ cv::Mat readImage(const std::string& path, int flags) {
 }  // namespace
 
 double imagePixels(const std::string& path) {
+  // The header says it (Exiv2 reads JPEG, PNG and TIFF headers without decoding): the image is decoded once
+  // only, for its features. A format Exiv2 does not know is decoded.
+  try {
+    const Exiv2::Image::AutoPtr image = Exiv2::ImageFactory::open(path);
+    image->readMetadata();
+    if (image->pixelWidth() > 0 && image->pixelHeight() > 0)
+      return static_cast<double>(image->pixelWidth()) * image->pixelHeight();
+  } catch (const Exiv2::AnyError&) {
+  }
   const cv::Mat image = readImage(path, cv::IMREAD_GRAYSCALE);
   return static_cast<double>(image.cols) * image.rows;
 }

@@ -48,7 +48,8 @@ struct ImageFeatures {
 /// Reads \p path and extracts its features. Throws FileError when the image cannot be read.
 ImageFeatures extractFeatures(const std::string& path, const FeatureOptions& options);
 
-/// Width times height of the image at \p path (decoded). Throws FileError when it cannot be read.
+/// Width times height of the image at \p path (from its header where it has one). Throws FileError when it
+/// cannot be read.
 double imagePixels(const std::string& path);
 
 }  // namespace volchange::registration
