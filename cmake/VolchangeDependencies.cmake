@@ -9,6 +9,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GDAL REQUIRED)
+find_package(nanoflann REQUIRED)  # header-only kd-tree (libnanoflann-dev): no OpenMP team per query, unlike Debian's FLANN
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EXIV2 REQUIRED IMPORTED_TARGET exiv2)  # exiv2 0.27 ships no CMake config
 find_package(Threads REQUIRED)

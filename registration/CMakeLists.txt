@@ -9,6 +9,7 @@ if(REGISTRATION_SOURCES)
   volchange_add_library(registration
     SOURCES ${REGISTRATION_SOURCES}
     PUBLIC_DEPS ${registration_deps}
-    PRIVATE_DEPS Ceres::ceres ${OpenCV_LIBS} PkgConfig::EXIV2 Threads::Threads nlohmann_json::nlohmann_json)
+    PRIVATE_DEPS Ceres::ceres ${OpenCV_LIBS} PkgConfig::EXIV2 Threads::Threads nlohmann_json::nlohmann_json
+                 nanoflann::nanoflann)
   target_include_directories(volchange_registration PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 endif()

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config ccache
   libeigen3-dev libpcl-dev libopenmpi-dev liboctomap-dev libceres-dev libopencv-dev
   libboost-program-options-dev libboost-filesystem-dev
-  libgtest-dev libgmock-dev nlohmann-json3-dev libgdal-dev libexiv2-dev
+  libgtest-dev libgmock-dev nlohmann-json3-dev libgdal-dev libexiv2-dev libnanoflann-dev
   # qVolChange (plugins/cloudcompare): the CloudCompare it loads into, Qt to build it, dpkg-source to unpack
   # the headers from Debian's source package; Xvfb, xdotool, ImageMagick and jq for its screenshot.
   cloudcompare qtbase5-dev libqt5opengl5-dev dpkg-dev xvfb xauth xdotool imagemagick jq

@@ -1,5 +1,5 @@
 #pragma once
-// Exact nearest-neighbour queries on a fixed set of float points (PCL's FLANN kd-tree, kept out of
+// Exact nearest-neighbour queries on a fixed set of float points (nanoflann, kept out of
 // every public header).
 
 #include <Eigen/Core>
