@@ -32,7 +32,9 @@ function(volchange_add_test_suite name)
   volchange_warnings(${name})
   if(ARG_ONE_PROCESS)
     add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+    # A suite in one process is the longest single test: a high COST makes ctest start it first on a fresh
+    # build (no timing history yet) instead of leaving it as the tail of a parallel run.
+    set_tests_properties(${name} PROPERTIES TIMEOUT 900 COST 10000)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
