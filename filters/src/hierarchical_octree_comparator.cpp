@@ -9,6 +9,7 @@
 #include "point_columns.h"
 #include "point_verdict.h"
 #include "radix_sort.h"
+#include "sorted_voxel_codes.h"
 #include "voxel_components.h"
 
 
@@ -22,7 +23,10 @@
 #include <ostream>
 
 namespace volchange {
+using detail::Box;
+using detail::Cell;
 using detail::KeyedIndex;
+using detail::kPointsPerChunk;
 using detail::kMaxKeyDepth;
 
 namespace {
@@ -33,8 +37,6 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 /// Nodes per chunk of the per-depth loops: a coarse depth has a few thousand nodes, each standing for
 /// hundreds of points, which chunks of thousands would leave to one thread.
 constexpr std::size_t kNodesPerChunk = 128;
-/// Points per chunk of the loops over every point.
-constexpr std::size_t kPointsPerChunk = 1 << 16;
 constexpr octomap::key_type kCubeKeyOffset = 32768;  // OctoMap's key of coordinate 0
 
 int subvoxelLevels(int subvoxels) { return subvoxels == 64 ? 2 : subvoxels == 8 ? 1 : 0; }
@@ -45,149 +47,6 @@ struct LocalPoints {
   const std::vector<Eigen::Vector3f>* target = nullptr;
   std::vector<Eigen::Vector3f> shifted_target;  // filled when the shifts differ
 };
-
-/// The box around \p points, which must be finite: the first point with a non-finite coordinate is
-/// named. Fixed chunks in parallel, each with its own box and first bad point: the same whatever the threads.
-struct Box {
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
-  Eigen::Vector3f hi = -lo;
-  void extend(const Box& b) {
-    lo = lo.cwiseMin(b.lo);
-    hi = hi.cwiseMax(b.hi);
-  }
-};
-Box finiteBox(const std::vector<Eigen::Vector3f>& points, const char* which, int threads) {
-  const std::size_t chunks = (points.size() + kPointsPerChunk - 1) / kPointsPerChunk;
-  std::vector<Box> boxes(chunks);
-  std::vector<std::size_t> first_bad(chunks, points.size());
-  parallelFor(points.size(), kPointsPerChunk, threads, [&](std::size_t b, std::size_t e) {
-    Box& box = boxes[b / kPointsPerChunk];
-    for (std::size_t i = b; i < e; ++i) {
-      if (!points[i].allFinite()) {
-        first_bad[b / kPointsPerChunk] = i;
-        return;
-      }
-      box.lo = box.lo.cwiseMin(points[i]);
-      box.hi = box.hi.cwiseMax(points[i]);
-    }
-  });
-  Box box;
-  for (std::size_t c = 0; c < chunks; ++c) {
-    if (first_bad[c] < points.size())
-      throw Error(std::string(which) + " cloud: point " + std::to_string(first_bad[c]) + " has a non-finite coordinate");
-    box.extend(boxes[c]);
-  }
-  return box;
-}
-
-/// Points quantised to the depth-15 voxels of the cube, sorted by Morton code (ties in input order).
-std::vector<KeyedIndex> sortedCodes(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& cube_min,
-                                    double cube_size, int threads) {
-  std::vector<KeyedIndex> records(points.size());
-  const double inverse_cell = static_cast<double>(1 << kMaxKeyDepth) / cube_size;
-  const double max_key = (1 << kMaxKeyDepth) - 1;
-  parallelFor(points.size(), kPointsPerChunk, threads, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      const Eigen::Vector3d k =
-          ((points[i].cast<double>() - cube_min) * inverse_cell).array().max(0.0).min(max_key);  // floored by the cast: non-negative
-      records[i] = {detail::mortonEncode(static_cast<std::uint32_t>(k.x()), static_cast<std::uint32_t>(k.y()),
-                                         static_cast<std::uint32_t>(k.z())),
-                    static_cast<std::uint32_t>(i)};
-    }
-  });
-  detail::radixSort(records, 3 * kMaxKeyDepth);
-  return records;
-}
-
-/// Whether the median point count of the occupied voxels of \p depth is at least \p k: whether at most
-/// half of them hold fewer, counted from the runs of equal codes over the sorted points (materialising
-/// each depth's voxels cost 7% of a run). Fixed chunks of points count the runs that start in them,
-/// in parallel: integer sums, the same whatever the threads.
-bool medianVoxelCountAtLeast(const std::vector<KeyedIndex>& sorted, int depth, std::size_t k, int threads) {
-  const int shift = 3 * (kMaxKeyDepth - depth);
-  const std::size_t n = sorted.size();
-  const std::size_t chunks = (n + kPointsPerChunk - 1) / kPointsPerChunk;
-  std::vector<std::size_t> voxels(chunks, 0), fewer(chunks, 0);
-  parallelFor(n, kPointsPerChunk, threads, [&](std::size_t first, std::size_t last) {
-    // The runs that start in [first, last), the last one followed to its end in the next chunks.
-    std::size_t v = 0, f = 0, begin = 0;
-    bool open = false;
-    std::uint64_t previous = first > 0 ? sorted[first - 1].key >> shift : 0;
-    for (std::size_t i = first; i < last; ++i) {
-      const std::uint64_t code = sorted[i].key >> shift;
-      if (i == 0 || code != previous) {
-        if (open) ++v, f += i - begin < k;
-        begin = i;
-        open = true;
-      }
-      previous = code;
-    }
-    if (open) {
-      std::size_t end = last;
-      while (end < n && (sorted[end].key >> shift) == previous) ++end;
-      ++v, f += end - begin < k;
-    }
-    voxels[first / kPointsPerChunk] = v;
-    fewer[first / kPointsPerChunk] = f;
-  });
-  std::size_t total = 0, total_fewer = 0;
-  for (std::size_t c = 0; c < chunks; ++c) total += voxels[c], total_fewer += fewer[c];
-  // The median, the smallest count c with more than voxels / 2 counts up to c, is at least k when the
-  // counts under k are not more than voxels / 2.
-  return total > 0 && total_fewer <= total / 2;
-}
-
-/// [begin, end) of the points of node \p code at \p depth in a sorted code array.
-std::pair<std::size_t, std::size_t> pointRange(const std::vector<KeyedIndex>& sorted, std::uint64_t code, int depth) {
-  const int shift = 3 * (kMaxKeyDepth - depth);
-  const std::uint64_t lo = code << shift, hi = (code + 1) << shift;
-  const auto cmp = [](const KeyedIndex& r, std::uint64_t v) { return r.key < v; };
-  const auto b = std::lower_bound(sorted.begin(), sorted.end(), lo, cmp);
-  const auto e = std::lower_bound(b, sorted.end(), hi, cmp);
-  return {static_cast<std::size_t>(b - sorted.begin()), static_cast<std::size_t>(e - sorted.begin())};
-}
-
-struct Cell {
-  std::uint64_t code;
-  std::uint32_t reference, target;
-};
-
-/// Occupied voxels of \p depth with both dates' counts, in Morton order: the code range cut into fixed
-/// slices at the reference's points, each slice's two runs of points merged on its own (in parallel),
-/// the slices' voxels concatenated in order.
-std::vector<Cell> mergeCells(const std::vector<KeyedIndex>& ref, const std::vector<KeyedIndex>& tgt, int depth,
-                             int threads) {
-  constexpr std::size_t kSlices = 64;
-  std::vector<std::uint64_t> bounds{0};
-  for (std::size_t j = 1; j < kSlices && !ref.empty(); ++j)
-    bounds.push_back(detail::codeAtDepth(ref[j * ref.size() / kSlices].key, depth));
-  bounds.push_back(UINT64_MAX);  // above every code
-  const auto firstAtOrAbove = [depth](const std::vector<KeyedIndex>& sorted, std::uint64_t code) {
-    return static_cast<std::size_t>(
-        std::lower_bound(sorted.begin(), sorted.end(), code,
-                         [depth](const KeyedIndex& r, std::uint64_t c) { return detail::codeAtDepth(r.key, depth) < c; }) -
-        sorted.begin());
-  };
-  std::vector<std::vector<Cell>> slices(bounds.size() - 1);
-  parallelFor(slices.size(), 1, threads, [&](std::size_t b, std::size_t e) {
-    for (std::size_t s = b; s < e; ++s) {
-      std::size_t i = firstAtOrAbove(ref, bounds[s]), j = firstAtOrAbove(tgt, bounds[s]);
-      const std::size_t i_end = firstAtOrAbove(ref, bounds[s + 1]), j_end = firstAtOrAbove(tgt, bounds[s + 1]);
-      std::vector<Cell>& cells = slices[s];
-      while (i < i_end || j < j_end) {
-        const std::uint64_t ci = i < i_end ? detail::codeAtDepth(ref[i].key, depth) : UINT64_MAX;
-        const std::uint64_t cj = j < j_end ? detail::codeAtDepth(tgt[j].key, depth) : UINT64_MAX;
-        Cell cell{std::min(ci, cj), 0, 0};
-        while (i < i_end && detail::codeAtDepth(ref[i].key, depth) == cell.code) ++i, ++cell.reference;
-        while (j < j_end && detail::codeAtDepth(tgt[j].key, depth) == cell.code) ++j, ++cell.target;
-        cells.push_back(cell);
-      }
-    }
-  });
-  std::vector<Cell> cells;
-  for (const auto& slice : slices) cells.insert(cells.end(), slice.begin(), slice.end());
-  return cells;
-}
 
 /// Levels below the cube down to which the tree is built on one thread; the subtrees under them (up to
 /// 8^3, a few hundred occupied) are built in parallel.
@@ -410,8 +269,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   }
   const auto& ref_pts = *local.reference;
   const auto& tgt_pts = *local.target;
-  Box box = finiteBox(ref_pts, "reference", threads);
-  box.extend(finiteBox(tgt_pts, "target", threads));
+  Box box = detail::finiteBox(ref_pts, "reference", threads);
+  box.extend(detail::finiteBox(tgt_pts, "target", threads));
 
   Summary summary;
   summary.reference_points = ref_pts.size();
@@ -443,12 +302,12 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   {
     const int inner = std::max(1, threads / 2);
     if (threads >= 2) {
-      std::thread worker([&] { tgt_sorted = sortedCodes(tgt_pts, cube_min, cube_size, inner); });
-      ref_sorted = sortedCodes(ref_pts, cube_min, cube_size, inner);
+      std::thread worker([&] { tgt_sorted = detail::sortedCodes(tgt_pts, cube_min, cube_size, inner); });
+      ref_sorted = detail::sortedCodes(ref_pts, cube_min, cube_size, inner);
       worker.join();
     } else {
-      ref_sorted = sortedCodes(ref_pts, cube_min, cube_size, 1);
-      tgt_sorted = sortedCodes(tgt_pts, cube_min, cube_size, 1);
+      ref_sorted = detail::sortedCodes(ref_pts, cube_min, cube_size, 1);
+      tgt_sorted = detail::sortedCodes(tgt_pts, cube_min, cube_size, 1);
     }
   }
   reportProgress(opt.progress, "octree", 0.3);
@@ -457,8 +316,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     depth = 1;
     const std::size_t at_least = static_cast<std::size_t>(std::ceil(kAutoDepthMedianPoints));  // counts are integers
     for (int f = kMaxKeyDepth; f > levels; --f) {
-      if (medianVoxelCountAtLeast(ref_sorted, f, at_least, threads) &&
-          medianVoxelCountAtLeast(tgt_sorted, f, at_least, threads)) {
+      if (detail::medianVoxelCountAtLeast(ref_sorted, f, at_least, threads) &&
+          detail::medianVoxelCountAtLeast(tgt_sorted, f, at_least, threads)) {
         depth = f - levels;
         break;
       }
@@ -473,7 +332,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
 
   // The tree: one entry per occupied sub-voxel, in Morton order so that consecutive entries share
   // their path down to where their codes first differ.
-  const std::vector<Cell> cells = mergeCells(ref_sorted, tgt_sorted, finest, threads);
+  const std::vector<Cell> cells = detail::mergeCells(ref_sorted, tgt_sorted, finest, threads);
   tree_ = std::make_unique<ChangeOcTree>(cube_size / std::ldexp(1.0, finest));
   ChangeOcTree& tree = *tree_;
   const unsigned tree_depth = tree.getTreeDepth();  // 16
@@ -610,7 +469,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       for (std::size_t i = b; i < e; ++i) {
         const float s = nodes[i].node->getValue().score;
         for (auto [sorted, scores] : {std::pair{&ref_sorted, &reference_scores_}, std::pair{&tgt_sorted, &target_scores_}}) {
-          const auto [pb, pe] = pointRange(*sorted, nodes[i].code, d);
+          const auto [pb, pe] = detail::pointRange(*sorted, nodes[i].code, d);
           for (std::size_t j = pb; j < pe; ++j) (*scores)[(*sorted)[j].index] = s;
         }
       }
@@ -716,7 +575,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) {
       for (const DateView& date : dates) {
-        const auto [pb, pe] = pointRange(*date.sorted, candidates[c], depth);
+        const auto [pb, pe] = detail::pointRange(*date.sorted, candidates[c], depth);
         for (std::size_t j = pb; j < pe; ++j) {
           const std::uint32_t idx = (*date.sorted)[j].index;
           const Eigen::Vector3f& p = (*date.points)[idx];
@@ -769,7 +628,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     subvoxels.clear();
     for (const DateView& date : dates) {
       const bool is_reference = date.sorted == &ref_sorted;
-      const auto [pb, pe] = pointRange(*date.sorted, changed_codes[v], depth);
+      const auto [pb, pe] = detail::pointRange(*date.sorted, changed_codes[v], depth);
       for (std::size_t j = pb; j < pe; ++j) {
         auto& flag = (*date.changed)[(*date.sorted)[j].index];
         if (!flag) continue;
@@ -786,10 +645,10 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     if (!keep) continue;
     std::sort(subvoxels.begin(), subvoxels.end(), [](const SubvoxelCount& x, const SubvoxelCount& y) { return x.code < y.code; });
     // The score of the finest node, the deepest one examined.
-    const auto [pb, pe] = pointRange(ref_sorted, changed_codes[v], depth);
+    const auto [pb, pe] = detail::pointRange(ref_sorted, changed_codes[v], depth);
     double score = pb < pe ? reference_scores_[ref_sorted[pb].index] : 0.0;
     if (score == 0.0) {
-      const auto [tb, te] = pointRange(tgt_sorted, changed_codes[v], depth);
+      const auto [tb, te] = detail::pointRange(tgt_sorted, changed_codes[v], depth);
       if (tb < te) score = target_scores_[tgt_sorted[tb].index];
     }
     for (const SubvoxelCount& c : subvoxels) {
