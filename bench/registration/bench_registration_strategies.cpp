@@ -3,13 +3,16 @@
 // stations, headings and GPS noise over the same site).
 //
 //   bench_registration_strategies [WORKDIR] [SEEDS] [FRACTION ...] [progressive] [joint] [independent-gps]
-//                                 [focal-truth|date2-focal-truth] [moved:DX,DY,DZ]
+//                                 [focal-truth|date2-focal-truth] [moved:DX,DY,DZ] [checks]
 //                                 (default 3 seeds, fractions 0.2 0.5 0.8, all three strategies)
 //
 // moved:DX,DY,DZ makes the demolished part re-appear displaced by that many metres with its texture
 // (SyntheticSceneOptions::demolished_part_offset): change whose tie points agree with each other but not
 // with date 1. "checks" is what the date-2 pose checks did: images re-estimated / not registered; each
-// date-2 image off the truth by more than 5 GSD is listed below its row with its prior distance and note.
+// date-2 image off the truth by more than 5 GSD is listed below its row with its prior distance and note;
+// "checks" lists what the pose checks measured on every date-2 image (its tie points that its date-mates
+// triangulate and those that agree with its final pose, the same for the fixed date's anchors) and its
+// error against the truth.
 //
 // focal-truth starts every date at its true focal length and holds it there, date2-focal-truth the dates
 // after the first only; the rest of the calibration is still self-calibrated. They tell how much of a
@@ -59,11 +62,13 @@ int main(int argc, char** argv) {
   std::vector<double> fractions;
   std::vector<RegistrationStrategy> strategies;
   int first_true_focal = -1;  // the first date whose focal length is held at the truth
+  bool list_checks = false;
   SyntheticSceneOptions scene;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "focal-truth") first_true_focal = 0;
     else if (a == "date2-focal-truth") first_true_focal = 1;
+    else if (a == "checks") list_checks = true;
     else if (a == "progressive") strategies.push_back(RegistrationStrategy::Progressive);
     else if (a == "joint") strategies.push_back(RegistrationStrategy::JointAdjustment);
     else if (a == "independent-gps") strategies.push_back(RegistrationStrategy::IndependentGps);
@@ -132,15 +137,28 @@ int main(int argc, char** argv) {
                     acc[1].median_rotation_error_deg, acc[1].mean_relative_centre_error_m, acc[0].mean_centre_error_m,
                     acc[1].registered, survey.dates[1].truth.size(), checks.re_estimated, checks.unregistered, seconds, offset_mm.x(), offset_mm.y(), offset_mm.z(), focalError(0), focalError(1));
         const double gsd = syntheticGsd(flight);
+        auto errorOf = [&](const BlockImage& im) {
+          for (std::size_t i = 0; i < survey.dates[1].truth.size(); ++i)
+            if (survey.dates[1].input.images[i].name == im.name)
+              return (date1_to_truth.apply(im.pose.centre()) - survey.dates[1].truth[i].pose.centre()).norm();
+          return -1.0;
+        };
         const auto& images = reg.date(1).images;
-        for (const auto& im : images)
-          for (std::size_t i = 0; i < survey.dates[1].truth.size(); ++i) {
-            if (!im.registered || im.fixed || survey.dates[1].input.images[i].name != im.name) continue;
-            const double e = (date1_to_truth.apply(im.pose.centre()) - survey.dates[1].truth[i].pose.centre()).norm();
-            if (e > 5.0 * gsd)
-              std::printf("    %s off by %.3f m, %.2f m from its prior: %s\n", im.name.c_str(), e,
-                          (im.pose.centre() - im.prior.centre).norm(), im.note.empty() ? "no note" : im.note.c_str());
-          }
+        for (const auto& im : images) {
+          const double e = errorOf(im);
+          if (im.registered && e > 5.0 * gsd)
+            std::printf("    %s off by %.3f m, %.2f m from its prior: %s\n", im.name.c_str(), e,
+                        (im.pose.centre() - im.prior.centre).norm(), im.note.empty() ? "no note" : im.note.c_str());
+          else if (!im.registered)
+            std::printf("    %s not registered (pose %.3f m off): %s\n", im.name.c_str(), e, im.note.c_str());
+        }
+        if (list_checks)
+          for (const auto& c : checks.images)
+            for (const auto& im : images)
+              if (im.name == c.name)
+                std::printf("      %s: date-mates %d/%d, anchors %d/%d, prior %.2f m, %s, off %.3f m\n", c.name.c_str(),
+                            c.neighbour_agreeing, c.neighbour_points, c.anchor_agreeing, c.anchor_points,
+                            c.prior_distance_m, c.verdict.c_str(), errorOf(im));
         std::fflush(stdout);
       }
     }

@@ -180,21 +180,15 @@ void growBlock(ImageBlock& block, const ReconstructionOptions& options, Reconstr
 
 }  // namespace
 
-int registerImageByPnp(ImageBlock& block, int image, const ReconstructionOptions& options,
-                       const std::vector<char>& use_point) {
+int estimatePoseByPnp(const ImageBlock& block, int image, const std::vector<Correspondence2d3d>& correspondences,
+                      const ReconstructionOptions& options, CameraPose* pose) {
+  if (static_cast<int>(correspondences.size()) < options.min_pnp_inliers) return 0;
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> pixels;
-  for (std::size_t p = 0; p < block.points.size(); ++p) {
-    const auto& tp = block.points[p];
-    if (!tp.triangulated || (!use_point.empty() && !use_point[p])) continue;
-    for (const auto& o : tp.observations)
-      if (o.image == image) {
-        object.emplace_back(tp.position.x(), tp.position.y(), tp.position.z());
-        const Eigen::Vector2d m = block.measured(o);
-        pixels.emplace_back(m.x(), m.y());
-      }
+  for (const auto& c : correspondences) {
+    object.emplace_back(c.point.x(), c.point.y(), c.point.z());
+    pixels.emplace_back(c.pixel.x(), c.pixel.y());
   }
-  if (static_cast<int>(object.size()) < options.min_pnp_inliers) return 0;
   const CameraIntrinsics& cam = block.intrinsicsOf(image);
   const cv::Mat K = cameraMatrix(cam), dist = distortion(cam);
   cv::Mat rvec, tvec;
@@ -210,14 +204,28 @@ int registerImageByPnp(ImageBlock& block, int image, const ReconstructionOptions
     in_pixels.push_back(pixels[k]);
   }
   cv::solvePnPRefineLM(in_object, in_pixels, K, dist, rvec, tvec);
-  BlockImage& im = block.images[image];
   for (int k = 0; k < 3; ++k) {
-    im.pose.params[k] = rvec.at<double>(k);
-    im.pose.params[3 + k] = tvec.at<double>(k);
+    pose->params[k] = rvec.at<double>(k);
+    pose->params[3 + k] = tvec.at<double>(k);
   }
+  return static_cast<int>(inliers.size());
+}
+
+int registerImageByPnp(ImageBlock& block, int image, const ReconstructionOptions& options,
+                       const std::vector<char>& use_point) {
+  std::vector<Correspondence2d3d> correspondences;
+  for (std::size_t p = 0; p < block.points.size(); ++p) {
+    const auto& tp = block.points[p];
+    if (!tp.triangulated || (!use_point.empty() && !use_point[p])) continue;
+    for (const auto& o : tp.observations)
+      if (o.image == image) correspondences.push_back({tp.position, block.measured(o)});
+  }
+  BlockImage& im = block.images[image];
+  const int inliers = estimatePoseByPnp(block, image, correspondences, options, &im.pose);
+  if (inliers == 0) return 0;
   im.registered = true;
   im.note.clear();
-  return static_cast<int>(inliers.size());
+  return inliers;
 }
 
 int refineBlock(ImageBlock& block, const ReconstructionOptions& options, ReconstructionSummary* summary) {

@@ -3,9 +3,27 @@
 #include <volchange/registration/triangulation.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace volchange::registration {
+
+bool PoseCheckOptions::IsValid(std::string* error) const {
+  if (!(prior_tolerance_sigmas > 0.0) || !(contradiction_ratio > 1.0) || min_check_observations < 6 ||
+      min_images_for_scatter < 3) {
+    *error = "pose checks: prior_tolerance_sigmas must be positive, contradiction_ratio over 1, "
+             "min_check_observations at least 6 and min_images_for_scatter at least 3";
+    return false;
+  }
+  return true;
+}
+
+void PoseCheckResult::merge(const PoseCheckResult& later) {
+  re_estimated += later.re_estimated;
+  unregistered += later.unregistered;
+  messages.insert(messages.end(), later.messages.begin(), later.messages.end());
+  images = later.images;
+}
 
 namespace {
 
@@ -15,71 +33,162 @@ std::string fmt(double v) {
   return b;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+// The chi-square median with 3 degrees of freedom: a centre error of sigma per axis has a squared
+// distance of median 2.366 sigma^2.
+constexpr double kChiSquare3Median = 2.366;
+
+// The block's own GPS scatter: what the priors' stated sigma claims, measured on the registered centres.
+double robustPriorSigma(const ImageBlock& block, int min_images) {
+  std::vector<double> d2;
+  for (const auto& im : block.images)
+    if (im.registered && !im.fixed && im.prior.valid) d2.push_back((im.pose.centre() - im.prior.centre).squaredNorm());
+  if (static_cast<int>(d2.size()) < min_images) return 0.0;
+  std::nth_element(d2.begin(), d2.begin() + d2.size() / 2, d2.end());
+  return std::sqrt(d2[d2.size() / 2] / kChiSquare3Median);
+}
+
+int agreeing(const ImageBlock& block, int image, const CameraPose& pose, const std::vector<Correspondence2d3d>& set,
+             double threshold_px) {
+  int n = 0;
+  Eigen::Vector2d uv;
+  for (const auto& c : set)
+    if (block.intrinsicsOf(image).project(pose, c.point, &uv) && (uv - c.pixel).norm() <= threshold_px) ++n;
+  return n;
+}
+
+// A pose judged by a set of tie points: how many agree with it, and the pose a PnP on the same set finds.
+struct Judgement {
+  bool usable = false;  ///< enough points to judge
+  int agreeing = 0;
+  int candidate_inliers = 0;
+  CameraPose candidate;
+  bool contradicts(double ratio) const { return usable && candidate_inliers > ratio * agreeing; }
+};
+
+Judgement judge(const ImageBlock& block, int image, const std::vector<Correspondence2d3d>& set,
+                const PoseCheckOptions& options, const ReconstructionOptions& reconstruction) {
+  Judgement j;
+  j.usable = static_cast<int>(set.size()) >= options.min_check_observations;
+  if (!j.usable) return j;
+  j.agreeing = agreeing(block, image, block.images[image].pose, set, reconstruction.pnp_threshold_px);
+  j.candidate_inliers = estimatePoseByPnp(block, image, set, reconstruction, &j.candidate);
+  return j;
 }
 
 }  // namespace
 
-PoseCheckResult checkPoses(ImageBlock& block, const PoseCheckOptions& options,
+PoseCheckResult checkPoses(ImageBlock& block, const std::vector<TiePoint>& tracks, const PoseCheckOptions& options,
                            const ReconstructionOptions& reconstruction) {
   PoseCheckResult result;
-  std::vector<char> fixed(block.images.size(), 0);
-  for (std::size_t i = 0; i < block.images.size(); ++i) fixed[i] = block.images[i].fixed && block.images[i].registered;
-  // Anchors: tie points placed by the fixed date alone, so that nothing the new date did can move them.
-  std::vector<TiePoint> anchors = block.points;
-  std::vector<char> is_anchor(anchors.size(), 0);
-  for (std::size_t p = 0; p < anchors.size(); ++p) {
-    anchors[p].triangulated = triangulatePoint(block, reconstruction.triangulation, &anchors[p], &fixed);
-    is_anchor[p] = anchors[p].triangulated;
+  const int n_images = static_cast<int>(block.images.size());
+  std::vector<char> fixed(n_images, 0), free(n_images, 0);
+  for (int i = 0; i < n_images; ++i) {
+    const BlockImage& im = block.images[i];
+    fixed[i] = im.fixed && im.registered;
+    free[i] = !im.fixed && im.registered;
   }
+  std::vector<std::vector<int>> tracks_of(n_images);
+  for (std::size_t p = 0; p < tracks.size(); ++p)
+    for (const auto& o : tracks[p].observations) tracks_of[o.image].push_back(static_cast<int>(p));
+  // Anchors: the tracks placed by the fixed date alone, from all its observations, so that nothing the
+  // new date did can move them.
+  std::vector<TiePoint> anchors = tracks;
+  for (auto& a : anchors) a.triangulated = triangulatePoint(block, reconstruction.triangulation, &a, &fixed);
+  result.prior_sigma_m = robustPriorSigma(block, options.min_images_for_scatter);
 
-  for (int i = 0; i < static_cast<int>(block.images.size()); ++i) {
+  // Every image is judged against the poses as the reconstruction left them; the verdicts are applied after.
+  std::vector<CameraPose> new_pose(n_images);
+  std::vector<char> act(n_images, 0), keep(n_images, 0);
+  for (int i = 0; i < n_images; ++i) {
+    if (!free[i]) continue;
     BlockImage& im = block.images[i];
-    if (!im.registered || im.fixed) continue;
     ++result.checked;
-    std::vector<double> errors;
-    for (std::size_t p = 0; p < anchors.size(); ++p) {
-      if (!is_anchor[p]) continue;
-      for (const auto& o : anchors[p].observations)
-        if (o.image == i) errors.push_back(block.reprojectionError(o, anchors[p].position));
+    ImagePoseCheck record;
+    record.name = im.name;
+    std::vector<char> mates = free;
+    mates[i] = 0;
+    std::vector<Correspondence2d3d> neighbours, anchored;
+    for (int p : tracks_of[i]) {
+      for (const auto& o : tracks[p].observations) {
+        if (o.image != i) continue;
+        TiePoint t = tracks[p];
+        if (triangulatePoint(block, reconstruction.triangulation, &t, &mates))
+          neighbours.push_back({t.position, block.measured(o)});
+        if (anchors[p].triangulated) anchored.push_back({anchors[p].position, block.measured(o)});
+      }
     }
-    const bool anchored = static_cast<int>(errors.size()) >= options.min_anchor_observations;
-    const double anchor_median = median(errors);
-    const double prior_distance = im.prior.valid ? (im.pose.centre() - im.prior.centre).norm() : 0.0;
-    const bool prior_ok = !im.prior.valid || prior_distance <= options.prior_tolerance_sigmas * im.prior.sigma_m;
-    const bool anchors_ok = !anchored || anchor_median <= options.max_anchor_median_px;
-    if (prior_ok && anchors_ok) continue;
+    const double threshold = reconstruction.pnp_threshold_px;
+    const Judgement by_mates = judge(block, i, neighbours, options, reconstruction);
+    // The fixed date judges the pose only where the date-mates cannot: a look-alike part puts most of an
+    // image's anchors in a place the stable rest contradicts.
+    const Judgement by_anchors = by_mates.usable ? Judgement() : judge(block, i, anchored, options, reconstruction);
+    record.neighbour_points = static_cast<int>(neighbours.size());
+    record.neighbour_agreeing = by_mates.agreeing;
+    record.anchor_points = static_cast<int>(anchored.size());
+    record.anchor_agreeing = agreeing(block, i, im.pose, anchored, threshold);
 
-    const std::string why = !anchors_ok ? "the fixed date's tie points reproject at a median " + fmt(anchor_median) + " px"
-                                        : "its centre is " + fmt(prior_distance) + " m from its GPS prior (sigma " +
-                                              fmt(im.prior.sigma_m) + " m)";
-    const CameraPose before = im.pose;
-    // PnP on the anchors alone: the block's points are swapped out for the anchors for this one call.
-    int inliers = 0;
-    if (anchored) {
-      std::swap(block.points, anchors);
-      inliers = registerImageByPnp(block, i, reconstruction, is_anchor);
-      std::swap(block.points, anchors);
+    const double sigma = result.prior_sigma_m > 0.0 ? std::min(im.prior.sigma_m, result.prior_sigma_m) : im.prior.sigma_m;
+    const double tolerance = options.prior_tolerance_sigmas * sigma;
+    auto priorDistance = [&](const CameraPose& pose) { return im.prior.valid ? (pose.centre() - im.prior.centre).norm() : 0.0; };
+    record.prior_distance_m = im.prior.valid ? priorDistance(im.pose) : -1.0;
+    const bool prior_ok = priorDistance(im.pose) <= tolerance;
+    const Judgement& judging = by_mates.usable ? by_mates : by_anchors;
+    const bool contradicted = judging.contradicts(options.contradiction_ratio);
+    if (prior_ok && !contradicted) {
+      record.verdict = "kept";
+      result.images.push_back(record);
+      continue;
     }
-    const CameraPose candidate = im.pose;
-    const bool candidate_ok =
-        inliers > 0 && (!im.prior.valid ||
-                        (candidate.centre() - im.prior.centre).norm() <= options.prior_tolerance_sigmas * im.prior.sigma_m);
+    std::string why;
+    if (contradicted)
+      why = std::string(by_mates.usable ? "its date's other images" : "the fixed date") + " contradict its pose (" +
+            std::to_string(judging.agreeing) + " of " +
+            std::to_string(by_mates.usable ? record.neighbour_points : record.anchor_points) + " tie points agree, " +
+            std::to_string(judging.candidate_inliers) + " with another pose)";
+    else
+      why = "its centre is " + fmt(priorDistance(im.pose)) + " m from its GPS prior (tolerance " + fmt(tolerance) + " m)";
+    const CameraPose& candidate = judging.candidate;
+    const int confirming = judging.candidate_inliers > 0 ? agreeing(block, i, candidate, anchored, threshold) : 0;
+    const bool candidate_ok = judging.candidate_inliers > 0 && confirming >= options.min_check_observations &&
+                              priorDistance(candidate) <= tolerance;
+    act[i] = 1;
     if (candidate_ok) {
-      im.pose = candidate;
-      im.note = "re-estimated from " + std::to_string(inliers) + " tie points of the fixed date (" + why + ")";
+      new_pose[i] = candidate;
+      keep[i] = 1;
+      im.note = "re-estimated from " + std::to_string(judging.candidate_inliers) + " tie points, " +
+                std::to_string(confirming) + " of them confirmed by the fixed date (" + why + ")";
+      record.verdict = "re-estimated";
       ++result.re_estimated;
     } else {
-      im.pose = before;
-      im.registered = false;
-      im.note = "not registered: " + why + (anchored ? ", and the fixed date's tie points alone give no consistent pose"
-                                                     : ", and too few tie points with the fixed date to re-estimate it");
+      im.note = "not registered: " + why + ", and " +
+                (judging.candidate_inliers == 0 ? std::string("no other pose is consistent")
+                 : confirming < options.min_check_observations
+                     ? "the fixed date confirms the other pose through " + std::to_string(confirming) + " tie points only"
+                     : "the other pose is " + fmt(priorDistance(candidate)) + " m from its GPS prior");
+      record.verdict = "not registered";
       ++result.unregistered;
     }
     result.messages.push_back(im.name + ": " + im.note);
+    result.images.push_back(record);
+  }
+
+  for (int i = 0; i < n_images; ++i) {
+    if (!act[i]) continue;
+    if (!keep[i]) {
+      block.images[i].registered = false;
+      continue;
+    }
+    block.images[i].pose = new_pose[i];
+    // Its observations are judged anew against the new pose: those the wrong pose made outliers come back,
+    // those it fitted go (the adjustment's robust loss alone lets hundreds of them pull the image back).
+    for (int p : tracks_of[i]) {
+      TiePoint& point = block.points[p];
+      auto& obs = point.observations;
+      obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const Observation& q) { return q.image == i; }), obs.end());
+      for (const auto& o : tracks[p].observations)
+        if (o.image == i && (!point.triangulated || block.reprojectionError(o, point.position) <= reconstruction.max_error_px))
+          obs.push_back(o);
+    }
   }
   return result;
 }

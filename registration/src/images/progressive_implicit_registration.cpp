@@ -53,7 +53,8 @@ std::string DateSummary::FullReport() const {
 }
 
 bool ProgressiveImplicitRegistration::Options::IsValid(std::string* error) const {
-  if (!features.IsValid(error) || !matching.IsValid(error) || !reconstruction.IsValid(error)) return false;
+  if (!features.IsValid(error) || !matching.IsValid(error) || !reconstruction.IsValid(error) || !checks.IsValid(error))
+    return false;
   if (neighbours_within < 1 || neighbours_across < 1) {
     *error = "neighbours_within and neighbours_across must be at least 1";
     return false;
@@ -301,15 +302,18 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
   matchPairs(block, pairs, summary);
   addFixedTracks(previous, old_index, &block);
   buildTracks(block);
+  const std::vector<TiePoint> tracks = block.points;
   ReconstructionSummary rec = reconstructIncrementally(block, options_.reconstruction);
-  summary->checks = checkPoses(block, options_.checks, options_.reconstruction);
+  summary->checks = checkPoses(block, tracks, options_.checks, options_.reconstruction);
   if (summary->checks.re_estimated + summary->checks.unregistered > 0) {
+    triangulateTracks(block, options_.reconstruction.triangulation);
     refineBlock(block, options_.reconstruction, &rec);
-    const PoseCheckResult again = checkPoses(block, options_.checks, options_.reconstruction);
-    summary->checks.re_estimated += again.re_estimated;
-    summary->checks.unregistered += again.unregistered;
-    summary->checks.messages.insert(summary->checks.messages.end(), again.messages.begin(), again.messages.end());
-    if (again.unregistered + again.re_estimated > 0) block.removeObservationsOver(options_.reconstruction.final_max_error_px);
+    const PoseCheckResult again = checkPoses(block, tracks, options_.checks, options_.reconstruction);
+    summary->checks.merge(again);
+    if (again.unregistered + again.re_estimated > 0) {
+      triangulateTracks(block, options_.reconstruction.triangulation);
+      refineBlock(block, options_.reconstruction, &rec);
+    }
   }
   const int registered = block.registeredCount(date);
   if (registered == 0)

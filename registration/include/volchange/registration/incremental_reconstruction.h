@@ -61,6 +61,18 @@ struct ReconstructionSummary {
 /// are registered when they can be, the rest keep registered == false with a note saying why.
 ReconstructionSummary reconstructIncrementally(ImageBlock& block, const ReconstructionOptions& options);
 
+/// A tie point's position and its measured pixel in one image.
+struct Correspondence2d3d {
+  Eigen::Vector3d point;
+  Eigen::Vector2d pixel;
+};
+
+/// PnP RANSAC (EPnP, options.pnp_threshold_px) and a Levenberg-Marquardt refinement on the inliers, with
+/// \p image's intrinsics. Returns the number of inliers, 0 when fewer than options.min_pnp_inliers
+/// (\p pose is set only on success).
+int estimatePoseByPnp(const ImageBlock& block, int image, const std::vector<Correspondence2d3d>& correspondences,
+                      const ReconstructionOptions& options, CameraPose* pose);
+
 /// Registers image \p image by PnP RANSAC on its observations of triangulated tie points accepted by
 /// \p use_point (all when empty). Returns the number of inliers (0 when it failed); the pose is set only
 /// on success.

@@ -1,9 +1,20 @@
 #pragma once
 /// \file
-/// Checks of each new image's pose against the fixed date and against its GPS prior. A new structure can
-/// look like an old one (a facade like its neighbour): its tie points agree with each other but not with
-/// the fixed date, and an image resting on them gets a wrong pose that the bundle adjustment keeps. Such an
-/// image is re-estimated from the tie points the fixed date confirms, or reported as not registered.
+/// Checks of each new image's pose against its date's other images, the fixed date and its GPS prior. A
+/// new structure can look like an old one (a facade like its neighbour): its tie points agree with each
+/// other but not with the fixed date, and an image that sees mostly it gets a pose that fits the fixed
+/// date's copy of it. The adjustment then removes that image's consistent observations as outliers, so a
+/// check on the observations left confirms the wrong pose. The checks therefore judge every image by all
+/// the tie points it was matched to, before any rejection: the image's date-mates triangulate them
+/// without it (a look-alike part lands where it now is, so they contradict a pose fitted to its old
+/// place), and the fixed date alone triangulates the anchors that confirm a re-estimated pose.
+///
+/// \code
+///   const std::vector<TiePoint> tracks = block.points;    // as matched, before the reconstruction
+///   reconstructIncrementally(block, reconstruction);
+///   PoseCheckResult r = checkPoses(block, tracks, PoseCheckOptions(), reconstruction);
+///   if (r.re_estimated > 0) refineBlock(block, reconstruction, &summary);   // the restored observations
+/// \endcode
 
 #include <volchange/registration/image_block.h>
 #include <volchange/registration/incremental_reconstruction.h>
@@ -14,26 +25,53 @@
 namespace volchange::registration {
 
 struct PoseCheckOptions {
-  /// A camera centre farther than this many prior sigmas from its GPS position fails the check. Lower
-  /// catches smaller errors but rejects good images under a poor GPS.
+  /// A camera centre farther than this many sigmas from its GPS position fails the check. The sigma is
+  /// the priors' own, or the block's robust scatter about its priors when smaller (a GPS better than
+  /// stated then catches smaller errors). Lower catches smaller errors but rejects good images.
   double prior_tolerance_sigmas = 5.0;
-  /// The fixed date must confirm the pose through at least this many tie points it triangulates alone;
-  /// an image with fewer is only checked against its prior.
-  int min_anchor_observations = 12;
-  /// The median reprojection error of those tie points must stay under this (working pixels).
-  double max_anchor_median_px = 2.0;
+  /// The block's scatter about its priors is used only from this many images with a prior: fewer give
+  /// no stable median.
+  int min_images_for_scatter = 6;
+  /// A set of tie points judges a pose only from this many points; fewer leave it unjudged by them.
+  int min_check_observations = 12;
+  /// A pose is contradicted by a set of tie points when a PnP on them finds more than this many times the
+  /// inliers the pose has (at ReconstructionOptions::pnp_threshold_px). A pose at its optimum has as
+  /// many as the PnP; lower flags poses a little off, at the price of re-estimating sound ones.
+  double contradiction_ratio = 2.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// What the checks measured on one image, with its final pose.
+struct ImagePoseCheck {
+  std::string name;
+  int neighbour_points = 0;    ///< its tie points that its date's other images triangulate without it
+  int neighbour_agreeing = 0;  ///< of those, within pnp_threshold_px of their measurement
+  int anchor_points = 0;       ///< its tie points that the fixed date triangulates alone
+  int anchor_agreeing = 0;
+  double prior_distance_m = -1.0;  ///< -1 without a prior
+  std::string verdict;             ///< "kept", "re-estimated" or "not registered"
 };
 
 struct PoseCheckResult {
   int checked = 0;
   int re_estimated = 0;
   int unregistered = 0;
+  double prior_sigma_m = 0.0;  ///< the block's robust scatter about its priors (0 when not estimated)
   std::vector<std::string> messages;  ///< one sentence per image acted on
+  std::vector<ImagePoseCheck> images;  ///< every image checked
+
+  /// Appends a later round's actions (the images list is replaced by the later one's).
+  void merge(const PoseCheckResult& later);
 };
 
-/// Checks every registered, non-fixed image of \p block. Images re-estimated get a new pose and a note;
-/// images that cannot be are unregistered with a note saying why.
-PoseCheckResult checkPoses(ImageBlock& block, const PoseCheckOptions& options,
+/// Checks every registered, non-fixed image of \p block against \p tracks, the block's tie points as
+/// matched (same order, before any observation was removed). An image its date-mates or its prior
+/// contradict is re-estimated by PnP on the tie points that do not, when the fixed date confirms the new
+/// pose through at least min_check_observations anchors and the prior accepts it: it gets that pose and
+/// all its observations of \p tracks back (the caller refines the block). Otherwise it is unregistered.
+/// Each acted-on image gets a note saying why.
+PoseCheckResult checkPoses(ImageBlock& block, const std::vector<TiePoint>& tracks, const PoseCheckOptions& options,
                            const ReconstructionOptions& reconstruction);
 
 }  // namespace volchange::registration
