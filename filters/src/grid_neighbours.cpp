@@ -174,21 +174,29 @@ std::vector<Neighbour> GridNeighbours::nearestOf(const std::vector<std::uint32_t
   constexpr std::size_t kCellsPerChunk = 512;
   parallelFor(keys_.size(), kCellsPerChunk, threads, [&](std::size_t first, std::size_t last) {
     std::vector<Neighbour> best;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> block;  // the cells within one of this cell
+    // The points of the cells within one of this cell, coordinate by coordinate: a query's distances
+    // to all of them in one loop the compiler vectorises (the same float operations, lane by lane).
+    std::vector<float> bx, by, bz, d2s;
+    std::vector<std::uint32_t> bindex;
     for (std::size_t i = first; i < last; ++i) {
       if (std::all_of(sorted_.begin() + starts_[i], sorted_.begin() + starts_[i + 1],
                       [&](std::uint32_t j) { return row_of[j] == kNotQueried; }))
         continue;
       const Eigen::Vector3i c = cellOfKey(keys_[i]);
-      // The own cell first: the best k fill with near points early and later candidates mostly fail
-      // the first comparison.
-      block.assign(1, {starts_[i], starts_[i + 1]});
+      bx.clear(), by.clear(), bz.clear(), bindex.clear();
+      const auto gather = [&](std::pair<std::uint32_t, std::uint32_t> r) {
+        for (std::uint32_t p = r.first; p < r.second; ++p) {
+          bx.push_back(sorted_points_[p].x()), by.push_back(sorted_points_[p].y()), bz.push_back(sorted_points_[p].z());
+          bindex.push_back(sorted_[p]);
+        }
+      };
+      gather({starts_[i], starts_[i + 1]});
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const auto r = range(c + Eigen::Vector3i(dx, dy, dz));
-            if (r.first != r.second && (dx | dy | dz) != 0) block.push_back(r);
-          }
+          for (int dx = -1; dx <= 1; ++dx)
+            if ((dx | dy | dz) != 0) gather(range(c + Eigen::Vector3i(dx, dy, dz)));
+      const std::size_t candidates = bindex.size();
+      d2s.resize(candidates);
       // The previous query of this cell, when its nearest all came from this block: they lie within
       // previous_reach of it, so within previous_reach + |step| of the next query, and at least k
       // candidates of the block pass that bound: the k nearest are among them. The bound keeps most of
@@ -208,11 +216,13 @@ std::vector<Neighbour> GridNeighbours::nearestOf(const std::vector<std::uint32_t
         // The block's points within the bound, then the k smallest: cheaper than keeping them sorted
         // one by one.
         best.clear();
-        for (const auto& [begin, end] : block)
-          for (std::uint32_t p = begin; p < end; ++p) {
-            const float d2 = squaredDistance(query, sorted_points_[p]);
-            if (d2 <= bound2) best.push_back({d2, sorted_[p]});
-          }
+        const float qx = query.x(), qy = query.y(), qz = query.z();
+        for (std::size_t j = 0; j < candidates; ++j) {  // squaredDistance's operations, in its order
+          const float ex = qx - bx[j], ey = qy - by[j], ez = qz - bz[j];
+          d2s[j] = ((0.0f + ex * ex) + ey * ey) + ez * ez;
+        }
+        for (std::size_t j = 0; j < candidates; ++j)
+          if (d2s[j] <= bound2) best.push_back({d2s[j], bindex[j]});
         if (static_cast<int>(best.size()) > k) {
           std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
           best.resize(k);
