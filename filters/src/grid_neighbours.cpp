@@ -43,25 +43,28 @@ GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, doubl
   // square of the cell, hence the square root.
   const double trial = std::max(cell_hint > 0.0 ? cell_hint : span / 256.0, smallest);
   cell_ = trial;
-  std::vector<KeyedIndex> trial_keys(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) trial_keys[i] = {keyOf(cellOf(points[i])), 0};
-  radixSort(trial_keys, 3 * kAxisBits);  // std::sort's n log n comparisons cost most of the build at 5M points
+  setAxisBits(span / trial);
+  std::vector<KeyedIndex> trial_keys;  // filled by push_back after a reserve: not zeroed first
+  trial_keys.reserve(points.size());
+  for (const auto& p : points) trial_keys.push_back({keyOf(cellOf(p)), 0});
+  radixSort(trial_keys, 3 * axis_bits_);  // std::sort's n log n comparisons cost most of the build at 5M points
   double occupied = 0.0;
   for (std::size_t i = 0; i < trial_keys.size(); ++i)
     occupied += (i == 0 || trial_keys[i].key != trial_keys[i - 1].key) ? 1.0 : 0.0;
   cell_ = std::clamp(trial * std::sqrt(kPointsPerCell * occupied / points.size()), trial / 64.0, trial * 4.0);
   cell_ = std::max(cell_, smallest);
   for (int a = 0; a < 3; ++a) extent_[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / cell_)) + 1;
+  setAxisBits(extent_.maxCoeff());
 
-  std::vector<KeyedIndex> records(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-    records[i] = {keyOf(cellOf(points[i])), static_cast<std::uint32_t>(i)};
-  radixSort(records, 3 * kAxisBits);
-  sorted_.resize(records.size());
-  sorted_points_.resize(records.size());
+  std::vector<KeyedIndex> records;
+  records.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) records.push_back({keyOf(cellOf(points[i])), static_cast<std::uint32_t>(i)});
+  radixSort(records, 3 * axis_bits_);
+  sorted_.reserve(records.size());
+  sorted_points_.reserve(records.size());
   for (std::size_t i = 0; i < records.size(); ++i) {
-    sorted_[i] = records[i].index;
-    sorted_points_[i] = points[records[i].index];
+    sorted_.push_back(records[i].index);
+    sorted_points_.push_back(points[records[i].index]);
     if (i == 0 || records[i].key != records[i - 1].key) {
       keys_.push_back(records[i].key);
       starts_.push_back(static_cast<std::uint32_t>(i));
@@ -81,8 +84,13 @@ Eigen::Vector3i GridNeighbours::cellOf(const Eigen::Vector3f& p) const {
   return c;
 }
 
+void GridNeighbours::setAxisBits(double cells) {
+  axis_bits_ = 1;
+  while (axis_bits_ < kAxisBits && std::ldexp(1.0, axis_bits_) <= cells) ++axis_bits_;
+}
+
 GridNeighbours::Key GridNeighbours::keyOf(const Eigen::Vector3i& c) const {
-  return (static_cast<Key>(c.x()) << (2 * kAxisBits)) | (static_cast<Key>(c.y()) << kAxisBits) |
+  return (static_cast<Key>(c.x()) << (2 * axis_bits_)) | (static_cast<Key>(c.y()) << axis_bits_) |
          static_cast<Key>(c.z());
 }
 
@@ -93,8 +101,9 @@ std::pair<std::uint32_t, std::uint32_t> GridNeighbours::range(const Eigen::Vecto
 }
 
 Eigen::Vector3i GridNeighbours::cellOfKey(Key key) const {
-  return {static_cast<int>(key >> (2 * kAxisBits)), static_cast<int>((key >> kAxisBits) & kMaxCellsPerAxis),
-          static_cast<int>(key & kMaxCellsPerAxis)};
+  const Key mask = (Key{1} << axis_bits_) - 1;
+  return {static_cast<int>(key >> (2 * axis_bits_)), static_cast<int>((key >> axis_bits_) & mask),
+          static_cast<int>(key & mask)};
 }
 
 void GridNeighbours::offer(const Eigen::Vector3f& query, std::uint32_t begin, std::uint32_t end, int k,

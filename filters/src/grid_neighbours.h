@@ -36,6 +36,9 @@ class GridNeighbours {
  private:
   using Key = std::uint64_t;
   Eigen::Vector3i cellOf(const Eigen::Vector3f& p) const;
+  /// Key bits per axis for cells 0..cells (up to kAxisBits): as few as the extent needs, so that the
+  /// radix sorts of the keys make half the passes of the full width.
+  void setAxisBits(double cells);
   Key keyOf(const Eigen::Vector3i& c) const;
   Eigen::Vector3i cellOfKey(Key key) const;
   /// The points of cell \p c as a range of sorted_, or an empty range.
@@ -53,12 +56,13 @@ class GridNeighbours {
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double cell_ = 1.0;
   Eigen::Vector3i extent_ = Eigen::Vector3i::Zero();  ///< cells per axis
+  int axis_bits_ = 1;                                  ///< key bits per axis
   std::vector<std::uint32_t> sorted_;                 ///< point indices grouped by cell
   std::vector<Eigen::Vector3f> sorted_points_;        ///< the points in that order (scanned contiguously)
   std::vector<Key> keys_;                             ///< the occupied cells, sorted
   std::vector<std::uint32_t> starts_;                 ///< first position in sorted_ of each key, + end
   /// The occupied cells' ranges in sorted_, hashed: one memory access per lookup, which is what the
-  /// searches wait for on large clouds. No cell key has every bit set (kAxisBits per axis < 64 / 3).
+  /// searches wait for on large clouds. No cell key has every bit set (at most kAxisBits per axis, < 64 / 3).
   FlatKeyTable<std::pair<std::uint32_t, std::uint32_t>, ~std::uint64_t{0}, MurmurSlot> table_;
 };
 
