@@ -1,6 +1,7 @@
 #include "grid_neighbours.h"
 
 #include <volchange/common/parallel_for.h>
+#include "floor_to_int.h"
 #include "radix_sort.h"
 
 #include <algorithm>
@@ -77,10 +78,9 @@ GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, doubl
 
 Eigen::Vector3i GridNeighbours::cellOf(const Eigen::Vector3f& p) const {
   Eigen::Vector3i c;
-  for (int a = 0; a < 3; ++a) {
-    const double v = std::floor((static_cast<double>(p[a]) - origin_[a]) / cell_);
-    c[a] = static_cast<int>(std::clamp(v, -1.0, static_cast<double>(kMaxCellsPerAxis)));
-  }
+  // Clamped, then floored (the same cell: the bounds are integers) without std::floor's library call.
+  for (int a = 0; a < 3; ++a)
+    c[a] = floorToInt(std::clamp((static_cast<double>(p[a]) - origin_[a]) / cell_, -1.0, static_cast<double>(kMaxCellsPerAxis)));
   return c;
 }
 

@@ -9,13 +9,25 @@ namespace volchange::detail {
 
 constexpr int kMaxKeyDepth = 15;
 
-inline std::uint64_t spreadBits(std::uint32_t v) {
-  std::uint64_t x = v & 0x7fffu;
-  x = (x | (x << 16)) & 0x0000ff0000ffull;
-  x = (x | (x << 8)) & 0x00f00f00f00full;
-  x = (x | (x << 4)) & 0x0c30c30c30c3ull;
-  x = (x | (x << 2)) & 0x249249249249ull;
+/// The bits of \p v (8 at most) two apart: bit i at bit 3 i.
+constexpr std::uint32_t spreadByte(std::uint32_t v) {
+  std::uint32_t x = 0;
+  for (int i = 0; i < 8; ++i) x |= ((v >> i) & 1u) << (3 * i);
   return x;
+}
+
+/// spreadByte of every byte: a code in two lookups an axis, where the four shift-and-mask steps took
+/// about 12 instructions (every point of both dates is encoded).
+struct SpreadTable {
+  std::uint32_t bits[256];
+  constexpr SpreadTable() : bits() {
+    for (std::uint32_t v = 0; v < 256; ++v) bits[v] = spreadByte(v);
+  }
+};
+inline constexpr SpreadTable kSpreadTable{};
+
+inline std::uint64_t spreadBits(std::uint32_t v) {
+  return kSpreadTable.bits[v & 0xffu] | (std::uint64_t{kSpreadTable.bits[(v >> 8) & 0x7fu]} << 24);
 }
 
 inline std::uint32_t compactBits(std::uint64_t x) {
