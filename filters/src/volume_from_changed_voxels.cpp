@@ -139,7 +139,7 @@ class DateSurface {
  public:
   DateSurface(const PointCloud& cloud, const Lattice& lattice, const detail::CellTable<double>& gather_top,
               const VolumeFromChangedVoxels::Options& options, double leaf)
-      : cloud_(cloud), lattice_(lattice), leaf_(leaf), options_(options) {
+      : lattice_(lattice), leaf_(leaf), options_(options) {
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       const auto& p = cloud.points[i];
       const int ix = lattice.ix(p.x()), iy = lattice.iy(p.y());
@@ -147,13 +147,11 @@ class DateSurface {
       if (!top || p.z() > *top) continue;
       const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(buckets_.size()));
       if (fresh) buckets_.emplace_back();
-      buckets_[*b].push_back(static_cast<std::uint32_t>(index_.size()));
-      index_.push_back(i);
+      buckets_[*b].push_back(static_cast<std::uint32_t>(points_.size()));
+      points_.push_back(p);
     }
-    const std::size_t n = index_.size();
-    std::vector<Eigen::Vector3f> pts(n);
-    for (std::size_t j = 0; j < n; ++j) pts[j] = cloud_.points[index_[j]];
-    grid_ = detail::GridNeighbours(pts, leaf_);
+    const std::size_t n = points_.size();
+    grid_ = detail::GridNeighbours(points_, leaf_);
     outlier_.assign(n, 0);
     vertical_.assign(n, 0);
     off_surface_.assign(n, 0);
@@ -167,7 +165,7 @@ class DateSurface {
   /// by (see classify()). The heights read only the classes of the points in and around the cells they
   /// measure: most points gathered, there for the neighbour searches and the holes' rings, need none.
   void classifyCells(const std::vector<std::pair<int, int>>& cells) {
-    std::vector<std::uint8_t> wanted(index_.size(), 0);
+    std::vector<std::uint8_t> wanted(points_.size(), 0);
     for (const auto& [ix, iy] : cells)
       if (const auto* b = bucket(ix, iy))
         for (std::uint32_t j : *b) wanted[j] = !judged_[j];
@@ -220,7 +218,7 @@ class DateSurface {
         if (const auto* b = bucket(ix + dx, iy + dy))
           for (std::uint32_t j : *b)
             if (vertical_[j] && !outlier_[j] && z(j) >= lo && z(j) <= hi) {
-              const Eigen::Vector3f& p = cloud_.points[index_[j]];
+              const Eigen::Vector3f& p = points_[j];
               walls.addWallPoint(p.x(), p.y());
             }
     return walls;
@@ -230,10 +228,10 @@ class DateSurface {
   /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
   std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const detail::Neighbour* first, const detail::Neighbour* last) const {
     // Moments of the offsets from the first point: one pass, well conditioned.
-    const Eigen::Vector3d origin = cloud_.points[index_[first->index]].cast<double>();
+    const Eigen::Vector3d origin = points_[first->index].cast<double>();
     detail::PointMoments moments;
     for (const auto* j = first; j != last; ++j) {
-      const Eigen::Vector3d q = cloud_.points[index_[j->index]].cast<double>() - origin;
+      const Eigen::Vector3d q = points_[j->index].cast<double>() - origin;
       moments.add(q.x(), q.y(), q.z());
     }
     return {detail::planeFromCovariance(moments.covariance()).normal, origin + moments.mean()};
@@ -249,11 +247,11 @@ class DateSurface {
   void classify(const std::vector<std::uint32_t>& judge) {
     const auto& options = options_;
     if (judge.empty()) return;
-    const std::size_t k = static_cast<std::size_t>(std::min<int>(options.neighbours + 1, static_cast<int>(index_.size())));
+    const std::size_t k = static_cast<std::size_t>(std::min<int>(options.neighbours + 1, static_cast<int>(points_.size())));
     const std::vector<detail::Neighbour> nearest = grid_.nearestOf(judge, static_cast<int>(k), options.threads);
     // The junction test reads the flags of every neighbour of a judged point.
     for (std::uint32_t j : judge) judged_[j] = 1;
-    std::vector<std::uint8_t> unflagged(index_.size(), 0);
+    std::vector<std::uint8_t> unflagged(points_.size(), 0);
     for (const auto& q : nearest) unflagged[q.index] = !flagged_[q.index] && !judged_[q.index];
     const std::vector<std::uint32_t> flag_only = ascending(unflagged);
     const std::vector<detail::Neighbour> flag_nearest = grid_.nearestOf(flag_only, static_cast<int>(k), options.threads);
@@ -284,12 +282,12 @@ class DateSurface {
         }
         if (support.size() < 3 || support.size() == k) continue;  // no wall nearby
         const auto [normal, centroid] = plane(support.data(), support.data() + support.size());
-        const Eigen::Vector3d p = cloud_.points[index_[j]].cast<double>();
+        const Eigen::Vector3d p = points_[j].cast<double>();
         // Off the plane by more than the plane's own scatter (3 robust sigmas), and never more than half
         // a leaf: the leaf may be metres when the detector worked coarse, the noise is centimetres.
         residuals.clear();
         for (const auto& q : support)
-          residuals.push_back(std::abs(normal.dot(cloud_.points[index_[q.index]].cast<double>() - centroid)));
+          residuals.push_back(std::abs(normal.dot(points_[q.index].cast<double>() - centroid)));
         const double sigma = 1.4826 * median(residuals);
         off_surface_[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
       }
@@ -331,7 +329,7 @@ class DateSurface {
     return b ? &buckets_[*b] : nullptr;
   }
 
-  double z(std::uint32_t j) const { return cloud_.points[index_[j]].z(); }
+  double z(std::uint32_t j) const { return points_[j].z(); }
   /// Neither an outlier nor on a wall nor where a wall meets a floor or a roof.
   bool surfacePoint(std::uint32_t j) const { return !outlier_[j] && !off_surface_[j]; }
 
@@ -372,7 +370,7 @@ class DateSurface {
     for (const auto* b : around)
       if (b)
         for (std::uint32_t j : *b)
-          if (usable(j) && !off_surface_[j]) near.push_back(cloud_.points[index_[j]].cast<double>());
+          if (usable(j) && !off_surface_[j]) near.push_back(points_[j].cast<double>());
     const detail::NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
     h.z.resize(static_cast<std::size_t>(m) * m);
     for (int b = 0; b < m; ++b)
@@ -393,10 +391,11 @@ class DateSurface {
     return h;
   }
 
-  const PointCloud& cloud_;
   Lattice lattice_;
   double leaf_;
-  std::vector<std::size_t> index_;  // gathered point -> cloud index
+  // The gathered points, in the cloud's order: a cell's points (ascending) lie close together, where
+  // reaching them through their cloud indices missed the cache on most.
+  std::vector<Eigen::Vector3f> points_;
   detail::CellTable<std::uint32_t> bucket_of_;  // cell -> its bucket
   std::vector<std::vector<std::uint32_t>> buckets_;  // the gathered points of each cell, ascending
   VolumeFromChangedVoxels::Options options_;
