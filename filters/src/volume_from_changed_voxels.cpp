@@ -3,6 +3,7 @@
 #include <volchange/common/error.h>
 
 #include "cell_table.h"
+#include "enclosed_cells.h"
 #include "floor_to_int.h"
 #include "grid_neighbours.h"
 #include "nearest_in_plane.h"
@@ -442,7 +443,14 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     summary.grid_size_automatic = true;
   }
   const Lattice lattice{lattice_origin.x(), lattice_origin.y(), summary.grid_size};
-  const auto extents = dilatedExtents(changeExtents(voxels_, lattice), options_.hole_fill_rings);
+  // The footprint's holes, up to the width the rings fill from both sides, are measured with it: where one
+  // date saw nothing of a surface that went, the other's changed surroundings give the change's extent.
+  std::map<std::pair<int, int>, Extent> footprint = changeExtents(voxels_, lattice);
+  std::vector<std::pair<int, int>> footprint_cells;
+  footprint_cells.reserve(footprint.size());
+  for (const auto& cell : footprint) footprint_cells.push_back(cell.first);
+  for (const auto& ij : detail::enclosedCells(footprint_cells, 2 * options_.hole_fill_rings)) footprint.emplace(ij, Extent{});
+  const auto extents = dilatedExtents(footprint, options_.hole_fill_rings);
 
   // Every cell a hole may take its height from is gathered, up to the top of the change extents it serves.
   const int reach = options_.hole_fill_rings + 1;
