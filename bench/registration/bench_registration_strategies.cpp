@@ -152,12 +152,14 @@ int main(int argc, char** argv) {
           else if (!im.registered)
             std::printf("    %s not registered (pose %.3f m off): %s\n", im.name.c_str(), e, im.note.c_str());
         }
+        if (!reg.summaries()[1].consensus.message.empty()) std::printf("    %s\n", reg.summaries()[1].consensus.message.c_str());
         if (list_checks)
           for (const auto& c : checks.images)
             for (const auto& im : images)
               if (im.name == c.name)
-                std::printf("      %s: date-mates %d/%d, anchors %d/%d, prior %.2f m, %s, off %.3f m\n", c.name.c_str(),
-                            c.neighbour_agreeing, c.neighbour_points, c.anchor_agreeing, c.anchor_points,
+                std::printf("      %s: date-mates %d/%d (%d with their PnP pose), anchors %d/%d, prior %.2f m, %s, off %.3f m\n",
+                            c.name.c_str(), c.neighbour_agreeing, c.neighbour_points, c.neighbour_agreeing_other_pose,
+                            c.anchor_agreeing, c.anchor_points,
                             c.prior_distance_m, c.verdict.c_str(), errorOf(im));
         std::fflush(stdout);
       }

@@ -4,6 +4,7 @@
 // followed the look-alike leaves it. The checks must re-estimate it to the truth, or report it when
 // nothing in the fixed date confirms the true pose, and leave the sound images alone.
 
+#include <volchange/registration/cross_date_consensus.h>
 #include <volchange/registration/pose_checks.h>
 #include <volchange/registration/synthetic_uav_block.h>
 
@@ -177,6 +178,34 @@ TEST(PoseChecks, ImageThatOnlyTheLookAlikeTiesToTheFixedDateIsReported) {
   EXPECT_NE(b.block.images[wrong].note.find("not registered"), std::string::npos);
   EXPECT_EQ(r.unregistered, 1);
   EXPECT_EQ(r.re_estimated, 0);
+}
+
+// The look-alike part's tracks form a second consistent set, a smaller one in plan than the stable site;
+// a date whose images all follow the look-alike is told apart from one that follows the site.
+TEST(CrossDateConsensus, LookAlikeIsTheSecondSetAndABlockFollowingItIsFlagged) {
+  for (unsigned seed = 0; seed < 2; ++seed) {
+    LookAlikeBlock b = makeBlock(seed);
+    const CrossDateConsensus sound = crossDateConsensus(b.block, b.tracks, TriangulationOptions());
+    std::printf("seed %u, sound date: %s\n", seed, sound.message.c_str());
+    ASSERT_EQ(sound.sets.size(), 2u);
+    EXPECT_TRUE(sound.follows_stable_set);
+    int part = 0, part_outside_stable = 0, stable_on_part = 0;
+    for (std::size_t t = 0; t < b.tracks.size(); ++t) {
+      if (sound.track_set[t] < 0) continue;
+      const bool in_stable = sound.track_set[t] == sound.stable_set;
+      part += b.on_part[t];
+      part_outside_stable += b.on_part[t] && !in_stable ? 1 : 0;
+      stable_on_part += b.on_part[t] && in_stable ? 1 : 0;
+    }
+    EXPECT_GT(part_outside_stable, 0.9 * part);
+    EXPECT_LT(stable_on_part, 0.02 * sound.sets[sound.stable_set].tracks);
+
+    for (auto& im : b.block.images)
+      if (!im.fixed) im.pose = CameraPose::fromRotationAndCentre(im.pose.rotation(), im.pose.centre() - kMoved);
+    const CrossDateConsensus bent = crossDateConsensus(b.block, b.tracks, TriangulationOptions());
+    std::printf("seed %u, date following the look-alike: %s\n", seed, bent.message.c_str());
+    EXPECT_FALSE(bent.follows_stable_set);
+  }
 }
 
 }  // namespace

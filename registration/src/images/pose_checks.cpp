@@ -56,13 +56,15 @@ int agreeing(const ImageBlock& block, int image, const CameraPose& pose, const s
   return n;
 }
 
-// A pose judged by a set of tie points: how many agree with it, and the pose a PnP on the same set finds.
+// A pose judged by a set of tie points: how many agree with it, and with the pose a PnP on the same set
+// finds. Both counted at the adjustment's final threshold, which the observations of a sound pose pass.
 struct Judgement {
   bool usable = false;  ///< enough points to judge
   int agreeing = 0;
-  int candidate_inliers = 0;
+  int candidate_inliers = 0;  ///< the PnP's; 0 when it found no pose
+  int candidate_agreeing = 0;
   CameraPose candidate;
-  bool contradicts(double ratio) const { return usable && candidate_inliers > ratio * agreeing; }
+  bool contradicts(double ratio) const { return usable && candidate_agreeing > ratio * agreeing; }
 };
 
 Judgement judge(const ImageBlock& block, int image, const std::vector<Correspondence2d3d>& set,
@@ -70,8 +72,10 @@ Judgement judge(const ImageBlock& block, int image, const std::vector<Correspond
   Judgement j;
   j.usable = static_cast<int>(set.size()) >= options.min_check_observations;
   if (!j.usable) return j;
-  j.agreeing = agreeing(block, image, block.images[image].pose, set, reconstruction.pnp_threshold_px);
+  const double threshold = reconstruction.final_max_error_px;
+  j.agreeing = agreeing(block, image, block.images[image].pose, set, threshold);
   j.candidate_inliers = estimatePoseByPnp(block, image, set, reconstruction, &j.candidate);
+  if (j.candidate_inliers > 0) j.candidate_agreeing = agreeing(block, image, j.candidate, set, threshold);
   return j;
 }
 
@@ -117,13 +121,14 @@ PoseCheckResult checkPoses(ImageBlock& block, const std::vector<TiePoint>& track
         if (anchors[p].triangulated) anchored.push_back({anchors[p].position, block.measured(o)});
       }
     }
-    const double threshold = reconstruction.pnp_threshold_px;
+    const double threshold = reconstruction.final_max_error_px;
     const Judgement by_mates = judge(block, i, neighbours, options, reconstruction);
     // The fixed date judges the pose only where the date-mates cannot: a look-alike part puts most of an
     // image's anchors in a place the stable rest contradicts.
     const Judgement by_anchors = by_mates.usable ? Judgement() : judge(block, i, anchored, options, reconstruction);
     record.neighbour_points = static_cast<int>(neighbours.size());
     record.neighbour_agreeing = by_mates.agreeing;
+    record.neighbour_agreeing_other_pose = by_mates.candidate_agreeing;
     record.anchor_points = static_cast<int>(anchored.size());
     record.anchor_agreeing = agreeing(block, i, im.pose, anchored, threshold);
 
@@ -144,7 +149,7 @@ PoseCheckResult checkPoses(ImageBlock& block, const std::vector<TiePoint>& track
       why = std::string(by_mates.usable ? "its date's other images" : "the fixed date") + " contradict its pose (" +
             std::to_string(judging.agreeing) + " of " +
             std::to_string(by_mates.usable ? record.neighbour_points : record.anchor_points) + " tie points agree, " +
-            std::to_string(judging.candidate_inliers) + " with another pose)";
+            std::to_string(judging.candidate_agreeing) + " with another pose)";
     else
       why = "its centre is " + fmt(priorDistance(im.pose)) + " m from its GPS prior (tolerance " + fmt(tolerance) + " m)";
     const CameraPose& candidate = judging.candidate;
@@ -155,7 +160,7 @@ PoseCheckResult checkPoses(ImageBlock& block, const std::vector<TiePoint>& track
     if (candidate_ok) {
       new_pose[i] = candidate;
       keep[i] = 1;
-      im.note = "re-estimated from " + std::to_string(judging.candidate_inliers) + " tie points, " +
+      im.note = "re-estimated from " + std::to_string(judging.candidate_agreeing) + " tie points, " +
                 std::to_string(confirming) + " of them confirmed by the fixed date (" + why + ")";
       record.verdict = "re-estimated";
       ++result.re_estimated;

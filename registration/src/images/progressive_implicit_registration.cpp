@@ -45,9 +45,20 @@ std::string DateSummary::FullReport() const {
            "too narrow a block, or a single flight line): heights tilt with it across the site; a wider block or "
            "ground control fixes it\n";
   }
-  s << "  pose checks: " << checks.checked << " checked, " << checks.re_estimated << " re-estimated, "
-    << checks.unregistered << " not registered\n";
+  s << "  pose checks (each image against its date's other images, the fixed date and its prior): " << checks.checked
+    << " checked, " << checks.re_estimated << " re-estimated, " << checks.unregistered << " not registered";
+  if (checks.prior_sigma_m > 0.0) s << "; the priors scatter by " << checks.prior_sigma_m << " m (robust, per axis)";
+  int anchors = 0, agreeing = 0;
+  for (const auto& c : checks.images) {
+    anchors += c.anchor_points;
+    agreeing += c.anchor_agreeing;
+  }
+  // What the fixed date matched and the poses do not explain is change, or a look-alike of the old site.
+  if (anchors > 0)
+    s << "; " << agreeing << " of " << anchors << " observations of the fixed date's tie points agree with the poses";
+  s << "\n";
   for (const auto& m : checks.messages) s << "    " << m << "\n";
+  if (!consensus.message.empty()) s << "  " << consensus.message << "\n";
   s << adjustment;
   return s.str();
 }
@@ -302,9 +313,45 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
   matchPairs(block, pairs, summary);
   addFixedTracks(previous, old_index, &block);
   buildTracks(block);
-  const std::vector<TiePoint> tracks = block.points;
+  std::vector<TiePoint> tracks = block.points;
+  const std::vector<BlockCamera> cameras = block.cameras;
+  std::vector<CameraPose> poses;
+  std::vector<char> registered_before;
+  for (const auto& im : block.images) {
+    poses.push_back(im.pose);
+    registered_before.push_back(im.registered);
+  }
   ReconstructionSummary rec = reconstructIncrementally(block, options_.reconstruction);
-  summary->checks = checkPoses(block, tracks, options_.checks, options_.reconstruction);
+  // A second consistent set of cross-date tracks (a look-alike of the old site) can have bent the block
+  // while it grew, even once its observations are rejected (the focal length trades off against the
+  // flying height almost freely): the date is registered again without its links to the fixed date.
+  const CrossDateConsensus first = crossDateConsensus(block, tracks, options_.reconstruction.triangulation);
+  int cut = 0;
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    if (first.track_set[t] < 0 || first.track_set[t] == first.stable_set) continue;
+    auto& obs = tracks[t].observations;
+    obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const Observation& o) { return block.images[o.image].fixed; }),
+              obs.end());
+    ++cut;
+  }
+  if (cut > 0) {
+    block.cameras = cameras;
+    for (std::size_t i = 0; i < block.images.size(); ++i) {
+      block.images[i].pose = poses[i];
+      block.images[i].registered = registered_before[i] != 0;
+      if (!block.images[i].fixed) block.images[i].note.clear();
+    }
+    block.points = tracks;
+    summary->observations_rejected += rec.observations_rejected;
+    rec = reconstructIncrementally(block, options_.reconstruction);
+    summary->checks.messages.push_back("registered again without the fixed date's observations of " +
+                                       std::to_string(cut) + " tracks of a second consistent set (" + first.message + ")");
+  }
+  {
+    PoseCheckResult checks = checkPoses(block, tracks, options_.checks, options_.reconstruction);
+    checks.messages.insert(checks.messages.begin(), summary->checks.messages.begin(), summary->checks.messages.end());
+    summary->checks = std::move(checks);
+  }
   if (summary->checks.re_estimated + summary->checks.unregistered > 0) {
     triangulateTracks(block, options_.reconstruction.triangulation);
     refineBlock(block, options_.reconstruction, &rec);
@@ -315,6 +362,10 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
       refineBlock(block, options_.reconstruction, &rec);
     }
   }
+  summary->consensus = crossDateConsensus(block, tracks, options_.reconstruction.triangulation);
+  if (!summary->consensus.follows_stable_set)
+    for (auto& im : block.images)
+      if (im.registered && !im.fixed && im.note.empty()) im.note = "pose in doubt: " + summary->consensus.message;
   const int registered = block.registeredCount(date);
   if (registered == 0)
     throw Error("date " + summary->name + " does not connect to date " + names_.back() + ": 0 of " +

@@ -34,9 +34,11 @@ struct PoseCheckOptions {
   int min_images_for_scatter = 6;
   /// A set of tie points judges a pose only from this many points; fewer leave it unjudged by them.
   int min_check_observations = 12;
-  /// A pose is contradicted by a set of tie points when a PnP on them finds more than this many times the
-  /// inliers the pose has (at ReconstructionOptions::pnp_threshold_px). A pose at its optimum has as
-  /// many as the PnP; lower flags poses a little off, at the price of re-estimating sound ones.
+  /// A pose is contradicted by a set of tie points when the pose a PnP on them finds agrees with more than
+  /// this many times as many of them as the pose does (agreeing: within
+  /// ReconstructionOptions::final_max_error_px, which a sound pose's observations pass after the
+  /// adjustment). A pose at its optimum agrees with as many as the PnP's; lower flags poses a little off,
+  /// at the price of re-estimating sound ones.
   double contradiction_ratio = 2.0;
 
   bool IsValid(std::string* error) const;
@@ -46,7 +48,8 @@ struct PoseCheckOptions {
 struct ImagePoseCheck {
   std::string name;
   int neighbour_points = 0;    ///< its tie points that its date's other images triangulate without it
-  int neighbour_agreeing = 0;  ///< of those, within pnp_threshold_px of their measurement
+  int neighbour_agreeing = 0;  ///< of those, within final_max_error_px of their measurement
+  int neighbour_agreeing_other_pose = 0;  ///< ... with the pose a PnP on them finds instead
   int anchor_points = 0;       ///< its tie points that the fixed date triangulates alone
   int anchor_agreeing = 0;
   double prior_distance_m = -1.0;  ///< -1 without a prior

@@ -18,6 +18,7 @@
 /// \endcode
 
 #include <volchange/common/progress.h>
+#include <volchange/registration/cross_date_consensus.h>
 #include <volchange/registration/feature_matching.h>
 #include <volchange/registration/image_block.h>
 #include <volchange/registration/image_features.h>
@@ -72,6 +73,7 @@ struct DateSummary {
   /// (weakestRotationSigmaDegrees at the priors' median sigma): a single flight line leaves its roll to this.
   double datum_rotation_sigma_deg = 0.0;
   PoseCheckResult checks;
+  CrossDateConsensus consensus;   ///< which motion between the dates the date follows (later dates only)
   /// Positions of the accepted cross-date tie points, for the change-aware checks of callers and tests.
   std::vector<Eigen::Vector3d> cross_date_points;
   std::string reconstruction;     ///< ReconstructionSummary::FullReport
