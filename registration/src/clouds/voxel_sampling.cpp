@@ -18,9 +18,8 @@ namespace {
 
 constexpr int kBitsPerAxis = 21;  // 2^21 voxels per axis: 100 km at 5 cm
 
-/// (voxel key, point index) for every point, sorted by key then index.
-std::vector<std::pair<std::uint64_t, std::uint32_t>> sortedKeys(const std::vector<Eigen::Vector3f>& points,
-                                                                double voxel) {
+/// Every point's voxel key, in the points' order.
+std::vector<std::uint64_t> voxelKeys(const std::vector<Eigen::Vector3f>& points, double voxel) {
   if (!(voxel > 0.0) || !std::isfinite(voxel)) throw Error("voxel size must be positive, got " + std::to_string(voxel));
   if (points.size() > std::numeric_limits<std::uint32_t>::max()) throw Error("cloud too large for voxel sampling");
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
@@ -33,13 +32,20 @@ std::vector<std::pair<std::uint64_t, std::uint32_t>> sortedKeys(const std::vecto
   if (cells >= double(1u << kBitsPerAxis))
     throw Error("voxel size " + std::to_string(voxel) + " m is too small for a cloud " +
                 std::to_string((hi - lo).maxCoeff()) + " m across");
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(points.size());
+  std::vector<std::uint64_t> keys(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d c = ((points[i] - lo).cast<double>() / voxel).array().floor();
-    keys[i] = {(std::uint64_t(c.x()) << (2 * kBitsPerAxis)) | (std::uint64_t(c.y()) << kBitsPerAxis) |
-                   std::uint64_t(c.z()),
-               std::uint32_t(i)};
+    keys[i] = (std::uint64_t(c.x()) << (2 * kBitsPerAxis)) | (std::uint64_t(c.y()) << kBitsPerAxis) | std::uint64_t(c.z());
   }
+  return keys;
+}
+
+/// (voxel key, point index) for every point, sorted by key then index.
+std::vector<std::pair<std::uint64_t, std::uint32_t>> sortedKeys(const std::vector<Eigen::Vector3f>& points,
+                                                                double voxel) {
+  const std::vector<std::uint64_t> key = voxelKeys(points, voxel);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) keys[i] = {key[i], std::uint32_t(i)};
   std::sort(keys.begin(), keys.end());
   return keys;
 }
@@ -87,10 +93,10 @@ std::vector<Eigen::Vector3f> voxelCentroids(const std::vector<Eigen::Vector3f>& 
 }
 
 std::size_t occupiedVoxelCount(const std::vector<Eigen::Vector3f>& points, double voxel) {
-  const auto keys = sortedKeys(points, voxel);
-  std::size_t n = 0;
-  forEachVoxel(keys, [&](std::size_t, std::size_t) { ++n; });
-  return n;
+  // The keys alone: half the bytes to sort of (key, index) pairs, and the same count.
+  std::vector<std::uint64_t> keys = voxelKeys(points, voxel);
+  std::sort(keys.begin(), keys.end());
+  return std::size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
 }
 
 double voxelForCount(const std::vector<Eigen::Vector3f>& points, std::size_t target_count, double min_voxel) {
