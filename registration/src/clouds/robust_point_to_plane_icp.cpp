@@ -74,8 +74,9 @@ PlaneSet fitPlaneSet(const std::vector<Eigen::Vector3f>& points, double voxel, i
 }
 
 /// Raw points, one per voxel, about \p count of them: real samples keep the data's own noise.
-std::vector<Eigen::Vector3d> samplesOf(const std::vector<Eigen::Vector3f>& points, std::size_t count) {
-  const double spacing = detail::medianSpacing(points);
+/// \p spacing: the points' median spacing (detail::medianSpacing; a kd-tree over all of them, so measured
+/// once per cloud by the caller).
+std::vector<Eigen::Vector3d> samplesOf(const std::vector<Eigen::Vector3f>& points, double spacing, std::size_t count) {
   const double voxel = detail::voxelForCount(points, count, std::max(spacing, 1e-4));
   std::vector<Eigen::Vector3d> samples;
   for (std::size_t i : detail::voxelRepresentatives(points, voxel)) samples.push_back(points[i].cast<double>());
@@ -84,8 +85,8 @@ std::vector<Eigen::Vector3d> samplesOf(const std::vector<Eigen::Vector3f>& point
 
 /// The reference voxel: two spacings or more, so that each centroid averages a few samples and the
 /// planes are less noisy than the points measured against them.
-double planeVoxel(const std::vector<Eigen::Vector3f>& points, std::size_t count) {
-  return detail::voxelForCount(points, count, std::max(2.0 * detail::medianSpacing(points), 1e-4));
+double planeVoxel(const std::vector<Eigen::Vector3f>& points, double spacing, std::size_t count) {
+  return detail::voxelForCount(points, count, std::max(2.0 * spacing, 1e-4));
 }
 }  // namespace
 
@@ -128,11 +129,12 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   if (reference.size() < kMinPlanes)
     throw Error("fine alignment: the reference has fewer than " + std::to_string(kMinPlanes) + " points");
   auto ref = std::make_unique<Reference>();
-  ref->planes = fitPlaneSet(reference, planeVoxel(reference, options_.reference_points), options_.plane_neighbours,
+  const double spacing = detail::medianSpacing(reference);
+  ref->planes = fitPlaneSet(reference, planeVoxel(reference, spacing, options_.reference_points), options_.plane_neighbours,
                             options_.max_surface_variation);
   if (std::count(ref->planes.planar.begin(), ref->planes.planar.end(), 1) < std::ptrdiff_t(kMinPlanes))
     throw Error("fine alignment: the reference has almost no smooth surface to measure against");
-  if (options_.symmetric) ref->samples = samplesOf(reference, options_.target_points);
+  if (options_.symmetric) ref->samples = samplesOf(reference, spacing, options_.target_points);
   ref->wide_anchors = detail::voxelCentroids(ref->planes.anchors, kConstraintVoxels * ref->planes.voxel);
   ref->wide_search = std::make_unique<detail::PointSearch>(ref->wide_anchors);
   ref->wide_normals.assign(ref->wide_anchors.size(), Eigen::Vector3f::UnitZ());
@@ -174,11 +176,12 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     });
   // Target samples [0, forward) against the reference's planes; in a symmetric fit the reference's
   // samples after them, against the target's planes carried by the transform.
-  std::vector<Eigen::Vector3d> samples = samplesOf(target, options_.target_points);
+  const double spacing = detail::medianSpacing(target);
+  std::vector<Eigen::Vector3d> samples = samplesOf(target, spacing, options_.target_points);
   const std::size_t forward = samples.size();
   PlaneSet target_planes;
   if (options_.symmetric || options_.plane_candidates > 1)
-    target_planes = fitPlaneSet(target, planeVoxel(target, options_.reference_points), options_.plane_neighbours,
+    target_planes = fitPlaneSet(target, planeVoxel(target, spacing, options_.reference_points), options_.plane_neighbours,
                                 options_.max_surface_variation);
   if (options_.symmetric) samples.insert(samples.end(), ref.samples.begin(), ref.samples.end());
   s.samples = samples.size();
