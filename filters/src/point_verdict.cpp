@@ -56,30 +56,42 @@ PointVerdict::PointVerdict(const PointColumns& own, const PointColumns& other, c
 PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
   const float r = s_.surface_distance;
   OwnSurface mine(own_, p, 2 * r);
+  CoverAbove cover(other_, p, r);
   const auto verdict = [&] {
     // A counterpart closer than the plane distance: p is on the other date's surface (and the plane
     // fits below, the costly part, are skipped for most stable points).
     if (other_.hasPointWithin(p, s_.plane_distance)) return Verdict::Unchanged;
-    // The other date's surface passes within the surface distance: p is changed only when that surface
-    // is a plane and p stands off it (the foot of a removed wall over the slab left).
+    // The other date's surface passes within the surface distance: p is changed when that surface is a
+    // plane and p stands off it (the foot of a removed wall over the slab left), or when it is the foot
+    // of a wall that hid p (the ground a removed box stood on, by the box's old wall); else nearness
+    // keeps p, and always when a point of it lies within half the surface distance. Fewer points than
+    // make a plane are no surface: the plane farther out decides (a facade's foot over sparse ground,
+    // where the sphere cuts a small disc of it), unless the other date's column of p has a point at
+    // p's height (its sparse surface passes there).
     // (None passes there when the plane distance reaches the surface distance, as on clouds denser than
     // their noise: the search is skipped.)
     if (s_.plane_distance < r) {
       const auto near = other_.surfaceNear(p, r);
-      if (near.points > 0)
-        return near.planar && std::abs(near.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+      if (near.planar) return std::abs(near.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+      if (near.points > 0) {
+        if (other_.hasPointWithin(p, 0.5f * r)) return Verdict::Unchanged;
+        if (wallMayHide(p) && hiddenBehindWall(p, mine, cover)) return Verdict::Changed;
+        if (near.points >= PointColumns::kMinPlanePoints || levelInColumn(p, s_.plane_distance)) return Verdict::Unchanged;
+        const auto wide = other_.surfaceNear(p, 2 * r);
+        return wide.planar && std::abs(wide.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+      }
     }
     // The same a little farther out: a plane of the other date that p stands off by more than the plane
     // distance (a slab revealed beside the old facade, the ground beside a new container).
     const auto wide = other_.surfaceNear(p, 2 * r);
     if (wide.planar && std::abs(wide.distance) > s_.plane_distance) return Verdict::Changed;
-    return surfaceMoved(p, mine) ? Verdict::Changed : Verdict::NoEvidence;
+    return surfaceMoved(p, mine, cover) ? Verdict::Changed : Verdict::NoEvidence;
   }();
   return {verdict, verdict == Verdict::Changed && !movingClutter(p, mine)};
 }
 
 // The other date's surface moved away from p (rather than missing there): see the header.
-bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine) const {
+bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine, CoverAbove& cover) const {
   const float r = s_.surface_distance;
   const std::int32_t cx = other_.cellOf(p.x(), 0), cy = other_.cellOf(p.y(), 1);
   PointColumns::HeightCounts counts = other_.countByHeight(cx, cy, p.z(), r);
@@ -91,11 +103,11 @@ bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine) cons
         if (dx != 0 || dy != 0) counts += other_.countByHeight(cx + dx, cy + dy, p.z(), r);
   }
   const bool above = counts.above >= s_.evidence_points, below = counts.below >= s_.evidence_points;
-  if (counts.level != 0) return false;
-  CoverAbove cover(other_, p, r);
+  // Level points in p's column may be a wall's beside p, a column being wider than the surface distance.
+  if (counts.level != 0) return above && !below && hiddenBehindWall(p, mine, cover);
   // A roof of the other date over p hid it (a new container or heap over the ground, the old roof
-  // over a revealed slab): evidence however narrow the roof, so no bracket test.
-  if (!below && roofAbove(cover)) return true;
+  // over a revealed slab), or a wall did: evidence however narrow the roof, so no bracket test.
+  if (!below && (roofAbove(cover) || (above && hiddenBehindWall(p, mine, cover)))) return true;
   if (above == below) return false;
   // The wall test first: a few fits where the hole test makes up to four walks of hasPointWithin.
   if (above && wallGoesOnAbove(cover, mine.get())) return false;
@@ -130,6 +142,48 @@ bool PointVerdict::bracketedAtHeight(const Eigen::Vector3f& p) const {
   return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
 }
 
+// Whether the other date's column of p holds a point within \p band of p's height: its surface passes
+// there (a point of a sparse surface). Two binary searches, where a fit over two surface distances
+// visits tens of points in up to 25 columns.
+bool PointVerdict::levelInColumn(const Eigen::Vector3f& p, float band) const {
+  return other_.countByHeight(other_.cellOf(p.x(), 0), other_.cellOf(p.y(), 1), p.z(), band).level > 0;
+}
+
+// Whether the other date's column of p holds points above p and none below it: what a wall beside p
+// that hid it leaves there (the wall or the roof it bore over p, no floor under p), and a cheap gate
+// before the fits of hiddenBehindWall.
+bool PointVerdict::wallMayHide(const Eigen::Vector3f& p) const {
+  const auto counts = other_.countByHeight(other_.cellOf(p.x(), 0), other_.cellOf(p.y(), 1), p.z(), s_.surface_distance);
+  return counts.above > 0 && counts.below == 0;
+}
+
+// A wall of the other date beside p hid p, as a roof over it would: p lies on a plane of its own date,
+// the other date's first surface over p (within one or two surface distances) is a wall that p stands
+// off, and the other date's surface in p's plane does not go on on p's side of that wall (a surface
+// distance away from p) but does go on beyond it (a surface distance past the wall): the ground outside
+// a removed box runs up to its wall, not under it. Where the other date saw the ground on p's side the
+// point is near its surface; where it has a hole there by a building's wall, nothing goes on beyond the
+// wall (the building's inside): missing data stays unchanged. The probes reach 0.9 surface distances,
+// short of the wall's own points a surface distance away.
+bool PointVerdict::hiddenBehindWall(const Eigen::Vector3f& p, OwnSurface& mine, CoverAbove& cover) const {
+  const float r = s_.surface_distance;
+  const auto behind = [&](int radii) {
+    const auto& wall = cover.within(radii);
+    if (!wall.planar || std::abs(wall.normal.z()) >= kVertical || std::abs(wall.distance) <= s_.plane_distance) return false;
+    // Level, across the wall (the own plane's fit, the costliest part, comes last).
+    Eigen::Vector3f toward(wall.normal.x(), wall.normal.y(), 0.0f);
+    toward.normalize();
+    if (wall.distance > 0.0f) toward = -toward;
+    const float reach = 0.9f * r;
+    if (other_.hasPointWithin(p - toward * r, reach) ||
+        !other_.hasPointWithin(p + toward * (std::abs(wall.distance) + r), reach))
+      return false;
+    const auto& own = mine.get();
+    return own.planar && std::abs(own.normal.z()) >= kVertical;
+  };
+  return behind(1) || behind(2);
+}
+
 // A hole at the foot of a wall (occlusion by a tree, a texture-poor base) leaves the other date with its
 // wall above p and nothing else: "the other date only above" then says nothing of free space when p
 // sits on a wall and the other date's first surface above p is that same wall going on upwards. A
@@ -156,7 +210,7 @@ bool PointVerdict::roofAbove(CoverAbove& cover) const {
     const auto& c = cover.within(radii);
     return c.planar && std::abs(c.normal.z()) >= kVertical;
   };
-  return roof(2) || roof(1);
+  return roof(1) || roof(2);  // the narrower fit first: the cheaper
 }
 
 // Clutter that moves and has holes (crowns in the wind, outlier clusters): p's own date fills a volume

@@ -41,7 +41,10 @@ class PointVerdict {
   /// The other date's first surface over p, found on first use.
   class CoverAbove;
 
-  bool surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine) const;
+  bool surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine, CoverAbove& cover) const;
+  bool levelInColumn(const Eigen::Vector3f& p, float band) const;
+  bool wallMayHide(const Eigen::Vector3f& p) const;
+  bool hiddenBehindWall(const Eigen::Vector3f& p, OwnSurface& mine, CoverAbove& cover) const;
   bool bracketed(const Eigen::Vector3f& p, const PointColumns::LocalSurface& mine) const;
   bool bracketedAlongPlane(const PointColumns::LocalSurface& mine, const Eigen::Vector3f& p) const;
   bool bracketedAtHeight(const Eigen::Vector3f& p) const;

@@ -38,9 +38,10 @@ void expectEveryPairMeetsTheTarget(const scene::SceneOptions& scene_options) {
 // The benchmark series of issue 3 (the generator's defaults: 0.15 m spacing).
 TEST(DetectionOnScene, EveryConsecutivePairMeetsPrecisionAndF1) { expectEveryPairMeetsTheTarget({}); }
 
-// Not met yet at a coarser spacing (measured 2026-12-13, session 3: P 0.980/0.991/0.985, F1 0.943/0.961/0.965:
-// pair 0->1 misses F1, recall 0.908). Disabled so the suite stays green; run with --gtest_also_run_disabled_tests.
-TEST(DetectionOnScene, DISABLED_EveryConsecutivePairMeetsPrecisionAndF1AtAQuarterMetreSpacing) {
+// A coarser spacing, where a sphere of the surface distance cuts only a few points of the other date's
+// surface (the foot of a wall over sparse ground): measured 2026-12-13 (session 6) P 0.981/0.991/0.986,
+// F1 0.954/0.966/0.971 (session 3: F1 0.943 on pair 0->1).
+TEST(DetectionOnScene, EveryConsecutivePairMeetsPrecisionAndF1AtAQuarterMetreSpacing) {
   scene::SceneOptions scene_options;
   scene_options.point_spacing = 0.25;
   expectEveryPairMeetsTheTarget(scene_options);
