@@ -73,10 +73,14 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
     if (s_.plane_distance < r) {
       const auto near = other_.surfaceNear(p, r);
       if (near.planar) return std::abs(near.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+      if (near.points >= PointColumns::kMinPlanePoints)  // the cheapest test first
+        return wallMayHide(p) && !other_.hasPointWithin(p, 0.5f * r) && hiddenBehindWall(p, mine, cover)
+                   ? Verdict::Changed
+                   : Verdict::Unchanged;
       if (near.points > 0) {
         if (other_.hasPointWithin(p, 0.5f * r)) return Verdict::Unchanged;
         if (wallMayHide(p) && hiddenBehindWall(p, mine, cover)) return Verdict::Changed;
-        if (near.points >= PointColumns::kMinPlanePoints || levelInColumn(p, s_.plane_distance)) return Verdict::Unchanged;
+        if (levelInColumn(p, s_.plane_distance)) return Verdict::Unchanged;
         const auto wide = other_.surfaceNear(p, 2 * r);
         return wide.planar && std::abs(wide.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
       }
