@@ -107,6 +107,8 @@ nlohmann::json dateJson(const DateSummary& s, const ImageBlock& model) {
           {"datum_rotation_sigma_deg", s.datum_rotation_sigma_deg},
           {"images_re_estimated", s.checks.re_estimated},
           {"images_rejected_by_checks", s.checks.unregistered},
+          {"pose_checks", s.checks.messages},
+          {"cross_date_consensus", s.consensus.message},
           {"images", images}};
 }
 
