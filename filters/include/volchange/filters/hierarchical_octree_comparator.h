@@ -45,8 +45,9 @@
 ///    it, a hole in a roof has nothing of B around it;
 ///  - B above p: B's first surface over p (the points of the vertical cylinder of the surface distance
 ///    about p, from the lowest one up two surface distances) is a roof (a plane less steep than 60
-///    degrees) that hid p: evidence, however narrow (a new container over the ground). Otherwise, as
-///    below;
+///    degrees) that hid p: evidence, however narrow (a new container over the ground). So is a wall that
+///    hid p, when p lies on a plane of its own date that B's surface continues beyond the wall but not on
+///    p's side (the ground a removed box stood on). Otherwise, as below;
 ///  - B below p (or above without a roof): B's surface does not go on around p on both sides within
 ///    Options::max_hole_size (along p's own plane when p is on one: a hole at the top of a wall is
 ///    bracketed by the wall on its left and right, a hole in the ground under a tree by the ground around
