@@ -53,6 +53,14 @@ void groundAndWalls(Site& s) {
   for (int i = 0; i < 4; ++i) s.sampler.wall(s.reference, corners[i], corners[(i + 1) % 4], 0.0, kHeight, true);
 }
 
+/// The block's old roof in the reference and the cleared ground in the target, both but over an inner
+/// rectangle that each test fills its own way.
+void roofAndClearedGroundBut(Site& s, const Eigen::Vector2d& inner_min, const Eigen::Vector2d& inner_max) {
+  auto outside_inner = [&](double x, double y) { return !inside(x, y, inner_min, inner_max); };
+  s.sampler.horizontal(s.reference, kMin, kMax, kHeight, true, outside_inner);
+  s.sampler.horizontal(s.target, kMin, kMax, 0.0, true, outside_inner);
+}
+
 }  // namespace
 
 TEST(EnclosedCells, FindsTheClosedHolesOnlyUpToTheirWidth) {
@@ -83,9 +91,7 @@ TEST(VolumeFromFootprintHoles, ARemovedBlockSeenWithAHoleInItsRoofCountsWhole) {
   Site s;
   groundAndWalls(s);
   const Eigen::Vector2d hole_min(11.2, 12.1), hole_max(13.2, 14.1);
-  auto in_hole = [&](double x, double y) { return inside(x, y, hole_min, hole_max); };
-  s.sampler.horizontal(s.reference, kMin, kMax, kHeight, true, [&](double x, double y) { return !in_hole(x, y); });
-  s.sampler.horizontal(s.target, kMin, kMax, 0.0, true, [&](double x, double y) { return !in_hole(x, y); });
+  roofAndClearedGroundBut(s, hole_min, hole_max);
   s.sampler.horizontal(s.target, hole_min, hole_max, 0.0, false);
   const auto v = s.measure();
   EXPECT_NEAR(v.removed_m3, 480.0, 0.01 * 480.0);
@@ -98,10 +104,8 @@ TEST(VolumeFromFootprintHoles, AnUnchangedPillarInsideTheClearedBlockIsNotRemove
   Site s;
   groundAndWalls(s);
   const Eigen::Vector2d pillar_min(11.2, 12.1), pillar_max(13.2, 14.1);
-  auto in_pillar = [&](double x, double y) { return inside(x, y, pillar_min, pillar_max); };
-  s.sampler.horizontal(s.reference, kMin, kMax, kHeight, true, [&](double x, double y) { return !in_pillar(x, y); });
+  roofAndClearedGroundBut(s, pillar_min, pillar_max);
   s.sampler.horizontal(s.reference, pillar_min, pillar_max, kHeight, false);
-  s.sampler.horizontal(s.target, kMin, kMax, 0.0, true, [&](double x, double y) { return !in_pillar(x, y); });
   s.sampler.horizontal(s.target, pillar_min, pillar_max, kHeight, false);
   const Eigen::Vector2d corners[4] = {pillar_min, {pillar_max.x(), pillar_min.y()}, pillar_max, {pillar_min.x(), pillar_max.y()}};
   for (int i = 0; i < 4; ++i) s.sampler.wall(s.target, corners[i], corners[(i + 1) % 4], 0.0, kHeight, true);
