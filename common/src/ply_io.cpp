@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <limits>
 #include <ostream>
 #include <string_view>
@@ -252,6 +253,46 @@ void skipAsciiElement(FileReader& in, const PlyElement& e) {
     if (!in.readLine(line)) throw truncated(in.path(), e, r);
 }
 
+/// Writes value(r) as \p type at dst + r * stride for r in [0, rows): double and float without byte swap
+/// (the coordinates and most fields) stored directly, the rest through encodeValue, with the same bytes.
+template <typename Value>
+void encodeColumn(char* dst, std::size_t stride, std::size_t rows, FieldType type, bool swap, const Value& value) {
+  if (!swap && type == FieldType::Float64) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double v = value(r);
+      std::memcpy(dst + r * stride, &v, sizeof v);
+    }
+  } else if (!swap && type == FieldType::Float32) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      const float v = static_cast<float>(value(r));
+      std::memcpy(dst + r * stride, &v, sizeof v);
+    }
+  } else {
+    for (std::size_t r = 0; r < rows; ++r) encodeValue(dst + r * stride, value(r), type, swap);
+  }
+}
+
+/// The value of \p type at src + r * stride as a double, for r in [0, rows), passed to take(r, value);
+/// the counterpart of encodeColumn.
+template <typename Take>
+void decodeColumn(const char* src, std::size_t stride, std::size_t rows, FieldType type, bool swap, const Take& take) {
+  if (!swap && type == FieldType::Float64) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      double v;
+      std::memcpy(&v, src + r * stride, sizeof v);
+      take(r, v);
+    }
+  } else if (!swap && type == FieldType::Float32) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      float v;
+      std::memcpy(&v, src + r * stride, sizeof v);
+      take(r, static_cast<double>(v));
+    }
+  } else {
+    for (std::size_t r = 0; r < rows; ++r) take(r, decodeValue(src + r * stride, type, swap));
+  }
+}
+
 void readBinaryVertices(FileReader& in, const PlyElement& e, const VertexLayout& layout, bool swap,
                         CloudBuilder& builder, std::vector<std::vector<double>*>& field_values) {
   const std::size_t stride = layout.row_bytes;
@@ -263,21 +304,25 @@ void readBinaryVertices(FileReader& in, const PlyElement& e, const VertexLayout&
     xyz_type[k] = e.properties[layout.xyz[k]].type;
     xyz_offset[k] = layout.offset[layout.xyz[k]];
   }
+  std::vector<Eigen::Vector3d> xyz(chunk.size() / stride);
+  std::vector<std::size_t> kept_rows;  // of the chunk, those the builder took
   std::size_t kept = 0;
   for (std::uint64_t first = 0; first < e.count; first += chunk_rows) {
     const std::size_t rows = static_cast<std::size_t>(std::min<std::uint64_t>(chunk_rows, e.count - first));
     if (!in.read(chunk.data(), rows * stride)) throw truncated(in.path(), e, first);
-    for (std::size_t r = 0; r < rows; ++r) {
-      const char* row = chunk.data() + r * stride;
-      const Eigen::Vector3d p(decodeValue(row + xyz_offset[0], xyz_type[0], swap),
-                              decodeValue(row + xyz_offset[1], xyz_type[1], swap),
-                              decodeValue(row + xyz_offset[2], xyz_type[2], swap));
-      if (!builder.add(p, first + r)) continue;
-      for (std::size_t i = 0; i < layout.field_of.size(); ++i)
-        if (layout.field_of[i] != kNoField)
-          (*field_values[layout.field_of[i]])[kept] = decodeValue(row + layout.offset[i], e.properties[i].type, swap);
-      ++kept;
+    for (std::size_t k = 0; k < 3; ++k)
+      decodeColumn(chunk.data() + xyz_offset[k], stride, rows, xyz_type[k], swap,
+                   [&](std::size_t r, double v) { xyz[r][static_cast<Eigen::Index>(k)] = v; });
+    kept_rows.clear();
+    for (std::size_t r = 0; r < rows; ++r)
+      if (builder.add(xyz[r], first + r)) kept_rows.push_back(r);
+    for (std::size_t i = 0; i < layout.field_of.size(); ++i) {
+      if (layout.field_of[i] == kNoField) continue;
+      double* values = field_values[layout.field_of[i]]->data() + kept;
+      for (std::size_t j = 0; j < kept_rows.size(); ++j)
+        values[j] = decodeValue(chunk.data() + kept_rows[j] * stride + layout.offset[i], e.properties[i].type, swap);
     }
+    kept += kept_rows.size();
   }
 }
 
@@ -404,14 +449,16 @@ void writePly(std::ostream& out, const PointCloud& cloud, const WriteOptions& op
   std::vector<char> chunk(std::min(chunk_rows, std::max<std::size_t>(1, cloud.size())) * stride);
   for (std::size_t first = 0; first < cloud.size(); first += chunk_rows) {
     const std::size_t rows = std::min(chunk_rows, cloud.size() - first);
-    char* dst = chunk.data();
-    for (std::size_t i = first; i < first + rows; ++i) {
-      const Eigen::Vector3d g = cloud.global(i);
-      for (int k = 0; k < 3; ++k, dst += fieldTypeSize(xyz_type)) encodeValue(dst, g[k], xyz_type, swap);
-      for (std::size_t j = 0; j < types.size(); ++j) {
-        encodeValue(dst, cloud.fields[j].values[i], types[j], swap);
-        dst += fieldTypeSize(types[j]);
-      }
+    // Column by column: one type a loop, where the row-by-row loop chose the type of every value.
+    std::size_t offset = 0;
+    for (int k = 0; k < 3; ++k, offset += fieldTypeSize(xyz_type)) {
+      const double shift = cloud.shift[k];
+      encodeColumn(chunk.data() + offset, stride, rows, xyz_type, swap,
+                   [&](std::size_t r) { return static_cast<double>(cloud.points[first + r][k]) + shift; });
+    }
+    for (std::size_t j = 0; j < types.size(); offset += fieldTypeSize(types[j]), ++j) {
+      const double* values = cloud.fields[j].values.data() + first;
+      encodeColumn(chunk.data() + offset, stride, rows, types[j], swap, [&](std::size_t r) { return values[r]; });
     }
     out.write(chunk.data(), static_cast<std::streamsize>(rows * stride));
   }
