@@ -29,10 +29,14 @@ int runDetect(const std::vector<std::string>& args) {
                options, {{"REFERENCE", 1}, {"TARGET", 1}}, args, vm))
       return 0;
     const PairChangeOptions detect = detectOptionsFrom(vm);
-    loadGeoTiffWriterInBackground();  // GDAL's libraries load while the clouds are read and compared
+    // GDAL's libraries load while the clouds are read, from the reference's first point on: the target's
+    // reader thread is running by then. dlopen holds the loader's lock for all of its ~0.1 s and
+    // pthread_create waits for that lock, so loading from the start held the target's read back.
+    ReadOptions read;
+    read.on_shift_chosen = [](const Eigen::Vector3d&) { loadGeoTiffWriterInBackground(); };
     const std::string reference_path = vm["REFERENCE"].as<std::string>();
     const std::string target_path = vm["TARGET"].as<std::string>();
-    const auto [reference, target] = readCloudPair(reference_path, target_path, {}, detect.detection.threads);
+    const auto [reference, target] = readCloudPair(reference_path, target_path, read, detect.detection.threads);
     if (reference.empty()) throw FileError(reference_path, "", "the cloud holds no point");
     if (target.empty()) throw FileError(target_path, "", "the cloud holds no point");
     for (const PointCloud* c : {&reference, &target})
