@@ -62,7 +62,10 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
     // fits below, the costly part, are skipped for most stable points).
     if (other_.hasPointWithin(p, s_.plane_distance)) return Verdict::Unchanged;
     // The other date's surface passes within the surface distance: p is changed when that surface is a
-    // plane and p stands off it (the foot of a removed wall over the slab left), or when it is the foot
+    // plane and p stands off it (the foot of a removed wall over the slab left) and off its plane over two
+    // surface distances too, where that is one (a plane through the few points of one surface distance
+    // tilts with their noise: a ground point three deviations low, off its six neighbours' plane tilted
+    // by 12 degrees, lies within the plane distance of the wider one), or when it is the foot
     // of a wall that hid p (the ground a removed box stood on, by the box's old wall); else nearness
     // keeps p, and always when a point of it lies within half the surface distance. Fewer points than
     // make a plane are no surface: the plane farther out decides (a facade's foot over sparse ground,
@@ -72,7 +75,11 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
     // their noise: the search is skipped.)
     if (s_.plane_distance < r) {
       const auto near = other_.surfaceNear(p, r);
-      if (near.planar) return std::abs(near.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+      if (near.planar) {
+        if (std::abs(near.distance) <= s_.plane_distance) return Verdict::Unchanged;
+        const auto wide = other_.surfaceNear(p, 2 * r);
+        return wide.planar && std::abs(wide.distance) <= s_.plane_distance ? Verdict::Unchanged : Verdict::Changed;
+      }
       if (near.points >= PointColumns::kMinPlanePoints)  // the cheapest test first
         return wallMayHide(p) && !other_.hasPointWithin(p, 0.5f * r) && hiddenBehindWall(p, mine, cover)
                    ? Verdict::Changed
@@ -218,10 +225,14 @@ bool PointVerdict::roofAbove(CoverAbove& cover) const {
 }
 
 // Clutter that moves and has holes (crowns in the wind, outlier clusters): p's own date fills a volume
-// around p rather than a surface, and the other date holds points within a voxel of p. A removed
-// corner, whose neighbourhood can look as scattered, has the other date farther away.
+// around p rather than a surface, and the other date holds points within a voxel of p that are not one
+// plane p stands off. The foot and the corners of a removed solid look as scattered (two walls and the
+// ground around p), but the other date holds there only the surface the solid stood on, or none; a
+// swayed crown's other date there is the crown again, which is no plane.
 bool PointVerdict::movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const {
-  return mine.get().scattered() && other_.hasPointWithin(p, s_.leaf);
+  if (!mine.get().scattered()) return false;
+  const auto around = other_.surfaceNear(p, s_.leaf);
+  return around.points > 0 && !(around.planar && std::abs(around.distance) > s_.plane_distance);
 }
 
 }  // namespace volchange::detail

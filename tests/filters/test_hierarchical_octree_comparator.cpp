@@ -47,15 +47,11 @@ const auto isStable = [](std::uint8_t l) { return l == 0; };
 
 }  // namespace
 
-// Not met yet (measured 2026-12-13, session 6): recall of the removed box 0.965 (0.97 wanted; session 3: 0.950):
-// most of the rest is the walls' feet and corners, whose own neighbourhood (wall, ground and the other wall) looks
-// scattered with the target's ground within a voxel, so the clutter rule drops them (about 40 points; exempting
-// points that stand off a plane of the other date lost 0.01 of precision on the scene's moving crowns), and the
-// lowest plane distance of each wall. The revealed ground is met (0.903 of 0.9; session 3: 0.709) through the
-// wall rule of PointVerdict::hiddenBehindWall. One voxel of ground 1.4 cm past the tolerance north of the box
-// (25.47, 29.22, 0.08). Disabled so the suite stays green. The box's volume through the detector is met (next
-// test).
-TEST(HierarchicalOctreeComparator, DISABLED_FindsARemovedBoxAndNothingElse) {
+// The component test: the removed box (recall 0.97) and the ground it stood on (0.9), nothing
+// else, every changed voxel touching the box. Its walls' feet and corners, whose own neighbourhood (two
+// walls and the ground) looks as scattered as a crown, are kept changed because the target holds only
+// the ground within a voxel of them.
+TEST(HierarchicalOctreeComparator, FindsARemovedBoxAndNothingElse) {
   const LabelledCloud reference = siteWithBox(1);
   const LabelledCloud target = siteWithoutBox(2);
   HierarchicalOctreeComparator comparator;
@@ -163,9 +159,8 @@ TEST(HierarchicalOctreeComparator, TheDefaultRunsCoarseToFine) {
               test::flaggedFraction(single.targetChanged(), target.label, isChanged), 0.01);
 }
 
-// Not met yet (measured 2026-12-13, session 6): recall of the removed box 0.960 (0.97 wanted; session 3: 0.946),
-// the shortfall above; the two shifts flag the same points within the 0.1% asked. Disabled so the suite stays green.
-TEST(HierarchicalOctreeComparator, DISABLED_WorksInTheReferenceShiftWhenTheShiftsDiffer) {
+// The two shifts flag the same points within the 0.1% asked, and the box is found as above.
+TEST(HierarchicalOctreeComparator, WorksInTheReferenceShiftWhenTheShiftsDiffer) {
   LabelledCloud reference = siteWithBox(9);
   LabelledCloud target = siteWithoutBox(10);
   reference.cloud.shift = {512000.0, 5403000.0, 100.0};
