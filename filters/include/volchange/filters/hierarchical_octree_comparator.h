@@ -29,7 +29,8 @@
 ///     rule below), or when the other date's points within one or two surface distances form a plane
 ///     that the point stands off by more than Options::plane_distance. A point whose own date fills a
 ///     volume around it rather than a surface (crowns, outlier clusters: PointColumns::kScatter) and that
-///     has the other date within a finest voxel is moving clutter, not change.
+///     has the other date within a finest voxel, unless those points are one plane it stands off (the
+///     ground a removed solid stood on, by its foot and corners), is moving clutter, not change.
 ///  4. The finest voxels holding changed points are grouped in 26-connected components; components of
 ///     fewer than min_component voxels are dropped with their points.
 ///
