@@ -39,8 +39,8 @@ void expectEveryPairMeetsTheTarget(const scene::SceneOptions& scene_options) {
 TEST(DetectionOnScene, EveryConsecutivePairMeetsPrecisionAndF1) { expectEveryPairMeetsTheTarget({}); }
 
 // A coarser spacing, where a sphere of the surface distance cuts only a few points of the other date's
-// surface (the foot of a wall over sparse ground): measured 2026-12-13 (session 6) P 0.981/0.991/0.986,
-// F1 0.954/0.966/0.971 (session 3: F1 0.943 on pair 0->1).
+// surface (the foot of a wall over sparse ground): measured 2026-12-13 (session 7) P 0.980/0.990/0.986,
+// F1 0.960/0.969/0.972 (session 6: F1 0.954/0.966/0.971; session 3: 0.943 on pair 0->1).
 TEST(DetectionOnScene, EveryConsecutivePairMeetsPrecisionAndF1AtAQuarterMetreSpacing) {
   scene::SceneOptions scene_options;
   scene_options.point_spacing = 0.25;
