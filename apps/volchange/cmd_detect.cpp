@@ -7,12 +7,45 @@
 #include <volchange/common/error.h>
 #include <volchange/common/geotiff.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <iostream>
+#include <string>
+#include <vector>
 
 namespace volchange::cli {
 
 namespace {
+
+/// Runs this process again from the start with glibc's malloc on transparent huge pages, when the
+/// kernel gives them only to memory that asks (THP "madvise", the usual default) and nobody chose for
+/// malloc yet. A detection allocates some hundreds of MB of short-lived buffers; on 4 kB pages their
+/// first touch costs a page fault each, 18,000 (--threads 1) to 26,000 (--threads 2) for a 500,000-point
+/// pair, 15-20% of the CPU; on 2 MB pages 3,000 to 15,000. glibc reads the setting only at start, from
+/// GLIBC_TUNABLES: set it (glibc.malloc.hugetlb=0 or 1) to run without the restart. Not under valgrind,
+/// whose tools would not follow the restart.
+void restartWithHugePages() {
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables && std::strstr(tunables, "glibc.malloc.hugetlb")) return;
+  if (const char* preload = std::getenv("LD_PRELOAD"); preload && std::strstr(preload, "vgpreload")) return;
+  std::string mode;
+  std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
+  if (mode.find("[madvise]") == std::string::npos) return;
+  std::ifstream cmdline("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> args;
+  for (std::string a; std::getline(cmdline, a, '\0');) args.push_back(a);
+  if (args.empty()) return;
+  const std::string value = (tunables && *tunables ? std::string(tunables) + ":" : std::string()) + "glibc.malloc.hugetlb=1";
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  if (setenv("GLIBC_TUNABLES", value.c_str(), 1) == 0) execv("/proc/self/exe", argv.data());
+  // The restart failed: the run goes on as it is (the variable set stops a second try).
+}
 
 int runDetect(const std::vector<std::string>& args) {
   return guarded("detect", [&] {
@@ -29,6 +62,7 @@ int runDetect(const std::vector<std::string>& args) {
                options, {{"REFERENCE", 1}, {"TARGET", 1}}, args, vm))
       return 0;
     const PairChangeOptions detect = detectOptionsFrom(vm);
+    restartWithHugePages();
     // GDAL's libraries load while the clouds are read, from the reference's first point on: the target's
     // reader thread is running by then. dlopen holds the loader's lock for all of its ~0.1 s and
     // pthread_create waits for that lock, so loading from the start held the target's read back.
