@@ -21,13 +21,15 @@ namespace volchange::cli {
 
 namespace {
 
-/// Runs this process again from the start with glibc's malloc on transparent huge pages, when the
-/// kernel gives them only to memory that asks (THP "madvise", the usual default) and nobody chose for
-/// malloc yet. A detection allocates some hundreds of MB of short-lived buffers; on 4 kB pages their
-/// first touch costs a page fault each, 18,000 (--threads 1) to 26,000 (--threads 2) for a 500,000-point
-/// pair, 15-20% of the CPU; on 2 MB pages 3,000 to 15,000. glibc reads the setting only at start, from
-/// GLIBC_TUNABLES: set it (glibc.malloc.hugetlb=0 or 1) to run without the restart. Not under valgrind,
-/// whose tools would not follow the restart.
+/// Runs this process again from the start with glibc's malloc on transparent huge pages and one arena
+/// for all threads, when the kernel gives huge pages only to memory that asks (THP "madvise", the usual
+/// default) and nobody chose for malloc yet. A detection allocates some hundreds of MB of short-lived
+/// buffers; on 4 kB pages their first touch costs a page fault each: 18,000 (--threads 1) to 26,000
+/// (--threads 2, the workers' arenas fault in their own heaps) for a 500,000-point pair, 15-25% of the
+/// CPU. On huge pages in one arena: 2,600 to 2,900 faults, the peak memory 10% lower (the workers'
+/// buffers reuse the main thread's freed ones). glibc reads these settings only at start, from
+/// GLIBC_TUNABLES: set glibc.malloc.hugetlb yourself (0 or 1) to run without the restart. Not under
+/// valgrind, whose tools would not follow the restart.
 void restartWithHugePages() {
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   if (tunables && std::strstr(tunables, "glibc.malloc.hugetlb")) return;
@@ -39,7 +41,11 @@ void restartWithHugePages() {
   std::vector<std::string> args;
   for (std::string a; std::getline(cmdline, a, '\0');) args.push_back(a);
   if (args.empty()) return;
-  const std::string value = (tunables && *tunables ? std::string(tunables) + ":" : std::string()) + "glibc.malloc.hugetlb=1";
+  std::string value = tunables ? tunables : "";
+  for (const char* setting : {"glibc.malloc.hugetlb=1", "glibc.malloc.arena_max=1"}) {
+    const std::string name(setting, std::strchr(setting, '=') + 1);  // a choice of the user's stays
+    if (value.find(name) == std::string::npos) value += (value.empty() ? "" : ":") + std::string(setting);
+  }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
