@@ -71,8 +71,8 @@ int main(int argc, char** argv) {
      "default 0.1) of the detector's and of the truth's changed points")
     ("grid-size", po::value(&volume_options.grid_size)->default_value(volume_options.grid_size),
      "volume grid cell size, m (0 = automatic)")
-    ("hole-fill-rings", po::value(&volume_options.hole_fill_rings)->default_value(volume_options.hole_fill_rings),
-     "volume hole-fill rings")
+    ("hole-fill-distance", po::value(&volume_options.hole_fill_distance)->default_value(volume_options.hole_fill_distance),
+     "volume hole-fill distance, m")
     ("cells", po::value<std::string>(),
      "with --volumes: the per-cell height changes as CSV (global x,y), PREFIX_FROM_TO_detector.csv and "
      "PREFIX_FROM_TO_truth.csv, to see which cells a volume difference comes from");

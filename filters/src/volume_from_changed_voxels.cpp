@@ -68,17 +68,48 @@ std::map<std::pair<int, int>, Extent> changeExtents(const ChangedVoxels& voxels,
 /// surface (a hole in the new roof of a removed storey leaves only the old roof's voxels): the
 /// neighbours' extents restore it, so that the surface found around the hole is not clipped away.
 std::map<std::pair<int, int>, Extent> dilatedExtents(const std::map<std::pair<int, int>, Extent>& extents, int rings) {
+  // The square's union as a pass along the rows, then one along the columns: 2 (2r + 1) steps per cell,
+  // not (2r + 1)^2 (rings are many where the cells are small).
+  detail::CellTable<Extent> along_rows(2 * extents.size());
+  for (const auto& [ij, e] : extents)
+    for (int dx = -rings; dx <= rings; ++dx) along_rows.emplace(ij.second + dx, ij.first, Extent{}).first->extend(e.lo, e.hi);
   std::map<std::pair<int, int>, Extent> out;
   for (const auto& [ij, e] : extents) {
-    Extent d = e;
+    Extent d;
     for (int dy = -rings; dy <= rings; ++dy)
-      for (int dx = -rings; dx <= rings; ++dx) {
-        const auto it = extents.find({ij.first + dy, ij.second + dx});
-        if (it != extents.end()) d.extend(it->second.lo, it->second.hi);
-      }
+      if (const Extent* row = along_rows.find(ij.second, ij.first + dy)) d.extend(row->lo, row->hi);
     out.emplace_hint(out.end(), ij, d);
   }
   return out;
+}
+
+/// The top up to which each cell's points are gathered: the highest top of the extents within \p reach
+/// cells (any cell, changed or not), by rows then columns as above.
+detail::CellTable<double> gatherTops(const std::map<std::pair<int, int>, Extent>& extents, int reach, double above) {
+  const double lowest = -std::numeric_limits<double>::infinity();
+  detail::CellTable<double> along_rows(2 * extents.size());
+  std::vector<std::pair<int, int>> row_cells;  // (ix, iy), in the order first reached
+  for (const auto& [ij, e] : extents)
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const auto [top, fresh] = along_rows.emplace(ij.second + dx, ij.first, lowest);
+      if (fresh) row_cells.emplace_back(ij.second + dx, ij.first);
+      *top = std::max(*top, e.hi + above);
+    }
+  detail::CellTable<double> tops(2 * row_cells.size());
+  for (const auto& [ix, iy] : row_cells) {
+    const double row_top = *along_rows.find(ix, iy);
+    for (int dy = -reach; dy <= reach; ++dy) {
+      double* top = tops.emplace(ix, iy + dy, lowest).first;
+      *top = std::max(*top, row_top);
+    }
+  }
+  return tops;
+}
+
+/// The rings of cells of size \p s that reach \p distance: the nearest whole number, at least one.
+int ringsFor(double distance, double s) {
+  if (!(distance > 0.0)) return 0;
+  return static_cast<int>(std::clamp(std::round(distance / s), 1.0, 1e4));
 }
 
 double median(std::vector<double> v) {
@@ -443,25 +474,20 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     summary.grid_size_automatic = true;
   }
   const Lattice lattice{lattice_origin.x(), lattice_origin.y(), summary.grid_size};
+  const int rings = ringsFor(options_.hole_fill_distance, lattice.s);
+  summary.hole_fill_rings = rings;
   // The footprint's holes, up to the width the rings fill from both sides, are measured with it: where one
   // date saw nothing of a surface that went, the other's changed surroundings give the change's extent.
   std::map<std::pair<int, int>, Extent> footprint = changeExtents(voxels_, lattice);
   std::vector<std::pair<int, int>> footprint_cells;
   footprint_cells.reserve(footprint.size());
   for (const auto& cell : footprint) footprint_cells.push_back(cell.first);
-  for (const auto& ij : detail::enclosedCells(footprint_cells, 2 * options_.hole_fill_rings)) footprint.emplace(ij, Extent{});
-  const auto extents = dilatedExtents(footprint, options_.hole_fill_rings);
+  for (const auto& ij : detail::enclosedCells(footprint_cells, 2 * rings)) footprint.emplace(ij, Extent{});
+  const auto extents = dilatedExtents(footprint, rings);
 
-  // Every cell a hole may take its height from is gathered, up to the top of the change extents it serves.
-  const int reach = options_.hole_fill_rings + 1;
-  detail::CellTable<double> gather_top(extents.size() * (2 * reach + 1));
-  for (const auto& [ij, e] : extents)
-    for (int dy = -reach; dy <= reach; ++dy)
-      for (int dx = -reach; dx <= reach; ++dx) {
-        // 3 leaves above the extent: neighbours for the normals of its top points.
-        auto [top, fresh] = gather_top.emplace(ij.second + dx, ij.first + dy, e.hi + 3.0 * leaf);
-        if (!fresh) *top = std::max(*top, e.hi + 3.0 * leaf);
-      }
+  // Every cell a hole may take its height from is gathered, up to the top of the change extents it serves
+  // and 3 leaves above it: neighbours for the normals of its top points.
+  const detail::CellTable<double> gather_top = gatherTops(extents, rings + 1, 3.0 * leaf);
   // The heights read the classes of the points in the measured cells and their ring only.
   std::vector<std::pair<int, int>> measured_cells;
   for (const auto& [ij, e] : extents)
@@ -534,23 +560,35 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   // and their own rings are classified only for the holes the rings before left unfilled (most fill
   // from the first ring).
   const double s = lattice.s;
-  for (int ring = 1; ring <= options_.hole_fill_rings; ++ring) {
-    // The dates' classifications share nothing: the target's runs beside the reference's, as above.
-    const auto classifyRing = [&](int d) {
-      std::vector<std::pair<int, int>> cells;
-      for (const Measured& m : measured)
-        if (m.hole[d] && !m.filled[d])
-          for (int dy = -ring - 1; dy <= ring + 1; ++dy)
-            for (int dx = -ring - 1; dx <= ring + 1; ++dx) cells.emplace_back(m.cell.ix + dx, m.cell.iy + dy);
-      std::sort(cells.begin(), cells.end());
-      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-      dates[d]->classifyCells(cells);
-    };
-    std::future<void> target_classified;
-    if (options_.threads != 1) target_classified = std::async(std::launch::async, classifyRing, 1);
-    classifyRing(0);
-    if (target_classified.valid()) target_classified.get();
-    else classifyRing(1);
+  int classified = 1;  // the cells within this many rings of every hole (the measured cells' ring)
+  for (int ring = 1; ring <= rings; ++ring) {
+    // Ring `ring` reads the classes of the cells within ring + 1 of its holes. A classification scans all
+    // the date's gathered points once, however few cells it is asked for, so the squares around the open
+    // holes are classified out to twice the ring (the next rings' too), from where the last stopped: a
+    // reach of n rings costs log2(n) scans, not n. The classes do not depend on the order they are
+    // computed in. The dates' classifications share nothing: the target's runs beside the reference's.
+    if (ring + 1 > classified) {
+      const int from = classified, to = std::min(rings + 1, std::max(ring + 1, 2 * ring));
+      const auto classifySquares = [&](int d) {
+        std::vector<std::pair<int, int>> cells;
+        for (const Measured& m : measured)
+          if (m.hole[d] && !m.filled[d])
+            for (int dy = -to; dy <= to; ++dy) {
+              const bool inner_row = std::abs(dy) <= from;  // the row's middle was classified before
+              for (int dx = -to; dx <= to; dx = (inner_row && dx == -from - 1) ? from + 1 : dx + 1)
+                cells.emplace_back(m.cell.ix + dx, m.cell.iy + dy);
+            }
+        std::sort(cells.begin(), cells.end());
+        cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+        dates[d]->classifyCells(cells);
+      };
+      std::future<void> target_classified;
+      if (options_.threads != 1) target_classified = std::async(std::launch::async, classifySquares, 1);
+      classifySquares(0);
+      if (target_classified.valid()) target_classified.get();
+      else classifySquares(1);
+      classified = to;
+    }
     parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
       for (std::size_t c = first; c < last; ++c) {
         Measured& m = measured[c];

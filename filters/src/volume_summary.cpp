@@ -12,7 +12,8 @@ bool VolumeFromChangedVoxels::Options::IsValid(std::string* error) const {
   };
   if (!(grid_size >= 0.0) || !std::isfinite(grid_size)) return fail("grid_size must be >= 0 (0 = automatic)");
   if (min_points_per_cell < 1) return fail("min_points_per_cell must be >= 1");
-  if (hole_fill_rings < 0) return fail("hole_fill_rings must be >= 0");
+  if (!(hole_fill_distance >= 0.0) || !std::isfinite(hole_fill_distance))
+    return fail("hole_fill_distance must be >= 0 m (0 = holes are left out)");
   if (!(vertical_surface_angle_deg >= 0.0 && vertical_surface_angle_deg < 90.0))
     return fail("vertical_surface_angle_deg must be in [0, 90)");
   if (neighbours < 3) return fail("neighbours must be >= 3 (a normal needs a plane)");
@@ -37,14 +38,14 @@ std::string VolumeFromChangedVoxels::Summary::FullReport() const {
                 "  grid                   %d x %d cells, origin (%.3f, %.3f) local\n"
                 "  cells measured         %zu\n"
                 "  cells with a hole      %d (height from neighbouring cells)\n"
-                "  cells left out         %d (a hole with no measured neighbour: not counted)\n"
+                "  cells left out         %d (a hole with no measured neighbour within %d rings: not counted)\n"
                 "  top points used        %zu reference, %zu target\n"
                 "  outliers rejected      %zu\n"
                 "  removed                %.4f m3\n"
                 "  added                  %.4f m3\n"
                 "  time                   %.3f s\n",
                 changed_voxels, grid_size, grid_size_automatic ? "chosen from the data" : "given", nx, ny,
-                origin.x(), origin.y(), cells.size(), cells_filled, cells_left_out, reference_points_used,
+                origin.x(), origin.y(), cells.size(), cells_filled, cells_left_out, hole_fill_rings, reference_points_used,
                 target_points_used, outliers_rejected, removed_m3, added_m3, seconds);
   return buf;
 }

@@ -34,7 +34,7 @@ vc_status runVolume(const vc_run_args* args, vc_result* result) {
     VolumeFromChangedVoxels::Options o;
     o.grid_size = in.number("grid_size");
     o.min_points_per_cell = static_cast<int>(in.integer("min_points_per_cell"));
-    o.hole_fill_rings = static_cast<int>(in.integer("hole_fill_rings"));
+    o.hole_fill_distance = in.number("hole_fill_distance");
     o.progress = in.progress();
     VolumeFromChangedVoxels volume;
     volume.setOptions(o);
@@ -54,11 +54,11 @@ vc_status runVolume(const vc_run_args* args, vc_result* result) {
 
 const VolumeFromChangedVoxels::Options kDefaults;
 const std::string kGrid = std::to_string(kDefaults.grid_size), kMinPoints = std::to_string(kDefaults.min_points_per_cell),
-                  kRings = std::to_string(kDefaults.hole_fill_rings);
+                  kHoleFill = std::to_string(kDefaults.hole_fill_distance);
 const vc_param_desc kParams[] = {
     {"grid_size", VC_PARAM_DOUBLE, kGrid.c_str(), 0, 1e4, "ground cell size s, m; 0 = chosen from the voxels' leaf size"},
     {"min_points_per_cell", VC_PARAM_INT, kMinPoints.c_str(), 1, 1e9, "points of a date needed to measure a cell's height"},
-    {"hole_fill_rings", VC_PARAM_INT, kRings.c_str(), 0, 1000, "rings of neighbouring cells a hole's height may come from"},
+    {"hole_fill_distance", VC_PARAM_DOUBLE, kHoleFill.c_str(), 0, 1e3, "how far a hole's height may come from, m"},
 };
 const char* const kVoxelFields[] = {"size", "score", "depth", "sign"};
 const char* const kCellFields[] = {"reference_height", "target_height", "height_change"};

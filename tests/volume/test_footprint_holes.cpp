@@ -27,8 +27,9 @@ bool inside(double x, double y, const Eigen::Vector2d& min, const Eigen::Vector2
 }
 
 struct Site {
+  explicit Site(double spacing = kSpacing) : sampler(spacing, kNoise, 5) {}
   PointCloud reference, target;
-  SiteSampler sampler{kSpacing, kNoise, 5};
+  SiteSampler sampler;
   VolumeFromChangedVoxels::Summary measure() {
     VolumeFromChangedVoxels volume;
     volume.setReferenceCloud(reference);
@@ -87,13 +88,29 @@ TEST(EnclosedCells, FindsTheClosedHolesOnlyUpToTheirWidth) {
 // The reference saw the old roof with a 2 x 2 m occlusion hole, and the target's ground under that hole
 // is not flagged (nothing of the reference says the space above it was solid): the footprint of the
 // change has a hole there. The block's whole volume still went: 480 m3, not 456.
-TEST(VolumeFromFootprintHoles, ARemovedBlockSeenWithAHoleInItsRoofCountsWhole) {
-  Site s;
+namespace {
+VolumeFromChangedVoxels::Summary aBlockWithAHoleInItsOldRoof(double spacing, double hole_side) {
+  Site s(spacing);
   groundAndWalls(s);
-  const Eigen::Vector2d hole_min(11.2, 12.1), hole_max(13.2, 14.1);
+  const Eigen::Vector2d hole_min(11.2, 12.1), hole_max = hole_min + Eigen::Vector2d::Constant(hole_side);
   roofAndClearedGroundBut(s, hole_min, hole_max);
   s.sampler.horizontal(s.target, hole_min, hole_max, 0.0, false);
-  const auto v = s.measure();
+  return s.measure();
+}
+}  // namespace
+
+TEST(VolumeFromFootprintHoles, ARemovedBlockSeenWithAHoleInItsRoofCountsWhole) {
+  const auto v = aBlockWithAHoleInItsOldRoof(kSpacing, 2.0);
+  EXPECT_NEAR(v.removed_m3, 480.0, 0.01 * 480.0);
+  EXPECT_LT(v.added_m3, 0.01 * 480.0);
+}
+
+// A 3 x 3 m hole surveyed at half the spacing: the cells are smaller (four times the points), the hole is
+// not. Rings counted in cells would reach about half as far and leave the hole unmeasured.
+TEST(VolumeFromFootprintHoles, TheHoleIsFilledWhateverTheDensity) {
+  const auto v = aBlockWithAHoleInItsOldRoof(kSpacing / 2, 3.0);
+  EXPECT_LT(v.grid_size, 0.75 * aBlockWithAHoleInItsOldRoof(kSpacing, 3.0).grid_size)
+      << "the denser survey should have smaller cells";
   EXPECT_NEAR(v.removed_m3, 480.0, 0.01 * 480.0);
   EXPECT_LT(v.added_m3, 0.01 * 480.0);
 }

@@ -15,7 +15,7 @@
 ///
 /// How a cell's height is measured (the rule, and why):
 /// - The column of a cell counts only within the change extent: from the lowest bottom to the highest
-///   top of the changed voxels over the cell and over the cells within Options::hole_fill_rings of it,
+///   top of the changed voxels over the cell and over the cells within Options::hole_fill_distance of it,
 ///   plus one voxel. Each date's surface is clipped to that extent: surfaces above it are ignored, so a
 ///   change that is not the top surface (a wall removed under a roof that stays) is measured, and where
 ///   a date's surface lies below the extent it counts as the extent's bottom, so an unchanged surface
@@ -34,7 +34,7 @@
 ///   sample's side within two cells stands in; with none, the sample takes the other date's height
 ///   there: nothing shows a change at a place one date did not see.
 /// - A date with no surface point at all in the cell is a hole: its height is the mean of its heights
-///   in the nearest ring of cells that has any (up to Options::hole_fill_rings rings, clipped to this
+///   in the nearest ring of cells that has any (up to Options::hole_fill_distance away, clipped to this
 ///   cell's extent, not across a wall of that date), or the cell is left out and counted in
 ///   Summary::cells_left_out. A hole is never a drop to zero.
 /// - Walls have no ground area: a cell whose date holds only wall points in the extent is a hole of that
@@ -64,10 +64,14 @@ class VolumeFromChangedVoxels {
     /// Points of each date a cell should hold when grid_size is chosen automatically. 10 points give a
     /// mean height with a third of the single-point noise; more costs resolution at footprint edges.
     int min_points_per_cell = 10;
-    /// Rings of neighbouring cells a hole takes its height from, and over which change extents are
-    /// widened. 0 leaves every hole out (underestimates); large values bridge wide occlusions with heights
-    /// from far away. 3 rings of the default cells (~2 m) bridge the occlusions of UAV surveys.
-    int hole_fill_rings = 3;
+    /// How far (m) a hole takes its height from, and over which change extents are widened: the rings of
+    /// cells within this distance (the nearest whole number of cells, at least one). A distance, not a
+    /// count of cells, because cells shrink with the density while occlusions keep their size: the
+    /// holes of a 20M-point survey are as wide as those of a 500k one. 0 leaves every hole out
+    /// (underestimates); larger values bridge wider occlusions with heights from farther away. 2 m fills
+    /// holes up to 4 m wide from both sides, the widest the detector treats as missing data
+    /// (HierarchicalOctreeComparator::Options::max_hole_size).
+    double hole_fill_distance = 2.0;
     /// Points whose surface normal is within this angle (degrees) of horizontal are on vertical surfaces
     /// and do not define a top surface. Larger values also drop steep slopes (a heap's flank at 35 deg is
     /// kept by the default); smaller ones let noisy wall points raise the cells along a wall.
@@ -102,6 +106,7 @@ class VolumeFromChangedVoxels {
     std::vector<Cell> cells;  ///< the cells touched by changed voxels (sorted by iy, ix), left-out ones excluded
     int cells_filled = 0;     ///< cells where one date's height came from neighbouring cells
     int cells_left_out = 0;   ///< holes with no measured neighbour: not counted in the volumes
+    int hole_fill_rings = 0;  ///< the rings of cells Options::hole_fill_distance came to
     std::size_t changed_voxels = 0;
     std::size_t reference_points_used = 0, target_points_used = 0;  ///< top points that set heights
     std::size_t outliers_rejected = 0;
