@@ -23,11 +23,12 @@ namespace {
 
 /// Runs this process again from the start with glibc's malloc on transparent huge pages and one arena
 /// for all threads, when the kernel gives huge pages only to memory that asks (THP "madvise", the usual
-/// default) and nobody chose for malloc yet. A detection allocates some hundreds of MB of short-lived
-/// buffers; on 4 kB pages their first touch costs a page fault each: 18,000 (--threads 1) to 26,000
-/// (--threads 2, the workers' arenas fault in their own heaps) for a 500,000-point pair, 15-25% of the
-/// CPU. On huge pages in one arena: 2,600 to 2,900 faults, the peak memory 10% lower (the workers'
-/// buffers reuse the main thread's freed ones). glibc reads these settings only at start, from
+/// default; "always" needs no asking, "never" gives none) and nobody chose for malloc yet. A detection
+/// allocates some hundreds of MB of short-lived buffers; on 4 kB pages their first touch costs a page
+/// fault each: 18,000 (--threads 1) to 26,000 (--threads 2, the workers' arenas fault in their own
+/// heaps) for a 500,000-point pair, 15-25% of the CPU. On huge pages in one arena: 2,600 to 2,900, the
+/// peak memory 10% lower (the workers' buffers reuse the main thread's freed ones); a 5,000,000-point
+/// pair: 464,000 -> 15,000 faults, CPU -23%. glibc reads these settings only at start, from
 /// GLIBC_TUNABLES: set glibc.malloc.hugetlb yourself (0 or 1) to run without the restart. Not under
 /// valgrind, whose tools would not follow the restart.
 void restartWithHugePages() {
@@ -50,7 +51,7 @@ void restartWithHugePages() {
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   if (setenv("GLIBC_TUNABLES", value.c_str(), 1) == 0) execv("/proc/self/exe", argv.data());
-  // The restart failed: the run goes on as it is (the variable set stops a second try).
+  // The restart failed: the run goes on as it is.
 }
 
 int runDetect(const std::vector<std::string>& args) {
