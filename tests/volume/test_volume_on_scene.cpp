@@ -86,9 +86,10 @@ TEST(VolumeOnDemolitionScene, DetectedVoxelsAtTheSampleSpacingGiveTheRemovalWith
 // The same with the automatic depth: on pair 0-1 the median sub-voxel count of a date falls under
 // kAutoDepthMedianPoints at the 1.25 m leaf (0.625 m sub-voxels hold (0.625 / 0.3)^2 = 4.3 points on a
 // level surface; the target has 10469 of its 20818 occupied sub-voxels under 4 points, 60 over half),
-// the detector drops to a 2.5 m leaf, and its false changes (the tree by A1's west facade, the
-// neighbour building's corner, a second tree) each cover a 1.25 m voxel: 60 cells with no change add
-// 13.3 m^3 of removal, the true cells 3.5 m^3. Measured 2026-12-13: +3.82% / +1.02% / +0.59%
+// the detector drops to a 2.5 m leaf and flags 141 false points (86 at the 1.25 m leaf: the tree by
+// A1's west facade, the neighbour building's corner, a second tree): 60 cells with no change add
+// 13.3 m^3 of removal (1.8 at the 1.25 m leaf), the true cells 3.5 m^3. The voxels' size is not the
+// cause: 0.1 m voxels of the same changed points give 458.2 m^3. Measured 2026-12-13: +3.82% / +1.02% / +0.59%
 // (the sample: 458.0 m^3 of 440.9). A volume rule cannot take them out: their cells' height changes are
 // 0.3-0.9 m (a 0.3 m level of detection removes 2 m^3 of the 17), and counting removal only where a
 // voxel says removed drops 28.7 m^3 of true removal (cells where only the revealed slab was flagged).
