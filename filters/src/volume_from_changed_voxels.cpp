@@ -171,24 +171,14 @@ class DateSurface {
  public:
   DateSurface(const PointCloud& cloud, const Lattice& lattice, const detail::CellTable<double>& gather_top,
               const VolumeFromChangedVoxels::Options& options, double leaf)
-      : lattice_(lattice), leaf_(leaf), options_(options) {
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      const auto& p = cloud.points[i];
-      const int ix = lattice.ix(p.x()), iy = lattice.iy(p.y());
-      const double* top = gather_top.find(ix, iy);
-      if (!top || p.z() > *top) continue;
-      const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(buckets_.size()));
-      if (fresh) buckets_.emplace_back();
-      buckets_[*b].push_back(static_cast<std::uint32_t>(points_.size()));
-      points_.push_back(p);
-    }
-    const std::size_t n = points_.size();
-    grid_ = detail::GridNeighbours(points_, leaf_);
-    outlier_.assign(n, 0);
-    vertical_.assign(n, 0);
-    off_surface_.assign(n, 0);
-    flagged_.assign(n, 0);
-    judged_.assign(n, 0);
+      : cloud_(&cloud), lattice_(lattice), leaf_(leaf), options_(options) {
+    gather(gather_top, nullptr);
+  }
+
+  /// Gathers the points under \p more_top too that \p gathered_top (the tops gathered up to so far) left
+  /// out: the cells around the holes that the first rings did not fill, farther out.
+  void gatherMore(const detail::CellTable<double>& more_top, const detail::CellTable<double>& gathered_top) {
+    gather(more_top, &gathered_top);
   }
 
   std::size_t outliers() const { return static_cast<std::size_t>(std::count(outlier_.begin(), outlier_.end(), 1)); }
@@ -257,6 +247,28 @@ class DateSurface {
   }
 
  private:
+  /// Appends the cloud's points under \p top_of but not under \p before (when given) and indexes them
+  /// with the points gathered before. Appended points come after all others: the buckets stay ascending.
+  void gather(const detail::CellTable<double>& top_of, const detail::CellTable<double>* before) {
+    const std::size_t first = points_.size();
+    for (std::size_t i = 0; i < cloud_->size(); ++i) {
+      const auto& p = cloud_->points[i];
+      const int ix = lattice_.ix(p.x()), iy = lattice_.iy(p.y());
+      const double* top = top_of.find(ix, iy);
+      if (!top || p.z() > *top) continue;
+      if (before)
+        if (const double* gathered = before->find(ix, iy); gathered && p.z() <= *gathered) continue;
+      const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(buckets_.size()));
+      if (fresh) buckets_.emplace_back();
+      buckets_[*b].push_back(static_cast<std::uint32_t>(points_.size()));
+      points_.push_back(p);
+    }
+    if (before && points_.size() == first) return;
+    const std::size_t n = points_.size();
+    grid_ = detail::GridNeighbours(points_, leaf_);
+    for (auto* flags : {&outlier_, &vertical_, &off_surface_, &flagged_, &judged_}) flags->resize(n, 0);
+  }
+
   /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
   std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const detail::Neighbour* first, const detail::Neighbour* last) const {
     // Moments of the offsets from the first point: one pass, well conditioned.
@@ -423,6 +435,7 @@ class DateSurface {
     return h;
   }
 
+  const PointCloud* cloud_;
   Lattice lattice_;
   double leaf_;
   // The gathered points, in the cloud's order: a cell's points (ascending) lie close together, where
@@ -486,8 +499,14 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   const auto extents = dilatedExtents(footprint, rings);
 
   // Every cell a hole may take its height from is gathered, up to the top of the change extents it serves
-  // and 3 leaves above it: neighbours for the normals of its top points.
-  const detail::CellTable<double> gather_top = gatherTops(extents, rings + 1, 3.0 * leaf);
+  // and 3 leaves above it: neighbours for the normals of its top points. In two steps: around every cell
+  // out to the first rings, and around the holes those leave open out to all of them. Most holes fill
+  // from the first ring, and all the rings around every changed cell of a dense survey are most of it
+  // (a 20M-point pair: 85% of the points gathered, against 30%).
+  constexpr int kFirstRings = 3;
+  const int first_rings = std::min(rings, kFirstRings);
+  const double normals_margin = 3.0 * leaf;
+  const detail::CellTable<double> gather_top = gatherTops(extents, first_rings + 1, normals_margin);
   // The heights read the classes of the points in the measured cells and their ring only.
   std::vector<std::pair<int, int>> measured_cells;
   for (const auto& [ij, e] : extents)
@@ -562,6 +581,19 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   const double s = lattice.s;
   int classified = 1;  // the cells within this many rings of every hole (the measured cells' ring)
   for (int ring = 1; ring <= rings; ++ring) {
+    if (ring == first_rings + 1) {
+      const auto gatherFarther = [&](int d) {
+        std::map<std::pair<int, int>, Extent> open;
+        for (std::size_t c = 0; c < measured.size(); ++c)
+          if (measured[c].hole[d] && !measured[c].filled[d]) open.insert(ordered[c]);
+        if (!open.empty()) dates[d]->gatherMore(gatherTops(open, rings + 1, normals_margin), gather_top);
+      };
+      std::future<void> target_gathered;
+      if (options_.threads != 1) target_gathered = std::async(std::launch::async, gatherFarther, 1);
+      gatherFarther(0);
+      if (target_gathered.valid()) target_gathered.get();
+      else gatherFarther(1);
+    }
     // Ring `ring` reads the classes of the cells within ring + 1 of its holes. A classification scans all
     // the date's gathered points once, however few cells it is asked for, so the squares around the open
     // holes are classified out to twice the ring (the next rings' too), from where the last stopped: a
