@@ -13,12 +13,26 @@
 #include <volchange/registration/alignment_report.h>
 #include <volchange/registration/change_robust_alignment.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
 namespace volchange::cli {
 
 namespace {
+
+/// The series' finest leaf from its pairs' automatic ones: the lower median, so that one pair's odd level does
+/// not move the series and a tie goes to the finer (sharper) leaf.
+double seriesLeafSize(const std::vector<IntervalVolume>& volumes) {
+  std::vector<double> leaves;
+  for (const auto& v : volumes) leaves.push_back(v.leaf_size_m);
+  std::sort(leaves.begin(), leaves.end());
+  return leaves[(leaves.size() - 1) / 2];
+}
+
+/// Leaves of one depth level differ only by their pairs' bounding cubes; a level apart they differ by 2.
+bool onSameDepthLevel(double a, double b) { return std::max(a, b) <= std::sqrt(2.0) * std::min(a, b); }
 
 int runSeries(const std::vector<std::string>& args) {
   return guarded("series", [&] {
@@ -35,7 +49,12 @@ int runSeries(const std::vector<std::string>& args) {
                "volumes.json, volumes.svg (cumulative removed volume and daily rate), changes_by_date.ply\n"
                "(every change point, global coordinates, coloured by interval) with changes_top.png and\n"
                "changes_oblique.png, and prints the per-interval table. With --align, each date is first aligned\n"
-               "onto the first date (for clouds each georeferenced on its own, e.g. by the drone's GPS alone).",
+               "onto the first date (for clouds each georeferenced on its own, e.g. by the drone's GPS alone).\n"
+               "Without --depth and --leaf-size, every interval is measured at one finest leaf, so that the\n"
+               "intervals and their rates per day compare: the series' leaf is the lower median of the pairs'\n"
+               "automatic leaves, and a pair whose own leaf is a depth level away (ratio over sqrt 2) is run\n"
+               "again at it, its folder and its row replaced; volumes.json records each interval's leaf_size_m\n"
+               "and the series' leaf_size_m.",
                options, {{"MANIFEST"}}, args, vm))
       return 0;
     const std::vector<SurveyEntry> entries = readManifest(vm["MANIFEST"].as<std::string>());
@@ -56,8 +75,10 @@ int runSeries(const std::vector<std::string>& args) {
     PointCloud reference = read(entries[0], ReadOptions{});
     ReadOptions same_shift;
     same_shift.shift = ShiftPolicy::fixed(reference.shift);
+    const Eigen::Vector3d series_shift = reference.shift;
     const bool align = vm.count("align") > 0;
     const PointCloud first = align ? reference : PointCloud{};
+    const auto transformPath = [&](const SurveyEntry& e) { return outdir / "alignment" / (e.date + ".transform.json"); };
     const auto alignToFirst = [&](const SurveyEntry& e, PointCloud cloud) {
       if (!align) return cloud;
       registration::AlignmentOptions alignment;
@@ -65,39 +86,74 @@ int runSeries(const std::vector<std::string>& args) {
       const registration::AlignmentResult result = registration::alignToReference(first, cloud, alignment);
       if (verbose) std::cerr << "volchange series: " << e.date << " aligned: " << result.BriefReport() << "\n";
       std::filesystem::create_directories(outdir / "alignment");
-      registration::writeTransformJson((outdir / "alignment" / (e.date + ".transform.json")).string(), result);
+      registration::writeTransformJson(transformPath(e).string(), result);
       return registration::applyAlignment(cloud, result);
     };
 
-    std::vector<IntervalVolume> volumes;
+    // One interval as `volchange detect` measures it: its folder, its row, its change points.
+    std::vector<IntervalVolume> volumes(entries.size() - 1);
+    std::vector<PointCloud> interval_changes(entries.size() - 1);
     std::vector<std::string> labels;
-    PointCloud changes;
-    double cumulative = 0.0;
-    for (std::size_t i = 1; i < entries.size(); ++i) {
+    const auto measure = [&](std::size_t i, const PointCloud& from_cloud, const PointCloud& to_cloud,
+                             const PairChangeOptions& options) {
       const SurveyEntry &from = entries[i - 1], &to = entries[i];
-      if (verbose) std::cerr << "volchange series: " << from.date << " -> " << to.date << "\n";
-      PointCloud target = alignToFirst(to, read(to, same_shift));
-      const PairChange r = detectPair(reference, target, detect, (outdir / (from.date + "_" + to.date)).string(),
+      const PairChange r = detectPair(from_cloud, to_cloud, options, (outdir / (from.date + "_" + to.date)).string(),
                                       from.path, to.path);
       if (verbose) std::cerr << r.detection.BriefReport() << "\n" << r.volume.BriefReport() << "\n";
-      IntervalVolume v;
+      IntervalVolume& v = volumes[i - 1];
       v.from = from.date;
       v.to = to.date;
       v.days = to.day - from.day;
       v.removed_m3 = r.volume.removed_m3;
       v.added_m3 = r.volume.added_m3;
-      cumulative += v.removed_m3;
-      v.cumulative_removed_m3 = cumulative;
       v.removed_m3_per_day = v.removed_m3 / v.days;
-      volumes.push_back(v);
-      labels.push_back(from.date + " -> " + to.date);
-      const int interval = static_cast<int>(i);
-      appendChanges(changes, reference, r.reference_changed, interval, -1);
-      appendChanges(changes, target, r.target_changed, interval, +1);
+      v.leaf_size_m = r.detection.leaf_size;
+      PointCloud& changes = interval_changes[i - 1];
+      changes = PointCloud{};
+      appendChanges(changes, from_cloud, r.reference_changed, static_cast<int>(i), -1);
+      appendChanges(changes, to_cloud, r.target_changed, static_cast<int>(i), +1);
+    };
+    for (std::size_t i = 1; i < entries.size(); ++i) {
+      if (verbose) std::cerr << "volchange series: " << entries[i - 1].date << " -> " << entries[i].date << "\n";
+      PointCloud target = alignToFirst(entries[i], read(entries[i], same_shift));
+      measure(i, reference, target, detect);
+      labels.push_back(entries[i - 1].date + " -> " + entries[i].date);
       reference = std::move(target);
     }
+    reference = PointCloud{};
+
+    // Automatic depths are chosen pair by pair and can land a level apart when the point density sits near
+    // the detector's bar: such intervals (and the rate per day) would not be comparable. The pairs off the
+    // series' level are measured again at its leaf, re-read from their paths so that two clouds are held.
+    double series_leaf = detect.detection.leaf_size;
+    if (detect.detection.depth == 0 && detect.detection.leaf_size == 0.0) {
+      series_leaf = seriesLeafSize(volumes);
+      PairChangeOptions at_series_leaf = detect;
+      at_series_leaf.detection.leaf_size = series_leaf;
+      const auto readDate = [&](std::size_t k) {
+        PointCloud c = read(entries[k], same_shift);
+        if (!align || k == 0) return c;
+        return registration::applyTransform(c, registration::readTransformJson(transformPath(entries[k]).string()),
+                                            series_shift);
+      };
+      for (std::size_t i = 1; i < entries.size(); ++i) {
+        const double own_leaf = volumes[i - 1].leaf_size_m;
+        if (onSameDepthLevel(own_leaf, series_leaf)) continue;
+        if (verbose)
+          std::cerr << "volchange series: " << labels[i - 1] << " measured again at the series' " << series_leaf
+                    << " m leaf (its own: " << own_leaf << " m)\n";
+        measure(i, readDate(i - 1), readDate(i), at_series_leaf);
+      }
+    }
+    double cumulative = 0.0;
+    PointCloud changes;
+    for (std::size_t i = 0; i < volumes.size(); ++i) {
+      cumulative += volumes[i].removed_m3;
+      volumes[i].cumulative_removed_m3 = cumulative;
+      appendChangePoints(changes, interval_changes[i]);
+    }
     writeVolumesCsv((outdir / "volumes.csv").string(), volumes);
-    writeVolumesJson((outdir / "volumes.json").string(), volumes);
+    writeVolumesJson((outdir / "volumes.json").string(), volumes, series_leaf);
     writeVolumesSvg((outdir / "volumes.svg").string(), volumes);
     writeCloud((outdir / "changes_by_date.ply").string(), changes);
     renderChanges(changes, labels, (outdir / "changes_top.png").string(), (outdir / "changes_oblique.png").string());

@@ -50,6 +50,22 @@ void appendChanges(PointCloud& changes, const PointCloud& cloud, const std::vect
   }
 }
 
+void appendChangePoints(PointCloud& changes, const PointCloud& more) {
+  if (more.fields.empty()) return;
+  if (changes.fields.empty()) {
+    changes = more;
+    return;
+  }
+  if ((changes.shift - more.shift).cwiseAbs().maxCoeff() > 1e-9)
+    throw Error("changes_by_date: the dates of a series must share one shift");
+  changes.points.insert(changes.points.end(), more.points.begin(), more.points.end());
+  for (const char* name : kFields) {
+    const auto& from = more.field(name)->values;
+    auto& to = changes.field(name)->values;
+    to.insert(to.end(), from.begin(), from.end());
+  }
+}
+
 namespace {
 
 struct View {

@@ -19,6 +19,9 @@ void intervalColour(int interval, std::uint8_t rgb[3]);
 void appendChanges(PointCloud& changes, const PointCloud& cloud, const std::vector<std::uint8_t>& changed,
                    int interval, int sign);
 
+/// Appends the points of \p more, built by appendChanges, to \p changes (same shift).
+void appendChangePoints(PointCloud& changes, const PointCloud& more);
+
 /// A top view and an oblique view of \p changes (point splats, z-buffer, legend with each interval's
 /// colour and \p interval_labels[i - 1]) as PNG files.
 void renderChanges(const PointCloud& changes, const std::vector<std::string>& interval_labels,

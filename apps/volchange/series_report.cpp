@@ -26,20 +26,22 @@ void writeVolumesCsv(const std::string& path, const std::vector<IntervalVolume>&
   });
 }
 
-void writeVolumesJson(const std::string& path, const std::vector<IntervalVolume>& intervals) {
+void writeVolumesJson(const std::string& path, const std::vector<IntervalVolume>& intervals,
+                      double series_leaf_size_m) {
   nlohmann::json list = nlohmann::json::array();
   double removed = 0.0, added = 0.0;
   long days = 0;
   for (const auto& v : intervals) {
     list.push_back({{"from", v.from}, {"to", v.to}, {"days", v.days}, {"removed_m3", v.removed_m3},
                     {"added_m3", v.added_m3}, {"cumulative_removed_m3", v.cumulative_removed_m3},
-                    {"removed_m3_per_day", v.removed_m3_per_day}});
+                    {"removed_m3_per_day", v.removed_m3_per_day}, {"leaf_size_m", v.leaf_size_m}});
     removed += v.removed_m3;
     added += v.added_m3;
     days += v.days;
   }
   const nlohmann::json doc = {
       {"intervals", list},
+      {"leaf_size_m", series_leaf_size_m > 0.0 ? nlohmann::json(series_leaf_size_m) : nlohmann::json(nullptr)},
       {"totals",
        {{"from", intervals.empty() ? "" : intervals.front().from}, {"to", intervals.empty() ? "" : intervals.back().to},
         {"days", days}, {"removed_m3", removed}, {"added_m3", added},

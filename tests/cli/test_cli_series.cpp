@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -172,6 +173,32 @@ TEST(CliSeries, VolumesMatchTheAnalyticSeriesAndEveryOutputIsThere) {
     // An empty (all-white) frame of that size compresses to a few kB; drawn points do not.
     EXPECT_GT(fs::file_size(out + "/" + png), 20000u) << png;
   }
+}
+
+// The sample series (0.3 m spacing) puts its first pair's automatic depth a level coarser than the others'
+// (2.5 m leaf against 1.25 m: the density sits on the detector's bar), which measured it at +3.9%. A series is
+// measured at one level: that pair is run again at the series' leaf.
+TEST(CliSeries, EveryIntervalIsMeasuredAtTheSeriesLeaf) {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const RunResult r = runVolchange({"series", sourcePath("sample_data/demolition/manifest.csv"), "-o", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto truth = nlohmann::json::parse(readText(sourcePath("sample_data/demolition/truth.json"))).at("intervals");
+  const auto json = nlohmann::json::parse(readText(out + "/volumes.json"));
+  const auto& intervals = json.at("intervals");
+  ASSERT_EQ(intervals.size(), 3u);
+  const double series_leaf = json.at("leaf_size_m").get<double>();
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    const double leaf = intervals[i].at("leaf_size_m").get<double>();
+    EXPECT_LT(std::max(leaf, series_leaf) / std::min(leaf, series_leaf), std::sqrt(2.0)) << "interval " << i + 1;
+    const std::string pair = intervals[i].at("from").get<std::string>() + "_" + intervals[i].at("to").get<std::string>();
+    const auto changes = nlohmann::json::parse(readText(out + "/" + pair + "/changes.json"));
+    EXPECT_DOUBLE_EQ(changes.at("leaf_size_m").get<double>(), leaf) << pair << "'s folder holds the interval's run";
+    EXPECT_DOUBLE_EQ(changes.at("removed_m3").get<double>(), intervals[i].at("removed_m3").get<double>()) << pair;
+  }
+  const double removed = intervals[0].at("removed_m3").get<double>();
+  const double expected = truth[0].at("removed_m3").get<double>();
+  EXPECT_NEAR(removed, expected, 0.02 * expected);
 }
 
 TEST(CliDetect, TolerancesGivenOnTheCommandLineAreUsedAndRecorded) {
