@@ -158,7 +158,15 @@ PairChange detectPair(const PointCloud& reference, const PointCloud& target, con
   for (const std::string& w : r.detection.warnings) std::cerr << "volchange: warning: " << w << "\n";
   if (outdir.empty()) return r;
 
-  if (!r.volume.cells.empty()) writeHeightChangeGeoTiff(file("height_change.tif"), r.volume, reference.shift);
+  // No change, no raster (a GeoTIFF needs at least one cell); one left by an earlier run into this folder
+  // would describe another result.
+  if (!r.volume.cells.empty()) {
+    writeHeightChangeGeoTiff(file("height_change.tif"), r.volume, reference.shift);
+  } else {
+    std::error_code ec;
+    fs::remove(file("height_change.tif"), ec);
+    if (ec) throw FileError(file("height_change.tif"), "", "cannot remove the raster of an earlier run: " + ec.message());
+  }
   writeHeightChangeCsv(file("height_change.csv"), r.volume, reference.shift);
   writeFileAtomically(file("report.txt"),
                       [&](std::ostream& out) { out << r.detection.FullReport() << "\n" << r.volume.FullReport(); });

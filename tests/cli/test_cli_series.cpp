@@ -238,6 +238,22 @@ TEST(CliDetect, WithoutItsGdalModuleTheRasterIsAnErrorNamingWhereItWasLookedFor)
   EXPECT_FALSE(fs::exists(out + "/changes.json"));
 }
 
+// A run into a folder that holds an earlier run's outputs replaces them all: with no change there is no
+// raster, and the earlier one must not stay to pass for this run's.
+TEST(CliDetect, ARunWithoutChangeLeavesNoRasterOfAnEarlierRun) {
+  TempDir dir;
+  writeSmallSeries(dir.path());
+  const std::string out = dir.file("det");
+  const RunResult changed = runVolchange({"detect", dir.file("clouds/a.ply"), dir.file("clouds/c.ply"), "-o", out, "--quiet"});
+  ASSERT_EQ(changed.exit_code, 0) << changed.err;
+  ASSERT_TRUE(fs::exists(out + "/height_change.tif"));
+  const RunResult same = runVolchange({"detect", dir.file("clouds/a.ply"), dir.file("clouds/a.ply"), "-o", out, "--quiet"});
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  const nlohmann::json changes = nlohmann::json::parse(std::ifstream(out + "/changes.json"));
+  ASSERT_EQ(changes.at("removed_m3").get<double>(), 0.0) << "a cloud against itself";
+  EXPECT_FALSE(fs::exists(out + "/height_change.tif"));
+}
+
 TEST(CliSeries, BadManifestLineIsAnErrorWithItsLineNumber) {
   TempDir dir;
   std::ofstream(dir.file("manifest.csv")) << "date,path\n2022-05-02,a.ply\n2022-13-40,b.ply\n";
