@@ -163,13 +163,16 @@ const Eigen::Vector3f* firstInBand(const Eigen::Vector3f* begin, const Eigen::Ve
 }
 }  // namespace
 
-float PointColumns::nearestDistance(const Eigen::Vector3f& p, float max_distance) const {
+PointColumns::Nearest PointColumns::nearestPoint(const Eigen::Vector3f& p, float max_distance) const {
   float best2 = max_distance * max_distance;
+  const Eigen::Vector3f* best = nullptr;
   const auto search = [&](float radius) {
     forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
       const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, p.z() - radius, p.z() + radius);
-      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q)
-        best2 = std::min(best2, (*q - p).squaredNorm());
+      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= p.z() + radius; ++q) {
+        const float d2 = (*q - p).squaredNorm();
+        if (d2 < best2) best2 = d2, best = q;
+      }
       return true;
     });
   };
@@ -178,7 +181,10 @@ float PointColumns::nearestDistance(const Eigen::Vector3f& p, float max_distance
   const float near = std::min(max_distance, 1.0f / inverse_cell_);
   search(near);
   if (best2 > near * near) search(max_distance);
-  return std::sqrt(best2);
+  Nearest nearest;
+  nearest.distance = std::sqrt(best2);
+  if (best) nearest.found = true, nearest.point = *best;
+  return nearest;
 }
 
 bool PointColumns::hasPointWithin(const Eigen::Vector3f& p, float radius) const {

@@ -33,7 +33,13 @@ class PointColumns {
   bool hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::Vector3f& direction, float spacing, int steps,
                          float radius) const;
   /// Distance to the nearest point if it is closer than \p max_distance, else max_distance.
-  float nearestDistance(const Eigen::Vector3f& p, float max_distance) const;
+  float nearestDistance(const Eigen::Vector3f& p, float max_distance) const { return nearestPoint(p, max_distance).distance; }
+  struct Nearest {
+    bool found = false;  ///< a point closer than max_distance
+    Eigen::Vector3f point = Eigen::Vector3f::Zero();
+    float distance = 0.0f;  ///< max_distance when none
+  };
+  Nearest nearestPoint(const Eigen::Vector3f& p, float max_distance) const;
   /// The points within \p radius of \p p as a surface: their count, whether they are a plane (the
   /// spread across their best-fitting plane is small against the spread along it: not an edge, a corner
   /// or scattered vegetation) and p's signed distance to that plane.

@@ -229,10 +229,29 @@ bool PointVerdict::roofAbove(CoverAbove& cover) const {
 // plane p stands off. The foot and the corners of a removed solid look as scattered (two walls and the
 // ground around p), but the other date holds there only the surface the solid stood on, or none; a
 // swayed crown's other date there is the crown again, which is no plane.
+// With none within a voxel, p may sit in a hole of the other date's crown: holes are metres wide
+// whatever the spacing, and the voxel shrinks with it (0.64 m at 0.075 m spacing, where such points
+// were 1604 of the 1835 false vegetation points, seed 1). p is then clutter when the other date's
+// nearest point within half the largest hole (the hole's near rim) is scattered too and seen by p's
+// own date as well (the crown both dates saw; an outlier cluster of the other date's is not), and the
+// other date goes on beyond p (the far rim). A removed solid's nearest remains are a wall, the ground
+// or a corner on one side of it only.
 bool PointVerdict::movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const {
   if (!mine.get().scattered()) return false;
   const auto around = other_.surfaceNear(p, s_.leaf);
-  return around.points > 0 && !(around.planar && std::abs(around.distance) > s_.plane_distance);
+  if (around.points == 0) {
+    const float reach = static_cast<float>(0.5 * s_.max_hole_size);
+    if (reach <= s_.leaf) return false;
+    const auto rim = other_.nearestPoint(p, reach);
+    if (!rim.found || !own_.hasPointWithin(rim.point, s_.surface_distance) ||
+        !other_.surfaceNear(rim.point, 2 * s_.surface_distance).scattered())
+      return false;
+    // The far rim, beyond p from the near one: a crown curves away from the line through them, so
+    // the probes are wide (a quarter of the largest hole, or a voxel).
+    const int steps = static_cast<int>(std::ceil(s_.max_hole_size / s_.leaf));
+    return other_.hasPointNearSteps(p, (p - rim.point).normalized(), s_.leaf, steps, std::max(s_.leaf, 0.5f * reach));
+  }
+  return !(around.planar && std::abs(around.distance) > s_.plane_distance);
 }
 
 }  // namespace volchange::detail

@@ -30,7 +30,11 @@
 ///     that the point stands off by more than Options::plane_distance. A point whose own date fills a
 ///     volume around it rather than a surface (crowns, outlier clusters: PointColumns::kScatter) and that
 ///     has the other date within a finest voxel, unless those points are one plane it stands off (the
-///     ground a removed solid stood on, by its foot and corners), is moving clutter, not change.
+///     ground a removed solid stood on, by its foot and corners), is moving clutter, not change; so is
+///     one with no point of the other date within a finest voxel that sits in a hole of the other date's
+///     clutter: the other date's nearest point within half of Options::max_hole_size is scattered too,
+///     p's own date has a point by it, and the other date goes on beyond p (holes are metres wide
+///     whatever the spacing, while the voxel shrinks with it).
 ///  4. The finest voxels holding changed points are grouped in 26-connected components; components of
 ///     fewer than min_component voxels are dropped with their points.
 ///
