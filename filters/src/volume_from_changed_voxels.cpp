@@ -106,6 +106,17 @@ detail::CellTable<double> gatherTops(const std::map<std::pair<int, int>, Extent>
   return tops;
 }
 
+/// Runs \p each(0) (the reference's work) and \p each(1) (the target's), which share nothing: side by side
+/// (their serial parts would otherwise leave a core idle), unless one thread is asked for.
+template <typename Each>
+void forBothDates(int threads, const Each& each) {
+  std::future<void> target;
+  if (threads != 1) target = std::async(std::launch::async, [&] { each(1); });
+  each(0);
+  if (target.valid()) target.get();
+  else each(1);
+}
+
 /// The rings of cells of size \p s that reach \p distance: the nearest whole number, at least one.
 int ringsFor(double distance, double s) {
   if (!(distance > 0.0)) return 0;
@@ -588,17 +599,13 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           if (measured[c].hole[d] && !measured[c].filled[d]) open.insert(ordered[c]);
         if (!open.empty()) dates[d]->gatherMore(gatherTops(open, rings + 1, normals_margin), gather_top);
       };
-      std::future<void> target_gathered;
-      if (options_.threads != 1) target_gathered = std::async(std::launch::async, gatherFarther, 1);
-      gatherFarther(0);
-      if (target_gathered.valid()) target_gathered.get();
-      else gatherFarther(1);
+      forBothDates(options_.threads, gatherFarther);
     }
     // Ring `ring` reads the classes of the cells within ring + 1 of its holes. A classification scans all
     // the date's gathered points once, however few cells it is asked for, so the squares around the open
     // holes are classified out to twice the ring (the next rings' too), from where the last stopped: a
     // reach of n rings costs log2(n) scans, not n. The classes do not depend on the order they are
-    // computed in. The dates' classifications share nothing: the target's runs beside the reference's.
+    // computed in.
     if (ring + 1 > classified) {
       const int from = classified, to = std::min(rings + 1, std::max(ring + 1, 2 * ring));
       const auto classifySquares = [&](int d) {
@@ -614,11 +621,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
         cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
         dates[d]->classifyCells(cells);
       };
-      std::future<void> target_classified;
-      if (options_.threads != 1) target_classified = std::async(std::launch::async, classifySquares, 1);
-      classifySquares(0);
-      if (target_classified.valid()) target_classified.get();
-      else classifySquares(1);
+      forBothDates(options_.threads, classifySquares);
       classified = to;
     }
     parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
