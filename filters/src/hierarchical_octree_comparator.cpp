@@ -4,6 +4,7 @@
 #include <volchange/common/error.h>
 #include <volchange/filters/change_octree.h>
 
+#include "median.h"
 #include "morton_code.h"
 #include <volchange/common/parallel_for.h>
 #include "point_columns.h"
@@ -145,13 +146,6 @@ NodeScore scoreNode(const ChangeOcTree& tree, const ChangeOcTreeNode* node, int 
   return s;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 constexpr double kMadToSigma = 1.4826;
 
 /// |distance| from a sample of \p points (at most \p samples) to the local planes of \p columns within
@@ -194,11 +188,11 @@ PlaneSpread planeSpread(const std::vector<Eigen::Vector3f>& ref_pts, const std::
   PlaneSpread spread;
   std::vector<double> cross = planeDistances(ref_pts, tgt_columns, radius, 20000, threads);
   if (cross.size() < kMinPlaneSamples) return spread;
-  spread.cross_median = spread.stable_median = median(std::move(cross));
+  spread.cross_median = spread.stable_median = detail::median(std::move(cross));
   const std::vector<double> own_ref = planeDistances(ref_pts, ref_columns, radius, 5000, threads);
   const std::vector<double> own_tgt = planeDistances(tgt_pts, tgt_columns, radius, 5000, threads);
   if (own_ref.size() < kMinPlaneSamples || own_tgt.size() < kMinPlaneSamples) return spread;
-  spread.own_median = std::hypot(median(own_ref), median(own_tgt));
+  spread.own_median = std::hypot(detail::median(own_ref), detail::median(own_tgt));
   spread.mostly_changed = spread.cross_median > kMaxCrossToOwnNoise * spread.own_median;
   if (spread.mostly_changed) spread.stable_median = spread.own_median;
   return spread;
@@ -394,7 +388,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       if (std::min(v.reference_points, v.target_points) >= 20)
         ratios.push_back(static_cast<double>(v.reference_points) / v.target_points);
     }
-    summary.density_ratio = ratios.size() >= 8 ? median(ratios)
+    summary.density_ratio = ratios.size() >= 8 ? detail::median(ratios)
                                                 : static_cast<double>(ref_pts.size()) / static_cast<double>(tgt_pts.size());
   }
   const double ratio = summary.density_ratio;
@@ -438,7 +432,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         nodes[i].node->setValue(v);
       }
     });
-    ds.threshold = fixed_threshold > 0.0 ? fixed_threshold : median(thresholds);
+    ds.threshold = fixed_threshold > 0.0 ? fixed_threshold : detail::median(thresholds);
     std::vector<NodeRef> next;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       if (!changed[i]) continue;
@@ -527,7 +521,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     parallelFor(samples, 1024, threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) distances[i] = tgt_columns->nearestDistance(ref_pts[i * stride], float(leaf));
     });
-    surface_distance = std::max(kSurfaceDistanceFactor * median(std::move(distances)), 1e-6 * cube_size);
+    surface_distance = std::max(kSurfaceDistanceFactor * detail::median(std::move(distances)), 1e-6 * cube_size);
   }
   summary.surface_distance = surface_distance;
   const float r = static_cast<float>(surface_distance);

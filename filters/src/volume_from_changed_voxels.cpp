@@ -3,11 +3,10 @@
 #include <volchange/common/error.h>
 
 #include "cell_table.h"
+#include "date_surface.h"
 #include "enclosed_cells.h"
-#include "floor_to_int.h"
-#include "grid_neighbours.h"
-#include "nearest_in_plane.h"
-#include "plane_from_moments.h"
+#include "ground_lattice.h"
+#include "median.h"
 #include "wall_crossing.h"
 #include <volchange/common/parallel_for.h>
 
@@ -27,10 +26,6 @@ namespace volchange {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-/// Area samples per cell side: enough for sub-leaf weights, bounded for very coarse cells.
-constexpr int kMaxSamplesPerSide = 32;
-
 /// Vertical interval [lo, hi] of a column.
 struct Extent {
   double lo = std::numeric_limits<double>::infinity();
@@ -42,15 +37,8 @@ struct Extent {
   bool empty() const { return lo > hi; }
 };
 
-/// The ground lattice: cell (ix, iy) covers [x0 + ix s, x0 + (ix+1) s) x [y0 + iy s, ...).
-struct Lattice {
-  double x0 = 0, y0 = 0, s = 1;
-  int ix(double x) const { return detail::floorToInt((x - x0) / s); }
-  int iy(double y) const { return detail::floorToInt((y - y0) / s); }
-};
-
 /// The change extent of every cell a changed voxel overlaps (an open overlap: touching edges don't count).
-std::map<std::pair<int, int>, Extent> changeExtents(const ChangedVoxels& voxels, const Lattice& lattice) {
+std::map<std::pair<int, int>, Extent> changeExtents(const ChangedVoxels& voxels, const detail::GroundLattice& lattice) {
   std::map<std::pair<int, int>, Extent> extents;  // ordered: deterministic iteration by (ix, iy)
   const double eps = 1e-6 * lattice.s;
   for (const auto& v : voxels) {
@@ -123,13 +111,6 @@ int ringsFor(double distance, double s) {
   return static_cast<int>(std::clamp(std::round(distance / s), 1.0, 1e4));
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 /// The smallest multiple of the leaf size whose cells hold min_points points of each date inside the
 /// change extent (median over the cells under the change). Walls and outliers are counted too: this
 /// only sizes the grid, it does not measure heights.
@@ -144,7 +125,7 @@ double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vec
       1 << 16, (std::max(reference.size(), target.size()) + kMaxTallies - 1) / kMaxTallies);
   std::vector<std::vector<int>> tallies(kMaxTallies);
   for (int k = 1; k <= kMaxMultiple; ++k) {
-    const Lattice lattice{lattice_origin.x(), lattice_origin.y(), k * leaf};
+    const detail::GroundLattice lattice{lattice_origin.x(), lattice_origin.y(), k * leaf};
     const auto extents = changeExtents(voxels, lattice);
     std::vector<Extent> extent;
     extent.reserve(extents.size());
@@ -172,295 +153,10 @@ double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vec
     }
     std::vector<double> fewest(extent.size());
     for (std::size_t c = 0; c < extent.size(); ++c) fewest[c] = std::min(counts[0][c], counts[1][c]);
-    if (median(fewest) >= min_points || k == kMaxMultiple) return lattice.s;
+    if (detail::median(fewest) >= min_points || k == kMaxMultiple) return lattice.s;
   }
   return leaf * kMaxMultiple;
 }
-
-/// One date's points around the change with what the height rule needs to know about each.
-class DateSurface {
- public:
-  DateSurface(const PointCloud& cloud, const Lattice& lattice, const detail::CellTable<double>& gather_top,
-              const VolumeFromChangedVoxels::Options& options, double leaf)
-      : cloud_(&cloud), lattice_(lattice), leaf_(leaf), options_(options) {
-    gather(gather_top, nullptr);
-  }
-
-  /// Gathers the points under \p more_top too that \p gathered_top (the tops gathered up to so far) left
-  /// out: the cells around the holes that the first rings did not fill, farther out.
-  void gatherMore(const detail::CellTable<double>& more_top, const detail::CellTable<double>& gathered_top) {
-    gather(more_top, &gathered_top);
-  }
-
-  std::size_t outliers() const { return static_cast<std::size_t>(std::count(outlier_.begin(), outlier_.end(), 1)); }
-
-  /// Classifies the points of \p cells (ix, iy) not classified yet, and the neighbours they are judged
-  /// by (see classify()). The heights read only the classes of the points in and around the cells they
-  /// measure: most points gathered, there for the neighbour searches and the holes' rings, need none.
-  void classifyCells(const std::vector<std::pair<int, int>>& cells) {
-    std::vector<std::uint8_t> wanted(points_.size(), 0);
-    for (const auto& [ix, iy] : cells)
-      if (const auto* b = bucket(ix, iy))
-        for (std::uint32_t j : *b) wanted[j] = !judged_[j];
-    classify(ascending(wanted));
-  }
-
-  enum class Found { Surface, Hole };
-  struct Height {
-    Found found = Found::Hole;
-    /// The clipped surface at the cell's m x m samples, row by row; NaN at a sample whose nearest
-    /// surface points of this date all lie across a wall (a hole on the sample's side of it).
-    std::vector<double> z;
-    std::size_t top_points = 0;
-    /// Over the samples seen; NaN when none is.
-    double mean() const {
-      double sum = 0.0;
-      std::size_t n = 0;
-      for (double v : z)
-        if (!std::isnan(v)) sum += v, ++n;
-      return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
-    }
-    /// The fraction of the samples seen.
-    double seen() const {
-      const auto n = std::count_if(z.begin(), z.end(), [](double v) { return !std::isnan(v); });
-      return z.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(z.size());
-    }
-  };
-
-  /// Samples per side that cell (ix, iy) needs for this date: about two per point spacing (and per
-  /// leaf) along each side, so that each sample stands for much less than one point's area whatever the
-  /// voxels' size.
-  int samplesPerSide(int ix, int iy, double hi) const {
-    std::size_t n = 0;
-    if (const auto* own = bucket(ix, iy))
-      for (std::uint32_t j : *own) n += surfacePoint(j) && z(j) <= hi;
-    const double per_side = std::max(2.0 * std::sqrt(static_cast<double>(n)), 2.0 * lattice_.s / leaf_);
-    return std::clamp(static_cast<int>(std::ceil(per_side)), 2, kMaxSamplesPerSide);
-  }
-
-  /// The date's surface in cell (ix, iy) at m x m samples, clipped to the change extent [lo, hi].
-  Height measure(int ix, int iy, double lo, double hi, int m) const { return surfaceWithin(ix, iy, lo, hi, m); }
-
-  /// This date's walls with height in [lo, hi] over the cells within \p rings of cell (ix, iy), seen
-  /// from above in squares of \p step.
-  detail::WallCrossing wallsAround(int ix, int iy, int rings, double lo, double hi, double step) const {
-    const double s = lattice_.s;
-    detail::WallCrossing walls(lattice_.x0 + (ix - rings) * s, lattice_.y0 + (iy - rings) * s, (2 * rings + 1) * s, step);
-    for (int dy = -rings; dy <= rings; ++dy)
-      for (int dx = -rings; dx <= rings; ++dx)
-        if (const auto* b = bucket(ix + dx, iy + dy))
-          for (std::uint32_t j : *b)
-            if (vertical_[j] && !outlier_[j] && z(j) >= lo && z(j) <= hi) {
-              const Eigen::Vector3f& p = points_[j];
-              walls.addWallPoint(p.x(), p.y());
-            }
-    return walls;
-  }
-
- private:
-  /// Appends the cloud's points under \p top_of but not under \p before (when given) and indexes them
-  /// with the points gathered before. Appended points come after all others: the buckets stay ascending.
-  void gather(const detail::CellTable<double>& top_of, const detail::CellTable<double>* before) {
-    const std::size_t first = points_.size();
-    for (std::size_t i = 0; i < cloud_->size(); ++i) {
-      const auto& p = cloud_->points[i];
-      const int ix = lattice_.ix(p.x()), iy = lattice_.iy(p.y());
-      const double* top = top_of.find(ix, iy);
-      if (!top || p.z() > *top) continue;
-      if (before)
-        if (const double* gathered = before->find(ix, iy); gathered && p.z() <= *gathered) continue;
-      const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(buckets_.size()));
-      if (fresh) buckets_.emplace_back();
-      buckets_[*b].push_back(static_cast<std::uint32_t>(points_.size()));
-      points_.push_back(p);
-    }
-    if (before && points_.size() == first) return;
-    const std::size_t n = points_.size();
-    grid_ = detail::GridNeighbours(points_, leaf_);
-    for (auto* flags : {&outlier_, &vertical_, &off_surface_, &flagged_, &judged_}) flags->resize(n, 0);
-  }
-
-  /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
-  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const detail::Neighbour* first, const detail::Neighbour* last) const {
-    // Moments of the offsets from the first point: one pass, well conditioned.
-    const Eigen::Vector3d origin = points_[first->index].cast<double>();
-    detail::PointMoments moments;
-    for (const auto* j = first; j != last; ++j) {
-      const Eigen::Vector3d q = points_[j->index].cast<double>() - origin;
-      moments.add(q.x(), q.y(), q.z());
-    }
-    return {detail::planeFromCovariance(moments.covariance()).normal, origin + moments.mean()};
-  }
-
-  /// Outliers (statistical test on the mean neighbour distance), wall points (normal near horizontal),
-  /// and the points where a wall meets a floor or a roof: their normals tilt halfway, but they sit off the
-  /// plane of their non-wall neighbours by more than half a leaf. Counting those as surface would give
-  /// every footprint edge the weight of a strip of wall at the wall's foot and top, biasing edge cells.
-  /// Judges the points \p judge (ascending, not judged yet) and flags (outlier, wall) their neighbours.
-  /// The outlier limit comes from the first points judged: those of the measured cells and their ring,
-  /// the surfaces the heights are taken from.
-  void classify(const std::vector<std::uint32_t>& judge) {
-    const auto& options = options_;
-    if (judge.empty()) return;
-    const std::size_t k = static_cast<std::size_t>(std::min<int>(options.neighbours + 1, static_cast<int>(points_.size())));
-    const std::vector<detail::Neighbour> nearest = grid_.nearestOf(judge, static_cast<int>(k), options.threads);
-    // The junction test reads the flags of every neighbour of a judged point.
-    for (std::uint32_t j : judge) judged_[j] = 1;
-    std::vector<std::uint8_t> unflagged(points_.size(), 0);
-    for (const auto& q : nearest) unflagged[q.index] = !flagged_[q.index] && !judged_[q.index];
-    const std::vector<std::uint32_t> flag_only = ascending(unflagged);
-    const std::vector<detail::Neighbour> flag_nearest = grid_.nearestOf(flag_only, static_cast<int>(k), options.threads);
-    const std::vector<double> judged_distance = flag(judge, nearest, k);
-    if (std::isnan(outlier_limit_)) {
-      double sum = 0.0, sum2 = 0.0;
-      std::size_t finite = 0;
-      for (double d : judged_distance)
-        if (std::isfinite(d)) sum += d, sum2 += d * d, ++finite;
-      const double mu = finite ? sum / finite : 0.0, sigma = finite ? std::sqrt(std::max(0.0, sum2 / finite - mu * mu)) : 0.0;
-      outlier_limit_ = finite ? mu + options.outlier_std_ratio * sigma : -std::numeric_limits<double>::infinity();
-    }
-    for (std::size_t r = 0; r < judge.size(); ++r) outlier_[judge[r]] = !(judged_distance[r] <= outlier_limit_);
-    const std::vector<double> flag_distance = flag(flag_only, flag_nearest, k);
-    for (std::size_t r = 0; r < flag_only.size(); ++r) outlier_[flag_only[r]] = !(flag_distance[r] <= outlier_limit_);
-
-    constexpr std::size_t kChunk = 4096;
-    parallelFor(judge.size(), kChunk, options.threads, [&](std::size_t first, std::size_t last) {
-      std::vector<detail::Neighbour> support;
-      std::vector<double> residuals;
-      for (std::size_t r = first; r < last; ++r) {
-        const std::uint32_t j = judge[r];
-        if (vertical_[j] || outlier_[j]) continue;
-        support.clear();
-        for (std::size_t a = 0; a < k; ++a) {
-          const detail::Neighbour& q = nearest[r * k + a];
-          if (!vertical_[q.index] && !outlier_[q.index]) support.push_back(q);
-        }
-        if (support.size() < 3 || support.size() == k) continue;  // no wall nearby
-        const auto [normal, centroid] = plane(support.data(), support.data() + support.size());
-        const Eigen::Vector3d p = points_[j].cast<double>();
-        // Off the plane by more than the plane's own scatter (3 robust sigmas), and never more than half
-        // a leaf: the leaf may be metres when the detector worked coarse, the noise is centimetres.
-        residuals.clear();
-        for (const auto& q : support)
-          residuals.push_back(std::abs(normal.dot(points_[q.index].cast<double>() - centroid)));
-        const double sigma = 1.4826 * median(residuals);
-        off_surface_[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
-      }
-    });
-    for (std::uint32_t j : judge) off_surface_[j] = off_surface_[j] || vertical_[j];
-  }
-
-  /// The positions where \p marks is set, ascending: cheaper than sorting the marks' many duplicates.
-  static std::vector<std::uint32_t> ascending(const std::vector<std::uint8_t>& marks) {
-    std::vector<std::uint32_t> out;
-    for (std::size_t j = 0; j < marks.size(); ++j)
-      if (marks[j]) out.push_back(static_cast<std::uint32_t>(j));
-    return out;
-  }
-
-  /// Sets the wall flag of \p points from their \p nearest (k per point) and returns their mean
-  /// neighbour distances, for the outlier test.
-  std::vector<double> flag(const std::vector<std::uint32_t>& points, const std::vector<detail::Neighbour>& nearest,
-                           std::size_t k) {
-    std::vector<double> mean_distance(points.size(), 0.0);
-    const double min_nz = std::sin(options_.vertical_surface_angle_deg * kPi / 180.0);
-    // Each point's own entries only: the same whatever the threads.
-    constexpr std::size_t kChunk = 4096;
-    parallelFor(points.size(), kChunk, options_.threads, [&](std::size_t first, std::size_t last) {
-      for (std::size_t r = first; r < last; ++r) {
-        double sum = 0.0;
-        const detail::Neighbour* own = &nearest[r * k];  // the point's k nearest, itself first
-        for (std::size_t a = 0; a < k; ++a) sum += std::sqrt(static_cast<double>(own[a].d2));
-        mean_distance[r] = k > 1 ? sum / static_cast<double>(k - 1) : std::numeric_limits<double>::infinity();
-        if (k >= 3) vertical_[points[r]] = std::abs(plane(own, own + k).first.z()) < min_nz;
-        flagged_[points[r]] = 1;
-      }
-    });
-    return mean_distance;
-  }
-
-  const std::vector<std::uint32_t>* bucket(int ix, int iy) const {
-    const std::uint32_t* b = bucket_of_.find(ix, iy);
-    return b ? &buckets_[*b] : nullptr;
-  }
-
-  double z(std::uint32_t j) const { return points_[j].z(); }
-  /// Neither an outlier nor on a wall nor where a wall meets a floor or a roof.
-  bool surfacePoint(std::uint32_t j) const { return !outlier_[j] && !off_surface_[j]; }
-
-  /// Area-weighted mean over the cell of the date's surface clipped to [lo, hi]: surface points above hi
-  /// are ignored (an unchanged roof over a removed wall), and where the surface lies below lo it counts as
-  /// lo (a cell half on a removed roof, half on unchanged ground, counts the roof half only). A hole
-  /// when the cell holds no surface point: walls alone have no ground area, and giving the cell their top
-  /// (a facade's foot seen where the ground beside it is a hole) makes a storey of a sliver.
-  Height surfaceWithin(int ix, int iy, double lo, double hi, int m) const {
-    Height h;
-    const auto* own = bucket(ix, iy);
-    if (!own) return h;
-    auto usable = [&](std::uint32_t j) { return !outlier_[j] && z(j) <= hi; };
-    const std::size_t surface = static_cast<std::size_t>(
-        std::count_if(own->begin(), own->end(), [&](std::uint32_t j) { return usable(j) && !off_surface_[j]; }));
-    if (surface == 0) return h;
-    h.found = Found::Surface;
-    // The cell's height is the mean of the surface over its area, each point standing for the area
-    // nearest to it (samples on a lattice finer than the leaf, each taking its nearest surface point,
-    // points of the neighbouring cells included). A plain mean of the points would give the points where
-    // walls meet the ground and the roof the weight of extra samples and pull every edge cell to half
-    // height; nearest-point areas give them only the thin strip along the wall they stand on.
-    // A sample takes no point across a wall of the extent, though: where this date has a hole on the
-    // sample's side (the ground at a facade's foot, a slab by a wall), the nearest point across is the
-    // roof over the ground or the ground beside the slab, a full storey off. The next nearest on the
-    // sample's side stands in; with none near, the sample is unseen (NaN).
-    const double s = lattice_.s;
-    const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
-    // Squares of half the points' spacing: a wall's points, seen from above, leave no gap in its line.
-    const double spacing = s / std::sqrt(static_cast<double>(surface));
-    const detail::WallCrossing walls = wallsAround(ix, iy, 1, lo, hi, std::max(0.5 * spacing, s / m));
-    const std::vector<std::uint32_t>* around[9] = {};  // the cell and its ring, row by row
-    std::size_t candidates = 0;
-    for (int a = 0; a < 9; ++a)
-      if ((around[a] = bucket(ix + a % 3 - 1, iy + a / 3 - 1))) candidates += around[a]->size();
-    std::vector<Eigen::Vector3d> near;
-    near.reserve(candidates);
-    for (const auto* b : around)
-      if (b)
-        for (std::uint32_t j : *b)
-          if (usable(j) && !off_surface_[j]) near.push_back(points_[j].cast<double>());
-    const detail::NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
-    h.z.resize(static_cast<std::size_t>(m) * m);
-    for (int b = 0; b < m; ++b)
-      for (int a = 0; a < m; ++a) {
-        const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
-        std::optional<std::size_t> q = nearest.nearest(x, y);
-        // Only points within two cells stand in: a sample farther from this date's surface on its side
-        // of the wall lies in a hole of it (and the search stays bounded where a wall has much on its
-        // far side).
-        if (walls.crosses(x, y, near[*q].x(), near[*q].y()))
-          q = nearest.nearestAccepted(x, y, 4.0 * s * s, [&](std::size_t i) {
-            return !walls.crosses(x, y, near[i].x(), near[i].y());
-          });
-        h.z[static_cast<std::size_t>(b) * m + a] =
-            q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
-      }
-    h.top_points = surface;
-    return h;
-  }
-
-  const PointCloud* cloud_;
-  Lattice lattice_;
-  double leaf_;
-  // The gathered points, in the cloud's order: a cell's points (ascending) lie close together, where
-  // reaching them through their cloud indices missed the cache on most.
-  std::vector<Eigen::Vector3f> points_;
-  detail::CellTable<std::uint32_t> bucket_of_;  // cell -> its bucket
-  std::vector<std::vector<std::uint32_t>> buckets_;  // the gathered points of each cell, ascending
-  VolumeFromChangedVoxels::Options options_;
-  detail::GridNeighbours grid_;  // over every gathered point: the candidates of every search
-  double outlier_limit_ = std::numeric_limits<double>::quiet_NaN();  // set by the first points judged
-  // Bytes: written from several threads. vertical_: on a wall (by the normal); off_surface_: on a wall
-  // or where one meets a floor or a roof; flagged_: outlier_ and vertical_ set; judged_: off_surface_ too.
-  std::vector<std::uint8_t> outlier_, vertical_, off_surface_, flagged_, judged_;
-};
 
 }  // namespace
 
@@ -497,7 +193,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
                        options_.threads);
     summary.grid_size_automatic = true;
   }
-  const Lattice lattice{lattice_origin.x(), lattice_origin.y(), summary.grid_size};
+  const detail::GroundLattice lattice{lattice_origin.x(), lattice_origin.y(), summary.grid_size};
   const int rings = ringsFor(options_.hole_fill_distance, lattice.s);
   summary.hole_fill_rings = rings;
   // The footprint's holes, up to the width the rings fill from both sides, are measured with it: where one
@@ -529,15 +225,15 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   // The two dates' surfaces share nothing: the target's is built beside the reference's (their serial
   // parts, gathering and sorting, would otherwise leave a core idle), unless one thread is asked for.
   const auto surfaceOf = [&](const PointCloud& cloud) {
-    DateSurface surface(cloud, lattice, gather_top, options_, leaf);
+    detail::DateSurface surface(cloud, lattice, gather_top, options_, leaf);
     surface.classifyCells(measured_cells);
     return surface;
   };
-  std::future<DateSurface> target_surface;
+  std::future<detail::DateSurface> target_surface;
   if (options_.threads != 1) target_surface = std::async(std::launch::async, surfaceOf, std::cref(*target_));
-  DateSurface reference = surfaceOf(*reference_);
+  detail::DateSurface reference = surfaceOf(*reference_);
   reportProgress(options_.progress, "volume: surfaces", 0.4);
-  DateSurface target = target_surface.valid() ? target_surface.get() : surfaceOf(*target_);
+  detail::DateSurface target = target_surface.valid() ? target_surface.get() : surfaceOf(*target_);
   reportProgress(options_.progress, "volume: heights", 0.7);
 
   // Every cell is measured on its own (in parallel), then gathered in the extents' order. A date with a
@@ -553,7 +249,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   };
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
-  DateSurface* dates[2] = {&reference, &target};
+  detail::DateSurface* dates[2] = {&reference, &target};
   const auto heightsOf = [](Measured& m) { return std::array<double*, 2>{&m.cell.reference_height, &m.cell.target_height}; };
   constexpr std::size_t kCellsPerChunk = 16;
   parallelFor(ordered.size(), kCellsPerChunk, options_.threads, [&](std::size_t first, std::size_t last) {
@@ -565,11 +261,11 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       m.cell.ix = ix;
       m.cell.iy = iy;
       m.samples = std::max(reference.samplesPerSide(ix, iy, hi), target.samplesPerSide(ix, iy, hi));
-      DateSurface::Height heights[2] = {reference.measure(ix, iy, lo, hi, m.samples),
+      detail::DateSurface::Height heights[2] = {reference.measure(ix, iy, lo, hi, m.samples),
                                         target.measure(ix, iy, lo, hi, m.samples)};
       // Where one date sees its surface at a sample and the other does not (its surface there lies
       // across a wall from a hole), nothing shows a change at that sample: missing data is not change.
-      if (heights[0].found == DateSurface::Found::Surface && heights[1].found == DateSurface::Found::Surface)
+      if (heights[0].found == detail::DateSurface::Found::Surface && heights[1].found == detail::DateSurface::Found::Surface)
         for (std::size_t k = 0; k < heights[0].z.size(); ++k) {
           double& r = heights[0].z[k];
           double& t = heights[1].z[k];
@@ -580,7 +276,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       for (int d = 0; d < 2; ++d) {
         m.seen[d] = heights[d].seen();
         const double mean =
-            heights[d].found == DateSurface::Found::Surface ? heights[d].mean() : std::numeric_limits<double>::quiet_NaN();
+            heights[d].found == detail::DateSurface::Found::Surface ? heights[d].mean() : std::numeric_limits<double>::quiet_NaN();
         m.hole[d] = std::isnan(mean);
         if (!m.hole[d]) *height[d] = mean, m.used[d] = heights[d].top_points;
       }
@@ -634,7 +330,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
         for (int d = 0; d < 2; ++d) {
           if (!m.hole[d] || m.filled[d]) continue;
           // Nor from across a wall: the ground beside a building takes no height from its roof.
-          const DateSurface& date = *dates[d];
+          const detail::DateSurface& date = *dates[d];
           const detail::WallCrossing walls = date.wallsAround(ix, iy, ring, lo, hi, 0.25 * s);
           double sum = 0.0;
           int n = 0;

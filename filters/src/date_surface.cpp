@@ -1,0 +1,211 @@
+#include "date_surface.h"
+
+#include "median.h"
+#include "nearest_in_plane.h"
+#include "plane_from_moments.h"
+#include <volchange/common/parallel_for.h>
+
+#include <optional>
+
+namespace volchange::detail {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+/// Area samples per cell side: enough for sub-leaf weights, bounded for very coarse cells.
+constexpr int kMaxSamplesPerSide = 32;
+
+}  // namespace
+
+void DateSurface::classifyCells(const std::vector<std::pair<int, int>>& cells) {
+  std::vector<std::uint8_t> wanted(points_.size(), 0);
+  for (const auto& [ix, iy] : cells)
+    if (const auto* b = bucket(ix, iy))
+      for (std::uint32_t j : *b) wanted[j] = !judged_[j];
+  classify(ascending(wanted));
+}
+
+int DateSurface::samplesPerSide(int ix, int iy, double hi) const {
+  std::size_t n = 0;
+  if (const auto* own = bucket(ix, iy))
+    for (std::uint32_t j : *own) n += surfacePoint(j) && z(j) <= hi;
+  const double per_side = std::max(2.0 * std::sqrt(static_cast<double>(n)), 2.0 * lattice_.s / leaf_);
+  return std::clamp(static_cast<int>(std::ceil(per_side)), 2, kMaxSamplesPerSide);
+}
+
+WallCrossing DateSurface::wallsAround(int ix, int iy, int rings, double lo, double hi, double step) const {
+  const double s = lattice_.s;
+  WallCrossing walls(lattice_.x0 + (ix - rings) * s, lattice_.y0 + (iy - rings) * s, (2 * rings + 1) * s, step);
+  for (int dy = -rings; dy <= rings; ++dy)
+    for (int dx = -rings; dx <= rings; ++dx)
+      if (const auto* b = bucket(ix + dx, iy + dy))
+        for (std::uint32_t j : *b)
+          if (vertical_[j] && !outlier_[j] && z(j) >= lo && z(j) <= hi) {
+            const Eigen::Vector3f& p = points_[j];
+            walls.addWallPoint(p.x(), p.y());
+          }
+  return walls;
+}
+
+void DateSurface::gather(const CellTable<double>& top_of, const CellTable<double>* before) {
+  const std::size_t first = points_.size();
+  for (std::size_t i = 0; i < cloud_->size(); ++i) {
+    const auto& p = cloud_->points[i];
+    const int ix = lattice_.ix(p.x()), iy = lattice_.iy(p.y());
+    const double* top = top_of.find(ix, iy);
+    if (!top || p.z() > *top) continue;
+    if (before)
+      if (const double* gathered = before->find(ix, iy); gathered && p.z() <= *gathered) continue;
+    const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(buckets_.size()));
+    if (fresh) buckets_.emplace_back();
+    buckets_[*b].push_back(static_cast<std::uint32_t>(points_.size()));
+    points_.push_back(p);
+  }
+  if (before && points_.size() == first) return;
+  const std::size_t n = points_.size();
+  grid_ = GridNeighbours(points_, leaf_);
+  for (auto* flags : {&outlier_, &vertical_, &off_surface_, &flagged_, &judged_}) flags->resize(n, 0);
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> DateSurface::plane(const Neighbour* first, const Neighbour* last) const {
+  // Moments of the offsets from the first point: one pass, well conditioned.
+  const Eigen::Vector3d origin = points_[first->index].cast<double>();
+  PointMoments moments;
+  for (const auto* j = first; j != last; ++j) {
+    const Eigen::Vector3d q = points_[j->index].cast<double>() - origin;
+    moments.add(q.x(), q.y(), q.z());
+  }
+  return {planeFromCovariance(moments.covariance()).normal, origin + moments.mean()};
+}
+
+void DateSurface::classify(const std::vector<std::uint32_t>& judge) {
+  const auto& options = options_;
+  if (judge.empty()) return;
+  const std::size_t k = static_cast<std::size_t>(std::min<int>(options.neighbours + 1, static_cast<int>(points_.size())));
+  const std::vector<Neighbour> nearest = grid_.nearestOf(judge, static_cast<int>(k), options.threads);
+  // The junction test reads the flags of every neighbour of a judged point.
+  for (std::uint32_t j : judge) judged_[j] = 1;
+  std::vector<std::uint8_t> unflagged(points_.size(), 0);
+  for (const auto& q : nearest) unflagged[q.index] = !flagged_[q.index] && !judged_[q.index];
+  const std::vector<std::uint32_t> flag_only = ascending(unflagged);
+  const std::vector<Neighbour> flag_nearest = grid_.nearestOf(flag_only, static_cast<int>(k), options.threads);
+  const std::vector<double> judged_distance = flag(judge, nearest, k);
+  if (std::isnan(outlier_limit_)) {
+    double sum = 0.0, sum2 = 0.0;
+    std::size_t finite = 0;
+    for (double d : judged_distance)
+      if (std::isfinite(d)) sum += d, sum2 += d * d, ++finite;
+    const double mu = finite ? sum / finite : 0.0, sigma = finite ? std::sqrt(std::max(0.0, sum2 / finite - mu * mu)) : 0.0;
+    outlier_limit_ = finite ? mu + options.outlier_std_ratio * sigma : -std::numeric_limits<double>::infinity();
+  }
+  for (std::size_t r = 0; r < judge.size(); ++r) outlier_[judge[r]] = !(judged_distance[r] <= outlier_limit_);
+  const std::vector<double> flag_distance = flag(flag_only, flag_nearest, k);
+  for (std::size_t r = 0; r < flag_only.size(); ++r) outlier_[flag_only[r]] = !(flag_distance[r] <= outlier_limit_);
+
+  constexpr std::size_t kChunk = 4096;
+  parallelFor(judge.size(), kChunk, options.threads, [&](std::size_t first, std::size_t last) {
+    std::vector<Neighbour> support;
+    std::vector<double> residuals;
+    for (std::size_t r = first; r < last; ++r) {
+      const std::uint32_t j = judge[r];
+      if (vertical_[j] || outlier_[j]) continue;
+      support.clear();
+      for (std::size_t a = 0; a < k; ++a) {
+        const Neighbour& q = nearest[r * k + a];
+        if (!vertical_[q.index] && !outlier_[q.index]) support.push_back(q);
+      }
+      if (support.size() < 3 || support.size() == k) continue;  // no wall nearby
+      const auto [normal, centroid] = plane(support.data(), support.data() + support.size());
+      const Eigen::Vector3d p = points_[j].cast<double>();
+      // Off the plane by more than the plane's own scatter (3 robust sigmas), and never more than half
+      // a leaf: the leaf may be metres when the detector worked coarse, the noise is centimetres.
+      residuals.clear();
+      for (const auto& q : support)
+        residuals.push_back(std::abs(normal.dot(points_[q.index].cast<double>() - centroid)));
+      const double sigma = 1.4826 * median(residuals);
+      off_surface_[j] = std::abs(normal.dot(p - centroid)) > std::min(0.5 * leaf_, std::max(3.0 * sigma, 1e-3));
+    }
+  });
+  for (std::uint32_t j : judge) off_surface_[j] = off_surface_[j] || vertical_[j];
+}
+
+std::vector<std::uint32_t> DateSurface::ascending(const std::vector<std::uint8_t>& marks) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t j = 0; j < marks.size(); ++j)
+    if (marks[j]) out.push_back(static_cast<std::uint32_t>(j));
+  return out;
+}
+
+std::vector<double> DateSurface::flag(const std::vector<std::uint32_t>& points, const std::vector<Neighbour>& nearest,
+                         std::size_t k) {
+  std::vector<double> mean_distance(points.size(), 0.0);
+  const double min_nz = std::sin(options_.vertical_surface_angle_deg * kPi / 180.0);
+  // Each point's own entries only: the same whatever the threads.
+  constexpr std::size_t kChunk = 4096;
+  parallelFor(points.size(), kChunk, options_.threads, [&](std::size_t first, std::size_t last) {
+    for (std::size_t r = first; r < last; ++r) {
+      double sum = 0.0;
+      const Neighbour* own = &nearest[r * k];  // the point's k nearest, itself first
+      for (std::size_t a = 0; a < k; ++a) sum += std::sqrt(static_cast<double>(own[a].d2));
+      mean_distance[r] = k > 1 ? sum / static_cast<double>(k - 1) : std::numeric_limits<double>::infinity();
+      if (k >= 3) vertical_[points[r]] = std::abs(plane(own, own + k).first.z()) < min_nz;
+      flagged_[points[r]] = 1;
+    }
+  });
+  return mean_distance;
+}
+
+DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double hi, int m) const {
+  Height h;
+  const auto* own = bucket(ix, iy);
+  if (!own) return h;
+  auto usable = [&](std::uint32_t j) { return !outlier_[j] && z(j) <= hi; };
+  const std::size_t surface = static_cast<std::size_t>(
+      std::count_if(own->begin(), own->end(), [&](std::uint32_t j) { return usable(j) && !off_surface_[j]; }));
+  if (surface == 0) return h;
+  h.found = Found::Surface;
+  // The cell's height is the mean of the surface over its area, each point standing for the area
+  // nearest to it (samples on a lattice finer than the leaf, each taking its nearest surface point,
+  // points of the neighbouring cells included). A plain mean of the points would give the points where
+  // walls meet the ground and the roof the weight of extra samples and pull every edge cell to half
+  // height; nearest-point areas give them only the thin strip along the wall they stand on.
+  // A sample takes no point across a wall of the extent, though: where this date has a hole on the
+  // sample's side (the ground at a facade's foot, a slab by a wall), the nearest point across is the
+  // roof over the ground or the ground beside the slab, a full storey off. The next nearest on the
+  // sample's side stands in; with none near, the sample is unseen (NaN).
+  const double s = lattice_.s;
+  const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
+  // Squares of half the points' spacing: a wall's points, seen from above, leave no gap in its line.
+  const double spacing = s / std::sqrt(static_cast<double>(surface));
+  const WallCrossing walls = wallsAround(ix, iy, 1, lo, hi, std::max(0.5 * spacing, s / m));
+  const std::vector<std::uint32_t>* around[9] = {};  // the cell and its ring, row by row
+  std::size_t candidates = 0;
+  for (int a = 0; a < 9; ++a)
+    if ((around[a] = bucket(ix + a % 3 - 1, iy + a / 3 - 1))) candidates += around[a]->size();
+  std::vector<Eigen::Vector3d> near;
+  near.reserve(candidates);
+  for (const auto* b : around)
+    if (b)
+      for (std::uint32_t j : *b)
+        if (usable(j) && !off_surface_[j]) near.push_back(points_[j].cast<double>());
+  const NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
+  h.z.resize(static_cast<std::size_t>(m) * m);
+  for (int b = 0; b < m; ++b)
+    for (int a = 0; a < m; ++a) {
+      const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
+      std::optional<std::size_t> q = nearest.nearest(x, y);
+      // Only points within two cells stand in: a sample farther from this date's surface on its side
+      // of the wall lies in a hole of it (and the search stays bounded where a wall has much on its
+      // far side).
+      if (walls.crosses(x, y, near[*q].x(), near[*q].y()))
+        q = nearest.nearestAccepted(x, y, 4.0 * s * s, [&](std::size_t i) {
+          return !walls.crosses(x, y, near[i].x(), near[i].y());
+        });
+      h.z[static_cast<std::size_t>(b) * m + a] =
+          q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
+    }
+  h.top_points = surface;
+  return h;
+}
+
+}  // namespace volchange::detail

@@ -1,0 +1,140 @@
+#pragma once
+// One survey date's points around the change, gathered column by column of the volume step's ground
+// lattice: the classes the height rule reads (outlier, wall, where a wall meets a floor or a roof), the
+// walls that split a cell, and a cell's area-weighted surface height.
+
+#include "cell_table.h"
+#include "grid_neighbours.h"
+#include "ground_lattice.h"
+#include "wall_crossing.h"
+
+#include <volchange/common/point_cloud.h>
+#include <volchange/filters/volume_from_changed_voxels.h>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace volchange::detail {
+
+/// One date's points around the change with what the height rule needs to know about each.
+class DateSurface {
+ public:
+  DateSurface(const PointCloud& cloud, const GroundLattice& lattice, const CellTable<double>& gather_top,
+              const VolumeFromChangedVoxels::Options& options, double leaf)
+      : cloud_(&cloud), lattice_(lattice), leaf_(leaf), options_(options) {
+    gather(gather_top, nullptr);
+  }
+
+  /// Gathers the points under \p more_top too that \p gathered_top (the tops gathered up to so far) left
+  /// out: the cells around the holes that the first rings did not fill, farther out.
+  void gatherMore(const CellTable<double>& more_top, const CellTable<double>& gathered_top) {
+    gather(more_top, &gathered_top);
+  }
+
+  std::size_t outliers() const { return static_cast<std::size_t>(std::count(outlier_.begin(), outlier_.end(), 1)); }
+
+  /// Classifies the points of \p cells (ix, iy) not classified yet, and the neighbours they are judged
+  /// by (see classify()). The heights read only the classes of the points in and around the cells they
+  /// measure: most points gathered, there for the neighbour searches and the holes' rings, need none.
+  void classifyCells(const std::vector<std::pair<int, int>>& cells);
+
+  enum class Found { Surface, Hole };
+  struct Height {
+    Found found = Found::Hole;
+    /// The clipped surface at the cell's m x m samples, row by row; NaN at a sample whose nearest
+    /// surface points of this date all lie across a wall (a hole on the sample's side of it).
+    std::vector<double> z;
+    std::size_t top_points = 0;
+    /// Over the samples seen; NaN when none is.
+    double mean() const {
+      double sum = 0.0;
+      std::size_t n = 0;
+      for (double v : z)
+        if (!std::isnan(v)) sum += v, ++n;
+      return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+    }
+    /// The fraction of the samples seen.
+    double seen() const {
+      const auto n = std::count_if(z.begin(), z.end(), [](double v) { return !std::isnan(v); });
+      return z.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(z.size());
+    }
+  };
+
+  /// Samples per side that cell (ix, iy) needs for this date: about two per point spacing (and per
+  /// leaf) along each side, so that each sample stands for much less than one point's area whatever the
+  /// voxels' size.
+  int samplesPerSide(int ix, int iy, double hi) const;
+
+  /// The date's surface in cell (ix, iy) at m x m samples, clipped to the change extent [lo, hi].
+  Height measure(int ix, int iy, double lo, double hi, int m) const { return surfaceWithin(ix, iy, lo, hi, m); }
+
+  /// This date's walls with height in [lo, hi] over the cells within \p rings of cell (ix, iy), seen
+  /// from above in squares of \p step.
+  WallCrossing wallsAround(int ix, int iy, int rings, double lo, double hi, double step) const;
+
+ private:
+  /// Appends the cloud's points under \p top_of but not under \p before (when given) and indexes them
+  /// with the points gathered before. Appended points come after all others: the buckets stay ascending.
+  void gather(const CellTable<double>& top_of, const CellTable<double>* before);
+
+  /// Least-squares plane through the gathered points [first, last): (unit normal, centroid).
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> plane(const Neighbour* first, const Neighbour* last) const;
+
+  /// Outliers (statistical test on the mean neighbour distance), wall points (normal near horizontal),
+  /// and the points where a wall meets a floor or a roof: their normals tilt halfway, but they sit off the
+  /// plane of their non-wall neighbours by more than half a leaf. Counting those as surface would give
+  /// every footprint edge the weight of a strip of wall at the wall's foot and top, biasing edge cells.
+  /// Judges the points \p judge (ascending, not judged yet) and flags (outlier, wall) their neighbours.
+  /// The outlier limit comes from the first points judged: those of the measured cells and their ring,
+  /// the surfaces the heights are taken from.
+  void classify(const std::vector<std::uint32_t>& judge);
+
+  /// The positions where \p marks is set, ascending: cheaper than sorting the marks' many duplicates.
+  static std::vector<std::uint32_t> ascending(const std::vector<std::uint8_t>& marks);
+
+  /// Sets the wall flag of \p points from their \p nearest (k per point) and returns their mean
+  /// neighbour distances, for the outlier test.
+  std::vector<double> flag(const std::vector<std::uint32_t>& points, const std::vector<Neighbour>& nearest,
+                           std::size_t k);
+
+  const std::vector<std::uint32_t>* bucket(int ix, int iy) const {
+    const std::uint32_t* b = bucket_of_.find(ix, iy);
+    return b ? &buckets_[*b] : nullptr;
+  }
+
+  double z(std::uint32_t j) const { return points_[j].z(); }
+  /// Neither an outlier nor on a wall nor where a wall meets a floor or a roof.
+  bool surfacePoint(std::uint32_t j) const { return !outlier_[j] && !off_surface_[j]; }
+
+  /// Area-weighted mean over the cell of the date's surface clipped to [lo, hi]: surface points above hi
+  /// are ignored (an unchanged roof over a removed wall), and where the surface lies below lo it counts as
+  /// lo (a cell half on a removed roof, half on unchanged ground, counts the roof half only). A hole
+  /// when the cell holds no surface point: walls alone have no ground area, and giving the cell their top
+  /// (a facade's foot seen where the ground beside it is a hole) makes a storey of a sliver.
+  Height surfaceWithin(int ix, int iy, double lo, double hi, int m) const;
+
+  const PointCloud* cloud_;
+  GroundLattice lattice_;
+  double leaf_;
+  // The gathered points, in the cloud's order: a cell's points (ascending) lie close together, where
+  // reaching them through their cloud indices missed the cache on most.
+  std::vector<Eigen::Vector3f> points_;
+  CellTable<std::uint32_t> bucket_of_;  // cell -> its bucket
+  std::vector<std::vector<std::uint32_t>> buckets_;  // the gathered points of each cell, ascending
+  VolumeFromChangedVoxels::Options options_;
+  GridNeighbours grid_;  // over every gathered point: the candidates of every search
+  double outlier_limit_ = std::numeric_limits<double>::quiet_NaN();  // set by the first points judged
+  // Bytes: written from several threads. vertical_: on a wall (by the normal); off_surface_: on a wall
+  // or where one meets a floor or a roof; flagged_: outlier_ and vertical_ set; judged_: off_surface_ too.
+  std::vector<std::uint8_t> outlier_, vertical_, off_surface_, flagged_, judged_;
+};
+
+
+}  // namespace volchange::detail
