@@ -16,6 +16,9 @@ constexpr int kAxisBits = 21;
 constexpr int kMaxCellsPerAxis = (1 << kAxisBits) - 1;
 /// Points an occupied cell should hold: ring 1 around a surface point then holds a few times k = 13.
 constexpr double kPointsPerCell = 6.0;
+/// The first guess of a query's reach: the last query's, this much wider (a guess too short costs a
+/// second pass over the block; one too long, a longer selection).
+constexpr double kGuessWidening = 1.15;
 
 /// FLANN's L2_Simple order: ((0 + dx^2) + dy^2) + dz^2, in float.
 float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
@@ -182,7 +185,8 @@ std::vector<Neighbour> GridNeighbours::nearestOf(const std::vector<std::uint32_t
   for (std::size_t r = 0; r < queries.size(); ++r) row_of[queries[r]] = static_cast<std::uint32_t>(r);
   constexpr std::size_t kCellsPerChunk = 512;
   parallelFor(keys_.size(), kCellsPerChunk, threads, [&](std::size_t first, std::size_t last) {
-    std::vector<Neighbour> best;
+    std::vector<Neighbour> best, pool;
+    double last_reach2 = std::numeric_limits<double>::infinity();  // the k-th distance of the last query
     // The points of the cells within one of this cell, coordinate by coordinate: a query's distances
     // to all of them in one loop the compiler vectorises (the same float operations, lane by lane).
     std::vector<float> bx, by, bz, d2s;
@@ -223,15 +227,27 @@ std::vector<Neighbour> GridNeighbours::nearestOf(const std::vector<std::uint32_t
           bound2 = static_cast<float>(reach * reach);
         }
         // The block's points within the bound, then the k smallest: cheaper than keeping them sorted
-        // one by one.
-        best.clear();
+        // one by one. A guess first, a little beyond the last query's reach (neighbouring points have
+        // about the same): when at least k of the block lie within it, nothing outside it is among the
+        // k nearest, and the selection sorts a few tens, not the whole block.
         const float qx = query.x(), qy = query.y(), qz = query.z();
         for (std::size_t j = 0; j < candidates; ++j) {  // squaredDistance's operations, in its order
           const float ex = qx - bx[j], ey = qy - by[j], ez = qz - bz[j];
           d2s[j] = ((0.0f + ex * ex) + ey * ey) + ez * ez;
         }
-        for (std::size_t j = 0; j < candidates; ++j)
-          if (d2s[j] <= bound2) best.push_back({d2s[j], bindex[j]});
+        const auto within = [&](float limit2) {
+          std::size_t n = 0;
+          for (std::size_t j = 0; j < candidates; ++j) {  // without a branch: the test is a coin toss
+            pool[n] = {d2s[j], bindex[j]};
+            n += d2s[j] <= limit2 ? 1 : 0;
+          }
+          return n;
+        };
+        pool.resize(candidates);
+        const float guess2 = static_cast<float>(kGuessWidening * kGuessWidening * last_reach2);
+        std::size_t passing = guess2 < bound2 ? within(guess2) : 0;
+        if (passing < static_cast<std::size_t>(k)) passing = within(bound2);
+        best.assign(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(passing));
         if (static_cast<int>(best.size()) > k) {
           std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
           best.resize(k);
@@ -241,6 +257,8 @@ std::vector<Neighbour> GridNeighbours::nearestOf(const std::vector<std::uint32_t
         if (!in_block) searchFrom(query, c, 2, k, best);
         previous = in_block ? &query : nullptr;
         previous_reach = best.empty() ? 0.0 : std::sqrt(static_cast<double>(best.back().d2));
+        last_reach2 = static_cast<int>(best.size()) == k ? static_cast<double>(best.back().d2)
+                                                          : std::numeric_limits<double>::infinity();
         std::copy(best.begin(), best.end(), out.begin() + static_cast<std::ptrdiff_t>(row) * k);
       }
     }
