@@ -49,6 +49,9 @@ WallCrossing DateSurface::wallsAround(int ix, int iy, int rings, double lo, doub
 
 void DateSurface::gather(const CellTable<double>& top_of, const CellTable<double>* before) {
   const std::size_t first = points_.size();
+  std::vector<std::uint32_t> bucket_of_new;  // the bucket of each point gathered now
+  std::vector<std::uint32_t> sizes(buckets_.size());
+  for (std::size_t b = 0; b < buckets_.size(); ++b) sizes[b] = static_cast<std::uint32_t>(buckets_[b].size());
   for (std::size_t i = 0; i < cloud_->size(); ++i) {
     const auto& p = cloud_->points[i];
     const int ix = lattice_.ix(p.x()), iy = lattice_.iy(p.y());
@@ -56,12 +59,29 @@ void DateSurface::gather(const CellTable<double>& top_of, const CellTable<double
     if (!top || p.z() > *top) continue;
     if (before)
       if (const double* gathered = before->find(ix, iy); gathered && p.z() <= *gathered) continue;
-    const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(buckets_.size()));
-    if (fresh) buckets_.emplace_back();
-    buckets_[*b].push_back(static_cast<std::uint32_t>(points_.size()));
+    const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(sizes.size()));
+    if (fresh) sizes.push_back(0);
+    ++sizes[*b];
+    bucket_of_new.push_back(*b);
     points_.push_back(p);
   }
   if (before && points_.size() == first) return;
+  // The buckets rebuilt with the new points after the old ones: each stays ascending.
+  std::vector<std::uint32_t> points(points_.size());
+  std::vector<std::uint32_t> fill(sizes.size());
+  std::vector<Bucket> buckets(sizes.size());
+  std::uint32_t start = 0;
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    const std::uint32_t* old_first = b < buckets_.size() ? buckets_[b].first : nullptr;
+    const std::size_t old_size = b < buckets_.size() ? buckets_[b].size() : 0;
+    std::copy(old_first, old_first + old_size, points.begin() + start);
+    fill[b] = start + static_cast<std::uint32_t>(old_size);
+    buckets[b] = {points.data() + start, points.data() + start + sizes[b]};
+    start += sizes[b];
+  }
+  for (std::size_t j = first; j < points_.size(); ++j) points[fill[bucket_of_new[j - first]]++] = static_cast<std::uint32_t>(j);
+  bucket_points_ = std::move(points);  // the buckets' pointers move with the storage
+  buckets_ = std::move(buckets);
   const std::size_t n = points_.size();
   grid_ = GridNeighbours(points_, leaf_);
   for (auto* flags : {&outlier_, &vertical_, &off_surface_, &flagged_, &judged_}) flags->resize(n, 0);
@@ -178,7 +198,7 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
   // Squares of half the points' spacing: a wall's points, seen from above, leave no gap in its line.
   const double spacing = s / std::sqrt(static_cast<double>(surface));
   const WallCrossing walls = wallsAround(ix, iy, 1, lo, hi, std::max(0.5 * spacing, s / m));
-  const std::vector<std::uint32_t>* around[9] = {};  // the cell and its ring, row by row
+  const Bucket* around[9] = {};  // the cell and its ring, row by row
   std::size_t candidates = 0;
   for (int a = 0; a < 9; ++a)
     if ((around[a] = bucket(ix + a % 3 - 1, iy + a / 3 - 1))) candidates += around[a]->size();

@@ -31,6 +31,11 @@ class DateSurface {
       : cloud_(&cloud), lattice_(lattice), leaf_(leaf), options_(options) {
     gather(gather_top, nullptr);
   }
+  // The buckets point into bucket_points_: a move keeps them valid, a copy would not.
+  DateSurface(const DateSurface&) = delete;
+  DateSurface& operator=(const DateSurface&) = delete;
+  DateSurface(DateSurface&&) = default;
+  DateSurface& operator=(DateSurface&&) = default;
 
   /// Gathers the points under \p more_top too that \p gathered_top (the tops gathered up to so far) left
   /// out: the cells around the holes that the first rings did not fill, farther out.
@@ -104,7 +109,16 @@ class DateSurface {
   std::vector<double> flag(const std::vector<std::uint32_t>& points, const std::vector<Neighbour>& nearest,
                            std::size_t k);
 
-  const std::vector<std::uint32_t>* bucket(int ix, int iy) const {
+  /// A cell's gathered points, ascending: a range of bucket_points_.
+  struct Bucket {
+    const std::uint32_t* first = nullptr;
+    const std::uint32_t* last = nullptr;
+    const std::uint32_t* begin() const { return first; }
+    const std::uint32_t* end() const { return last; }
+    std::size_t size() const { return static_cast<std::size_t>(last - first); }
+  };
+
+  const Bucket* bucket(int ix, int iy) const {
     const std::uint32_t* b = bucket_of_.find(ix, iy);
     return b ? &buckets_[*b] : nullptr;
   }
@@ -127,7 +141,10 @@ class DateSurface {
   // reaching them through their cloud indices missed the cache on most.
   std::vector<Eigen::Vector3f> points_;
   CellTable<std::uint32_t> bucket_of_;  // cell -> its bucket
-  std::vector<std::vector<std::uint32_t>> buckets_;  // the gathered points of each cell, ascending
+  // Every cell's gathered points in one array, cell after cell: a vector per cell grew by push_back,
+  // a reallocation at every doubling of every cell, and the two dates' threads took turns at malloc.
+  std::vector<std::uint32_t> bucket_points_;
+  std::vector<Bucket> buckets_;  // ranges of bucket_points_, by bucket
   VolumeFromChangedVoxels::Options options_;
   GridNeighbours grid_;  // over every gathered point: the candidates of every search
   double outlier_limit_ = std::numeric_limits<double>::quiet_NaN();  // set by the first points judged
