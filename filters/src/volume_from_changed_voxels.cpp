@@ -91,6 +91,7 @@ detail::CellTable<double> gatherTops(const std::map<std::pair<int, int>, Extent>
       *top = std::max(*top, row_top);
     }
   }
+  tops.indexRectangle();  // asked for every point of both clouds
   return tops;
 }
 
@@ -134,6 +135,7 @@ double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vec
       cell_of.emplace(ij.second, ij.first, static_cast<std::uint32_t>(extent.size()));
       extent.push_back(e);
     }
+    cell_of.indexRectangle();
     std::vector<int> counts[2];
     for (int d = 0; d < 2; ++d) {
       const auto& points = clouds[d]->points;
