@@ -20,12 +20,16 @@ class CellTable {
   explicit CellTable(std::size_t expected = 0) : table_(expected) {}
 
   /// The value of cell (ix, iy), or nullptr.
-  const Value* find(int ix, int iy) const {
-    // Most points of a survey fall outside the cells asked for, often inside their rectangle: rejected
-    // without the slot's cache miss.
+  const Value* find(int ix, int iy) const { return table_.find(keyOf(ix, iy)); }
+
+  /// find() for the cell of every point of a cloud, most of them in no cell of the table and many inside
+  /// the cells' rectangle: those outside it, and those its presence bytes rule out (indexRectangle()),
+  /// are rejected without the slot's cache miss. Not find() itself: the tests, inlined at every cell
+  /// lookup of the heights, cost them 6% more instructions.
+  const Value* findScreened(int ix, int iy) const {
     if (ix < x0_ || ix > x1_ || iy < y0_ || iy > y1_) return nullptr;
     if (!present_.empty() && !present_[static_cast<std::size_t>(iy - y0_) * width_ + (ix - x0_)]) return nullptr;
-    return table_.find(keyOf(ix, iy));
+    return find(ix, iy);
   }
 
   /// The value of cell (ix, iy), inserted as \p initial when absent; .second tells whether it was.
@@ -41,7 +45,7 @@ class CellTable {
     return inserted;
   }
 
-  /// Keeps a byte per cell of the cells' rectangle, set where a cell is present, for find() to reject
+  /// Keeps a byte per cell of the cells' rectangle, set where a cell is present, for findScreened() to reject
   /// most absent cells from that small array: when the table is filled and asked for every point of a
   /// cloud (a quarter of a megabyte for a 5M-point survey's cells, against megabytes of slots). Only
   /// while the rectangle holds at most kMaxRectanglePerCell times the cells (sparse changes over a large

@@ -55,10 +55,10 @@ void DateSurface::gather(const CellTable<double>& top_of, const CellTable<double
   for (std::size_t i = 0; i < cloud_->size(); ++i) {
     const auto& p = cloud_->points[i];
     const int ix = lattice_.ix(p.x()), iy = lattice_.iy(p.y());
-    const double* top = top_of.find(ix, iy);
+    const double* top = top_of.findScreened(ix, iy);
     if (!top || p.z() > *top) continue;
     if (before)
-      if (const double* gathered = before->find(ix, iy); gathered && p.z() <= *gathered) continue;
+      if (const double* gathered = before->findScreened(ix, iy); gathered && p.z() <= *gathered) continue;
     const auto [b, fresh] = bucket_of_.emplace(ix, iy, static_cast<std::uint32_t>(sizes.size()));
     if (fresh) sizes.push_back(0);
     ++sizes[*b];

@@ -48,13 +48,20 @@ GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, doubl
   const double trial = std::max(cell_hint > 0.0 ? cell_hint : span / 256.0, smallest);
   cell_ = trial;
   setAxisBits(span / trial);
-  std::vector<KeyedIndex> trial_keys;  // filled by push_back after a reserve: not zeroed first
-  trial_keys.reserve(points.size());
-  for (const auto& p : points) trial_keys.push_back({keyOf(cellOf(p)), 0});
-  radixSort(trial_keys, 3 * axis_bits_);  // std::sort's n log n comparisons cost most of the build at 5M points
-  double occupied = 0.0;
-  for (std::size_t i = 0; i < trial_keys.size(); ++i)
-    occupied += (i == 0 || trial_keys[i].key != trial_keys[i - 1].key) ? 1.0 : 0.0;
+  // Only the number of distinct keys is wanted: the bare keys, in 32 bits when they fit, move a quarter
+  // of the bytes of (key, index) records through the sort's passes.
+  const auto occupiedCells = [&](auto key_type) {
+    using TrialKey = decltype(key_type);
+    std::vector<TrialKey> keys;  // filled by push_back after a reserve: not zeroed first
+    keys.reserve(points.size());
+    for (const auto& p : points) keys.push_back(static_cast<TrialKey>(keyOf(cellOf(p))));
+    // std::sort's n log n comparisons cost most of the build at 5M points.
+    radixSortBy(keys, 3 * axis_bits_, [](TrialKey k) { return static_cast<std::uint64_t>(k); });
+    double occupied = 0.0;
+    for (std::size_t i = 0; i < keys.size(); ++i) occupied += (i == 0 || keys[i] != keys[i - 1]) ? 1.0 : 0.0;
+    return occupied;
+  };
+  const double occupied = 3 * axis_bits_ <= 32 ? occupiedCells(std::uint32_t{}) : occupiedCells(Key{});
   cell_ = std::clamp(trial * std::sqrt(kPointsPerCell * occupied / points.size()), trial / 64.0, trial * 4.0);
   cell_ = std::max(cell_, smallest);
   for (int a = 0; a < 3; ++a) extent_[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / cell_)) + 1;

@@ -145,7 +145,7 @@ double chooseGridSize(const ChangedVoxels& voxels, double leaf, const Eigen::Vec
         tally.assign(extent.size(), 0);
         for (std::size_t i = first; i < last; ++i) {
           const Eigen::Vector3f& p = points[i];
-          const std::uint32_t* c = cell_of.find(lattice.ix(p.x()), lattice.iy(p.y()));
+          const std::uint32_t* c = cell_of.findScreened(lattice.ix(p.x()), lattice.iy(p.y()));
           if (c && p.z() >= extent[*c].lo - leaf && p.z() <= extent[*c].hi + leaf) ++tally[*c];
         }
       });
