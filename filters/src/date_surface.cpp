@@ -83,7 +83,7 @@ void DateSurface::gather(const CellTable<double>& top_of, const CellTable<double
   bucket_points_ = std::move(points);  // the buckets' pointers move with the storage
   buckets_ = std::move(buckets);
   const std::size_t n = points_.size();
-  grid_ = GridNeighbours(points_, leaf_);
+  grid_ = GridNeighbours(grid_, points_, leaf_);
   for (auto* flags : {&outlier_, &vertical_, &off_surface_, &flagged_, &judged_}) flags->resize(n, 0);
 }
 

@@ -71,6 +71,40 @@ GridNeighbours::GridNeighbours(const std::vector<Eigen::Vector3f>& points, doubl
   records.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) records.push_back({keyOf(cellOf(points[i])), static_cast<std::uint32_t>(i)});
   radixSort(records, 3 * axis_bits_);
+  index(records, points);
+}
+
+GridNeighbours::GridNeighbours(const GridNeighbours& before, const std::vector<Eigen::Vector3f>& points,
+                               double cell_hint) {
+  const std::size_t old = before.sorted_.size();
+  const auto inside = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector3i c = before.cellOf(p);
+    return (c.array() >= 0).all() && (c.array() < before.extent_.array()).all();
+  };
+  if (old == 0 || !std::all_of(points.begin() + old, points.end(), inside)) {
+    *this = GridNeighbours(points, cell_hint);
+    return;
+  }
+  origin_ = before.origin_, cell_ = before.cell_, extent_ = before.extent_, axis_bits_ = before.axis_bits_;
+  std::vector<KeyedIndex> added;
+  added.reserve(points.size() - old);
+  for (std::size_t i = old; i < points.size(); ++i) added.push_back({keyOf(cellOf(points[i])), static_cast<std::uint32_t>(i)});
+  radixSort(added, 3 * axis_bits_);
+  // In each cell the old points, then the added ones (higher indices): as one sort of all would order them.
+  std::vector<KeyedIndex> records;
+  records.reserve(points.size());
+  auto next = added.begin();
+  for (std::size_t c = 0; c < before.keys_.size(); ++c) {
+    const Key key = before.keys_[c];
+    for (; next != added.end() && next->key < key; ++next) records.push_back(*next);
+    for (std::uint32_t s = before.starts_[c]; s < before.starts_[c + 1]; ++s) records.push_back({key, before.sorted_[s]});
+    for (; next != added.end() && next->key == key; ++next) records.push_back(*next);
+  }
+  records.insert(records.end(), next, added.end());
+  index(records, points);
+}
+
+void GridNeighbours::index(const std::vector<KeyedIndex>& records, const std::vector<Eigen::Vector3f>& points) {
   sorted_.reserve(records.size());
   sorted_points_.reserve(records.size());
   for (std::size_t i = 0; i < records.size(); ++i) {

@@ -15,6 +15,8 @@
 
 namespace volchange::detail {
 
+struct KeyedIndex;
+
 struct Neighbour {
   float d2 = 0.0f;  ///< squared distance, in float in FLANN's L2_Simple order (results match KdTreeFLANN)
   std::uint32_t index = 0;
@@ -26,6 +28,11 @@ class GridNeighbours {
   /// \p cell_hint: a length of the data's scale (the voxel size): the
   /// cell is derived from it and from the points' density so that an occupied cell holds a few points.
   GridNeighbours(const std::vector<Eigen::Vector3f>& points, double cell_hint);
+  /// The grid of \p points, whose first points are those \p before was built on, in \p before's cells
+  /// when the others lie inside them: the old points' order is merged, not sorted again (a survey's
+  /// points gathered farther out around its holes). Otherwise as GridNeighbours(points, cell_hint).
+  /// The neighbours found are the same either way.
+  GridNeighbours(const GridNeighbours& before, const std::vector<Eigen::Vector3f>& points, double cell_hint);
   GridNeighbours() = default;  ///< no point
 
   /// For each point queries[r] (positions in the points, each at most once), its min(k, size) nearest
@@ -40,6 +47,8 @@ class GridNeighbours {
   /// radix sorts of the keys make half the passes of the full width.
   void setAxisBits(double cells);
   Key keyOf(const Eigen::Vector3i& c) const;
+  /// Fills the cells from \p records, the points' (cell key, index) sorted by key, indices ascending in a cell.
+  void index(const std::vector<KeyedIndex>& records, const std::vector<Eigen::Vector3f>& points);
   Eigen::Vector3i cellOfKey(Key key) const;
   /// The points of cell \p c as a range of sorted_, or an empty range.
   std::pair<std::uint32_t, std::uint32_t> range(const Eigen::Vector3i& c) const;

@@ -69,6 +69,25 @@ TEST(GridNeighbours, FewerPointsThanAsked) {
   EXPECT_EQ(found[2 * 3 + 1].index, 0u);  // (0, 3, 0): (0, 0, 0) at 9 before (1, 0, 0) at 10
 }
 
+TEST(GridNeighbours, AGridExtendedByMorePointsFindsWhatAFreshOneFinds) {
+  const auto pts = surfacePoints(11);
+  const std::vector<Eigen::Vector3f> first(pts.begin(), pts.begin() + 4000);
+  const GridNeighbours before(first, 0.15);
+  // Points among the first ones' cells (merged into them), then beyond them too (the far outliers: rebuilt).
+  for (std::size_t n : {std::size_t{5500}, pts.size()}) {
+    const std::vector<Eigen::Vector3f> all(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(n));
+    std::vector<std::uint32_t> queries(n);
+    for (std::uint32_t i = 0; i < n; ++i) queries[i] = i;
+    const auto extended = GridNeighbours(before, all, 0.15).nearestOf(queries, 13, 1);
+    const auto fresh = GridNeighbours(all, 0.15).nearestOf(queries, 13, 1);
+    ASSERT_EQ(extended.size(), fresh.size());
+    for (std::size_t i = 0; i < fresh.size(); ++i) {
+      ASSERT_EQ(extended[i].index, fresh[i].index) << "entry " << i << " of " << n << " points";
+      ASSERT_EQ(extended[i].d2, fresh[i].d2);
+    }
+  }
+}
+
 /// \p n points spread over the square [0, 3)^2 and 20 exact duplicates of them (ties).
 std::vector<Eigen::Vector3d> squarePoints(std::uint32_t seed, int n) {
   std::mt19937 rng(seed);
