@@ -203,10 +203,24 @@ void GridNeighbours::searchFrom(const Eigen::Vector3f& query, const Eigen::Vecto
       }
       return;
     }
-    for (int dz = -r; dz <= r; ++dz)
-      for (int dy = -r; dy <= r; ++dy) {
+    // With k found, only the ring's cells within the box around the k-th found's sphere can hold a
+    // nearer point (widened beyond beyondBest's margin: the cells left out are ones it would skip).
+    Eigen::Vector3i from = Eigen::Vector3i::Constant(-r), to = Eigen::Vector3i::Constant(r);
+    if (static_cast<int>(best.size()) == k) {
+      const double reach = std::sqrt(static_cast<double>(best.back().d2) * (1.0 + 1e-5)) * (1.0 + 1e-4);
+      for (int a = 0; a < 3; ++a) {
+        from[a] = std::max(-r, floorToInt((q[a] - reach - origin_[a]) / cell_) - c[a]);
+        to[a] = std::min(r, floorToInt((q[a] + reach - origin_[a]) / cell_) - c[a]);
+      }
+    }
+    for (int dz = from.z(); dz <= to.z(); ++dz)
+      for (int dy = from.y(); dy <= to.y(); ++dy) {
         const bool face = std::abs(dz) == r || std::abs(dy) == r;
-        for (int dx = -r; dx <= r; dx += (face || r == 0) ? 1 : 2 * r) {
+        for (int dx = from.x(); dx <= to.x(); ++dx) {
+          if (!face && std::abs(dx) != r) {  // inside the rings searched before: on to this ring's far side
+            dx = r - 1;
+            continue;
+          }
           const Eigen::Vector3i cell = c + Eigen::Vector3i(dx, dy, dz);
           if (beyondBest(cell)) continue;  // most of a ring: cheaper than looking the cell up
           const auto [begin, end] = range(cell);
