@@ -197,7 +197,7 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
   const double x0 = lattice_.x0 + ix * s, y0 = lattice_.y0 + iy * s;
   // Squares of half the points' spacing: a wall's points, seen from above, leave no gap in its line.
   const double spacing = s / std::sqrt(static_cast<double>(surface));
-  const WallCrossing walls = wallsAround(ix, iy, 1, lo, hi, std::max(0.5 * spacing, s / m));
+  WallCrossing walls = wallsAround(ix, iy, 1, lo, hi, std::max(0.5 * spacing, s / m));
   const Bucket* around[9] = {};  // the cell and its ring, row by row
   std::size_t candidates = 0;
   for (int a = 0; a < 9; ++a)
@@ -214,13 +214,18 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
     for (int a = 0; a < m; ++a) {
       const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
       std::optional<std::size_t> q = nearest.nearest(x, y);
+      const WallCrossing::Start from = walls.start(x, y);
       // Only points within two cells stand in: a sample farther from this date's surface on its side
       // of the wall lies in a hole of it (and the search stays bounded where a wall has much on its
       // far side).
-      if (walls.crosses(x, y, near[*q].x(), near[*q].y()))
+      if (walls.crosses(from, near[*q].x(), near[*q].y())) {
         q = nearest.nearestAccepted(x, y, 4.0 * s * s, [&](std::size_t i) {
-          return !walls.crosses(x, y, near[i].x(), near[i].y());
+          return !walls.crosses(from, near[i].x(), near[i].y());
         });
+        // A sample with no point on its side in reach lies in a hole, and so most likely do the samples
+        // around it: each tries every point within two cells, nearly all across the wall.
+        if (!q && !walls.prepared()) walls.prepare();
+      }
       h.z[static_cast<std::size_t>(b) * m + a] =
           q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
     }
