@@ -28,11 +28,7 @@ namespace {
 /// fault each: 18,000 (--threads 1) to 26,000 (--threads 2, the workers' arenas fault in their own
 /// heaps) for a 500,000-point pair, 15-25% of the CPU. On huge pages in one arena: 2,600 to 2,900, the
 /// peak memory 10% lower (the workers' buffers reuse the main thread's freed ones); a 5,000,000-point
-/// pair: 464,000 -> 15,000 faults, CPU -23%. And from the heap only, never mmap, with freed memory kept
-/// up to 1 GiB: glibc serves a buffer over 32 MB by mmap and unmaps it when freed, so each of a large
-/// pair's big short-lived buffers was faulted in and cleared again (the kernel's page clearing was 9% of
-/// a 5,000,000-point pair's CPU; system time 1.1-2.3 -> 0.7-0.9 s, faults 13,000 -> 3,100, the 500,000-point
-/// pair's unchanged). glibc reads these settings only at start, from
+/// pair: 464,000 -> 15,000 faults, CPU -23%. glibc reads these settings only at start, from
 /// GLIBC_TUNABLES: set glibc.malloc.hugetlb yourself (0 or 1) to run without the restart. Not under
 /// valgrind, whose tools would not follow the restart.
 void restartWithHugePages() {
@@ -47,8 +43,7 @@ void restartWithHugePages() {
   for (std::string a; std::getline(cmdline, a, '\0');) args.push_back(a);
   if (args.empty()) return;
   std::string value = tunables ? tunables : "";
-  for (const char* setting : {"glibc.malloc.hugetlb=1", "glibc.malloc.arena_max=1", "glibc.malloc.mmap_max=0",
-                              "glibc.malloc.trim_threshold=1073741824"}) {
+  for (const char* setting : {"glibc.malloc.hugetlb=1", "glibc.malloc.arena_max=1"}) {
     const std::string name(setting, std::strchr(setting, '=') + 1);  // a choice of the user's stays
     if (value.find(name) == std::string::npos) value += (value.empty() ? "" : ":") + std::string(setting);
   }
