@@ -61,7 +61,6 @@ class CellTable {
     for (const auto& [ix, iy] : cells_) present_[static_cast<std::size_t>(iy - y0_) * width_ + (ix - x0_)] = 1;
   }
 
-  std::size_t size() const { return cells_.size(); }
 
  private:
   /// (ix, iy) packed, one to one. The empty key is the cell (INT32_MIN, INT32_MIN): local coordinates
