@@ -1,5 +1,7 @@
-# Every third-party package volchange uses, found once, all from Debian 12.
-# Debian's VTK config (pulled in by PCL) wants MPI::MPI_C: find MPI first.
+# Every third-party package the build uses, found once, all from Debian 12. The installed package does not
+# include this file: volchangeConfig.cmake finds only what its targets' interfaces name.
+# Debian's VTK config (pulled in by PCL's io, which only the tests and benchmarks use) wants MPI::MPI_C:
+# find MPI first.
 find_package(MPI QUIET COMPONENTS C)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search octree filters features registration sample_consensus)
@@ -15,15 +17,12 @@ pkg_check_modules(EXIV2 REQUIRED IMPORTED_TARGET exiv2)  # exiv2 0.27 ships no C
 find_package(Threads REQUIRED)
 find_package(GTest)
 
-# PCL's variables as one interface target (the installed package gets them from volchangeTargets), so that only the targets that need PCL see its flags.
-if(NOT VOLCHANGE_FROM_PACKAGE AND NOT TARGET volchange_pcl)
+# The libraries link PCL's component targets (pcl_common, pcl_filters, ...: each carries only its own
+# headers and libraries). volchange_pcl is all of PCL's variables, io and its VTK included, for the tests
+# and benchmarks only: it is never installed.
+if(NOT TARGET volchange_pcl)
   add_library(volchange_pcl INTERFACE)
   target_include_directories(volchange_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
   target_link_libraries(volchange_pcl INTERFACE ${PCL_LIBRARIES})
   target_compile_definitions(volchange_pcl INTERFACE ${PCL_DEFINITIONS})
-endif()
-if(NOT VOLCHANGE_FROM_PACKAGE AND NOT TARGET volchange_octomap)
-  add_library(volchange_octomap INTERFACE)
-  target_include_directories(volchange_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
-  target_link_libraries(volchange_octomap INTERFACE ${OCTOMAP_LIBRARIES})
 endif()

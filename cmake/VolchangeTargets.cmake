@@ -1,8 +1,17 @@
-# volchange_add_library(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# volchange_add_library(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] [BUILD_ONLY_DEPS ...]
+#                       [LINK_FILE_DEPS ...])
 # Makes the static library volchange_NAME (alias volchange::NAME), with its public headers in
-# NAME/include, warnings on, and registers it for install and export.
+# NAME/include, warnings on, and registers it for install and export (install component Development).
+# What a user of the installed package must find is what the exported interface names, so:
+#  - PUBLIC_DEPS: used by the public headers (on the user's compile line);
+#  - PRIVATE_DEPS: linked only (a static library's private dependencies are still on the user's link line,
+#    as $<LINK_ONLY:...>: volchangeConfig.cmake finds them);
+#  - BUILD_ONLY_DEPS: header-only libraries used by the sources: nothing to link, left out of the export;
+#  - LINK_FILE_DEPS: imported targets whose own interface would drag in what this library does not use
+#    (pcl_features links PCL's 2d, hence VTK, hence MPI): the build links the target, the installed
+#    package names its library file only.
 function(volchange_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;BUILD_ONLY_DEPS;LINK_FILE_DEPS" ${ARGN})
   set(target volchange_${name})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(volchange::${name} ALIAS ${target})
@@ -11,9 +20,24 @@ function(volchange_add_library name)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:include>)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  foreach(dep ${ARG_BUILD_ONLY_DEPS})
+    target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:${dep}>)
+  endforeach()
+  foreach(dep ${ARG_LINK_FILE_DEPS})
+    get_target_property(file ${dep} IMPORTED_LOCATION_RELEASE)
+    if(NOT file)
+      get_target_property(file ${dep} IMPORTED_LOCATION)
+    endif()
+    if(NOT file)
+      message(FATAL_ERROR "volchange_add_library(${name}): ${dep} has no library file")
+    endif()
+    target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:${dep}>)
+    target_link_libraries(${target} INTERFACE $<INSTALL_INTERFACE:$<LINK_ONLY:${file}>>)
+  endforeach()
   volchange_warnings(${target})
-  install(TARGETS ${target} EXPORT volchangeTargets ARCHIVE DESTINATION lib LIBRARY DESTINATION lib)
-  install(DIRECTORY include/ DESTINATION include)
+  install(TARGETS ${target} EXPORT volchangeTargets ARCHIVE DESTINATION lib COMPONENT Development
+                                                   LIBRARY DESTINATION lib COMPONENT Development)
+  install(DIRECTORY include/ DESTINATION include COMPONENT Development)
 endfunction()
 
 function(volchange_warnings target)

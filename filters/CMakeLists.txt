@@ -3,6 +3,6 @@ file(GLOB_RECURSE FILTERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 if(FILTERS_SOURCES)
   volchange_add_library(filters
     SOURCES ${FILTERS_SOURCES}
-    PUBLIC_DEPS volchange::common volchange_pcl volchange_octomap
+    PUBLIC_DEPS volchange::common Eigen3::Eigen pcl_filters octomap  # PCL: common, filters and what they bring
     PRIVATE_DEPS Threads::Threads)
 endif()

@@ -176,7 +176,8 @@ std::vector<double> planeDistances(const std::vector<Eigen::Vector3f>& points, c
 /// spread: the registration residual is then assumed no larger than the noise, which the summary's
 /// warning says.
 struct PlaneSpread {
-  double cross_median = 0.0, own_median = 0.0, stable_median = 0.0;  // 0 = too few planes
+  double cross_median = 0.0, own_median = 0.0, stable_median = 0.0;
+  bool measured = false;  // enough planar neighbourhoods; noiseless data measure a median of 0
   bool mostly_changed = false;
 };
 constexpr double kMaxCrossToOwnNoise = 3.0;
@@ -188,6 +189,7 @@ PlaneSpread planeSpread(const std::vector<Eigen::Vector3f>& ref_pts, const std::
   PlaneSpread spread;
   std::vector<double> cross = planeDistances(ref_pts, tgt_columns, radius, 20000, threads);
   if (cross.size() < kMinPlaneSamples) return spread;
+  spread.measured = true;
   spread.cross_median = spread.stable_median = detail::median(std::move(cross));
   const std::vector<double> own_ref = planeDistances(ref_pts, ref_columns, radius, 5000, threads);
   const std::vector<double> own_tgt = planeDistances(tgt_pts, tgt_columns, radius, 5000, threads);
@@ -531,8 +533,11 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     summary.cross_plane_median = spread.cross_median;
     summary.own_plane_median = spread.own_median;
     summary.stable_plane_median = spread.stable_median;
-    plane_distance = spread.stable_median > 0.0 ? kPlaneDistanceFactor * kMadToSigma * spread.stable_median : surface_distance;
-    if (spread.stable_median <= 0.0)
+    // Floored at the surface distance's own floor: noiseless dates (a generated grid) measure 0, and a point
+    // off a plane by float rounding is not change.
+    plane_distance = spread.measured ? std::max(kPlaneDistanceFactor * kMadToSigma * spread.stable_median, 1e-6 * cube_size)
+                                     : surface_distance;
+    if (!spread.measured)
       summary.warnings.push_back("too few planar neighbourhoods to measure the noise: plane distance = surface distance");
     else if (spread.mostly_changed) {
       std::ostringstream w;

@@ -3,7 +3,7 @@ file(GLOB SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 volchange_add_library(scene
   SOURCES ${SCENE_SOURCES}
   PUBLIC_DEPS volchange::common
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  BUILD_ONLY_DEPS nlohmann_json::nlohmann_json)
 
 add_executable(volchange-make-scene make_scene.cpp)
 target_link_libraries(volchange-make-scene PRIVATE volchange::scene Boost::program_options)

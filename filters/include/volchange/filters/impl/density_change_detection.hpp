@@ -3,7 +3,9 @@
 #include <volchange/common/error.h>
 #include <volchange/filters/density_change_detection.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace volchange {
 
@@ -18,47 +20,55 @@ template <typename PointT>
 void DensityChangeDetection<PointT>::applyFilter(pcl::Indices& indices) {
   indices.clear();
   this->removed_indices_->clear();
+  removed_reference_.clear();
+  revealed_ = 0;
   const PointCloud& input = *this->input_;
   scores_.assign(input.size(), 0.0f);
   changed_.assign(input.size(), 0);
   reference_changed_.clear();
   voxels_.clear();
+  summary_ = HierarchicalOctreeComparator::Summary();
   if (!reference_) throw Error("DensityChangeDetection: no reference cloud: call setReferenceCloud() before filter()");
-
-  const auto finite = [](const PointT& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); };
-  volchange::PointCloud target, reference;
-  std::vector<pcl::index_t> target_source;  // target point -> input index
-  target.points.reserve(this->indices_->size());
-  target_source.reserve(this->indices_->size());
-  for (const pcl::index_t i : *this->indices_) {
-    const PointT& p = input[static_cast<std::size_t>(i)];
-    if (!finite(p)) continue;
-    target.points.emplace_back(p.x, p.y, p.z);
-    target_source.push_back(i);
-  }
-  std::vector<std::size_t> reference_source;
-  reference.points.reserve(reference_->size());
-  for (std::size_t i = 0; i < reference_->size(); ++i) {
-    const PointT& p = (*reference_)[i];
-    if (!finite(p)) continue;
-    reference.points.emplace_back(p.x, p.y, p.z);
-    reference_source.push_back(i);
-  }
   reference_changed_.assign(reference_->size(), 0);
 
+  const auto finite = [](const PointT& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); };
+  // The indexed finite points, and where each came from.
+  const auto gather = [&](const PointCloud& cloud, const pcl::Indices* subset, volchange::PointCloud& out,
+                          std::vector<pcl::index_t>& source) {
+    const std::size_t n = subset ? subset->size() : cloud.size();
+    out.points.reserve(n);
+    source.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const pcl::index_t i = subset ? (*subset)[k] : static_cast<pcl::index_t>(k);
+      if (i < 0 || static_cast<std::size_t>(i) >= cloud.size())
+        throw Error("DensityChangeDetection: index " + std::to_string(i) + " outside a cloud of " +
+                    std::to_string(cloud.size()) + " points");
+      const PointT& p = cloud[static_cast<std::size_t>(i)];
+      if (!finite(p)) continue;
+      out.points.emplace_back(p.x, p.y, p.z);
+      source.push_back(i);
+    }
+  };
+  volchange::PointCloud target, reference;
+  std::vector<pcl::index_t> target_source, reference_source;
+  gather(input, this->indices_.get(), target, target_source);
+  gather(*reference_, reference_indices_.get(), reference, reference_source);
+
   if (!target.empty() && !reference.empty()) {
-    HierarchicalOctreeComparator comparator;
-    comparator.setOptions(options_);
-    comparator.setReferenceCloud(reference);
-    comparator.setTargetCloud(target);
-    summary_ = comparator.compute();
-    voxels_ = comparator.finestChangedVoxels();
+    density_change_detail::Verdicts v = density_change_detail::compare(reference, target, options_);
+    summary_ = std::move(v.summary);
+    voxels_ = std::move(v.voxels);
+    revealed_ = v.target_revealed;
     for (std::size_t k = 0; k < target_source.size(); ++k) {
-      changed_[static_cast<std::size_t>(target_source[k])] = comparator.targetChanged()[k];
-      scores_[static_cast<std::size_t>(target_source[k])] = comparator.targetScores()[k];
+      changed_[static_cast<std::size_t>(target_source[k])] = v.target_changed[k];
+      scores_[static_cast<std::size_t>(target_source[k])] = v.target_scores[k];
     }
     for (std::size_t k = 0; k < reference_source.size(); ++k)
-      reference_changed_[reference_source[k]] = comparator.referenceChanged()[k];
+      if (v.reference_changed[k]) {
+        reference_changed_[static_cast<std::size_t>(reference_source[k])] = 1;
+        removed_reference_.push_back(reference_source[k]);
+      }
+    std::sort(removed_reference_.begin(), removed_reference_.end());
   }
 
   for (const pcl::index_t i : *this->indices_) {
