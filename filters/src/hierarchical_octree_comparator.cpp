@@ -529,7 +529,12 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   const float r = static_cast<float>(surface_distance);
   double plane_distance = opt.plane_distance;
   if (plane_distance <= 0.0) {
-    const PlaneSpread spread = planeSpread(ref_pts, tgt_pts, *ref_columns, *tgt_columns, r, threads);
+    PlaneSpread spread = planeSpread(ref_pts, tgt_pts, *ref_columns, *tgt_columns, r, threads);
+    // Dates sampled on one grid (generated clouds): the surface distance, from the nearest distances between
+    // the dates, is then under the spacing and its neighbourhoods hold too few points to be planes. A
+    // sub-voxel's column holds a few points of each date on a surface.
+    if (!spread.measured && column_size > r)
+      spread = planeSpread(ref_pts, tgt_pts, *ref_columns, *tgt_columns, column_size, threads);
     summary.cross_plane_median = spread.cross_median;
     summary.own_plane_median = spread.own_median;
     summary.stable_plane_median = spread.stable_median;
