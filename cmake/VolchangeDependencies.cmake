@@ -4,7 +4,8 @@
 # find MPI first.
 find_package(MPI QUIET COMPONENTS C)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search octree filters features registration sample_consensus)
+# In dependency order: PCL gives a component the link interface of those found before it only.
+find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree octree search sample_consensus filters features io registration)
 find_package(octomap REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)

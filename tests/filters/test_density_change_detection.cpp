@@ -76,28 +76,21 @@ TEST(DensityChangeDetection, KeepsTheAddedPointsInAPclChain) {
   for (const auto i : unchanged) EXPECT_EQ(detect.getChanged()[static_cast<std::size_t>(i)], 0);
 }
 
-TEST(DensityChangeDetection, IsInstantiatedForTheCommonPointTypes) {
+TEST(DensityChangeDetection, FindsNothingOnAStableSite) {
+  // The point types are tested in tests/pcl_bridge (test_pcl_pipeline.cpp).
   test::SurfaceSampler a(33, 0.2, 0.01), b(34, 0.2, 0.01);
   test::LabelledCloud reference, target;
   test::addSite(a, reference);
   test::addSite(b, target);
-  const auto run = [&](auto point) {
-    using P = decltype(point);
-    auto ref = pcl::make_shared<pcl::PointCloud<P>>(), tgt = pcl::make_shared<pcl::PointCloud<P>>();
-    for (const auto& p : reference.cloud.points) { P q; q.x = p.x(); q.y = p.y(); q.z = p.z(); ref->push_back(q); }
-    for (const auto& p : target.cloud.points) { P q; q.x = p.x(); q.y = p.y(); q.z = p.z(); tgt->push_back(q); }
-    P bad;
-    bad.x = bad.y = bad.z = std::numeric_limits<float>::quiet_NaN();
-    tgt->push_back(bad);  // ignored, never changed
-    DensityChangeDetection<P> detect;
-    detect.setInputCloud(tgt);
-    detect.setReferenceCloud(ref);
-    pcl::PointCloud<P> out;
-    detect.filter(out);
-    return out.size();
-  };
-  EXPECT_LE(run(pcl::PointXYZ{}), target.cloud.size() / 1000);
-  EXPECT_LE(run(pcl::PointXYZI{}), target.cloud.size() / 1000);
-  EXPECT_LE(run(pcl::PointXYZRGB{}), target.cloud.size() / 1000);
-  EXPECT_LE(run(pcl::PointXYZRGBNormal{}), target.cloud.size() / 1000);
+  auto tgt = toPcl(target.cloud);
+  pcl::PointXYZ bad;
+  bad.x = bad.y = bad.z = std::numeric_limits<float>::quiet_NaN();
+  tgt->push_back(bad);  // ignored, never changed
+  DensityChangeDetection<pcl::PointXYZ> detect;
+  detect.setInputCloud(tgt);
+  detect.setReferenceCloud(toPcl(reference.cloud));
+  pcl::PointCloud<pcl::PointXYZ> out;
+  detect.filter(out);
+  EXPECT_LE(out.size(), target.cloud.size() / 1000);
+  EXPECT_LE(detect.getRemovedReferenceIndices().size(), reference.cloud.size() / 1000);
 }

@@ -157,26 +157,21 @@ TEST(PclPipeline, NegativeRemovedIndicesAndKeepOrganizedFollowPcl) {
   for (const auto i : changed) EXPECT_EQ(organised[i].x, (*target)[i].x);
 }
 
-TEST(PclPipeline, TheCommonPointTypesAreInstantiated) {
-  const auto run = [](auto point) {
-    using P = decltype(point);
-    const auto reference = BoxScene::reference<P>();
-    const auto target = BoxScene::target<P>();
-    DensityChangeDetection<P> detect;
-    detect.setInputCloud(target);
-    detect.setReferenceCloud(reference);
-    pcl::PointCloud<P> out;
-    detect.filter(out);
-    return out.size();
-  };
-  const std::size_t xyz = run(pcl::PointXYZ{});
-  EXPECT_GE(xyz, kRevealed);
-  EXPECT_EQ(run(pcl::PointXYZI{}), xyz);
-  EXPECT_EQ(run(pcl::PointXYZRGB{}), xyz);
-  EXPECT_EQ(run(pcl::PointXYZRGBA{}), xyz);
-  EXPECT_EQ(run(pcl::PointNormal{}), xyz);
-  EXPECT_EQ(run(pcl::PointXYZRGBNormal{}), xyz);
-  EXPECT_EQ(run(pcl::PointXYZINormal{}), xyz);
+// Each point type the library is instantiated for finds what PointXYZ finds.
+template <typename PointT>
+class PclPipelinePointType : public ::testing::Test {};
+using InstantiatedTypes = ::testing::Types<pcl::PointXYZ, pcl::PointXYZI, pcl::PointXYZRGB, pcl::PointXYZRGBA,
+                                           pcl::PointNormal, pcl::PointXYZRGBNormal, pcl::PointXYZINormal>;
+TYPED_TEST_SUITE(PclPipelinePointType, InstantiatedTypes);
+
+TYPED_TEST(PclPipelinePointType, FindsTheRevealedGround) {
+  DensityChangeDetection<TypeParam> detect;
+  detect.setInputCloud(BoxScene::target<TypeParam>());
+  detect.setReferenceCloud(BoxScene::reference<TypeParam>());
+  pcl::Indices changed;
+  detect.filter(changed);
+  EXPECT_GE(underBox(*detect.getInputCloud(), changed), 0.95 * kRevealed);
+  EXPECT_EQ(beyondBox(*detect.getInputCloud(), changed), 0u);
 }
 
 TEST(PclPipeline, TheAlignmentOnPclCloudsTakesEachDatesShiftInDouble) {

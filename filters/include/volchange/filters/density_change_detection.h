@@ -11,6 +11,7 @@
 ///   detect.filter(changed);                       // the target's changed points
 ///   const pcl::Indices& gone = detect.getRemovedReferenceIndices();  // the reference's removed points
 ///   const pcl::IndicesConstPtr unchanged = detect.getRemovedIndices(); // what filter() left out
+///   // volchange/filters/pcl_pair_change.h: the volumes of the changed voxels, on the same clouds
 ///   double removed_m3 = volchange::volumeFromChangedVoxels(*date1, *date2, detect.getChangedVoxels(),
 ///                                                          Eigen::Vector3d::Zero()).removed_m3;
 /// \endcode
