@@ -4,7 +4,8 @@
 //   pcl_chain                          a generated pair: a 4 x 4 x 3 m box (48 m^3) gone from a 40 x 40 m site
 //   pcl_chain before.pcd after.pcd     two clouds (PCD, PLY, LAS, XYZ: volchange's readers, no PCL io needed)
 //
-// Prints the counts and "removed_m3 <V>" / "added_m3 <V>" lines.
+// Both dates are cropped to the middle 80 % of the first one's x extent and thinned to 0.2 m. Prints the counts
+// and "removed_m3 <V>" / "added_m3 <V>" lines.
 
 #include <volchange/common/cloud_io.h>
 #include <volchange/common/pcl_conversion.h>
@@ -12,6 +13,7 @@
 #include <volchange/filters/pcl_pair_change.h>
 
 #include <pcl/filters/passthrough.h>
+#include <pcl/common/common.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
 
@@ -47,12 +49,12 @@ void generatedPair(Cloud& before, Cloud& after) {
     }
 }
 
-Cloud::Ptr cropAndThin(const Cloud::ConstPtr& in) {
+Cloud::Ptr cropAndThin(const Cloud::ConstPtr& in, float x_min, float x_max) {
   Cloud::Ptr cropped(new Cloud), thinned(new Cloud);
-  pcl::PassThrough<pcl::PointXYZ> crop;  // keep the site, drop what lies beyond x = 5..35
+  pcl::PassThrough<pcl::PointXYZ> crop;  // keep the site, drop what lies beyond x_min..x_max
   crop.setInputCloud(in);
   crop.setFilterFieldName("x");
-  crop.setFilterLimits(5.0f, 35.0f);
+  crop.setFilterLimits(x_min, x_max);
   crop.filter(*cropped);
   pcl::VoxelGrid<pcl::PointXYZ> grid;  // one point per 0.2 m cube
   grid.setInputCloud(cropped);
@@ -78,7 +80,12 @@ int main(int argc, char** argv) try {
     return 2;
   }
 
-  const Cloud::Ptr reference = cropAndThin(before), target = cropAndThin(after);
+  // Both dates cropped alike to the middle 80 % of the first date's x extent.
+  pcl::PointXYZ lo, hi;
+  pcl::getMinMax3D(*before, lo, hi);
+  const float margin = 0.1f * (hi.x - lo.x);
+  const Cloud::Ptr reference = cropAndThin(before, lo.x + margin, hi.x - margin);
+  const Cloud::Ptr target = cropAndThin(after, lo.x + margin, hi.x - margin);
   volchange::DensityChangeDetection<pcl::PointXYZ> detect(true);
   detect.setReferenceCloud(reference);
   detect.setInputCloud(target);
