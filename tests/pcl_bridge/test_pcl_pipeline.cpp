@@ -89,9 +89,10 @@ TEST(PclPipeline, TheRemovedVolumeOnPclCloudsIsTheBoxs) {
     pcl::Indices changed;
     detect.filter(changed);
     const auto volume = volumeFromChangedVoxels(*reference, *target, detect.getChangedVoxels(), Eigen::Vector3d::Zero());
-    // The volume stage reads the box's roof edge a few centimetres inside (its surface sampling), by how much
-    // depends on where the grid falls in its cells: one grid for both dates -3.1 % (46.52 m^3), grids 0.1 m
-    // apart -1.8 % here, -1.0 % to -2.8 % for other placements. Issue 21 asks 2 %: not held everywhere.
+    // The volume stage puts the roof's edge between its last point and the ground's first, and where that
+    // falls in its 1.25 m cells moves the result: one grid for both dates -3.1 % (46.52 m^3), grids apart
+    // -1.0 to -1.8 %; with the ground under the walls' feet unseen too, +1.5 to +3.1 %. Issue 21 asks 2 %:
+    // not held for every placement.
     const double tolerance = 0.035 * BoxScene::kVolume;
     EXPECT_NEAR(volume.removed_m3, BoxScene::kVolume, tolerance) << "offset " << offset;
     EXPECT_LT(volume.added_m3, 0.01 * BoxScene::kVolume) << "offset " << offset;
