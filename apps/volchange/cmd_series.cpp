@@ -108,6 +108,8 @@ int runSeries(const std::vector<std::string>& args) {
       v.added_m3 = r.volume.added_m3;
       v.removed_m3_per_day = v.removed_m3 / v.days;
       v.leaf_size_m = r.detection.leaf_size;
+      v.removed = r.volume.removed_interval;
+      v.added = r.volume.added_interval;
       PointCloud& changes = interval_changes[i - 1];
       changes = PointCloud{};
       appendChanges(changes, from_cloud, r.reference_changed, static_cast<int>(i), -1);
@@ -146,10 +148,13 @@ int runSeries(const std::vector<std::string>& args) {
       }
     }
     double cumulative = 0.0;
+    std::vector<VolumeInterval> removed_so_far;
     PointCloud changes;
     for (std::size_t i = 0; i < volumes.size(); ++i) {
       cumulative += volumes[i].removed_m3;
       volumes[i].cumulative_removed_m3 = cumulative;
+      removed_so_far.push_back(volumes[i].removed);
+      volumes[i].cumulative_removed = VolumeInterval::sum(removed_so_far);
       appendChangePoints(changes, interval_changes[i]);
     }
     writeVolumesCsv((outdir / "volumes.csv").string(), volumes);

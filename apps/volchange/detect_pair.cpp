@@ -40,6 +40,9 @@ void addDetectOptions(po::options_description& options) {
        "widest hole in one date's surface, m, bridged where the other date saw it; 0 = none bridged")
       ("grid-size", po::value<double>()->default_value(vo.grid_size),
        "ground cell of the volume raster, m; 0 = chosen from the voxel size and the point density")
+      ("registration-residual", po::value<double>()->default_value(vo.registration_residual),
+       "misregistration between the dates, m (RMS displacement of a point): widens the volumes' 95% "
+       "intervals; 0 = the residual the detector measures alone")
       ("threads,j", po::value<int>()->default_value(o.threads),
        "worker threads, 0 = all cores (same results whatever the number)");
 }
@@ -58,6 +61,7 @@ PairChangeOptions detectOptionsFrom(const po::variables_map& vm) {
   o.detection.threads = vm["threads"].as<int>();
   o.volume.threads = o.detection.threads;
   o.volume.grid_size = vm["grid-size"].as<double>();
+  o.volume.registration_residual = vm["registration-residual"].as<double>();
   std::string why;
   if (!o.IsValid(&why)) throw po::error(why);
   const ProgressCallback progress = terminalProgress(showProgress(vm));
@@ -90,6 +94,24 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
   j["target_changed"] = d.target_changed;
   j["removed_m3"] = v.removed_m3;
   j["added_m3"] = v.added_m3;
+  // The 95% intervals (volume_from_changed_voxels.h states the model) and the parts they come from.
+  j["removed_m3_ci95"] = {v.removed_interval.lo95(), v.removed_interval.hi95()};
+  j["added_m3_ci95"] = {v.added_interval.lo95(), v.added_interval.hi95()};
+  j["removed_m3_sigma"] = v.removed_interval.sigma_m3();
+  j["added_m3_sigma"] = v.added_interval.sigma_m3();
+  const auto parts = [](const VolumeInterval& i) {
+    return nlohmann::json{{"random_sigma_m3", i.random_sigma_m3},
+                          {"systematic_sigma_m3", i.systematic_sigma_m3},
+                          {"above_detection_m3", i.above_detection_m3}};
+  };
+  j["volume_uncertainty"] = {{"removed", parts(v.removed_interval)},
+                             {"added", parts(v.added_interval)},
+                             {"registration_sigma_m", v.registration_sigma_m},
+                             {"registration_residual_m", options.volume.registration_residual},
+                             {"reference_noise_m", v.reference_noise_m},
+                             {"target_noise_m", v.target_noise_m},
+                             {"median_level_of_detection_m", v.median_level_of_detection_m},
+                             {"cells_below_detection", v.cells_below_detection}};
   j["grid_size_m"] = v.grid_size;
   j["volume_cells"] = v.cells.size();
   j["volume_cells_filled"] = v.cells_filled;

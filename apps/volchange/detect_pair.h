@@ -13,7 +13,7 @@
 namespace volchange::cli {
 
 /// detect's options (--depth, --coarse-depth, --leaf-size, --subvoxels, --threshold, --min-component,
-/// --surface-distance, --plane-distance, --max-hole-size, --grid-size, --threads); their defaults are the library's.
+/// --surface-distance, --plane-distance, --max-hole-size, --grid-size, --registration-residual, --threads); their defaults are the library's.
 void addDetectOptions(po::options_description& options);
 /// The options given on the command line, checked; progress on stderr unless --quiet.
 PairChangeOptions detectOptionsFrom(const po::variables_map& vm);

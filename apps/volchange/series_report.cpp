@@ -16,11 +16,14 @@ namespace volchange::cli {
 
 void writeVolumesCsv(const std::string& path, const std::vector<IntervalVolume>& intervals) {
   writeFileAtomically(path, [&](std::ostream& out) {
-    out << "from,to,days,removed_m3,added_m3,cumulative_removed_m3,removed_m3_per_day\n";
-    char line[256];
+    out << "from,to,days,removed_m3,added_m3,cumulative_removed_m3,removed_m3_per_day,removed_m3_lo95,"
+           "removed_m3_hi95,added_m3_lo95,added_m3_hi95,cumulative_removed_m3_lo95,cumulative_removed_m3_hi95\n";
+    char line[512];
     for (const auto& v : intervals) {
-      std::snprintf(line, sizeof line, "%s,%s,%ld,%.3f,%.3f,%.3f,%.4f\n", v.from.c_str(), v.to.c_str(), v.days,
-                    v.removed_m3, v.added_m3, v.cumulative_removed_m3, v.removed_m3_per_day);
+      std::snprintf(line, sizeof line, "%s,%s,%ld,%.3f,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", v.from.c_str(),
+                    v.to.c_str(), v.days, v.removed_m3, v.added_m3, v.cumulative_removed_m3, v.removed_m3_per_day,
+                    v.removed.lo95(), v.removed.hi95(), v.added.lo95(), v.added.hi95(), v.cumulative_removed.lo95(),
+                    v.cumulative_removed.hi95());
       out << line;
     }
   });
@@ -31,13 +34,20 @@ void writeVolumesJson(const std::string& path, const std::vector<IntervalVolume>
   nlohmann::json list = nlohmann::json::array();
   double removed = 0.0, added = 0.0;
   long days = 0;
+  const auto ci95 = [](const VolumeInterval& i) { return nlohmann::json{i.lo95(), i.hi95()}; };
+  std::vector<VolumeInterval> removed_parts, added_parts;
   for (const auto& v : intervals) {
     list.push_back({{"from", v.from}, {"to", v.to}, {"days", v.days}, {"removed_m3", v.removed_m3},
                     {"added_m3", v.added_m3}, {"cumulative_removed_m3", v.cumulative_removed_m3},
-                    {"removed_m3_per_day", v.removed_m3_per_day}, {"leaf_size_m", v.leaf_size_m}});
+                    {"removed_m3_per_day", v.removed_m3_per_day}, {"leaf_size_m", v.leaf_size_m},
+                    {"removed_m3_ci95", ci95(v.removed)}, {"added_m3_ci95", ci95(v.added)},
+                    {"removed_m3_sigma", v.removed.sigma_m3()}, {"added_m3_sigma", v.added.sigma_m3()},
+                    {"cumulative_removed_m3_ci95", ci95(v.cumulative_removed)}});
     removed += v.removed_m3;
     added += v.added_m3;
     days += v.days;
+    removed_parts.push_back(v.removed);
+    added_parts.push_back(v.added);
   }
   const nlohmann::json doc = {
       {"intervals", list},
@@ -45,7 +55,9 @@ void writeVolumesJson(const std::string& path, const std::vector<IntervalVolume>
       {"totals",
        {{"from", intervals.empty() ? "" : intervals.front().from}, {"to", intervals.empty() ? "" : intervals.back().to},
         {"days", days}, {"removed_m3", removed}, {"added_m3", added},
-        {"removed_m3_per_day", days > 0 ? removed / days : 0.0}}}};
+        {"removed_m3_per_day", days > 0 ? removed / days : 0.0},
+        {"removed_m3_ci95", ci95(VolumeInterval::sum(removed_parts))},
+        {"added_m3_ci95", ci95(VolumeInterval::sum(added_parts))}}}};
   writeFileAtomically(path, [&](std::ostream& out) { out << doc.dump(2) << "\n"; });
 }
 
@@ -78,7 +90,8 @@ void writeVolumesSvg(const std::string& path, const std::vector<IntervalVolume>&
   }
   const double span = std::max<long>(1, last_day - first_day);
   double max_cum = 0.0, max_rate = 0.0;
-  for (const auto& v : intervals) max_cum = std::max(max_cum, v.cumulative_removed_m3), max_rate = std::max(max_rate, v.removed_m3_per_day);
+  for (const auto& v : intervals)
+    max_cum = std::max(max_cum, v.cumulative_removed.hi95()), max_rate = std::max(max_rate, v.removed_m3_per_day);
   const double cum_step = niceStep(max_cum, 5), rate_step = niceStep(max_rate, 5);
   const double cum_top = std::max(cum_step, std::ceil(max_cum / cum_step) * cum_step);
   const double rate_top = std::max(rate_step, std::ceil(max_rate / rate_step) * rate_step);
@@ -114,8 +127,14 @@ void writeVolumesSvg(const std::string& path, const std::vector<IntervalVolume>&
     s << "<text x=\"" << left + pw + 8 << "\" y=\"" << Yrate(t) + 4 << "\" fill=\"#3182bd\">" << number(t) << "</text>\n";
   s << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
     << "\" fill=\"none\" stroke=\"black\"/>\n";
-  // Cumulative removed: a line through (first date, 0) and each interval's end.
+  // Cumulative removed: its 95% interval as a band from (first date, 0) through each interval's end, then a
+  // line through the estimates.
   if (!intervals.empty()) {
+    s << "<polygon fill=\"#b2182b\" fill-opacity=\"0.18\" stroke=\"none\" points=\"" << X(intervals.front().from) << ","
+      << Ycum(0);
+    for (const auto& v : intervals) s << " " << X(v.to) << "," << Ycum(v.cumulative_removed.hi95());
+    for (auto v = intervals.rbegin(); v != intervals.rend(); ++v) s << " " << X(v->to) << "," << Ycum(v->cumulative_removed.lo95());
+    s << "\"/>\n";
     s << "<polyline fill=\"none\" stroke=\"#b2182b\" stroke-width=\"2.5\" points=\"" << X(intervals.front().from) << ","
       << Ycum(0);
     for (const auto& v : intervals) s << " " << X(v.to) << "," << Ycum(v.cumulative_removed_m3);
@@ -141,10 +160,11 @@ void writeVolumesSvg(const std::string& path, const std::vector<IntervalVolume>&
     << W - 22 << " " << top + ph / 2 << ")\">removal rate (m&#179;/day)</text>\n";
   // Legend.
   const double lx = left + 12, ly = top + 14;
-  s << "<rect x=\"" << lx - 6 << "\" y=\"" << ly - 12 << "\" width=\"250\" height=\"44\" fill=\"white\" stroke=\"#999\"/>\n"
+  s << "<rect x=\"" << lx - 6 << "\" y=\"" << ly - 12 << "\" width=\"290\" height=\"44\" fill=\"white\" stroke=\"#999\"/>\n"
+    << "<rect x=\"" << lx << "\" y=\"" << ly - 5 << "\" width=\"24\" height=\"10\" fill=\"#b2182b\" fill-opacity=\"0.18\"/>"
     << "<line x1=\"" << lx << "\" x2=\"" << lx + 24 << "\" y1=\"" << ly << "\" y2=\"" << ly
     << "\" stroke=\"#b2182b\" stroke-width=\"2.5\"/><text x=\"" << lx + 32 << "\" y=\"" << ly + 4
-    << "\">cumulative removed (left)</text>\n"
+    << "\">cumulative removed and its 95% interval (left)</text>\n"
     << "<rect x=\"" << lx << "\" y=\"" << ly + 13 << "\" width=\"24\" height=\"10\" fill=\"#9ecae1\" stroke=\"#3182bd\"/>"
     << "<text x=\"" << lx + 32 << "\" y=\"" << ly + 22 << "\">removed per day, per interval (right)</text>\n"
     << "</svg>\n";
@@ -154,12 +174,18 @@ void writeVolumesSvg(const std::string& path, const std::vector<IntervalVolume>&
 std::string volumesTable(const std::vector<IntervalVolume>& intervals) {
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s  %-10s  %5s  %12s  %12s  %14s  %12s\n", "from", "to", "days", "removed_m3",
-                "added_m3", "cum_removed_m3", "removed/day");
+  std::snprintf(line, sizeof line, "%-10s  %-10s  %5s  %12s  %21s  %12s  %21s  %14s  %12s\n", "from", "to", "days",
+                "removed_m3", "removed_95%", "added_m3", "added_95%", "cum_removed_m3", "removed/day");
   s << line;
+  const auto range = [](const VolumeInterval& i) {
+    char r[64];
+    std::snprintf(r, sizeof r, "%.2f-%.2f", i.lo95(), i.hi95());
+    return std::string(r);
+  };
   for (const auto& v : intervals) {
-    std::snprintf(line, sizeof line, "%-10s  %-10s  %5ld  %12.2f  %12.2f  %14.2f  %12.3f\n", v.from.c_str(), v.to.c_str(),
-                  v.days, v.removed_m3, v.added_m3, v.cumulative_removed_m3, v.removed_m3_per_day);
+    std::snprintf(line, sizeof line, "%-10s  %-10s  %5ld  %12.2f  %21s  %12.2f  %21s  %14.2f  %12.3f\n", v.from.c_str(),
+                  v.to.c_str(), v.days, v.removed_m3, range(v.removed).c_str(), v.added_m3, range(v.added).c_str(),
+                  v.cumulative_removed_m3, v.removed_m3_per_day);
     s << line;
   }
   return s.str();

@@ -65,6 +65,15 @@ class DateSurface {
         if (!std::isnan(v)) sum += v, ++n;
       return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
     }
+    /// Of the samples seen, about their mean (0 with fewer than two): the surface's spread over the cell.
+    double variance() const {
+      const double mu = mean();
+      double sum2 = 0.0;
+      std::size_t n = 0;
+      for (double v : z)
+        if (!std::isnan(v)) sum2 += (v - mu) * (v - mu), ++n;
+      return n > 1 ? sum2 / static_cast<double>(n - 1) : 0.0;
+    }
     /// The fraction of the samples seen.
     double seen() const {
       const auto n = std::count_if(z.begin(), z.end(), [](double v) { return !std::isnan(v); });

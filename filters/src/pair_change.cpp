@@ -2,7 +2,20 @@
 
 #include <volchange/common/error.h>
 
+#include <cmath>
+
 namespace volchange {
+
+VolumeFromChangedVoxels::MeasuredErrors measuredErrors(const HierarchicalOctreeComparator::Summary& d) {
+  // Medians of |distance| to a plane: 0.6745 sigma for a normal spread.
+  constexpr double kMedianOfAbsoluteNormal = 0.6744897501960817;
+  VolumeFromChangedVoxels::MeasuredErrors e;
+  if (!(d.own_plane_median > 0.0)) return e;
+  const double beyond2 = d.stable_plane_median * d.stable_plane_median - d.own_plane_median * d.own_plane_median;
+  e.registration_sigma_m = beyond2 > 0.0 ? std::sqrt(beyond2) / kMedianOfAbsoluteNormal : 0.0;
+  e.point_noise_m = d.own_plane_median / std::sqrt(2.0) / kMedianOfAbsoluteNormal;  // the two dates' in quadrature
+  return e;
+}
 
 PairChange comparePair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options,
                        const DetectionDone& detection_done) {
@@ -28,6 +41,7 @@ PairChange comparePair(const PointCloud& reference, const PointCloud& target, co
   volume.setReferenceCloud(reference);
   volume.setTargetCloud(target);
   volume.setChangedVoxels(r.voxels);
+  volume.setMeasuredErrors(measuredErrors(r.detection));
   r.volume = volume.compute();
   return r;
 }

@@ -106,6 +106,62 @@ void forBothDates(int threads, const Each& each) {
   else each(1);
 }
 
+/// What a cell's two heights' independent errors are measured from (see Measured::spread).
+struct HeightErrors {
+  double spread[2];
+  std::size_t points[2];
+  bool filled[2];
+};
+
+/// Each cell's height_change_sigma and the volumes' intervals from the cells' \p errors (parallel to
+/// summary.cells) and summary.registration_sigma_m: the model in the header.
+void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, VolumeFromChangedVoxels::Summary& summary) {
+  // Each date's noise, a floor under every cell's spread (a cell of one or two points shows none): the
+  // detector's measure when given, else the median spread over the cells it measured from 3 points or more.
+  double noise2[2] = {point_noise * point_noise, point_noise * point_noise};
+  for (int d = 0; d < 2 && !(point_noise > 0.0); ++d) {
+    std::vector<double> spreads;
+    for (const HeightErrors& e : errors)
+      if (!e.filled[d] && e.points[d] >= 3) spreads.push_back(e.spread[d]);
+    if (!spreads.empty()) noise2[d] = detail::median(std::move(spreads));
+  }
+  summary.reference_noise_m = std::sqrt(noise2[0]);
+  summary.target_noise_m = std::sqrt(noise2[1]);
+  const double area = summary.grid_size * summary.grid_size;
+  const double z95 = VolumeInterval::kZ95;
+  double random2[2] = {0.0, 0.0}, above[2] = {0.0, 0.0}, area_counted[2] = {0.0, 0.0};
+  std::vector<double> lods;
+  lods.reserve(errors.size());
+  summary.cells_below_detection = 0;
+  for (std::size_t c = 0; c < errors.size(); ++c) {
+    const HeightErrors& e = errors[c];
+    double variance = 0.0;
+    for (int d = 0; d < 2; ++d)
+      variance += e.filled[d] ? e.spread[d] + noise2[d]
+                              : std::max(e.spread[d], noise2[d]) / static_cast<double>(std::max<std::size_t>(e.points[d], 1));
+    VolumeFromChangedVoxels::Cell& cell = summary.cells[c];
+    cell.height_change_sigma = std::sqrt(variance);
+    const double lod = z95 * cell.height_change_sigma;
+    lods.push_back(lod);
+    const double dh = cell.height_change;
+    summary.cells_below_detection += std::abs(dh) < lod ? 1 : 0;
+    if (dh == 0.0) continue;  // in neither volume
+    const int k = dh < 0.0 ? 0 : 1;  // removed, added
+    random2[k] += area * area * variance;
+    area_counted[k] += area;
+    above[k] += area * std::max(0.0, std::abs(dh) - lod);
+  }
+  summary.median_level_of_detection_m = lods.empty() ? 0.0 : detail::median(std::move(lods));
+  VolumeInterval* intervals[2] = {&summary.removed_interval, &summary.added_interval};
+  const double volumes[2] = {summary.removed_m3, summary.added_m3};
+  for (int k = 0; k < 2; ++k) {
+    intervals[k]->volume_m3 = volumes[k];
+    intervals[k]->above_detection_m3 = above[k];
+    intervals[k]->random_sigma_m3 = std::sqrt(random2[k]);
+    intervals[k]->systematic_sigma_m3 = area_counted[k] * summary.registration_sigma_m;
+  }
+}
+
 /// The rings of cells of size \p s that reach \p distance: the nearest whole number, at least one.
 int ringsFor(double distance, double s) {
   if (!(distance > 0.0)) return 0;
@@ -173,6 +229,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   Summary summary;
   summary.changed_voxels = voxels_.size();
   summary.grid_size = options_.grid_size;
+  summary.registration_sigma_m =
+      std::max(options_.registration_residual / std::sqrt(3.0), measured_.registration_sigma_m);
   if (voxels_.empty()) {
     summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return summary;
@@ -248,6 +306,9 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     bool filled[2] = {false, false};  // ... and took one from a ring of cells around
     double seen[2] = {0.0, 0.0};  // the fraction of the samples the date sees
     std::size_t used[2] = {0, 0};
+    // The height's independent error: the surface's spread over the cell (samples' variance) with the
+    // points it comes from, or, for a filled hole, the spread of its ring about the filled height.
+    double spread[2] = {0.0, 0.0};
   };
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
@@ -280,7 +341,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
         const double mean =
             heights[d].found == detail::DateSurface::Found::Surface ? heights[d].mean() : std::numeric_limits<double>::quiet_NaN();
         m.hole[d] = std::isnan(mean);
-        if (!m.hole[d]) *height[d] = mean, m.used[d] = heights[d].top_points;
+        if (!m.hole[d]) *height[d] = mean, m.used[d] = heights[d].top_points, m.spread[d] = heights[d].variance();
       }
     }
   });
@@ -334,16 +395,21 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           // Nor from across a wall: the ground beside a building takes no height from its roof.
           const detail::DateSurface& date = *dates[d];
           const detail::WallCrossing walls = date.wallsAround(ix, iy, ring, lo, hi, 0.25 * s);
-          double sum = 0.0;
+          double sum = 0.0, sum2 = 0.0;  // of the ring cells' means, and of their second moments
           int n = 0;
           for (int dy = -ring; dy <= ring; ++dy)
             for (int dx = -ring; dx <= ring; ++dx) {
               if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
               if (walls.crosses(cx, cy, cx + dx * s, cy + dy * s)) continue;
-              const double z = date.measure(ix + dx, iy + dy, lo, hi, m.samples).mean();
-              if (!std::isnan(z)) sum += z, ++n;
+              const detail::DateSurface::Height around = date.measure(ix + dx, iy + dy, lo, hi, m.samples);
+              const double z = around.mean();
+              if (!std::isnan(z)) sum += z, sum2 += around.variance() + z * z, ++n;
             }
-          if (n > 0) *heightsOf(m)[d] = sum / n, m.filled[d] = true;
+          if (n > 0) {
+            const double z = sum / n;
+            *heightsOf(m)[d] = z, m.filled[d] = true;
+            m.spread[d] = std::max(0.0, sum2 / n - z * z);  // the ring's surface about the filled height
+          }
         }
       }
     });
@@ -363,6 +429,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   }
   int min_ix = std::numeric_limits<int>::max(), min_iy = min_ix, max_ix = std::numeric_limits<int>::min(),
       max_iy = max_ix;
+  std::vector<HeightErrors> errors;  // parallel to summary.cells
   for (Measured& m : measured) {
     summary.reference_points_used += m.used[0];
     summary.target_points_used += m.used[1];
@@ -374,6 +441,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     cell.height_change = cell.target_height - cell.reference_height;
     summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
     summary.cells.push_back(cell);
+    errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]}});
     min_ix = std::min(min_ix, cell.ix), max_ix = std::max(max_ix, cell.ix);
     min_iy = std::min(min_iy, cell.iy), max_iy = std::max(max_iy, cell.iy);
   }
@@ -385,6 +453,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     else
       summary.added_m3 += area * c.height_change;
   }
+  setIntervals(errors, measured_.point_noise_m, summary);
   if (!summary.cells.empty()) {
     for (auto& c : summary.cells) c.ix -= min_ix, c.iy -= min_iy;
     summary.origin = lattice_origin + summary.grid_size * Eigen::Vector2d(min_ix, min_iy);

@@ -19,18 +19,23 @@ bool VolumeFromChangedVoxels::Options::IsValid(std::string* error) const {
   if (neighbours < 3) return fail("neighbours must be >= 3 (a normal needs a plane)");
   if (!(outlier_std_ratio > 0.0)) return fail("outlier_std_ratio must be > 0");
   if (threads < 0) return fail("threads must be >= 0 (0 = all cores)");
+  if (!(registration_residual >= 0.0) || !std::isfinite(registration_residual))
+    return fail("registration_residual must be >= 0 m (0 = what the data show)");
   return true;
 }
 
 std::string VolumeFromChangedVoxels::Summary::BriefReport() const {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "Volume: removed %.3f m3, added %.3f m3 on %zu cells of %.3f m (%d filled, %d left out)",
-                removed_m3, added_m3, cells.size(), grid_size, cells_filled, cells_left_out);
+  char buf[384];
+  std::snprintf(buf, sizeof buf,
+                "Volume: removed %.3f m3, added %.3f m3 on %zu cells of %.3f m (%d filled, %d left out); 95%% "
+                "intervals: removed %.3f-%.3f, added %.3f-%.3f m3",
+                removed_m3, added_m3, cells.size(), grid_size, cells_filled, cells_left_out, removed_interval.lo95(),
+                removed_interval.hi95(), added_interval.lo95(), added_interval.hi95());
   return buf;
 }
 
 std::string VolumeFromChangedVoxels::Summary::FullReport() const {
-  char buf[1024];
+  char buf[2048];
   std::snprintf(buf, sizeof buf,
                 "Volume from changed voxels\n"
                 "  changed voxels         %zu\n"
@@ -43,10 +48,22 @@ std::string VolumeFromChangedVoxels::Summary::FullReport() const {
                 "  outliers rejected      %zu\n"
                 "  removed                %.4f m3\n"
                 "  added                  %.4f m3\n"
+                "  removed, 95%% interval  %.4f - %.4f m3 (sigma %.4f: cells %.4f, registration %.4f; beyond the "
+                "cells' level of detection %.4f)\n"
+                "  added, 95%% interval    %.4f - %.4f m3 (sigma %.4f: cells %.4f, registration %.4f; beyond the "
+                "cells' level of detection %.4f)\n"
+                "  height noise           %.4f m reference, %.4f m target (a cell's surface spread, median)\n"
+                "  registration (vertical) %.4f m (1 sigma, common to every cell)\n"
+                "  level of detection     %.4f m (median over the cells; %d cells under theirs)\n"
                 "  time                   %.3f s\n",
                 changed_voxels, grid_size, grid_size_automatic ? "chosen from the data" : "given", nx, ny,
                 origin.x(), origin.y(), cells.size(), cells_filled, cells_left_out, hole_fill_rings, reference_points_used,
-                target_points_used, outliers_rejected, removed_m3, added_m3, seconds);
+                target_points_used, outliers_rejected, removed_m3, added_m3, removed_interval.lo95(),
+                removed_interval.hi95(), removed_interval.sigma_m3(), removed_interval.random_sigma_m3,
+                removed_interval.systematic_sigma_m3, removed_interval.above_detection_m3, added_interval.lo95(),
+                added_interval.hi95(), added_interval.sigma_m3(), added_interval.random_sigma_m3,
+                added_interval.systematic_sigma_m3, added_interval.above_detection_m3, reference_noise_m,
+                target_noise_m, registration_sigma_m, median_level_of_detection_m, cells_below_detection, seconds);
   return buf;
 }
 

@@ -129,7 +129,9 @@ TEST(CliSeries, VolumesMatchTheAnalyticSeriesAndEveryOutputIsThere) {
   const auto rows = readCsv(out + "/volumes.csv");
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"from", "to", "days", "removed_m3", "added_m3", "cumulative_removed_m3",
-                                               "removed_m3_per_day"}));
+                                               "removed_m3_per_day", "removed_m3_lo95", "removed_m3_hi95",
+                                               "added_m3_lo95", "added_m3_hi95", "cumulative_removed_m3_lo95",
+                                               "cumulative_removed_m3_hi95"}));
   EXPECT_EQ(rows[1][0], "2022-05-02");
   EXPECT_EQ(rows[1][1], "2022-05-16");
   EXPECT_EQ(rows[1][2], "14");
@@ -142,18 +144,53 @@ TEST(CliSeries, VolumesMatchTheAnalyticSeriesAndEveryOutputIsThere) {
     EXPECT_NEAR(added, s.added[i], 0.15 * s.added[i] + 0.01 * s.removed[i]) << "interval " << i + 1;
     EXPECT_NEAR(std::stod(rows[i + 1][5]), cumulative, 0.01);
     EXPECT_NEAR(std::stod(rows[i + 1][6]), removed / std::stod(rows[i + 1][2]), 1e-3);
+    // The 95% intervals hold the estimates, and the analytic volumes of this series.
+    const double lo = std::stod(rows[i + 1][7]), hi = std::stod(rows[i + 1][8]);
+    EXPECT_LE(lo, removed);
+    EXPECT_GE(hi, removed);
+    EXPECT_LE(lo, s.removed[i]) << "interval " << i + 1;
+    EXPECT_GE(hi, s.removed[i]) << "interval " << i + 1;
+    EXPECT_LE(std::stod(rows[i + 1][9]), added);
+    EXPECT_GE(std::stod(rows[i + 1][10]), added);
+    EXPECT_LE(std::stod(rows[i + 1][11]), cumulative);
+    EXPECT_GE(std::stod(rows[i + 1][12]), cumulative);
   }
+  // The cumulative interval is at least as wide as its last pair's.
+  EXPECT_GE(std::stod(rows[2][12]) - std::stod(rows[2][11]), std::stod(rows[2][8]) - std::stod(rows[2][7]));
 
   const auto json = nlohmann::json::parse(readText(out + "/volumes.json"));
   ASSERT_EQ(json.at("intervals").size(), 2u);
   EXPECT_NEAR(json.at("totals").at("removed_m3").get<double>(), cumulative, 0.01);
   EXPECT_EQ(json.at("totals").at("days").get<int>(), 39);
+  const auto total_ci = json.at("totals").at("removed_m3_ci95");
+  ASSERT_EQ(total_ci.size(), 2u);
+  EXPECT_LE(total_ci[0].get<double>(), cumulative);
+  EXPECT_GE(total_ci[1].get<double>(), cumulative);
+  for (const auto& interval : json.at("intervals")) {
+    EXPECT_GT(interval.at("removed_m3_sigma").get<double>(), 0.0);
+    EXPECT_EQ(interval.at("removed_m3_ci95").size(), 2u);
+    EXPECT_EQ(interval.at("cumulative_removed_m3_ci95").size(), 2u);
+  }
+  const std::string table = r.out;
+  EXPECT_NE(table.find("removed_95%"), std::string::npos) << "the printed table gives the intervals";
 
   const std::string svg = readText(out + "/volumes.svg");
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
   EXPECT_NE(svg.find("cumulative removed volume"), std::string::npos);
   EXPECT_NE(svg.find("m&#179;/day"), std::string::npos);
 
+  for (const char* pair : {"2022-05-02_2022-05-16", "2022-05-16_2022-06-10"}) {
+    const auto changes = nlohmann::json::parse(readText(out + "/" + pair + "/changes.json"));
+    for (const char* volume : {"removed_m3", "added_m3"}) {
+      const auto ci = changes.at(std::string(volume) + "_ci95");
+      ASSERT_EQ(ci.size(), 2u) << pair;
+      EXPECT_LE(ci[0].get<double>(), changes.at(volume).get<double>()) << pair << " " << volume;
+      EXPECT_GE(ci[1].get<double>(), changes.at(volume).get<double>()) << pair << " " << volume;
+      EXPECT_GE(changes.at(std::string(volume) + "_sigma").get<double>(), 0.0) << pair;
+    }
+    EXPECT_GT(changes.at("volume_uncertainty").at("registration_sigma_m").get<double>(), -1.0);
+    EXPECT_NE(readText(out + "/" + pair + "/report.txt").find("95% interval"), std::string::npos) << pair;
+  }
   for (const char* pair : {"2022-05-02_2022-05-16", "2022-05-16_2022-06-10"})
     for (const char* f : {"reference.ply", "target.ply", "changed_voxels.ply", "height_change.tif", "height_change.csv", "changes.json"})
       EXPECT_TRUE(fs::exists(out + "/" + pair + "/" + f)) << pair << "/" << f;
@@ -206,12 +243,17 @@ TEST(CliDetect, TolerancesGivenOnTheCommandLineAreUsedAndRecorded) {
   const SmallSeries s = writeSmallSeries(dir.path());
   const std::string out = dir.file("det");
   const RunResult r = runVolchange({"detect", dir.file("clouds/a.ply"), dir.file("clouds/c.ply"), "-o", out, "--quiet",
-                                    "--surface-distance", "0.3", "--plane-distance", "0.08", "--max-hole-size", "0"});
+                                    "--surface-distance", "0.3", "--plane-distance", "0.08", "--max-hole-size", "0",
+                                    "--registration-residual", "0.05"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto changes = nlohmann::json::parse(readText(out + "/changes.json"));
   EXPECT_DOUBLE_EQ(changes.at("surface_distance_m").get<double>(), 0.3);
   EXPECT_DOUBLE_EQ(changes.at("plane_distance_m").get<double>(), 0.08);
   EXPECT_DOUBLE_EQ(changes.at("max_hole_size_m").get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(changes.at("volume_uncertainty").at("registration_residual_m").get<double>(), 0.05);
+  EXPECT_NEAR(changes.at("volume_uncertainty").at("registration_sigma_m").get<double>(), 0.05 / std::sqrt(3.0), 0.05)
+      << "at least the residual's vertical share";
+  EXPECT_GE(changes.at("volume_uncertainty").at("registration_sigma_m").get<double>(), 0.05 / std::sqrt(3.0) - 1e-9);
   const double removed = s.removed[0] + s.removed[1];  // the whole building, first to last date
   EXPECT_NEAR(changes.at("removed_m3").get<double>(), removed, 0.05 * removed);
 
@@ -251,6 +293,7 @@ TEST(CliDetect, ARunWithoutChangeLeavesNoRasterOfAnEarlierRun) {
   ASSERT_EQ(same.exit_code, 0) << same.err;
   const nlohmann::json changes = nlohmann::json::parse(std::ifstream(out + "/changes.json"));
   ASSERT_EQ(changes.at("removed_m3").get<double>(), 0.0) << "a cloud against itself";
+  EXPECT_EQ(changes.at("removed_m3_ci95"), nlohmann::json::array({0.0, 0.0}));
   EXPECT_FALSE(fs::exists(out + "/height_change.tif"));
 }
 

@@ -4,7 +4,7 @@ set(sources test_volume_from_changed_voxels.cpp test_footprint_holes.cpp test_he
             synthetic_site.cpp)
 set(libs volchange::filters volchange_test_support GDAL::GDAL)
 if(TARGET volchange_scene)
-  list(APPEND sources test_volume_on_scene.cpp)
+  list(APPEND sources test_volume_on_scene.cpp test_volume_interval.cpp)
   list(APPEND libs volchange::scene)
 endif()
 volchange_add_test_suite(test_volume SOURCES ${sources} LIBS ${libs})

@@ -37,6 +37,13 @@ struct PairChange {
 /// a caller can write the per-point results while the volumes are computed.
 using DetectionDone = std::function<void(const PairChange&)>;
 
+/// The pair's errors that the detector's spread shows (1 sigma, m), for the volumes' intervals: the vertical
+/// misregistration, the stable surfaces' distances to the other date's planes beyond their own noise
+/// (Summary::stable_plane_median against own_plane_median, in quadrature), and each date's point noise (the
+/// own spread, the two dates' shared alike); 0 where it measured none (plane distance given, too few planes;
+/// the misregistration also when most of the scene changed). comparePair passes them to the volumes.
+VolumeFromChangedVoxels::MeasuredErrors measuredErrors(const HierarchicalOctreeComparator::Summary& detection);
+
 /// \p reference and \p target must share one shift. Throws volchange::Error on invalid options or input.
 PairChange comparePair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options,
                        const DetectionDone& detection_done = {});

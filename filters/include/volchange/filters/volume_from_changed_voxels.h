@@ -41,10 +41,41 @@
 ///   date (its top would make a storey of the sliver a facade's foot covers). A 2.5D grid counts thin
 ///   walls and parapets by the cells their top surface covers: that is the limit of any projection to a
 ///   ground grid.
+///
+/// The 95% interval of each volume (Summary::removed_interval, added_interval; volume_interval.h), the
+/// level-of-detection practice of DEM-of-difference work (Lane et al. 2003, Wheaton et al. 2010) with its
+/// spatially correlated part:
+/// - Each date's cell height has an independent error: the spread of the surface over the cell (the
+///   variance of its area samples, never below the date's noise: the median of that variance over the
+///   date's point noise as the detector measured it, or else the median of that variance over the
+///   date's cells of 3 points or more, Summary::reference_noise_m / target_noise_m) over the cell's
+///   surface points. A flat cell gives noise^2 / n; a cell across a footprint edge gives the edge's place
+///   to about a point's spacing, the largest term of most volumes. A hole filled from its ring takes the
+///   spread of the ring's surface about the filled height, plus the noise, undivided: its height is a
+///   guess from its neighbours. sigma_dh = sqrt(sigma_reference^2 + sigma_target^2), per cell
+///   (Cell::height_change_sigma), and the cell's level of detection LoD = 1.96 sigma_dh.
+/// - A systematic part common to every cell: the registration's vertical offset between the dates,
+///   sigma_reg (Summary::registration_sigma_m), the largest of Options::registration_residual / sqrt(3)
+///   (its vertical share, the residual taken as isotropic) and the pair's own estimate
+///   (setMeasuredErrors; comparePair gives the detector's: the stable surfaces' spread about
+///   each other's planes beyond their own noise). It moves every cell's height change alike, so its
+///   volume error is sigma_reg times the area of the cells counted (removed or added), not sqrt(cells)
+///   times less: a pure sum of independent cells gives intervals far too narrow.
+/// - The interval: [max(0, V_lod - 1.96 sigma_V), V + 1.96 sigma_V], sigma_V^2 the cells' independent
+///   parts in quadrature plus the systematic part squared, V_lod the volume beyond each cell's LoD. The
+///   lower end starts from V_lod because a volume sums the positive parts of the changes: over cells that
+///   did not change, their noise adds up to a volume > 0 that the interval must not exclude 0 from.
+/// Not included: the detector's errors (change it missed, or flagged where nothing changed: the
+/// interval holds the volume of the cells it was given), cells left out (Summary::cells_left_out: their
+/// volume is in neither the estimate nor the interval), horizontal misregistration (the heights are
+/// clipped to the change extent, so a shifted surface that stays moves no volume but at its edges'
+/// few cells, which their spread covers), and errors of the ground truth itself. The series' cumulative
+/// interval adds the pairs' systematic parts linearly (VolumeInterval::sum).
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
 #include <volchange/filters/changed_voxel.h>
+#include <volchange/filters/volume_interval.h>
 
 #include <Eigen/Core>
 
@@ -84,6 +115,11 @@ class VolumeFromChangedVoxels {
     double outlier_std_ratio = 3.0;
     /// Worker threads for the neighbour searches, 0 = all cores. The result is the same whatever the number.
     int threads = 0;
+    /// The misregistration between the two dates, m: the RMS displacement it gives a point (as a
+    /// registration's check points report it). Its vertical share, residual / sqrt(3), is common to every
+    /// cell and sets the systematic part of the volumes' intervals (see above). 0 = what the data show
+    /// alone (setMeasuredErrors). Larger values widen the intervals; the volumes stay.
+    double registration_residual = 0.0;
     ProgressCallback progress;  ///< volchange/common/progress.h; stages "volume: ..."
 
     bool IsValid(std::string* error) const;
@@ -95,6 +131,9 @@ class VolumeFromChangedVoxels {
     double reference_height = 0, target_height = 0, height_change = 0;  ///< change = target - reference
     bool reference_filled = false;  ///< the reference had a hole here: height from neighbouring cells
     bool target_filled = false;     ///< likewise for the target
+    /// Standard deviation of height_change from the two heights' independent errors (the systematic
+    /// registration part is Summary::registration_sigma_m); 1.96 times it is the cell's level of detection.
+    double height_change_sigma = 0;
   };
 
   struct Summary {
@@ -110,6 +149,12 @@ class VolumeFromChangedVoxels {
     std::size_t changed_voxels = 0;
     std::size_t reference_points_used = 0, target_points_used = 0;  ///< top points that set heights
     std::size_t outliers_rejected = 0;
+    /// The volumes with their 95% intervals (volume_interval.h; the model above).
+    VolumeInterval removed_interval, added_interval;
+    double registration_sigma_m = 0.0;  ///< the systematic vertical part used, m (1 sigma)
+    double reference_noise_m = 0.0, target_noise_m = 0.0;  ///< each date's surface noise in a cell, m
+    double median_level_of_detection_m = 0.0;  ///< median over the cells of 1.96 Cell::height_change_sigma
+    int cells_below_detection = 0;             ///< cells whose |height_change| is under their level of detection
     double seconds = 0.0;
     std::string BriefReport() const;
     std::string FullReport() const;
@@ -122,6 +167,16 @@ class VolumeFromChangedVoxels {
   void setTargetCloud(const PointCloud& target) { target_ = &target; }
   /// The finest changed voxels (copied).
   void setChangedVoxels(const ChangedVoxels& finest_changed_voxels) { voxels_ = finest_changed_voxels; }
+  /// What the pair's other stages measured of its errors (comparePair passes the detector's), 1 sigma, m.
+  struct MeasuredErrors {
+    /// The vertical misregistration between the dates; the intervals take the larger of it and
+    /// Options::registration_residual's vertical share. 0 = none measured.
+    double registration_sigma_m = 0.0;
+    /// Each date's point noise, the floor under every cell's spread. 0 = the median spread of the date's
+    /// cells of 3 points or more (over few cells, mostly edges, that is more than the noise).
+    double point_noise_m = 0.0;
+  };
+  void setMeasuredErrors(const MeasuredErrors& errors) { measured_ = errors; }
 
   /// Throws volchange::Error on invalid options, missing or differently shifted clouds.
   Summary compute();
@@ -131,6 +186,7 @@ class VolumeFromChangedVoxels {
   const PointCloud* reference_ = nullptr;
   const PointCloud* target_ = nullptr;
   ChangedVoxels voxels_;
+  MeasuredErrors measured_;
 };
 
 /// Per-cell height change as a float32 GeoTIFF (GDAL; nodata where no change; geotransform in global

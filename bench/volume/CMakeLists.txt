@@ -1,0 +1,8 @@
+# volume_calibration: are the volumes' 95% intervals calibrated? The analytic volumes of generated series
+# against the intervals `volchange detect` reports (comparePair), interval by interval, and the no-change
+# controls.
+if(TARGET volchange_scene AND TARGET volchange_filters)
+  add_executable(volume_calibration volume_calibration.cpp)
+  target_link_libraries(volume_calibration PRIVATE volchange::filters volchange::scene Boost::program_options)
+  volchange_warnings(volume_calibration)
+endif()

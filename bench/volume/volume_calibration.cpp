@@ -1,0 +1,117 @@
+// volume_calibration: the volumes' 95% intervals against the analytic volumes. Every interval of the
+// synthetic demolition series, for each seed and point spacing asked, measured as `volchange detect`
+// measures a pair (comparePair, automatic options), and a no-change control per seed and spacing: the
+// same date surveyed twice (two seeds' samplings, holes, outliers and registration residuals of one
+// geometry), whose true volumes are 0. One row per volume (removed, added): truth, estimate, interval,
+// inside or not; then the coverage and the median relative width (of the intervals whose truth > 0).
+
+#include <volchange/filters/pair_change.h>
+#include <volchange/scene/demolition_scene.h>
+
+#include <boost/program_options.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace volchange;
+
+namespace {
+
+template <typename T>
+std::vector<T> listOf(const std::string& text) {
+  std::vector<T> out;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(static_cast<T>(std::stod(item)));
+  return out;
+}
+
+struct Tally {
+  int rows = 0, inside = 0;
+  std::vector<double> relative_widths;
+  void add(double truth, const VolumeInterval& v) {
+    ++rows;
+    inside += v.contains(truth) ? 1 : 0;
+    if (truth > 0.0) relative_widths.push_back((v.hi95() - v.lo95()) / truth);
+  }
+  double medianWidth() {
+    if (relative_widths.empty()) return 0.0;
+    std::sort(relative_widths.begin(), relative_widths.end());
+    return relative_widths[relative_widths.size() / 2];
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace po = boost::program_options;
+  std::string seeds_text = "1,2,3", spacings_text = "0.15,0.25,0.3";
+  PairChangeOptions options;
+  int dates = scene::kMaxDates;
+  double scale = 1.0;
+  po::options_description desc("volume_calibration options");
+  desc.add_options()("help,h", "this help")
+    ("seeds", po::value(&seeds_text)->default_value(seeds_text), "scene seeds, comma-separated")
+    ("spacings", po::value(&spacings_text)->default_value(spacings_text), "point spacings, m, comma-separated")
+    ("dates", po::value(&dates)->default_value(dates), "survey dates of each series")
+    ("scale", po::value(&scale)->default_value(scale), "site scale")
+    ("registration-residual", po::value(&options.volume.registration_residual)->default_value(0.0),
+     "the volume's registration residual option, m (0 = the detector's estimate alone)")
+    ("threads", po::value(&options.detection.threads)->default_value(0), "threads");
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, desc), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return 0;
+  }
+  options.volume.threads = options.detection.threads;
+  Tally removed, added, controls;
+  std::printf("%-5s %-6s %-8s %-7s %10s %10s %10s %10s %6s %9s %8s\n", "seed", "space", "interval", "volume", "truth",
+              "estimate", "lo95", "hi95", "inside", "reg_sig", "rel_wid");
+  const auto row = [](std::uint32_t seed, double spacing, const std::string& interval, const char* what, double truth,
+                      const VolumeInterval& v, double reg) {
+    std::printf("%-5u %-6.2f %-8s %-7s %10.2f %10.2f %10.2f %10.2f %6s %9.4f %8.3f\n", seed, spacing, interval.c_str(),
+                what, truth, v.volume_m3, v.lo95(), v.hi95(), v.contains(truth) ? "yes" : "NO", reg,
+                truth > 0.0 ? (v.hi95() - v.lo95()) / truth : 0.0);
+    std::fflush(stdout);
+  };
+  for (const double spacing : listOf<double>(spacings_text))
+    for (const auto seed : listOf<std::uint32_t>(seeds_text)) {
+      scene::SceneOptions scene_options;
+      scene_options.seed = seed;
+      scene_options.point_spacing = spacing;
+      scene_options.dates = dates;
+      scene_options.scale = scale;
+      const scene::Series series = scene::generateDemolitionSeries(scene_options);
+      for (const scene::IntervalTruth& t : series.intervals) {
+        const PairChange r = comparePair(series.dates[t.from].cloud, series.dates[t.to].cloud, options);
+        const std::string name = std::to_string(t.from) + "-" + std::to_string(t.to);
+        row(seed, spacing, name, "removed", t.removed_m3, r.volume.removed_interval, r.volume.registration_sigma_m);
+        row(seed, spacing, name, "added", t.added_m3, r.volume.added_interval, r.volume.registration_sigma_m);
+        removed.add(t.removed_m3, r.volume.removed_interval);
+        added.add(t.added_m3, r.volume.added_interval);
+      }
+      // The control: date 1 of this seed against date 1 of another seed (same geometry, new survey).
+      scene::SceneOptions again = scene_options;
+      again.seed = seed + 1000;
+      again.dates = 2;
+      const scene::Series other = scene::generateDemolitionSeries(again);
+      const PairChange r = comparePair(series.dates[1].cloud, other.dates[1].cloud, options);
+      row(seed, spacing, "1-1'", "removed", 0.0, r.volume.removed_interval, r.volume.registration_sigma_m);
+      row(seed, spacing, "1-1'", "added", 0.0, r.volume.added_interval, r.volume.registration_sigma_m);
+      controls.add(0.0, r.volume.removed_interval);
+      controls.add(0.0, r.volume.added_interval);
+    }
+  std::printf("removed: %d of %d intervals inside (%.3f), median relative width %.3f\n", removed.inside, removed.rows,
+              removed.rows ? double(removed.inside) / removed.rows : 0.0, removed.medianWidth());
+  std::printf("added:   %d of %d intervals inside (%.3f), median relative width %.3f\n", added.inside, added.rows,
+              added.rows ? double(added.inside) / added.rows : 0.0, added.medianWidth());
+  std::printf("no-change controls: %d of %d volumes' intervals hold 0\n", controls.inside, controls.rows);
+  const int all = removed.rows + added.rows + controls.rows, in = removed.inside + added.inside + controls.inside;
+  std::printf("all: %d of %d (%.3f) inside\n", in, all, all ? double(in) / all : 0.0);
+  return 0;
+}

@@ -1,0 +1,47 @@
+#pragma once
+/// \file
+/// A volume with its 95% interval, kept as the parts it was propagated from so that the volumes of
+/// several intervals of a series add up with their uncertainty (VolumeInterval::sum). How the parts are
+/// measured is VolumeFromChangedVoxels's business (see its header); this is only how they combine.
+///
+/// \code
+///   const volchange::VolumeInterval& removed = summary.removed_interval;
+///   std::printf("%.1f m3, 95%% in [%.1f, %.1f]\n", removed.volume_m3, removed.lo95(), removed.hi95());
+///   const auto total = volchange::VolumeInterval::sum({first.removed_interval, second.removed_interval});
+/// \endcode
+
+#include <vector>
+
+namespace volchange {
+
+struct VolumeInterval {
+  /// The two-sided 95% quantile of the normal distribution.
+  static constexpr double kZ95 = 1.959963984540054;
+
+  /// The estimate (the volume the stage reports, >= 0).
+  double volume_m3 = 0.0;
+  /// The part of it beyond each cell's level of detection: sum over the cells of s^2 (|dh| - LoD)
+  /// where |dh| > LoD. The lower end starts from it: a change within a cell's noise may be none at all,
+  /// and the positive part of noise has a positive mean (a survey repeated with nothing changed gives
+  /// a volume > 0 whose interval must still reach 0).
+  double above_detection_m3 = 0.0;
+  /// Standard deviation from the cells' independent height errors (in quadrature over the cells).
+  double random_sigma_m3 = 0.0;
+  /// Standard deviation from errors common to every cell of the pair (the registration's vertical
+  /// offset over the cells' area): it does not average out, however many cells.
+  double systematic_sigma_m3 = 0.0;
+
+  double sigma_m3() const;
+  /// max(0, above_detection - z95 sigma).
+  double lo95() const;
+  /// volume + z95 sigma.
+  double hi95() const;
+  bool contains(double v) const { return v >= lo95() && v <= hi95(); }
+
+  /// The volumes of several pairs added up (a series' cumulative volume): volumes and detection parts
+  /// add, the random parts add in quadrature, the systematic parts linearly (consecutive pairs share a
+  /// date and its registration, so their offsets are not independent: adding them is the safe bound).
+  static VolumeInterval sum(const std::vector<VolumeInterval>& parts);
+};
+
+}  // namespace volchange
