@@ -92,6 +92,20 @@ int main(int argc, char** argv) {
         const std::string name = std::to_string(t.from) + "-" + std::to_string(t.to);
         row(seed, spacing, name, "removed", t.removed_m3, r.volume.removed_interval, r.volume.registration_sigma_m);
         row(seed, spacing, name, "added", t.added_m3, r.volume.added_interval, r.volume.registration_sigma_m);
+        {
+          const double a = r.volume.grid_size * r.volume.grid_size;
+          double shrink_filled = 0, shrink_measured = 0, shrink_small = 0;
+          for (const auto& c : r.volume.cells) {
+            if (c.height_change >= 0) continue;
+            const double lod = VolumeInterval::kZ95 * c.height_change_sigma;
+            const double sh = a * std::min(-c.height_change, lod);
+            if (c.reference_filled || c.target_filled) shrink_filled += sh;
+            else shrink_measured += sh;
+            if (-c.height_change < lod) shrink_small += sh;
+          }
+          std::printf("   shrink: filled %.2f measured %.2f (of which below LoD %.2f), cells %zu, grid %.2f\n", shrink_filled,
+                      shrink_measured, shrink_small, r.volume.cells.size(), r.volume.grid_size);
+        }
         removed.add(t.removed_m3, r.volume.removed_interval);
         added.add(t.added_m3, r.volume.added_interval);
       }

@@ -129,7 +129,11 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
   summary.target_noise_m = std::sqrt(noise2[1]);
   const double area = summary.grid_size * summary.grid_size;
   const double z95 = VolumeInterval::kZ95;
-  double random2[2] = {0.0, 0.0}, above[2] = {0.0, 0.0}, area_counted[2] = {0.0, 0.0};
+  // A cell that did not change shows |dh| > LoD by chance at 5%; its expected volume there, per side, is
+  // sigma_dh phi(1.96) (the normal's partial mean beyond 1.96): what cells of no change put into the
+  // thresholded volume. Every cell may be one.
+  const double chance_beyond = std::exp(-0.5 * z95 * z95) / std::sqrt(2.0 * 3.14159265358979323846);
+  double random2[2] = {0.0, 0.0}, above[2] = {0.0, 0.0}, area_counted[2] = {0.0, 0.0}, by_chance = 0.0;
   std::vector<double> lods;
   lods.reserve(errors.size());
   summary.cells_below_detection = 0;
@@ -145,18 +149,19 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     lods.push_back(lod);
     const double dh = cell.height_change;
     summary.cells_below_detection += std::abs(dh) < lod ? 1 : 0;
+    by_chance += area * cell.height_change_sigma * chance_beyond;
     if (dh == 0.0) continue;  // in neither volume
     const int k = dh < 0.0 ? 0 : 1;  // removed, added
     random2[k] += area * area * variance;
     area_counted[k] += area;
-    above[k] += area * std::max(0.0, std::abs(dh) - lod);
+    if (std::abs(dh) > lod) above[k] += area * std::abs(dh);
   }
   summary.median_level_of_detection_m = lods.empty() ? 0.0 : detail::median(std::move(lods));
   VolumeInterval* intervals[2] = {&summary.removed_interval, &summary.added_interval};
   const double volumes[2] = {summary.removed_m3, summary.added_m3};
   for (int k = 0; k < 2; ++k) {
     intervals[k]->volume_m3 = volumes[k];
-    intervals[k]->above_detection_m3 = above[k];
+    intervals[k]->above_detection_m3 = above[k] - by_chance;
     intervals[k]->random_sigma_m3 = std::sqrt(random2[k]);
     intervals[k]->systematic_sigma_m3 = area_counted[k] * summary.registration_sigma_m;
   }

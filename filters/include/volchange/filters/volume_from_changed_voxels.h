@@ -62,9 +62,11 @@
 ///   volume error is sigma_reg times the area of the cells counted (removed or added), not sqrt(cells)
 ///   times less: a pure sum of independent cells gives intervals far too narrow.
 /// - The interval: [max(0, V_lod - 1.96 sigma_V), V + 1.96 sigma_V], sigma_V^2 the cells' independent
-///   parts in quadrature plus the systematic part squared, V_lod the volume beyond each cell's LoD. The
-///   lower end starts from V_lod because a volume sums the positive parts of the changes: over cells that
-///   did not change, their noise adds up to a volume > 0 that the interval must not exclude 0 from.
+///   parts in quadrature plus the systematic part squared, V_lod the volume of the cells whose |dh|
+///   exceeds their LoD (the thresholded DoD volume) less the volume cells of no change put there by
+///   chance (every cell's s^2 sigma_dh phi(1.96)). The lower end starts from V_lod because a volume sums
+///   the positive parts of the changes: over cells that did not change, their noise adds up to a volume
+///   > 0 that the interval must not exclude 0 from.
 /// Not included: the detector's errors (change it missed, or flagged where nothing changed: the
 /// interval holds the volume of the cells it was given), cells left out (Summary::cells_left_out: their
 /// volume is in neither the estimate nor the interval), horizontal misregistration (the heights are

@@ -20,10 +20,11 @@ struct VolumeInterval {
 
   /// The estimate (the volume the stage reports, >= 0).
   double volume_m3 = 0.0;
-  /// The part of it beyond each cell's level of detection: sum over the cells of s^2 (|dh| - LoD)
-  /// where |dh| > LoD. The lower end starts from it: a change within a cell's noise may be none at all,
-  /// and the positive part of noise has a positive mean (a survey repeated with nothing changed gives
-  /// a volume > 0 whose interval must still reach 0).
+  /// The volume of the cells whose change exceeds their level of detection (|dh| > LoD = 1.96 sigma_dh,
+  /// the thresholded volume of DEM-of-difference work), less what cells of no change would put there by
+  /// chance (sum over every cell of s^2 sigma_dh phi(1.96)); may be < 0. The lower end starts from it: a
+  /// change within a cell's noise may be none at all, and the positive part of noise has a positive mean
+  /// (a survey repeated with nothing changed gives a volume > 0 whose interval must still reach 0).
   double above_detection_m3 = 0.0;
   /// Standard deviation from the cells' independent height errors (in quadrature over the cells).
   double random_sigma_m3 = 0.0;
