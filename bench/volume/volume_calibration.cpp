@@ -7,6 +7,11 @@
 
 #include <volchange/filters/pair_change.h>
 #include <volchange/scene/demolition_scene.h>
+// The scene families (yard, airborne LiDAR, earthworks, facade), where the scene library has them.
+#if __has_include(<volchange/scene/family_scene.h>)
+#include <volchange/scene/family_scene.h>
+#define VOLCHANGE_HAVE_FAMILIES 1
+#endif
 
 #include <boost/program_options.hpp>
 
@@ -60,7 +65,13 @@ int main(int argc, char** argv) {
     ("scale", po::value(&scale)->default_value(scale), "site scale")
     ("registration-residual", po::value(&options.volume.registration_residual)->default_value(0.0),
      "the volume's registration residual option, m (0 = the detector's estimate alone)")
-    ("threads", po::value(&options.detection.threads)->default_value(0), "threads");
+    ("threads", po::value(&options.detection.threads)->default_value(0), "threads")
+#ifdef VOLCHANGE_HAVE_FAMILIES
+    ("families", po::value<std::string>()->default_value(""),
+     "also these scene families' pairs and no-change controls, comma-separated (yard, airborne_lidar, "
+     "earthworks, facade; 'all'), seeds as --seeds; the family's own sensor and spacing")
+#endif
+    ;
   po::variables_map vm;
   po::store(po::parse_command_line(argc, argv, desc), vm);
   po::notify(vm);
@@ -92,20 +103,6 @@ int main(int argc, char** argv) {
         const std::string name = std::to_string(t.from) + "-" + std::to_string(t.to);
         row(seed, spacing, name, "removed", t.removed_m3, r.volume.removed_interval, r.volume.registration_sigma_m);
         row(seed, spacing, name, "added", t.added_m3, r.volume.added_interval, r.volume.registration_sigma_m);
-        {
-          const double a = r.volume.grid_size * r.volume.grid_size;
-          double shrink_filled = 0, shrink_measured = 0, shrink_small = 0;
-          for (const auto& c : r.volume.cells) {
-            if (c.height_change >= 0) continue;
-            const double lod = VolumeInterval::kZ95 * c.height_change_sigma;
-            const double sh = a * std::min(-c.height_change, lod);
-            if (c.reference_filled || c.target_filled) shrink_filled += sh;
-            else shrink_measured += sh;
-            if (-c.height_change < lod) shrink_small += sh;
-          }
-          std::printf("   shrink: filled %.2f measured %.2f (of which below LoD %.2f), cells %zu, grid %.2f\n", shrink_filled,
-                      shrink_measured, shrink_small, r.volume.cells.size(), r.volume.grid_size);
-        }
         removed.add(t.removed_m3, r.volume.removed_interval);
         added.add(t.added_m3, r.volume.added_interval);
       }
@@ -120,6 +117,36 @@ int main(int argc, char** argv) {
       controls.add(0.0, r.volume.removed_interval);
       controls.add(0.0, r.volume.added_interval);
     }
+#ifdef VOLCHANGE_HAVE_FAMILIES
+  std::vector<scene::Family> families;
+  for (std::istringstream in(vm["families"].as<std::string>()); !in.eof();) {
+    std::string name;
+    std::getline(in, name, ',');
+    if (name == "all")
+      for (int f = 0; f < scene::kFamilies; ++f) families.push_back(static_cast<scene::Family>(f));
+    else if (!name.empty())
+      families.push_back(scene::familyFromName(name));
+  }
+  for (const scene::Family family : families)
+    for (const auto seed : listOf<std::uint32_t>(seeds_text))
+      for (const bool control : {false, true}) {
+        scene::FamilyOptions family_options;
+        family_options.seed = seed;
+        family_options.no_change = control;
+        const scene::Series pair = scene::generateFamilyPair(family, family_options);
+        const scene::IntervalTruth& t = pair.intervals.front();
+        const PairChange r = comparePair(pair.dates[0].cloud, pair.dates[1].cloud, options);
+        const std::string name = std::string(scene::familyName(family)).substr(0, 6) + (control ? "'" : "");
+        row(seed, pair.options.point_spacing, name, "removed", t.removed_m3, r.volume.removed_interval,
+            r.volume.registration_sigma_m);
+        row(seed, pair.options.point_spacing, name, "added", t.added_m3, r.volume.added_interval,
+            r.volume.registration_sigma_m);
+        Tally& removed_tally = control ? controls : removed;
+        Tally& added_tally = control ? controls : added;
+        removed_tally.add(t.removed_m3, r.volume.removed_interval);
+        added_tally.add(t.added_m3, r.volume.added_interval);
+      }
+#endif
   std::printf("removed: %d of %d intervals inside (%.3f), median relative width %.3f\n", removed.inside, removed.rows,
               removed.rows ? double(removed.inside) / removed.rows : 0.0, removed.medianWidth());
   std::printf("added:   %d of %d intervals inside (%.3f), median relative width %.3f\n", added.inside, added.rows,
