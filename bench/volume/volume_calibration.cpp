@@ -7,10 +7,10 @@
 
 #include <volchange/filters/pair_change.h>
 #include <volchange/scene/demolition_scene.h>
-// The scene families (yard, airborne LiDAR, earthworks, facade), where the scene library has them.
-#if __has_include(<volchange/scene/family_scene.h>)
+// The scene families (yard, airborne LiDAR, earthworks, facade), where the scene library has them (CMake
+// defines VOLCHANGE_HAVE_FAMILIES then).
+#ifdef VOLCHANGE_HAVE_FAMILIES
 #include <volchange/scene/family_scene.h>
-#define VOLCHANGE_HAVE_FAMILIES 1
 #endif
 
 #include <boost/program_options.hpp>
