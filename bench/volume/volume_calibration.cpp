@@ -4,7 +4,10 @@
 // same date surveyed twice (two seeds' samplings, holes, outliers and registration residuals of one
 // geometry), whose true volumes are 0. One row per volume (removed, added): truth, estimate, interval,
 // inside or not; then the coverage and the median relative width (of the intervals whose truth > 0).
+// --truth-voxels calibrates the volume stage alone (voxels of the truly changed points); --families adds
+// the scene families' pairs and controls where the scene library has them.
 
+#include <volchange/filters/changed_point_voxels.h>
 #include <volchange/filters/pair_change.h>
 #include <volchange/scene/demolition_scene.h>
 // The scene families (yard, airborne LiDAR, earthworks, facade), where the scene library has them (CMake
@@ -66,6 +69,7 @@ int main(int argc, char** argv) {
     ("registration-residual", po::value(&options.volume.registration_residual)->default_value(0.0),
      "the volume's registration residual option, m (0 = the detector's estimate alone)")
     ("threads", po::value(&options.detection.threads)->default_value(0), "threads")
+    ("truth-voxels", "the volume stage alone: fed the voxels of the truly changed points, not the detector's")
 #ifdef VOLCHANGE_HAVE_FAMILIES
     ("families", po::value<std::string>()->default_value(""),
      "also these scene families' pairs and no-change controls, comma-separated (yard, airborne_lidar, "
@@ -80,6 +84,22 @@ int main(int argc, char** argv) {
     return 0;
   }
   options.volume.threads = options.detection.threads;
+  const bool truth_voxels = vm.count("truth-voxels") > 0;
+  // The volumes of a pair as the tool measures them, or, with --truth-voxels, from the voxels (at the
+  // detector's leaf) of the truly changed points, the detector's error estimates kept: the volume stage's
+  // own calibration, whatever the detector misses or adds.
+  const auto measure = [&](const PointCloud& reference, const PointCloud& target, const scene::IntervalTruth& t) {
+    PairChange r = comparePair(reference, target, options);
+    if (!truth_voxels) return r.volume;
+    VolumeFromChangedVoxels volume;
+    volume.setOptions(options.volume);
+    volume.setReferenceCloud(reference);
+    volume.setTargetCloud(target);
+    volume.setChangedVoxels(voxelsOfChangedPoints(reference, t.reference_changed, target, t.target_changed,
+                                                  r.detection.leaf_size));
+    volume.setMeasuredErrors(measuredErrors(r.detection));
+    return volume.compute();
+  };
   Tally removed, added, controls;
   std::printf("%-5s %-6s %-8s %-7s %10s %10s %10s %10s %6s %9s %8s\n", "seed", "space", "interval", "volume", "truth",
               "estimate", "lo95", "hi95", "inside", "reg_sig", "rel_wid");
@@ -99,18 +119,19 @@ int main(int argc, char** argv) {
       scene_options.scale = scale;
       const scene::Series series = scene::generateDemolitionSeries(scene_options);
       for (const scene::IntervalTruth& t : series.intervals) {
-        const PairChange r = comparePair(series.dates[t.from].cloud, series.dates[t.to].cloud, options);
+        const VolumeFromChangedVoxels::Summary v = measure(series.dates[t.from].cloud, series.dates[t.to].cloud, t);
         const std::string name = std::to_string(t.from) + "-" + std::to_string(t.to);
-        row(seed, spacing, name, "removed", t.removed_m3, r.volume.removed_interval, r.volume.registration_sigma_m);
-        row(seed, spacing, name, "added", t.added_m3, r.volume.added_interval, r.volume.registration_sigma_m);
-        removed.add(t.removed_m3, r.volume.removed_interval);
-        added.add(t.added_m3, r.volume.added_interval);
+        row(seed, spacing, name, "removed", t.removed_m3, v.removed_interval, v.registration_sigma_m);
+        row(seed, spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);
+        removed.add(t.removed_m3, v.removed_interval);
+        added.add(t.added_m3, v.added_interval);
       }
       // The control: date 1 of this seed against date 1 of another seed (same geometry, new survey).
       scene::SceneOptions again = scene_options;
       again.seed = seed + 1000;
       again.dates = 2;
       const scene::Series other = scene::generateDemolitionSeries(again);
+      if (truth_voxels) continue;  // nothing truly changed: no voxels
       const PairChange r = comparePair(series.dates[1].cloud, other.dates[1].cloud, options);
       row(seed, spacing, "1-1'", "removed", 0.0, r.volume.removed_interval, r.volume.registration_sigma_m);
       row(seed, spacing, "1-1'", "added", 0.0, r.volume.added_interval, r.volume.registration_sigma_m);
@@ -130,21 +151,18 @@ int main(int argc, char** argv) {
   for (const scene::Family family : families)
     for (const auto seed : listOf<std::uint32_t>(seeds_text))
       for (const bool control : {false, true}) {
+        if (control && truth_voxels) continue;
         scene::FamilyOptions family_options;
         family_options.seed = seed;
         family_options.no_change = control;
         const scene::Series pair = scene::generateFamilyPair(family, family_options);
         const scene::IntervalTruth& t = pair.intervals.front();
-        const PairChange r = comparePair(pair.dates[0].cloud, pair.dates[1].cloud, options);
+        const VolumeFromChangedVoxels::Summary v = measure(pair.dates[0].cloud, pair.dates[1].cloud, t);
         const std::string name = std::string(scene::familyName(family)).substr(0, 6) + (control ? "'" : "");
-        row(seed, pair.options.point_spacing, name, "removed", t.removed_m3, r.volume.removed_interval,
-            r.volume.registration_sigma_m);
-        row(seed, pair.options.point_spacing, name, "added", t.added_m3, r.volume.added_interval,
-            r.volume.registration_sigma_m);
-        Tally& removed_tally = control ? controls : removed;
-        Tally& added_tally = control ? controls : added;
-        removed_tally.add(t.removed_m3, r.volume.removed_interval);
-        added_tally.add(t.added_m3, r.volume.added_interval);
+        row(seed, pair.options.point_spacing, name, "removed", t.removed_m3, v.removed_interval, v.registration_sigma_m);
+        row(seed, pair.options.point_spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);
+        (control ? controls : removed).add(t.removed_m3, v.removed_interval);
+        (control ? controls : added).add(t.added_m3, v.added_interval);
       }
 #endif
   std::printf("removed: %d of %d intervals inside (%.3f), median relative width %.3f\n", removed.inside, removed.rows,
