@@ -66,4 +66,13 @@ void SiteSampler::outliers(PointCloud& cloud, Eigen::Vector3d min, Eigen::Vector
   }
 }
 
+VolumeFromChangedVoxels::Summary measureVolume(const SitePair& pair, const VolumeFromChangedVoxels::Options& options) {
+  VolumeFromChangedVoxels volume;
+  volume.setOptions(options);
+  volume.setReferenceCloud(pair.reference);
+  volume.setTargetCloud(pair.target);
+  volume.setChangedVoxels(pair.voxels);
+  return volume.compute();
+}
+
 }  // namespace volchange::test

@@ -4,6 +4,7 @@
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/filters/changed_voxel.h>
+#include <volchange/filters/volume_from_changed_voxels.h>
 
 #include <Eigen/Core>
 
@@ -41,5 +42,14 @@ class SiteSampler {
   std::mt19937 rng_;
   std::map<const PointCloud*, std::vector<std::uint8_t>> changed_;
 };
+
+/// Two dates of a generated site and the changed voxels the volume stage is fed.
+struct SitePair {
+  PointCloud reference, target;
+  ChangedVoxels voxels;
+};
+
+/// VolumeFromChangedVoxels on \p pair with \p options.
+VolumeFromChangedVoxels::Summary measureVolume(const SitePair& pair, const VolumeFromChangedVoxels::Options& options);
 
 }  // namespace volchange::test

@@ -23,10 +23,7 @@ constexpr double kSpacing = 0.15;  // the demolition scene's default sample spac
 constexpr double kNoise = 0.02;
 constexpr double kLeaf = 0.1;
 
-struct Pair {
-  PointCloud reference, target;
-  ChangedVoxels voxels;
-};
+using Pair = test::SitePair;
 
 bool inside(double x, double y, const Eigen::Vector2d& min, const Eigen::Vector2d& max) {
   return x >= min.x() && x <= max.x() && y >= min.y() && y <= max.y();
@@ -49,15 +46,10 @@ Pair removedBox(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double h
 }
 
 Volume::Summary run(const Pair& p, double grid_size = 0.0, int threads = 0) {
-  Volume volume;
   Volume::Options o;
   o.grid_size = grid_size;
   o.threads = threads;
-  volume.setOptions(o);
-  volume.setReferenceCloud(p.reference);
-  volume.setTargetCloud(p.target);
-  volume.setChangedVoxels(p.voxels);
-  return volume.compute();
+  return test::measureVolume(p, o);
 }
 
 /// The voxels of the points \p s sampled as changed, then the removed volume within 2% of \p truth and

@@ -24,9 +24,7 @@ using Volume = VolumeFromChangedVoxels;
 constexpr double kSpacing = 0.15;
 constexpr double kLeaf = 0.1;
 
-struct Pair {
-  PointCloud reference, target;
-  ChangedVoxels voxels;
+struct Pair : test::SitePair {
   double removed = 0.0, added = 0.0;  // analytic
 };
 
@@ -61,14 +59,9 @@ Pair boxAndHeap(std::uint32_t seed, double noise, const Eigen::Vector3d& offset)
 }
 
 Volume::Summary run(const Pair& p, double registration_residual = 0.0) {
-  Volume volume;
   Volume::Options o;
   o.registration_residual = registration_residual;
-  volume.setOptions(o);
-  volume.setReferenceCloud(p.reference);
-  volume.setTargetCloud(p.target);
-  volume.setChangedVoxels(p.voxels);
-  return volume.compute();
+  return test::measureVolume(p, o);
 }
 
 void print(const char* what, double truth, const VolumeInterval& v) {
