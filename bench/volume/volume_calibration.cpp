@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     volume.setMeasuredErrors(measuredErrors(r.detection));
     return volume.compute();
   };
-  Tally removed, added, controls;
+  Tally removed, added, controls, cumulative;
   std::printf("%-5s %-6s %-8s %-7s %10s %10s %10s %10s %6s %9s %8s\n", "seed", "space", "interval", "volume", "truth",
               "estimate", "lo95", "hi95", "inside", "reg_sig", "rel_wid");
   const auto row = [](std::uint32_t seed, double spacing, const std::string& interval, const char* what, double truth,
@@ -118,6 +118,8 @@ int main(int argc, char** argv) {
       scene_options.dates = dates;
       scene_options.scale = scale;
       const scene::Series series = scene::generateDemolitionSeries(scene_options);
+      std::vector<VolumeInterval> removed_so_far;
+      double truth_so_far = 0.0;
       for (const scene::IntervalTruth& t : series.intervals) {
         const VolumeFromChangedVoxels::Summary v = measure(series.dates[t.from].cloud, series.dates[t.to].cloud, t);
         const std::string name = std::to_string(t.from) + "-" + std::to_string(t.to);
@@ -125,7 +127,13 @@ int main(int argc, char** argv) {
         row(seed, spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);
         removed.add(t.removed_m3, v.removed_interval);
         added.add(t.added_m3, v.added_interval);
+        removed_so_far.push_back(v.removed_interval);
+        truth_so_far += t.removed_m3;
       }
+      // The series' cumulative removal, its interval as volumes.json gives it.
+      const VolumeInterval cumulative_interval = VolumeInterval::sum(removed_so_far);
+      row(seed, spacing, "0-" + std::to_string(series.intervals.size()), "cum_rem", truth_so_far, cumulative_interval, 0.0);
+      cumulative.add(truth_so_far, cumulative_interval);
       // The control: date 1 of this seed against date 1 of another seed (same geometry, new survey).
       scene::SceneOptions again = scene_options;
       again.seed = seed + 1000;
@@ -170,7 +178,9 @@ int main(int argc, char** argv) {
   std::printf("added:   %d of %d intervals inside (%.3f), median relative width %.3f\n", added.inside, added.rows,
               added.rows ? double(added.inside) / added.rows : 0.0, added.medianWidth());
   std::printf("no-change controls: %d of %d volumes' intervals hold 0\n", controls.inside, controls.rows);
-  const int all = removed.rows + added.rows + controls.rows, in = removed.inside + added.inside + controls.inside;
+  std::printf("cumulative removed over each series: %d of %d inside, median relative width %.3f\n", cumulative.inside,
+              cumulative.rows, cumulative.medianWidth());
+  const int all = removed.rows + added.rows + controls.rows, in = removed.inside + added.inside + controls.inside;  // per pair
   std::printf("all: %d of %d (%.3f) inside\n", in, all, all ? double(in) / all : 0.0);
   return 0;
 }
