@@ -46,10 +46,9 @@
 /// level-of-detection practice of DEM-of-difference work (Lane et al. 2003, Wheaton et al. 2010) with its
 /// spatially correlated part:
 /// - Each date's cell height has an independent error: the spread of the surface over the cell (the
-///   variance of its area samples, never below the date's noise: the median of that variance over the
-///   date's point noise as the detector measured it, or else the median of that variance over the
-///   date's cells of 3 points or more, Summary::reference_noise_m / target_noise_m) over the cell's
-///   surface points. A flat cell gives noise^2 / n; a cell across a footprint edge gives the edge's place
+///   variance of its area samples, never below the date's noise squared: the point noise the detector
+///   measured, or else the median of that variance over the date's cells of 3 points or more;
+///   Summary::reference_noise_m / target_noise_m) over the number of the cell's surface points. A flat cell gives noise^2 / n; a cell across a footprint edge gives the edge's place
 ///   to about a point's spacing, the largest term of most volumes. A hole filled from its ring takes the
 ///   spread of the ring's surface about the filled height, plus the noise, undivided: its height is a
 ///   guess from its neighbours. sigma_dh = sqrt(sigma_reference^2 + sigma_target^2), per cell
@@ -71,8 +70,10 @@
 /// interval holds the volume of the cells it was given), cells left out (Summary::cells_left_out: their
 /// volume is in neither the estimate nor the interval), horizontal misregistration (the heights are
 /// clipped to the change extent, so a shifted surface that stays moves no volume but at its edges'
-/// few cells, which their spread covers), and errors of the ground truth itself. The series' cumulative
-/// interval adds the pairs' systematic parts linearly (VolumeInterval::sum).
+/// few cells, which their spread covers), and the limits of a 2.5D grid (volume under overhangs and
+/// balconies, openings bricked up in a wall, objects that cover few cells: biases, not noise). The
+/// series' cumulative interval adds the pairs' systematic parts linearly (VolumeInterval::sum).
+/// bench/volume/volume_calibration measures how often the intervals hold the analytic volumes.
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
