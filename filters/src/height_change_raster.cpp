@@ -32,13 +32,13 @@ void writeHeightChangeGeoTiff(const std::string& path, const VolumeFromChangedVo
 void writeHeightChangeCsv(const std::string& path, const VolumeFromChangedVoxels::Summary& s,
                           const Eigen::Vector3d& shift) {
   writeFileAtomically(path, [&](std::ostream& out) {
-    out << "x,y,reference_height,target_height,height_change\n";
+    out << "x,y,reference_height,target_height,height_change,height_change_sigma\n";
     char line[256];
     for (const auto& c : s.cells) {
       const double x = s.origin.x() + (c.ix + 0.5) * s.grid_size + shift.x();
       const double y = s.origin.y() + (c.iy + 0.5) * s.grid_size + shift.y();
-      std::snprintf(line, sizeof line, "%.3f,%.3f,%.4f,%.4f,%.4f\n", x, y, c.reference_height + shift.z(),
-                    c.target_height + shift.z(), c.height_change);
+      std::snprintf(line, sizeof line, "%.3f,%.3f,%.4f,%.4f,%.4f,%.4f\n", x, y, c.reference_height + shift.z(),
+                    c.target_height + shift.z(), c.height_change, c.height_change_sigma);
       out << line;
     }
   });

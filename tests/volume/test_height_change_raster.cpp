@@ -25,6 +25,7 @@ Volume::Summary threeCells() {
   s.nx = 4;
   s.ny = 3;
   s.cells = {{0, 0, 5.0, 1.0, -4.0}, {3, 0, 2.0, 2.25, 0.25}, {1, 2, 7.0, 3.5, -3.5}};
+  s.cells[0].height_change_sigma = 0.0625;
   return s;
 }
 
@@ -77,13 +78,13 @@ TEST(HeightChangeRaster, CsvHoldsGlobalCellCentresAndHeights) {
   std::istringstream in(test::readText(path));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "x,y,reference_height,target_height,height_change");
+  EXPECT_EQ(line, "x,y,reference_height,target_height,height_change,height_change_sigma");
   std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     std::vector<double> row;
     std::istringstream fields(line);
     for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
-    ASSERT_EQ(row.size(), 5u) << line;
+    ASSERT_EQ(row.size(), 6u) << line;
     rows.push_back(row);
   }
   ASSERT_EQ(rows.size(), 3u);
@@ -92,6 +93,7 @@ TEST(HeightChangeRaster, CsvHoldsGlobalCellCentresAndHeights) {
   EXPECT_NEAR(rows[0][2], 125.0, 1e-6);
   EXPECT_NEAR(rows[0][3], 121.0, 1e-6);
   EXPECT_NEAR(rows[0][4], -4.0, 1e-6);
+  EXPECT_NEAR(rows[0][5], 0.0625, 1e-6);
   EXPECT_NEAR(rows[2][0], 512010.75, 1e-6);
   EXPECT_NEAR(rows[2][1], 5403021.25, 1e-6);
   EXPECT_NEAR(rows[2][4], -3.5, 1e-6);

@@ -193,7 +193,8 @@ class VolumeFromChangedVoxels {
 };
 
 /// Per-cell height change as a float32 GeoTIFF (GDAL; nodata where no change; geotransform in global
-/// coordinates = local + shift) and as CSV (x,y,reference_height,target_height,height_change, global).
+/// coordinates = local + shift) and as CSV (x,y,reference_height,target_height,height_change,
+/// height_change_sigma; global).
 void writeHeightChangeGeoTiff(const std::string& path, const VolumeFromChangedVoxels::Summary& s,
                               const Eigen::Vector3d& shift);
 void writeHeightChangeCsv(const std::string& path, const VolumeFromChangedVoxels::Summary& s,
