@@ -73,8 +73,7 @@ PointCloud readCloud(const std::string& path, const ReadOptions& options) {
   switch (detectFormat(path)) {
     case CloudFormat::Ply: return readPly(path, options);
     case CloudFormat::Las: return readLas(path, options);
-    case CloudFormat::Laz:
-      throw FileError(path, "", "LAZ (compressed LAS) is not supported yet; decompress it to .las first");
+    case CloudFormat::Laz: return readLas(path, options);  // the header says whether the points are compressed
     case CloudFormat::Pcd: return readPcd(path, options);
     case CloudFormat::Xyz: return readXyz(path, options);
     case CloudFormat::Unknown: break;

@@ -7,8 +7,11 @@
 #include "../cloud_builder.h"
 #include "las_extra_bytes.h"
 #include "las_format.h"
+#include "las_file.h"
 #include "las_header.h"
 #include "las_vlr.h"
+#include "laz_reader.h"
+#include "laz_vlr.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -27,35 +30,7 @@ using las::Slot;
 
 constexpr std::size_t kChunkBytes = 4u << 20;  // large enough to amortise the reads, small enough to stay in cache-ish
 
-/// Random-access reads whose failures name the file and the place.
-class LasFile {
- public:
-  explicit LasFile(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw FileError(path, "", std::string("cannot open: ") + std::strerror(errno));
-    in_.seekg(0, std::ios::end);
-    size_ = static_cast<std::uint64_t>(in_.tellg());
-  }
-  std::uint64_t size() const { return size_; }
-  const std::string& path() const { return path_; }
-
-  /// Reads [at, at + n), which the caller has checked lies within the file.
-  void read(std::uint64_t at, void* dst, std::size_t n, const std::string& where) {
-    in_.clear();
-    in_.seekg(static_cast<std::streamoff>(at));
-    in_.read(static_cast<char*>(dst), static_cast<std::streamsize>(n));
-    if (!in_ || static_cast<std::size_t>(in_.gcount()) != n)
-      throw FileError(path_, where, "read error at byte " + std::to_string(at));
-  }
-
-  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw FileError(path_, where, what);
-  }
-
- private:
-  std::string path_;
-  std::ifstream in_;
-  std::uint64_t size_ = 0;
-};
+using las::LasFile;
 
 /// Asks the kernel to back a large buffer that is not yet touched with huge pages: where a page fault
 /// is dear (virtual machines), faulting in 4 KiB pages costs more than decoding the points that fill them.
@@ -74,8 +49,6 @@ void reserveLarge(std::vector<T>& v, std::size_t n) {
   adviseHugePages(v.data(), n * sizeof(T));
 }
 
-const char* const kLazMessage = "LAZ (compressed LAS) is not supported yet; decompress it to .las first";
-
 Header readHeader(LasFile& file, std::vector<std::string>& warnings) {
   if (file.size() < las::kMinHeaderSize)
     file.fail("header", "the file is " + std::to_string(file.size()) + " bytes, shorter than a LAS header (227)");
@@ -88,7 +61,6 @@ Header readHeader(LasFile& file, std::vector<std::string>& warnings) {
   const std::string version = las::versionText(h.version_major, h.version_minor);
   if (h.version_major != 1 || h.version_minor > 4)
     file.fail("header", "LAS version " + version + " is not supported (1.0 to 1.4)");
-  if (h.compressed()) file.fail("", kLazMessage);
   if (h.pointFormat() > las::kMaxPointFormat)
     file.fail("header", "point format " + std::to_string(h.pointFormat()) + " is not defined (LAS has 0 to 10)");
   if (h.header_size < las::kMinHeaderSize)
@@ -122,13 +94,17 @@ Header readHeader(LasFile& file, std::vector<std::string>& warnings) {
   return h;
 }
 
-/// The points the file can hold: the header's count unless the point block is shorter.
-std::uint64_t pointCount(const Header& h, LasFile& file, std::vector<std::string>& warnings) {
+/// The header's point count: LAS 1.4's unless it is zero.
+std::uint64_t announcedPoints(const Header& h, std::vector<std::string>& warnings) {
   const std::uint64_t legacy = h.legacy_point_count;
-  const std::uint64_t announced = h.point_count != 0 ? h.point_count : legacy;
   if (h.point_count != 0 && legacy != 0 && legacy != h.point_count)
     warnings.push_back("the legacy point count " + std::to_string(legacy) + " differs from the LAS 1.4 count " +
                        std::to_string(h.point_count) + "; the 1.4 count was used");
+  return h.point_count != 0 ? h.point_count : legacy;
+}
+
+/// The points the file can hold: the header's count unless the point block is shorter.
+std::uint64_t pointCount(const Header& h, std::uint64_t announced, LasFile& file, std::vector<std::string>& warnings) {
   // EVLRs and internal waveform data follow the points: the block ends where they start.
   std::uint64_t block_end = file.size();
   if (h.evlr_count > 0 && h.evlr_start > h.offset_to_points && h.evlr_start < block_end) block_end = h.evlr_start;
@@ -148,10 +124,44 @@ std::uint64_t pointCount(const Header& h, LasFile& file, std::vector<std::string
   return available;
 }
 
-void refuseLaz(const std::vector<LasVlr>& vlrs, LasFile& file) {
+/// The laszip VLR of a file whose point format byte flags compressed points.
+laz::LaszipVlr laszipVlr(const std::vector<LasVlr>& vlrs, LasFile& file) {
   for (const LasVlr& v : vlrs)
-    if (las::isRecord(v, "laszip encoded", 22204)) file.fail("", kLazMessage);
+    if (las::isRecord(v, laz::kLaszipUserId, laz::kLaszipRecordId)) {
+      laz::LaszipVlr vlr;
+      std::string error;
+      if (!laz::decodeLaszipVlr(v.data, vlr, error)) file.fail("laszip VLR", error);
+      return vlr;
+    }
+  file.fail("header", "the point format byte flags compressed (LAZ) points, but no laszip VLR says how they are "
+                      "compressed");
 }
+
+/// Uncompressed records straight from the file, a few MB at a time.
+class PlainRecords final : public las::RecordSource {
+ public:
+  PlainRecords(LasFile& file, const Header& h, std::uint64_t count)
+      : file_(file), start_(h.offset_to_points), length_(h.record_length), count_(count),
+        batch_(static_cast<std::size_t>(std::min<std::uint64_t>(count, std::max<std::size_t>(1, kChunkBytes / length_)))),
+        buffer_(batch_ * length_) {}
+  std::size_t next(const std::uint8_t*& records) override {
+    if (first_ >= count_) return 0;
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(batch_, count_ - first_));
+    file_.read(start_ + first_ * length_, buffer_.data(), n * length_, "point " + std::to_string(first_));
+    first_ += n;
+    records = buffer_.data();
+    return n;
+  }
+
+ private:
+  LasFile& file_;
+  std::uint64_t start_;
+  std::size_t length_;
+  std::uint64_t count_;
+  std::size_t batch_;
+  std::vector<std::uint8_t> buffer_;
+  std::uint64_t first_ = 0;
+};
 
 /// The slots of the extra-bytes VLR that fit the record, renamed where they would clash.
 std::vector<Slot> extraBytesSlots(const std::vector<LasVlr>& vlrs, const Header& h, const std::vector<Slot>& standard,
@@ -253,7 +263,7 @@ std::shared_ptr<LasLayout> layoutOf(const Header& h) {
 
 /// The point block, decoded chunk by chunk: points through \p builder, fields one column at a time.
 /// Returns the fields and the bounds of the points kept.
-std::vector<ScalarField> decodePoints(LasFile& file, const Header& h, std::uint64_t count,
+std::vector<ScalarField> decodePoints(las::RecordSource& source, const Header& h, std::uint64_t count,
                                       const std::vector<Slot>& slots, CloudBuilder& builder, Bounds& bounds) {
   // A core attribute is materialised at its first value that differs from what the writer would put
   // in its place: all-zero flags and the like cost no memory, and a LAS -> LAS copy is unchanged.
@@ -264,18 +274,19 @@ std::vector<ScalarField> decodePoints(LasFile& file, const Header& h, std::uint6
     if (materialised[s]) reserveLarge(values[s], static_cast<std::size_t>(count));
   }
   const std::size_t length = h.record_length;
-  const std::size_t chunk_points =
-      static_cast<std::size_t>(std::min<std::uint64_t>(count, std::max<std::size_t>(1, kChunkBytes / length)));
-  std::vector<std::uint8_t> chunk(chunk_points * length);
-  std::vector<double> column(chunk_points);
-  std::vector<char> kept(chunk_points);
+  std::vector<double> column;
+  std::vector<char> kept;
   std::size_t filled = 0;  // points kept so far
-  for (std::uint64_t first = 0; first < count; first += chunk_points) {
-    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(chunk_points, count - first));
-    file.read(h.offset_to_points + first * length, chunk.data(), n * length, "point " + std::to_string(first));
+  std::uint64_t first = 0;
+  const std::uint8_t* chunk = nullptr;
+  for (std::size_t n; (n = source.next(chunk)) > 0; first += n) {
+    if (column.size() < n) {
+      column.resize(n);
+      kept.resize(n);
+    }
     std::size_t kept_here = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const std::uint8_t* record = chunk.data() + i * length;
+      const std::uint8_t* record = chunk + i * length;
       Eigen::Vector3d p;
       for (int k = 0; k < 3; ++k) p[k] = las::loadLE<std::int32_t>(record + 4 * k) * h.scale[k] + h.offset[k];
       kept[i] = builder.add(p, first + i);
@@ -284,7 +295,7 @@ std::vector<ScalarField> decodePoints(LasFile& file, const Header& h, std::uint6
       bounds.extend(p);
     }
     for (std::size_t s = 0; s < slots.size(); ++s) {
-      las::loadColumn(slots[s], chunk.data(), length, n, column.data());
+      las::loadColumn(slots[s], chunk, length, n, column.data());
       if (kept_here < n)  // drop the skipped points' values, keeping the order
         for (std::size_t i = 0, j = 0; i < n; ++i)
           if (kept[i]) column[j++] = column[i];
@@ -326,9 +337,20 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
     if (!region.empty()) file.read(h.header_size, region.data(), region.size(), "VLRs");
     layout->vlrs = las::decodeVlrs(region.data(), region.size(), h.vlr_count, warnings);
   }
-  refuseLaz(layout->vlrs, file);
-
-  const std::uint64_t count = pointCount(h, file, warnings);
+  const std::uint64_t announced = announcedPoints(h, warnings);
+  std::unique_ptr<las::RecordSource> records;
+  std::uint64_t count = 0, points_end = 0;
+  if (h.compressed()) {
+    auto laz = std::make_unique<laz::LazRecords>(file, h, laszipVlr(layout->vlrs, file), announced, options.threads,
+                                                 warnings);
+    count = laz->count();
+    points_end = laz->dataEnd();
+    records = std::move(laz);
+  } else {
+    count = pointCount(h, announced, file, warnings);
+    points_end = h.offset_to_points + count * h.record_length;
+    records = std::make_unique<PlainRecords>(file, h, count);
+  }
   std::vector<Slot> slots = las::standardSlots(h.pointFormat());
   const std::vector<Slot> extra = extraBytesSlots(layout->vlrs, h, slots, *layout, warnings);
   slots.insert(slots.end(), extra.begin(), extra.end());
@@ -337,12 +359,12 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
   reserveLarge(cloud.points, static_cast<std::size_t>(count));
   CloudBuilder builder(cloud, path, options, "point", static_cast<std::size_t>(count));
   Bounds bounds;
-  cloud.fields = decodePoints(file, h, count, slots, builder, bounds);
-  readExtendedRecords(h, h.offset_to_points + count * h.record_length, file, layout->vlrs, warnings);
+  cloud.fields = decodePoints(*records, h, count, slots, builder, bounds);
+  readExtendedRecords(h, points_end, file, layout->vlrs, warnings);
   checkHeaderBounds(h, bounds, warnings);
 
   cloud.source.path = path;
-  cloud.source.format = "las";
+  cloud.source.format = h.compressed() ? "laz" : "las";
   cloud.source.version = las::versionText(h.version_major, h.version_minor);
   cloud.source.double_coordinates = true;
   cloud.source.warnings = std::move(warnings);

@@ -38,6 +38,8 @@ struct ReadOptions {
   /// Called once, on the reading thread, as soon as the shift is chosen (at the first valid point), long
   /// before the read ends: it lets another cloud's read start in the same shift (see readCloudPair).
   std::function<void(const Eigen::Vector3d& shift)> on_shift_chosen;
+  /// Threads that decode a compressed (LAZ) file's chunks; <= 0: one per core.
+  int threads = 0;
 };
 
 struct WriteOptions {
