@@ -1,8 +1,9 @@
 #pragma once
 // LAZ's GPS time coder, shared by GPSTIME11 v2 (point-wise) and POINT14 v3 (layered): the time's 64
 // bits as an integer, predicted from up to four interleaved time sequences by a multiple of the last
-// difference. The two versions differ only in the first model: v2's has an "unchanged" symbol 0, v3
-// (which flags an unchanged time elsewhere) does not. Private to volchange_common.
+// difference. v3 flags an unchanged time elsewhere, so its models lack v2's "unchanged" symbols: symbol 0
+// of the first model, and symbol 511 of the multiplier model (whose codes from there on are one less).
+// Private to volchange_common.
 
 #include "laz_arithmetic.h"
 
@@ -16,7 +17,8 @@ class GpsTimeCoder {
   /// \p with_unchanged: v2's first model, whose symbol 0 means "same time".
   GpsTimeCoder(bool with_unchanged, bool decoding)
       : shift_(with_unchanged ? 1 : 0),
-        multi_(kTotal, decoding),
+        code_full_(kMulti - kMultiMinus + 1 + shift_),
+        multi_(static_cast<std::uint32_t>(code_full_ + 4), decoding),
         zero_diff_(with_unchanged ? 6 : 5, decoding),
         ic_(32, 9, decoding) {}
 
@@ -51,7 +53,7 @@ class GpsTimeCoder {
       if (multi == 1) {
         time_[last_] += ic_.decompress(dec, diff_[last_], 1);
         extreme_[last_] = 0;
-      } else if (multi < kUnchanged) {
+      } else if (multi < code_full_ - shift_) {
         std::int32_t d;
         if (multi == 0) {
           d = ic_.decompress(dec, 0, 7);
@@ -71,10 +73,10 @@ class GpsTimeCoder {
           }
         }
         time_[last_] += d;
-      } else if (multi == kCodeFull) {
+      } else if (multi == code_full_) {
         readFull(dec);
-      } else if (multi > kCodeFull) {
-        last_ = (last_ + multi - kCodeFull) & 3;
+      } else if (multi > code_full_) {
+        last_ = (last_ + multi - code_full_) & 3;
         continue;
       }
       return time_[last_];
@@ -146,11 +148,11 @@ class GpsTimeCoder {
         return;
       }
       if (const int i = otherSequence(t)) {
-        enc.encodeSymbol(multi_, static_cast<std::uint32_t>(kCodeFull + i));
+        enc.encodeSymbol(multi_, static_cast<std::uint32_t>(code_full_ + i));
         last_ = (last_ + i) & 3;
         continue;
       }
-      enc.encodeSymbol(multi_, kCodeFull);
+      enc.encodeSymbol(multi_, code_full_);
       writeFull(enc, t);
       return;
     }
@@ -160,8 +162,6 @@ class GpsTimeCoder {
   static constexpr std::int32_t kMulti = 500;
   static constexpr std::int32_t kMultiMinus = -10;
   static constexpr std::int32_t kUnchanged = kMulti - kMultiMinus + 1;
-  static constexpr std::int32_t kCodeFull = kMulti - kMultiMinus + 2;
-  static constexpr std::uint32_t kTotal = kMulti - kMultiMinus + 6;
 
   static bool fits32(std::int64_t d) { return d >= INT32_MIN && d <= INT32_MAX; }
   static std::int32_t times(std::int32_t m, std::int32_t d) {
@@ -201,6 +201,7 @@ class GpsTimeCoder {
   }
 
   std::int32_t shift_;
+  std::int32_t code_full_;  // a new sequence; the next three codes switch to another one
   SymbolModel multi_;
   SymbolModel zero_diff_;
   IntegerCoder ic_;
