@@ -78,7 +78,7 @@ PointCloud readCloud(const std::string& path, const ReadOptions& options) {
     case CloudFormat::Xyz: return readXyz(path, options);
     case CloudFormat::Unknown: break;
   }
-  throw FileError(path, "", "unknown point-cloud format: expected .ply, .las, .pcd, .xyz, .txt, .csv or .asc");
+  throw FileError(path, "", "unknown point-cloud format: expected .ply, .las, .laz, .pcd, .xyz, .txt, .csv or .asc");
 }
 
 std::pair<PointCloud, PointCloud> readCloudPair(const std::string& reference_path, const std::string& target_path,
@@ -126,7 +126,9 @@ void writeCloud(const std::string& path, const PointCloud& cloud, const WriteOpt
     case CloudFormat::Las:
       writeFileAtomically(path, [&](std::ostream& out) { writeLas(out, cloud, options); });
       return;
-    case CloudFormat::Laz: throw FileError(path, "", "writing LAZ is not supported yet; write .las");
+    case CloudFormat::Laz:
+      writeFileAtomically(path, [&](std::ostream& out) { writeLaz(out, cloud, options); });
+      return;
     case CloudFormat::Pcd: {
       AtomicFile file(path);
       writePcd(file.tempPath(), cloud, options);
@@ -140,7 +142,7 @@ void writeCloud(const std::string& path, const PointCloud& cloud, const WriteOpt
     }
     case CloudFormat::Unknown: break;
   }
-  throw FileError(path, "", "cannot tell the output format from the extension: use .ply, .las, .pcd, .xyz, .txt or .csv");
+  throw FileError(path, "", "cannot tell the output format from the extension: use .ply, .las, .laz, .pcd, .xyz, .txt or .csv");
 }
 
 }  // namespace volchange

@@ -8,6 +8,11 @@
 #include "las_format.h"
 #include "las_header.h"
 #include "las_vlr.h"
+#include "laz_chunk_codec.h"
+#include "laz_chunk_table.h"
+#include "laz_vlr.h"
+
+#include <volchange/common/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -359,13 +364,57 @@ void put(std::ostream& out, const std::vector<std::uint8_t>& bytes) {
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
-}  // namespace
+/// The point records compressed as LAZ: the chunk table offset, the chunks of kDefaultChunkSize points
+/// (compressed on several threads), then the chunk table. \p data_start: the file offset of the result.
+std::vector<std::uint8_t> compressPoints(const PointCloud& cloud, const Plan& plan, const laz::LaszipVlr& vlr,
+                                         std::uint64_t data_start) {
+  const std::size_t length = plan.record_length;
+  const std::size_t per_chunk = vlr.chunk_size;
+  const std::size_t chunks = (cloud.size() + per_chunk - 1) / per_chunk;
+  std::vector<std::vector<std::uint8_t>> compressed(chunks);
+  parallelForEach(chunks, 1, 0, [&](std::size_t c) {
+    const std::size_t first = c * per_chunk, n = std::min(per_chunk, cloud.size() - first);
+    std::vector<std::uint8_t> records(n * length, 0);
+    for (std::size_t i = 0; i < n; ++i) encodePoint(cloud, first + i, plan, records.data() + i * length);
+    laz::ChunkEncoder(vlr, length).encode(records.data(), n, compressed[c]);
+  });
+  std::vector<std::uint8_t> data(8);
+  std::vector<laz::ChunkEntry> entries;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    entries.push_back({std::min<std::uint64_t>(per_chunk, cloud.size() - c * per_chunk), compressed[c].size()});
+    data.insert(data.end(), compressed[c].begin(), compressed[c].end());
+    std::vector<std::uint8_t>().swap(compressed[c]);
+  }
+  las::storeLE(data.data(), static_cast<std::int64_t>(data_start + data.size()));
+  const std::vector<std::uint8_t> table = laz::encodeChunkTable(entries, false);
+  data.insert(data.end(), table.begin(), table.end());
+  return data;
+}
 
-void writeLas(std::ostream& out, const PointCloud& cloud, const WriteOptions& options) {
+void writeLasOrLaz(std::ostream& out, const PointCloud& cloud, const WriteOptions& options, bool laz) {
   Plan plan = planLayout(cloud, options);
+  laz::LaszipVlr laszip;
+  if (laz) {
+    laszip = laz::laszipVlrFor(plan.format, plan.record_length - las::recordLength(plan.format));
+    if (laszip.items.empty())
+      throw Error("LAZ: point format " + std::to_string(plan.format) +
+                  " (waveform packets) cannot be written as LAZ yet: write .las, or a cloud without waveform fields");
+    LasVlr v;
+    v.user_id = laz::kLaszipUserId;
+    v.record_id = laz::kLaszipRecordId;
+    v.description = "laszip compression";
+    v.data = laz::encodeLaszipVlr(laszip);
+    plan.vlrs.push_back(std::move(v));
+  }
   const Bounds bounds = checkedBounds(cloud);
   fitOffset(bounds, plan);
-  const las::Header header = makeHeader(cloud, bounds, plan);
+  las::Header header = makeHeader(cloud, bounds, plan);
+  std::vector<std::uint8_t> points;
+  if (laz) {
+    header.point_format_byte |= 0x80;  // compressed records (LASzip's flag)
+    points = compressPoints(cloud, plan, laszip, header.offset_to_points);
+    if (header.evlr_count > 0) header.evlr_start = header.offset_to_points + points.size();
+  }
 
   std::vector<std::uint8_t> bytes(las::headerSize(plan.minor));
   las::encodeHeader(header, bytes.data());
@@ -376,19 +425,33 @@ void writeLas(std::ostream& out, const PointCloud& cloud, const WriteOptions& op
   }
   put(out, bytes);
 
-  const std::size_t length = plan.record_length;
-  const std::size_t chunk_points = std::max<std::size_t>(1, kChunkBytes / length);
-  for (std::size_t first = 0; first < cloud.size(); first += chunk_points) {
-    const std::size_t n = std::min(chunk_points, cloud.size() - first);
-    bytes.assign(n * length, 0);
-    for (std::size_t i = 0; i < n; ++i) encodePoint(cloud, first + i, plan, bytes.data() + i * length);
-    put(out, bytes);
+  if (laz) {
+    put(out, points);
+  } else {
+    const std::size_t length = plan.record_length;
+    const std::size_t chunk_points = std::max<std::size_t>(1, kChunkBytes / length);
+    for (std::size_t first = 0; first < cloud.size(); first += chunk_points) {
+      const std::size_t n = std::min(chunk_points, cloud.size() - first);
+      bytes.assign(n * length, 0);
+      for (std::size_t i = 0; i < n; ++i) encodePoint(cloud, first + i, plan, bytes.data() + i * length);
+      put(out, bytes);
+    }
   }
 
   bytes.clear();
   for (const LasVlr& v : plan.evlrs) las::appendRecord(v, bytes);
   put(out, bytes);
-  if (!out) throw Error("LAS: write failed");
+  if (!out) throw Error(laz ? "LAZ: write failed" : "LAS: write failed");
+}
+
+}  // namespace
+
+void writeLas(std::ostream& out, const PointCloud& cloud, const WriteOptions& options) {
+  writeLasOrLaz(out, cloud, options, false);
+}
+
+void writeLaz(std::ostream& out, const PointCloud& cloud, const WriteOptions& options) {
+  writeLasOrLaz(out, cloud, options, true);
 }
 
 }  // namespace volchange

@@ -237,10 +237,15 @@ class Encoder {
 
   void encodeSymbol(SymbolModel& m, std::uint32_t sym) {
     const std::uint32_t init = base_;
-    const std::uint32_t x = m.distribution_[sym] * (length_ >>= kSymbolLengthShift);
-    base_ += x;
-    if (sym == m.last_symbol_) length_ -= x;
-    else length_ = m.distribution_[sym + 1] * length_ - x;
+    if (sym == m.last_symbol_) {  // the last symbol's interval runs to the end of the whole length
+      const std::uint32_t x = m.distribution_[sym] * (length_ >> kSymbolLengthShift);
+      base_ += x;
+      length_ -= x;
+    } else {
+      const std::uint32_t x = m.distribution_[sym] * (length_ >>= kSymbolLengthShift);
+      base_ += x;
+      length_ = m.distribution_[sym + 1] * length_ - x;
+    }
     if (init > base_) carry();
     if (length_ < kMinLength) renormalise();
     ++m.count_[sym];

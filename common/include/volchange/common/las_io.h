@@ -1,7 +1,9 @@
 #pragma once
 /// \file
-/// LAS 1.0-1.4, point formats 0-10, read and write (ASPRS LAS specifications 1.0 to 1.4 R15).
-/// LAZ is refused with a clear message.
+/// LAS 1.0-1.4, point formats 0-10, read and write (ASPRS LAS specifications 1.0 to 1.4 R15), and LAZ
+/// (LASzip-compressed LAS): read for point formats 0-3 (compressor 2, chunked) and 6-8 (compressor 3,
+/// layered; COPC files included, their copc VLR and hierarchy EVLR kept), written for the same formats.
+/// LASzip's old compressor 1 and the waveform formats in LAZ are refused with a message naming them.
 ///
 /// \code
 ///   volchange::PointCloud c = volchange::readLas("survey.las", {});
@@ -105,5 +107,9 @@ PointCloud readLas(const std::string& path, const ReadOptions& options);
 /// Writes \p cloud as LAS, global coordinates restored. Throws Error when a coordinate or a value does
 /// not fit the file (nothing is clamped); the caller (writeCloud) then removes the partial output.
 void writeLas(std::ostream& out, const PointCloud& cloud, const WriteOptions& options);
+/// Writes \p cloud as LAZ: the layout writeLas would choose, the records compressed as LASzip does
+/// (compressor 2 for point formats 0-3, 3 for 6-8, 50,000 points per chunk, with the chunk table and the
+/// laszip VLR). Formats with waveform packets (4, 5, 9, 10) are an Error.
+void writeLaz(std::ostream& out, const PointCloud& cloud, const WriteOptions& options);
 
 }  // namespace volchange
