@@ -124,31 +124,31 @@ TEST_F(LasBad, OtherSignatureIsRefused) {
   EXPECT_TRUE(attemptBytes(b).refused);
 }
 
-// Compressed records cannot be decoded: refused with the message the CLI shows for .laz files.
-TEST_F(LasBad, LazIsRefusedByFormatBitOrLaszipVlr) {
+// The compressed flag of the point format byte without the laszip VLR that says how: refused. A laszip
+// VLR left in a file whose points are not flagged compressed does not make them compressed.
+TEST_F(LasBad, CompressedFlagWithoutLaszipVlrIsRefused) {
   std::string b = validFile(3);
   b[header::kPointFormat] = static_cast<char>(b[header::kPointFormat] | 0x80);
   const Outcome bit = attemptBytes(b);
   EXPECT_TRUE(bit.refused);
-  EXPECT_EQ(bit.message, dir_.file("bad.las") + ": LAZ (compressed LAS) is not supported yet; decompress it to .las first");
+  EXPECT_EQ(bit.message, dir_.file("bad.las") +
+                             ": header: the point format byte flags compressed (LAZ) points, but no laszip VLR says "
+                             "how they are compressed");
 
   PointCloud c = boxCloud(3);
   auto layout = std::make_shared<LasLayout>();
-  layout->vlrs.push_back({"laszip encoded", 22204, "by laszip", std::vector<std::uint8_t>(34, 0)});
+  layout->vlrs.push_back({"laszip encodeX", 22204, "by laszip", std::vector<std::uint8_t>(34, 0)});
   c.source.las = layout;
-  // The writer drops a laszip VLR (its points are not compressed): put it back by hand.
   std::string w = lasBytes(c);
-  ASSERT_EQ(peek<std::uint32_t>(w, header::kVlrCount), 0u);
-  layout->vlrs[0].user_id = "laszip encodeX";
-  w = lasBytes(c);
   ASSERT_EQ(peek<std::uint32_t>(w, header::kVlrCount), 1u);
   const std::size_t user_id_at = peek<std::uint16_t>(w, header::kHeaderSize) + 2;
   ASSERT_EQ(w.substr(user_id_at, 14), "laszip encodeX");
   w[user_id_at + 13] = 'd';
-  EXPECT_NE(attemptBytes(w).message.find("LAZ (compressed LAS) is not supported yet"), std::string::npos);
+  const Outcome stale = attemptBytes(w);
+  ASSERT_FALSE(stale.refused) << stale.message;
+  EXPECT_EQ(stale.cloud.size(), 3u);
 }
 
-// A record length shorter than the format's fields would make every field read the next point.
 TEST_F(LasBad, RecordLengthShorterThanTheFormatIsRefused) {
   std::string b = validFile(3);
   poke<std::uint16_t>(b, header::kRecordLength, 20);  // format 1 needs 28

@@ -425,9 +425,9 @@ TEST(LasCloudIo, ReadCloudAndWriteCloudGoThroughTheLasCodec) {
   EXPECT_EQ(d.source.format, "las");
   EXPECT_EQ(d.source.las->point_format, 7);
   expectSameFields(c, d);
-  // A .laz name with LAS bytes inside is refused as LAZ, whatever the bytes.
+  // A .laz name with LAS bytes inside is read as what its header says: uncompressed LAS.
   std::filesystem::copy_file(dir.file("a.las"), dir.file("a.laz"));
-  EXPECT_THROW(readCloud(dir.file("a.laz")), FileError);
+  EXPECT_EQ(readCloud(dir.file("a.laz")).source.format, "las");
 }
 
 TEST(LasCloudIo, FailedWriteCloudLeavesNoFileBehind) {
