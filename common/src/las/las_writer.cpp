@@ -43,6 +43,9 @@ struct Binding {
   const ScalarField* field = nullptr;
   double factor = 1.0;
   double constant = 0.0;
+  // The slot's stored range, looked up once rather than for every value.
+  bool is_float = false;
+  double lo = 0.0, hi = 0.0;
   double value(std::size_t i) const { return field ? field->values[i] * factor : constant; }
 };
 
@@ -213,6 +216,11 @@ Plan planLayout(const PointCloud& c, const WriteOptions& options) {
   if (plan.minor < 4 && c.size() > std::numeric_limits<std::uint32_t>::max())
     throw Error("LAS: " + std::to_string(c.size()) + " points need LAS 1.4 (older versions count to 2^32-1)");
   planVlrs(source, plan);
+  for (Binding& b : plan.bindings) {
+    b.is_float = b.slot.storage == FieldType::Float32 || b.slot.storage == FieldType::Float64;
+    b.lo = las::slotMinimum(b.slot);
+    b.hi = las::slotMaximum(b.slot);
+  }
   return plan;
 }
 
@@ -350,11 +358,9 @@ void encodePoint(const PointCloud& c, std::size_t i, const Plan& plan, std::uint
   for (int k = 0; k < 3; ++k) las::storeLE(record + 4 * k, quantize(g[k], k, plan));
   for (const Binding& b : plan.bindings) {
     double stored = (b.value(i) - b.slot.offset) / b.slot.scale;
-    const bool is_float = b.slot.storage == FieldType::Float32 || b.slot.storage == FieldType::Float64;
-    if (!is_float) {
+    if (!b.is_float) {
       stored = std::round(stored);
-      if (!(stored >= las::slotMinimum(b.slot) && stored <= las::slotMaximum(b.slot)))
-        valueDoesNotFit(b, i, plan.format);
+      if (!(stored >= b.lo && stored <= b.hi)) valueDoesNotFit(b, i, plan.format);
     }
     las::storeSlot(b.slot, stored, record);
   }

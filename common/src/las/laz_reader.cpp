@@ -152,54 +152,74 @@ std::string LazRecords::chunkName(std::size_t c) const {
   return s + ")";
 }
 
-std::size_t LazRecords::next(const std::uint8_t*& records) {
+std::size_t LazRecords::nextSequential(const std::uint8_t*& records) {
+  // Without a chunk table, one chunk at a time from the whole compressed region, read once.
   if (next_chunk_ >= chunks_.size()) return 0;
-  if (sequential_at_ != 0) {
-    // Without a chunk table, one chunk at a time from the whole compressed region, read once.
-    if (compressed_.empty() && data_end_ > data_start_) {
-      compressed_.resize(static_cast<std::size_t>(data_end_ - data_start_));
-      file_.read(data_start_, compressed_.data(), compressed_.size(), "point data");
-    }
-    const std::size_t c = next_chunk_++;
-    const std::uint8_t* begin = compressed_.data() + (sequential_at_ - data_start_);
-    records_.resize(static_cast<std::size_t>(chunks_[c].points) * record_length_);
-    try {
-      const std::uint8_t* end = ChunkDecoder(vlr_, record_length_)
-                                    .decode(begin, compressed_.data() + compressed_.size(),
-                                            static_cast<std::size_t>(chunks_[c].points), records_.data());
-      sequential_at_ += static_cast<std::uint64_t>(end - begin);
-    } catch (const StreamEnd&) {
-      file_.fail(chunkName(c), "the compressed data end before its " + std::to_string(chunks_[c].points) +
-                                   " points (truncated file?)");
-    }
-    records = records_.data();
-    return static_cast<std::size_t>(chunks_[c].points);
+  if (compressed_.empty() && data_end_ > data_start_) {
+    compressed_.resize(static_cast<std::size_t>(data_end_ - data_start_));
+    file_.read(data_start_, compressed_.data(), compressed_.size(), "point data");
   }
+  const std::size_t c = next_chunk_++;
+  const std::uint8_t* begin = compressed_.data() + (sequential_at_ - data_start_);
+  records_.resize(static_cast<std::size_t>(chunks_[c].points) * record_length_);
+  try {
+    const std::uint8_t* end = ChunkDecoder(vlr_, record_length_)
+                                  .decode(begin, compressed_.data() + compressed_.size(),
+                                          static_cast<std::size_t>(chunks_[c].points), records_.data());
+    sequential_at_ += static_cast<std::uint64_t>(end - begin);
+  } catch (const StreamEnd&) {
+    file_.fail(chunkName(c), "the compressed data end before its " + std::to_string(chunks_[c].points) +
+                                 " points (truncated file?)");
+  }
+  records = records_.data();
+  return static_cast<std::size_t>(chunks_[c].points);
+}
 
+bool LazRecords::startBatch(int slot) {
+  if (next_chunk_ >= chunks_.size()) return false;
   const std::size_t first = next_chunk_;
   std::uint64_t points = 0;
   while (next_chunk_ < chunks_.size() && (points == 0 || points + chunks_[next_chunk_].points <= kBatchPoints))
     points += chunks_[next_chunk_++].points;
   const std::size_t last = next_chunk_;
+  Batch& b = batches_[slot];
   const std::uint64_t from = chunks_[first].start;
   const std::uint64_t to = chunks_[last - 1].start + chunks_[last - 1].bytes;
-  compressed_.resize(static_cast<std::size_t>(to - from));
-  if (!compressed_.empty()) file_.read(from, compressed_.data(), compressed_.size(), chunkName(first));
-  records_.resize(static_cast<std::size_t>(points) * record_length_);
-  parallelForEach(last - first, 1, threads_, [&](std::size_t i) {
-    const std::size_t c = first + i;
-    const Chunk& k = chunks_[c];
-    const std::uint8_t* begin = compressed_.data() + (k.start - from);
-    std::uint8_t* out = records_.data() + (k.first_point - chunks_[first].first_point) * record_length_;
-    try {
-      ChunkDecoder(vlr_, record_length_).decode(begin, begin + k.bytes, static_cast<std::size_t>(k.points), out);
-    } catch (const StreamEnd&) {
-      file_.fail(chunkName(c), "the compressed data end before its " + std::to_string(k.points) +
-                                   " points (truncated or corrupt chunk)");
-    }
+  b.compressed.resize(static_cast<std::size_t>(to - from));
+  if (!b.compressed.empty()) file_.read(from, b.compressed.data(), b.compressed.size(), chunkName(first));
+  b.records.resize(static_cast<std::size_t>(points) * record_length_);
+  b.points = static_cast<std::size_t>(points);
+  b.decoded = std::async(std::launch::async, [this, &b, first, last, from] {
+    parallelForEach(last - first, 1, threads_, [&](std::size_t i) {
+      const std::size_t c = first + i;
+      const Chunk& k = chunks_[c];
+      const std::uint8_t* begin = b.compressed.data() + (k.start - from);
+      std::uint8_t* out = b.records.data() + (k.first_point - chunks_[first].first_point) * record_length_;
+      try {
+        ChunkDecoder(vlr_, record_length_).decode(begin, begin + k.bytes, static_cast<std::size_t>(k.points), out);
+      } catch (const StreamEnd&) {
+        file_.fail(chunkName(c), "the compressed data end before its " + std::to_string(k.points) +
+                                     " points (truncated or corrupt chunk)");
+      }
+    });
   });
-  records = records_.data();
-  return static_cast<std::size_t>(points);
+  return true;
+}
+
+std::size_t LazRecords::next(const std::uint8_t*& records) {
+  if (sequential_at_ != 0) return nextSequential(records);
+  if (!started_) {
+    started_ = true;
+    pending_ = startBatch(current_);
+  }
+  if (!pending_) return 0;
+  Batch& b = batches_[current_];
+  b.decoded.get();
+  records = b.records.data();
+  // The following batch decodes while the caller works through this one.
+  current_ ^= 1;
+  pending_ = startBatch(current_);
+  return b.points;
 }
 
 }  // namespace volchange::laz

@@ -9,6 +9,7 @@
 #include "laz_vlr.h"
 
 #include <cstdint>
+#include <future>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,19 @@ class LazRecords final : public las::RecordSource {
                       std::vector<std::string>& warnings);
   void planSequential(std::uint64_t region_end, std::uint64_t announced, std::vector<std::string>& warnings);
   std::string chunkName(std::size_t c) const;
+  /// Reads the next batch of chunks into batches_[slot] and starts decoding it on other threads;
+  /// false when no chunk is left.
+  bool startBatch(int slot);
+  std::size_t nextSequential(const std::uint8_t*& records);
+
+  /// A batch of chunks: compressed as read, and decoded (in the background while the caller works
+  /// through the previous batch).
+  struct Batch {
+    std::vector<std::uint8_t> compressed;
+    std::vector<std::uint8_t> records;
+    std::size_t points = 0;
+    std::future<void> decoded;
+  };
 
   las::LasFile& file_;
   LaszipVlr vlr_;
@@ -47,9 +61,13 @@ class LazRecords final : public las::RecordSource {
   std::uint64_t count_ = 0;
   std::vector<Chunk> chunks_;
   std::size_t next_chunk_ = 0;
-  std::vector<std::uint8_t> compressed_;
+  std::vector<std::uint8_t> compressed_;  // without a chunk table: the whole compressed region
   std::vector<std::uint8_t> records_;
   std::uint64_t sequential_at_ = 0;  // without a chunk table: where the next chunk starts
+  bool started_ = false;
+  bool pending_ = false;
+  int current_ = 0;
+  Batch batches_[2];  // last: destroyed (a pending decoding joined) before what it uses
 };
 
 }  // namespace volchange::laz
