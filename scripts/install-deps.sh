@@ -17,14 +17,27 @@ packages=(
   colmap
 )
 
+# laz-perf (LASzip compiled to WebAssembly, from npm) is the independent LAZ decoder the LAZ tests and
+# bench/laz check volchange against: node and npm from Debian unless some node is already there.
+command -v npm > /dev/null 2>&1 || packages+=(nodejs npm)
+
 missing=()
 for p in "${packages[@]}"; do
   status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
   [[ "$status" == "install ok installed" ]] || missing+=("$p")
 done
-[[ ${#missing[@]} -eq 0 ]] && exit 0
+if [[ ${#missing[@]} -gt 0 ]]; then
+  if [[ $(id -u) -eq 0 ]]; then as_root=(); else as_root=(sudo); fi
+  echo "install-deps: installing ${missing[*]}" >&2
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
 
-if [[ $(id -u) -eq 0 ]]; then as_root=(); else as_root=(sudo); fi
-echo "install-deps: installing ${missing[*]}" >&2
-"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
-"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+# laz-perf into the project's ignored .deps/node (tests/common/test_laz.cpp and bench/laz find it there),
+# pinned, so that nothing is fetched at test time.
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+if [[ ! -f $root/.deps/node/node_modules/laz-perf/package.json ]]; then
+  echo "install-deps: installing laz-perf (npm) into $root/.deps/node" >&2
+  mkdir -p "$root/.deps/node"
+  npm install --prefix "$root/.deps/node" --no-audit --no-fund --loglevel=error laz-perf@0.0.7 > /dev/null
+fi
