@@ -17,35 +17,6 @@ using namespace volchange::test;
 
 namespace {
 
-struct Outcome {
-  bool refused = false;
-  std::string message;
-  PointCloud cloud;
-  double seconds = 0.0;
-};
-
-/// Reads \p path, catching only FileError: anything else (bad_alloc, a crash) fails the test.
-Outcome attempt(const std::string& path, const ReadOptions& options = {}) {
-  Outcome o;
-  const auto start = std::chrono::steady_clock::now();
-  try {
-    o.cloud = readLas(path, options);
-  } catch (const FileError& e) {
-    o.refused = true;
-    o.message = e.what();
-    EXPECT_EQ(e.path(), path);
-  }
-  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(o.seconds, 1.0) << path;
-  return o;
-}
-
-bool anyWarningHas(const PointCloud& c, const std::string& text) {
-  for (const auto& w : c.source.warnings)
-    if (w.find(text) != std::string::npos) return true;
-  return false;
-}
-
 /// A valid LAS 1.4 file of \p n points, format 1, as bytes.
 std::string validFile(std::size_t n, int minor = 4, int format = 1) {
   PointCloud c = boxCloud(n);

@@ -2,8 +2,12 @@
 // Shared by the LAS tests: LAS files as bytes (written, then patched to break them), and the header
 // fields decoded straight from the bytes, independently of the reader under test.
 
+#include <volchange/common/error.h>
 #include <volchange/common/las_io.h>
 
+#include <gtest/gtest.h>
+
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -53,6 +57,37 @@ inline PointCloud boxCloud(std::size_t n, const Eigen::Vector3d& origin = Eigen:
     c.points.emplace_back(static_cast<float>(i % 97) * 0.25f, static_cast<float>(i % 89) * 0.5f,
                           static_cast<float>(i % 13) * 0.125f);
   return c;
+}
+
+/// What reading a malformed file gave: a cloud, or the FileError's message.
+struct Outcome {
+  bool refused = false;
+  std::string message;
+  PointCloud cloud;
+  double seconds = 0.0;
+};
+
+/// Reads \p path, catching only FileError: anything else (bad_alloc, a crash) fails the test, and so
+/// does a read slower than \p limit_seconds (a hang).
+inline Outcome attempt(const std::string& path, const ReadOptions& options = {}, double limit_seconds = 1.0) {
+  Outcome o;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    o.cloud = readLas(path, options);
+  } catch (const FileError& e) {
+    o.refused = true;
+    o.message = e.what();
+    EXPECT_EQ(e.path(), path);
+  }
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(o.seconds, limit_seconds) << path;
+  return o;
+}
+
+inline bool anyWarningHas(const PointCloud& c, const std::string& text) {
+  for (const auto& w : c.source.warnings)
+    if (w.find(text) != std::string::npos) return true;
+  return false;
 }
 
 }  // namespace volchange::test

@@ -8,7 +8,6 @@
 #include "test_las_fixtures.h"
 #include "test_support.h"
 
-#include <chrono>
 #include <random>
 
 using namespace volchange;
@@ -16,33 +15,11 @@ using namespace volchange::test;
 
 namespace {
 
-struct Outcome {
-  bool refused = false;
-  std::string message;
-  PointCloud cloud;
-};
-
-/// Reads \p bytes as a file, catching only FileError: anything else fails the test.
+/// Reads \p bytes written as a file (a 120,000-point LAZ decodes in ~0.2 s: 2 s is a hang).
 Outcome attempt(const TempDir& dir, const std::string& bytes) {
   const std::string path = dir.file("bad.laz");
   writeBytes(path, bytes);
-  Outcome o;
-  const auto start = std::chrono::steady_clock::now();
-  try {
-    o.cloud = readLas(path, {});
-  } catch (const FileError& e) {
-    o.refused = true;
-    o.message = e.what();
-    EXPECT_EQ(e.path(), path);
-  }
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
-  return o;
-}
-
-bool anyWarningHas(const PointCloud& c, const std::string& text) {
-  for (const auto& w : c.source.warnings)
-    if (w.find(text) != std::string::npos) return true;
-  return false;
+  return volchange::test::attempt(path, {}, 2.0);
 }
 
 /// A valid LAZ of \p n points (format 1 in LAS 1.2, or 7 in LAS 1.4), as bytes.

@@ -63,7 +63,7 @@ LazRecords::LazRecords(las::LasFile& file, const las::Header& h, const LaszipVlr
                                                              static_cast<std::uint64_t>(table) < region_end
                                                          ? static_cast<std::uint64_t>(table)
                                                          : region_end),
-                 announced, warnings);
+                 announced);
 }
 
 void LazRecords::readChunkTable(std::uint64_t table, std::uint64_t region_end, std::uint64_t announced,
@@ -129,8 +129,7 @@ void LazRecords::readChunkTable(std::uint64_t table, std::uint64_t region_end, s
   count_ = first;
 }
 
-void LazRecords::planSequential(std::uint64_t region_end, std::uint64_t announced, std::vector<std::string>& warnings) {
-  (void)warnings;
+void LazRecords::planSequential(std::uint64_t region_end, std::uint64_t announced) {
   // Fixed-size chunks follow one another; each is decoded where the previous one ended.
   const std::uint64_t chunk = vlr_.chunk_size;
   for (std::uint64_t first = 0; first < announced; first += chunk) {

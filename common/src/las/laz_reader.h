@@ -36,7 +36,7 @@ class LazRecords final : public las::RecordSource {
   };
   void readChunkTable(std::uint64_t table_offset, std::uint64_t region_end, std::uint64_t announced,
                       std::vector<std::string>& warnings);
-  void planSequential(std::uint64_t region_end, std::uint64_t announced, std::vector<std::string>& warnings);
+  void planSequential(std::uint64_t region_end, std::uint64_t announced);
   std::string chunkName(std::size_t c) const;
   /// Reads the next batch of chunks into batches_[slot] and starts decoding it on other threads;
   /// false when no chunk is left.
