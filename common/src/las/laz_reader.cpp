@@ -177,8 +177,11 @@ std::size_t LazRecords::nextSequential(const std::uint8_t*& records) {
 bool LazRecords::startBatch(int slot) {
   if (next_chunk_ >= chunks_.size()) return false;
   const std::size_t first = next_chunk_;
+  // Two chunks per thread: the batch the caller works through overlaps the next one's decoding.
+  const std::uint64_t budget =
+      std::min<std::uint64_t>(kBatchPoints, 2ull * static_cast<std::uint64_t>(resolveThreads(threads_)) * kDefaultChunkSize);
   std::uint64_t points = 0;
-  while (next_chunk_ < chunks_.size() && (points == 0 || points + chunks_[next_chunk_].points <= kBatchPoints))
+  while (next_chunk_ < chunks_.size() && (points == 0 || points + chunks_[next_chunk_].points <= budget))
     points += chunks_[next_chunk_++].points;
   const std::size_t last = next_chunk_;
   Batch& b = batches_[slot];
@@ -186,14 +189,18 @@ bool LazRecords::startBatch(int slot) {
   const std::uint64_t to = chunks_[last - 1].start + chunks_[last - 1].bytes;
   b.compressed.resize(static_cast<std::size_t>(to - from));
   if (!b.compressed.empty()) file_.read(from, b.compressed.data(), b.compressed.size(), chunkName(first));
-  b.records.resize(static_cast<std::size_t>(points) * record_length_);
+  const std::size_t bytes = static_cast<std::size_t>(points) * record_length_;
+  if (b.capacity < bytes) {
+    b.records.reset(new std::uint8_t[bytes]);
+    b.capacity = bytes;
+  }
   b.points = static_cast<std::size_t>(points);
   b.decoded = std::async(std::launch::async, [this, &b, first, last, from] {
     parallelForEach(last - first, 1, threads_, [&](std::size_t i) {
       const std::size_t c = first + i;
       const Chunk& k = chunks_[c];
       const std::uint8_t* begin = b.compressed.data() + (k.start - from);
-      std::uint8_t* out = b.records.data() + (k.first_point - chunks_[first].first_point) * record_length_;
+      std::uint8_t* out = b.records.get() + (k.first_point - chunks_[first].first_point) * record_length_;
       try {
         ChunkDecoder(vlr_, record_length_).decode(begin, begin + k.bytes, static_cast<std::size_t>(k.points), out);
       } catch (const StreamEnd&) {
@@ -214,7 +221,7 @@ std::size_t LazRecords::next(const std::uint8_t*& records) {
   if (!pending_) return 0;
   Batch& b = batches_[current_];
   b.decoded.get();
-  records = b.records.data();
+  records = b.records.get();
   // The following batch decodes while the caller works through this one.
   current_ ^= 1;
   pending_ = startBatch(current_);

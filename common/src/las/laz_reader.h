@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <future>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,8 @@ class LazRecords final : public las::RecordSource {
   /// through the previous batch).
   struct Batch {
     std::vector<std::uint8_t> compressed;
-    std::vector<std::uint8_t> records;
+    std::unique_ptr<std::uint8_t[]> records;  // not zero-filled: every byte is decoded
+    std::size_t capacity = 0;
     std::size_t points = 0;
     std::future<void> decoded;
   };
