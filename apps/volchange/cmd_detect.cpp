@@ -65,10 +65,12 @@ int runDetect(const std::vector<std::string>& args) {
                "Finds what changed between two survey dates (hierarchical density comparison on an octree) and\n"
                "how many cubic metres were removed and added. Writes OUTDIR/reference.ply and target.ply (every\n"
                "point with scalar_changed and scalar_change_score), changed_voxels.ply, changes.json, report.txt\n"
-               "and the height-change raster height_change.tif / .csv. The target is read in the reference's shift.",
+               "and the height-change raster height_change.tif / .csv (the clouds as .las or .laz with --format).\n"
+               "The target is read in the reference's shift.",
                options, {{"REFERENCE", 1}, {"TARGET", 1}}, args, vm))
       return 0;
     const PairChangeOptions detect = detectOptionsFrom(vm);
+    const std::string extension = cloudOutputExtension(vm);
     restartWithHugePages();
     // GDAL's libraries load while the clouds are read, from the reference's first point on: the target's
     // reader thread is running by then. dlopen holds the loader's lock for all of its ~0.1 s and
@@ -84,7 +86,7 @@ int runDetect(const std::vector<std::string>& args) {
       for (const auto& w : c->source.warnings) std::cerr << "volchange detect: warning: " << c->source.path << ": " << w << "\n";
 
     const PairChange r =
-        detectPair(reference, target, detect, vm["output"].as<std::string>(), reference_path, target_path, started);
+        detectPair(reference, target, detect, vm["output"].as<std::string>(), reference_path, target_path, started, extension);
     std::cout << r.detection.BriefReport() << "\n" << r.volume.BriefReport() << "\n";
     return 0;
   });

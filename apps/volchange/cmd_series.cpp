@@ -14,6 +14,7 @@
 #include <volchange/registration/change_robust_alignment.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -59,6 +60,7 @@ int runSeries(const std::vector<std::string>& args) {
       return 0;
     const std::vector<SurveyEntry> entries = readManifest(vm["MANIFEST"].as<std::string>());
     const PairChangeOptions detect = detectOptionsFrom(vm);
+    const std::string extension = cloudOutputExtension(vm);
     loadGeoTiffWriterInBackground();  // GDAL's libraries load while the clouds are read and compared
     const bool verbose = showProgress(vm);
     const std::filesystem::path outdir(vm["output"].as<std::string>());
@@ -98,7 +100,7 @@ int runSeries(const std::vector<std::string>& args) {
                              const PairChangeOptions& options) {
       const SurveyEntry &from = entries[i - 1], &to = entries[i];
       const PairChange r = detectPair(from_cloud, to_cloud, options, (outdir / (from.date + "_" + to.date)).string(),
-                                      from.path, to.path);
+                                      from.path, to.path, std::chrono::steady_clock::now(), extension);
       if (verbose) std::cerr << r.detection.BriefReport() << "\n" << r.volume.BriefReport() << "\n";
       IntervalVolume& v = volumes[i - 1];
       v.from = from.date;
@@ -155,7 +157,7 @@ int runSeries(const std::vector<std::string>& args) {
     writeVolumesCsv((outdir / "volumes.csv").string(), volumes);
     writeVolumesJson((outdir / "volumes.json").string(), volumes, series_leaf);
     writeVolumesSvg((outdir / "volumes.svg").string(), volumes);
-    writeCloud((outdir / "changes_by_date.ply").string(), changes);
+    writeCloud((outdir / ("changes_by_date." + extension)).string(), changes);
     renderChanges(changes, labels, (outdir / "changes_top.png").string(), (outdir / "changes_oblique.png").string());
     std::cout << volumesTable(volumes) << "outputs in " << outdir.string() << "\n";
     return 0;

@@ -41,7 +41,15 @@ void addDetectOptions(po::options_description& options) {
       ("grid-size", po::value<double>()->default_value(vo.grid_size),
        "ground cell of the volume raster, m; 0 = chosen from the voxel size and the point density")
       ("threads,j", po::value<int>()->default_value(o.threads),
-       "worker threads, 0 = all cores (same results whatever the number)");
+       "worker threads, 0 = all cores (same results whatever the number)")
+      ("format", po::value<std::string>()->default_value("ply"),
+       "ply, las or laz: the format of the per-point cloud outputs");
+}
+
+std::string cloudOutputExtension(const po::variables_map& vm) {
+  const std::string f = vm["format"].as<std::string>();
+  if (f != "ply" && f != "las" && f != "laz") throw po::error("--format must be ply, las or laz, not '" + f + "'");
+  return f;
 }
 
 PairChangeOptions detectOptionsFrom(const po::variables_map& vm) {
@@ -129,9 +137,10 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
 
 PairChange detectPair(const PointCloud& reference, const PointCloud& target, const PairChangeOptions& options,
                       const std::string& outdir, const std::string& reference_path, const std::string& target_path,
-                      std::chrono::steady_clock::time_point started) {
+                      std::chrono::steady_clock::time_point started, const std::string& cloud_extension) {
   namespace fs = std::filesystem;
   const auto file = [&](const char* name) { return (fs::path(outdir) / name).string(); };
+  const auto cloudFile = [&](const char* stem) { return file(stem) + "." + cloud_extension; };
   if (!outdir.empty()) {
     std::error_code ec;
     fs::create_directories(outdir, ec);
@@ -145,11 +154,11 @@ PairChange detectPair(const PointCloud& reference, const PointCloud& target, con
     if (outdir.empty()) return;
     const auto launch = options.detection.threads == 1 ? std::launch::deferred : std::launch::async;
     written.push_back(std::async(launch, [&, changed = d.reference_changed, scores = d.reference_scores] {
-      writeCloud(file("reference.ply"), withChangeFields(reference, changed, scores));
+      writeCloud(cloudFile("reference"), withChangeFields(reference, changed, scores));
     }));
     written.push_back(std::async(launch, [&, changed = d.target_changed, scores = d.target_scores, voxels = d.voxels] {
-      writeCloud(file("target.ply"), withChangeFields(target, changed, scores));
-      writeCloud(file("changed_voxels.ply"), changedVoxelsToCloud(voxels, reference.shift, "scalar_"));
+      writeCloud(cloudFile("target"), withChangeFields(target, changed, scores));
+      writeCloud(cloudFile("changed_voxels"), changedVoxelsToCloud(voxels, reference.shift, "scalar_"));
     }));
   };
   PairChange r = comparePair(reference, target, options, writePointOutputs);
