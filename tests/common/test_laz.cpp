@@ -56,6 +56,16 @@ PointCloud asFormat(PointCloud c, int format) {
   return c;
 }
 
+/// \p c with return numbers and numbers of returns cycling through [0, top) independently.
+PointCloud withEveryReturn(PointCloud c, int top) {
+  for (const char* name : {"return_number", "number_of_returns"}) {
+    ScalarField& f = c.addField(name, FieldType::UInt8);
+    for (std::size_t i = 0; i < c.size(); ++i)
+      f.values[i] = static_cast<double>(name[0] == 'r' ? (i * 7 + i / 5) % top : (i / 3) % top);
+  }
+  return c;
+}
+
 std::string bytesOf(const std::string& path) { return readText(path); }
 
 /// The point records of a LAS file, straight from its bytes.
@@ -166,6 +176,31 @@ TEST(LazWrite, SizeIsWithinFivePercentOfLaszip) {
   EXPECT_LE(static_cast<double>(ours), 1.05 * static_cast<double>(laszip));
 }
 
+// Layered LAZ (formats 6-8) with a return number of 0 or above the number of returns: LASzip's contexts
+// for those are not known here, so writing them is refused (naming the point) rather than left for a
+// LASzip reader to misdecode; valid returns of every count up to 15 are written.
+TEST(LazWrite, LayeredReturnsOutsideTheirCountAreRefused) {
+  VOLCHANGE_REQUIRE_SHARED(las, "las");
+  TempDir dir;
+  const PointCloud c = withEveryReturn(asFormat(readCloud(las + "/sample_c.las"), 6), 16);
+  try {
+    writeCloud(dir.file("r.laz"), c);
+    FAIL() << "written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("point 0 has return number 0 of 0 returns"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("r.laz")));
+  PointCloud valid = c;
+  for (std::size_t i = 0; i < valid.size(); ++i) {
+    const double n = 1 + static_cast<double>(i % 15);
+    valid.field("number_of_returns")->values[i] = n;
+    valid.field("return_number")->values[i] = 1 + static_cast<double>((i / 15) % static_cast<std::size_t>(n));
+  }
+  writeCloud(dir.file("v.laz"), valid);
+  writeCloud(dir.file("v.las"), valid);
+  expectSameCloud(readCloud(dir.file("v.las")), readCloud(dir.file("v.laz")));
+}
+
 TEST(LazWrite, WaveformFormatsAreRefused) {
   PointCloud c = boxCloud(3);
   auto layout = std::make_shared<LasLayout>();
@@ -197,6 +232,19 @@ TEST(LazPerf, DecodesWhatVolchangeWritesToTheSameRecords) {
   cases.push_back({"f7copc", readCloud(laz + "/1.2-with-color.copc.laz")});
   cases.push_back({"f6", asFormat(readCloud(laz + "/1.2-with-color.copc.laz"), 6)});
   cases.push_back({"f8", asFormat(readCloud(laz + "/1.2-with-color.copc.laz"), 8)});
+  // Every return number with every number of returns, valid or not (r = 0, r > n): point-wise LAZ codes
+  // all of them in LASzip's contexts. (Layered LAZ refuses the invalid ones: see the next test.)
+  {
+    PointCloud valid = asFormat(readCloud(las + "/sample_c.las"), 6);
+    ScalarField& n = valid.addField("number_of_returns", FieldType::UInt8);
+    ScalarField& r = valid.addField("return_number", FieldType::UInt8);
+    for (std::size_t i = 0; i < valid.size(); ++i) {
+      n.values[i] = 1 + static_cast<double>(i % 15);
+      r.values[i] = 1 + static_cast<double>((i / 15) % (1 + i % 15));
+    }
+    cases.push_back({"returns_f6", valid});
+  }
+  cases.push_back({"returns_f1", withEveryReturn(asFormat(readCloud(las + "/sample_c.las"), 1), 8)});
   for (const Case& k : cases) {
     SCOPED_TRACE(k.name);
     writeCloud(dir.file(k.name + ".laz"), k.cloud);
@@ -205,7 +253,7 @@ TEST(LazPerf, DecodesWhatVolchangeWritesToTheSameRecords) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string rec = bytesOf(dir.file(k.name + ".rec"));
     ASSERT_FALSE(rec.empty());
-    EXPECT_EQ(rec, lasRecords(dir.file(k.name + ".las")).substr(0, rec.size()));  // EVLRs follow the records
+    EXPECT_TRUE(rec == lasRecords(dir.file(k.name + ".las")).substr(0, rec.size()));  // EVLRs follow the records
   }
   // And volchange reads laz-perf's view of LASzip's own file alike.
   const RunResult r = runProgram("node", {script, laz + "/simple.laz", dir.file("simple.rec")});

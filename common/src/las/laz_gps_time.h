@@ -108,7 +108,7 @@ class GpsTimeCoder {
         writeFull(enc, t);
         return;
       }
-      if (t == time_[last_]) {  // only v2 gets here (v3 flags an unchanged time itself)
+      if (shift_ && t == time_[last_]) {  // v2's "unchanged" (v3, which has no such code, codes a zero difference)
         enc.encodeSymbol(multi_, kUnchanged);
         return;
       }
