@@ -176,29 +176,17 @@ TEST(LazWrite, SizeIsWithinFivePercentOfLaszip) {
   EXPECT_LE(static_cast<double>(ours), 1.05 * static_cast<double>(laszip));
 }
 
-// Layered LAZ (formats 6-8) with a return number of 0 or above the number of returns: LASzip's contexts
-// for those are not known here, so writing them is refused (naming the point) rather than left for a
-// LASzip reader to misdecode; valid returns of every count up to 15 are written.
-TEST(LazWrite, LayeredReturnsOutsideTheirCountAreRefused) {
+// Every return number with every number of returns, valid or not (r = 0, n = 0, r > n), round-trips.
+TEST(LazWrite, EveryReturnCombinationRoundTrips) {
   VOLCHANGE_REQUIRE_SHARED(las, "las");
   TempDir dir;
-  const PointCloud c = withEveryReturn(asFormat(readCloud(las + "/sample_c.las"), 6), 16);
-  try {
+  for (int format : {1, 6}) {
+    SCOPED_TRACE(format);
+    const PointCloud c = withEveryReturn(asFormat(readCloud(las + "/sample_c.las"), format), format < 6 ? 8 : 16);
     writeCloud(dir.file("r.laz"), c);
-    FAIL() << "written";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("point 0 has return number 0 of 0 returns"), std::string::npos) << e.what();
+    writeCloud(dir.file("r.las"), c);
+    expectSameCloud(readCloud(dir.file("r.las")), readCloud(dir.file("r.laz")));
   }
-  EXPECT_FALSE(std::filesystem::exists(dir.file("r.laz")));
-  PointCloud valid = c;
-  for (std::size_t i = 0; i < valid.size(); ++i) {
-    const double n = 1 + static_cast<double>(i % 15);
-    valid.field("number_of_returns")->values[i] = n;
-    valid.field("return_number")->values[i] = 1 + static_cast<double>((i / 15) % static_cast<std::size_t>(n));
-  }
-  writeCloud(dir.file("v.laz"), valid);
-  writeCloud(dir.file("v.las"), valid);
-  expectSameCloud(readCloud(dir.file("v.las")), readCloud(dir.file("v.laz")));
 }
 
 TEST(LazWrite, WaveformFormatsAreRefused) {
@@ -232,18 +220,9 @@ TEST(LazPerf, DecodesWhatVolchangeWritesToTheSameRecords) {
   cases.push_back({"f7copc", readCloud(laz + "/1.2-with-color.copc.laz")});
   cases.push_back({"f6", asFormat(readCloud(laz + "/1.2-with-color.copc.laz"), 6)});
   cases.push_back({"f8", asFormat(readCloud(laz + "/1.2-with-color.copc.laz"), 8)});
-  // Every return number with every number of returns, valid or not (r = 0, r > n): point-wise LAZ codes
-  // all of them in LASzip's contexts. (Layered LAZ refuses the invalid ones: see the next test.)
-  {
-    PointCloud valid = asFormat(readCloud(las + "/sample_c.las"), 6);
-    ScalarField& n = valid.addField("number_of_returns", FieldType::UInt8);
-    ScalarField& r = valid.addField("return_number", FieldType::UInt8);
-    for (std::size_t i = 0; i < valid.size(); ++i) {
-      n.values[i] = 1 + static_cast<double>(i % 15);
-      r.values[i] = 1 + static_cast<double>((i / 15) % (1 + i % 15));
-    }
-    cases.push_back({"returns_f6", valid});
-  }
+  // Every return number with every number of returns, valid or not (r = 0, n = 0, r > n): both coders
+  // must use LASzip's contexts for all of them.
+  cases.push_back({"returns_f6", withEveryReturn(asFormat(readCloud(las + "/sample_c.las"), 6), 16)});
   cases.push_back({"returns_f1", withEveryReturn(asFormat(readCloud(las + "/sample_c.las"), 1), 8)});
   for (const Case& k : cases) {
     SCOPED_TRACE(k.name);

@@ -360,10 +360,6 @@ PointCloud readLas(const std::string& path, const ReadOptions& options) {
   CloudBuilder builder(cloud, path, options, "point", static_cast<std::size_t>(count));
   Bounds bounds;
   cloud.fields = decodePoints(*records, h, count, slots, builder, bounds);
-  if (const auto* laz = dynamic_cast<const laz::LazRecords*>(records.get()); laz && laz->unverifiedReturns() > 0)
-    warnings.push_back(std::to_string(laz->unverifiedReturns()) +
-                       " points have a return number of 0 or above their number of returns: the LAZ coding contexts "
-                       "of such returns are not verified against LASzip's, so their coordinates may be misdecoded");
   readExtendedRecords(h, points_end, file, layout->vlrs, warnings);
   checkHeaderBounds(h, bounds, warnings);
 

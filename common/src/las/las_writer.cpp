@@ -10,7 +10,6 @@
 #include "las_vlr.h"
 #include "laz_chunk_codec.h"
 #include "laz_chunk_table.h"
-#include "laz_layered.h"
 #include "laz_vlr.h"
 
 #include <volchange/common/parallel_for.h>
@@ -382,16 +381,7 @@ std::vector<std::uint8_t> compressPoints(const PointCloud& cloud, const Plan& pl
   parallelForEach(chunks, 1, 0, [&](std::size_t c) {
     const std::size_t first = c * per_chunk, n = std::min(per_chunk, cloud.size() - first);
     std::vector<std::uint8_t> records(n * length, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint8_t* record = records.data() + i * length;
-      encodePoint(cloud, first + i, plan, record);
-      // LASzip would read such returns' coordinates in other contexts than volchange writes them with.
-      if (vlr.compressor == 3 && !laz::verifiedReturns(record[14]))
-        throw Error("LAZ: point " + std::to_string(first + i) + " has return number " + std::to_string(record[14] & 15) +
-                    " of " + std::to_string(record[14] >> 4) +
-                    " returns, which LAZ point formats 6-8 cannot yet be written with (1 <= return <= returns): "
-                    "write .las, or set the returns");
-    }
+    for (std::size_t i = 0; i < n; ++i) encodePoint(cloud, first + i, plan, records.data() + i * length);
     laz::ChunkEncoder(vlr, length).encode(records.data(), n, compressed[c]);
   });
   std::vector<std::uint8_t> data(8);

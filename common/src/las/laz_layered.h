@@ -13,14 +13,6 @@
 
 namespace volchange::laz {
 
-/// Whether a LAS 1.4 record's return number r and number of returns n are a combination whose layered
-/// coding contexts have been checked against LASzip's (1 <= r <= n). Others (r = 0, n = 0, r > n) decode
-/// alike with volchange's own writer and reader, but LASzip's table for them is not known here.
-inline bool verifiedReturns(std::uint8_t return_byte) {
-  const int r = return_byte & 15, n = return_byte >> 4;
-  return r >= 1 && r <= n;
-}
-
 class LayeredCodec {
  public:
   /// \p vlr must have passed unsupported() (compressor 3).

@@ -6,7 +6,6 @@
 #include "laz_arithmetic.h"
 #include "laz_chunk_codec.h"
 #include "laz_chunk_table.h"
-#include "laz_layered.h"
 
 #include <algorithm>
 
@@ -204,11 +203,6 @@ bool LazRecords::startBatch(int slot) {
       std::uint8_t* out = b.records.get() + (k.first_point - chunks_[first].first_point) * record_length_;
       try {
         ChunkDecoder(vlr_, record_length_).decode(begin, begin + k.bytes, static_cast<std::size_t>(k.points), out);
-        if (vlr_.compressor == 3) {
-          std::uint64_t unverified = 0;
-          for (std::uint64_t p = 1; p < k.points; ++p) unverified += !verifiedReturns(out[p * record_length_ + 14]);
-          unverified_returns_ += unverified;
-        }
       } catch (const StreamEnd&) {
         file_.fail(chunkName(c), "the compressed data end before its " + std::to_string(k.points) +
                                      " points (truncated or corrupt chunk)");

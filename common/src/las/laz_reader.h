@@ -8,7 +8,6 @@
 #include "las_header.h"
 #include "laz_vlr.h"
 
-#include <atomic>
 #include <cstdint>
 #include <future>
 #include <memory>
@@ -28,8 +27,6 @@ class LazRecords final : public las::RecordSource {
   /// Where the compressed points end (the end of the chunk table when there is one).
   std::uint64_t dataEnd() const { return data_end_; }
   std::size_t next(const std::uint8_t*& records) override;
-  /// Points of a layered file decoded so far whose returns are not verifiedReturns() (see laz_layered.h).
-  std::uint64_t unverifiedReturns() const { return unverified_returns_; }
 
  private:
   struct Chunk {
@@ -69,7 +66,6 @@ class LazRecords final : public las::RecordSource {
   std::vector<std::uint8_t> compressed_;  // without a chunk table: the whole compressed region
   std::vector<std::uint8_t> records_;
   std::uint64_t sequential_at_ = 0;  // without a chunk table: where the next chunk starts
-  std::atomic<std::uint64_t> unverified_returns_{0};
   bool started_ = false;
   bool pending_ = false;
   int current_ = 0;
