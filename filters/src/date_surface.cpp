@@ -213,7 +213,15 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
   for (int b = 0; b < m; ++b)
     for (int a = 0; a < m; ++a) {
       const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
-      std::optional<std::size_t> q = nearest.nearest(x, y);
+      // A sample on a wall's line belongs to either side, and so do the points on the line with it (the
+      // wall's foot and top rows, where they pass the junction test): whichever of those the sample took
+      // would put the edge at a side of the line's square, wherever the lattice happens to place that
+      // square. The nearest point off the line puts the edge halfway between the last points seen on
+      // either side, whatever the lattice's phase.
+      std::optional<std::size_t> q;
+      if (walls.onWall(x, y))
+        q = nearest.nearestAccepted(x, y, 4.0 * s * s, [&](std::size_t i) { return !walls.onWall(near[i].x(), near[i].y()); });
+      if (!q) q = nearest.nearest(x, y);
       const WallCrossing::Start from = walls.start(x, y);
       // Only points within two cells stand in: a sample farther from this date's surface on its side
       // of the wall lies in a hole of it (and the search stays bounded where a wall has much on its

@@ -31,6 +31,13 @@ class WallCrossing {
   }
   bool empty() const { return !any_; }
 
+  /// Whether (x, y) lies in a square that holds wall points: on a wall's line, seen from above.
+  bool onWall(double x, double y) const {
+    if (!any_) return false;
+    const int i = square(x, x0_), j = square(y, y0_);
+    return i >= 0 && j >= 0 && i < n_ && j < n_ && wall_[index(i, j)];
+  }
+
   /// Labels the 8-connected regions of the squares free of walls, once every wall point is in: crosses()
   /// then answers a way that ends in a region its start does not touch without walking it.
   void prepare() {

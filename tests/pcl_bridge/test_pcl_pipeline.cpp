@@ -78,8 +78,8 @@ TEST(PclPipeline, FilterReturnsTheGroundTheRemovedBoxStoodOnAndTheBoxAsTheSecond
 }
 
 TEST(PclPipeline, TheRemovedVolumeOnPclCloudsIsTheBoxs) {
-  // Both dates on one grid (as issue 21's user built them) and on grids 0.1 m apart (as two surveys are).
-  for (const float offset : {0.0f, 0.1f}) {
+  // Both dates on one grid (as issue 21's user built them) and on grids apart (as two surveys are).
+  for (const float offset : {0.0f, 0.05f, 0.1f}) {
     const auto reference = BoxScene::reference<pcl::PointXYZ>();
     const auto target = BoxScene::target<pcl::PointXYZ>();
     for (auto& p : *target) p.x += offset, p.y += offset;
@@ -89,11 +89,11 @@ TEST(PclPipeline, TheRemovedVolumeOnPclCloudsIsTheBoxs) {
     pcl::Indices changed;
     detect.filter(changed);
     const auto volume = volumeFromChangedVoxels(*reference, *target, detect.getChangedVoxels(), Eigen::Vector3d::Zero());
-    // The volume stage puts the roof's edge between its last point and the ground's first, and where that
-    // falls in its 1.25 m cells moves the result: one grid for both dates -3.1 % (46.52 m^3), grids apart
-    // -1.0 to -1.8 %; with the ground under the walls' feet unseen too, +1.5 to +3.1 %. Issue 21 asks 2 %:
-    // not held for every placement.
-    const double tolerance = 0.035 * BoxScene::kVolume;
+    // Issue 21 asks 2 %. Measured over the target grid moved 0 to 0.19 m in steps of 0.01 (and both dates
+    // moved 0, 0.03, 0.11 m): within -1.42 .. +1.39 %, and -1.88 .. +1.36 % with the ground under the walls'
+    // feet unseen too; what is left is the edge cells' samples (28 per 1.25 m side) falling whole on
+    // either side of the edge. Before the samples on a wall's line took the points off it, -3.1 .. +3.1 %.
+    const double tolerance = 0.02 * BoxScene::kVolume;
     EXPECT_NEAR(volume.removed_m3, BoxScene::kVolume, tolerance) << "offset " << offset;
     EXPECT_LT(volume.added_m3, 0.01 * BoxScene::kVolume) << "offset " << offset;
 
