@@ -1,5 +1,6 @@
 // The volume step's wall test (filters/src/wall_crossing.h) against the plain walk it shortcuts: the
-// same answer for every way, prepared or not, on walls with gaps, ends and corners.
+// same answer for every way, prepared or not, on walls with gaps, ends and corners; which places lie on a
+// wall's line.
 
 #include "wall_crossing.h"
 
@@ -78,6 +79,22 @@ TEST(WallCrossing, NoWallNoCrossing) {
   walls.addWallPoint(5.0, 5.0);  // outside: ignored
   EXPECT_TRUE(walls.empty());
   EXPECT_FALSE(walls.crosses(0.05, 0.05, 0.95, 0.95));
+}
+
+TEST(WallCrossing, OnWallIsTheSquaresThatHoldWallPoints) {
+  // A wall along x = 0.52: its squares are [0.5, 0.6) in x; the samples there take the points off it.
+  WallCrossing walls(0.0, 0.0, 1.0, 0.1);
+  for (int k = 0; k < 10; ++k) walls.addWallPoint(0.52, 0.05 + 0.1 * k);
+  for (int k = 0; k < 10; ++k) {
+    const double y = 0.05 + 0.1 * k;
+    EXPECT_TRUE(walls.onWall(0.5, y));
+    EXPECT_TRUE(walls.onWall(0.59, y));
+    EXPECT_FALSE(walls.onWall(0.49, y));
+    EXPECT_FALSE(walls.onWall(0.61, y));
+  }
+  EXPECT_FALSE(walls.onWall(0.55, -0.05));  // outside the grid
+  EXPECT_FALSE(walls.onWall(0.55, 1.05));
+  EXPECT_FALSE(WallCrossing(0.0, 0.0, 1.0, 0.1).onWall(0.5, 0.5));  // no wall at all
 }
 
 }  // namespace

@@ -32,7 +32,11 @@
 ///   from above): where a date has a hole on one side of a wall (the ground at a facade's foot, the
 ///   slab by a removed storey's wall), the nearest point across is a storey off. The nearest on the
 ///   sample's side within two cells stands in; with none, the sample takes the other date's height
-///   there: nothing shows a change at a place one date did not see.
+///   there: nothing shows a change at a place one date did not see. A sample on a wall's line (in a
+///   square that holds wall points) belongs to either side, and so do the points on the line with it
+///   (the wall's foot and top rows): it takes the nearest point off the line, which puts a footprint
+///   edge halfway between the last points seen either side of the wall whatever the grid's phase
+///   (taking the foot or the top row moved the edge to a side of that square: -3.1 to +3.1% on a box).
 /// - A date with no surface point at all in the cell is a hole: its height is the mean of its heights
 ///   in the nearest ring of cells that has any (up to Options::hole_fill_distance away, clipped to this
 ///   cell's extent, not across a wall of that date), or the cell is left out and counted in
@@ -71,7 +75,10 @@
 /// volume is in neither the estimate nor the interval), horizontal misregistration (the heights are
 /// clipped to the change extent, so a shifted surface that stays moves no volume but at its edges'
 /// few cells, which their spread covers), and the limits of a 2.5D grid (volume under overhangs and
-/// balconies, openings bricked up in a wall, objects that cover few cells: biases, not noise). The
+/// balconies, openings bricked up in a wall, objects that cover few cells: biases, not noise; where one
+/// date holds two surfaces over the same place, a canopy over ground it also saw, the samples take the
+/// nearest point in plane, not the top one, so such a column's height follows the points' order and
+/// spacing, with no warning). The
 /// series' cumulative interval adds the pairs' systematic parts linearly (VolumeInterval::sum).
 /// bench/volume/volume_calibration measures how often the intervals hold the analytic volumes.
 
