@@ -92,7 +92,8 @@ TEST(PclPipeline, TheRemovedVolumeOnPclCloudsIsTheBoxs) {
     // Issue 21 asks 2 %. Measured over the target grid moved 0 to 0.19 m in steps of 0.01 (and both dates
     // moved 0, 0.03, 0.11 m): within -1.42 .. +1.39 %, and -1.88 .. +1.36 % with the ground under the walls'
     // feet unseen too; what is left is the edge cells' samples (28 per 1.25 m side) falling whole on
-    // either side of the edge. Before the samples on a wall's line took the points off it, -3.1 .. +3.1 %.
+    // either side of the edge. Before the samples on a wall's line took the points off it: -3.70 .. -0.95 %
+    // (one grid: -3.1 %) and, feet unseen, +0.74 .. +3.13 %.
     const double tolerance = 0.02 * BoxScene::kVolume;
     EXPECT_NEAR(volume.removed_m3, BoxScene::kVolume, tolerance) << "offset " << offset;
     EXPECT_LT(volume.added_m3, 0.01 * BoxScene::kVolume) << "offset " << offset;
