@@ -14,10 +14,7 @@
 #include <volchange/filters/hierarchical_octree_comparator.h>
 #include <volchange/scene/demolition_scene.h>
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/octree/octree_pointcloud_changedetector.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
+#include "anchors.h"
 
 #include <boost/program_options.hpp>
 
@@ -40,49 +37,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const PointCloud& cloud) {
-  auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  out->resize(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) (*out)[i] = pcl::PointXYZ(cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z());
-  return out;
-}
-
-/// PCL's detector: the points of \p after in voxels that \p before did not occupy.
-std::vector<std::uint8_t> pclNewPoints(const pcl::PointCloud<pcl::PointXYZ>::Ptr& before,
-                                       const pcl::PointCloud<pcl::PointXYZ>::Ptr& after, double leaf) {
-  pcl::octree::OctreePointCloudChangeDetector<pcl::PointXYZ> octree(leaf);
-  octree.setInputCloud(before);
-  octree.addPointsFromInputCloud();
-  octree.switchBuffers();
-  octree.setInputCloud(after);
-  octree.addPointsFromInputCloud();
-  pcl::Indices fresh;
-  octree.getPointIndicesFromNewVoxels(fresh);
-  std::vector<std::uint8_t> flags(after->size(), 0);
-  for (const auto i : fresh) flags[static_cast<std::size_t>(i)] = 1;
-  return flags;
-}
-
-/// Distance from every point of \p query to its nearest point of \p cloud.
-std::vector<float> nearestDistances(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
-                                    const pcl::PointCloud<pcl::PointXYZ>::Ptr& query) {
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
-  std::vector<float> out(query->size());
-  pcl::Indices index(1);
-  std::vector<float> d2(1);
-  for (std::size_t i = 0; i < query->size(); ++i) {
-    tree.nearestKSearch((*query)[i], 1, index, d2);
-    out[i] = std::sqrt(d2[0]);
-  }
-  return out;
-}
-
-struct Best {
-  ChangeAccuracy accuracy;
-  double parameter = 0.0;
-};
 
 struct Run {
   double seconds = 0.0;
@@ -134,25 +88,12 @@ void accuracyTable(int threads) {
     ours.add(comparator.referenceChanged(), truth.reference_changed);
     ours.add(comparator.targetChanged(), truth.target_changed);
 
-    const auto pref = toPcl(ref), ptgt = toPcl(tgt);
-    Best octree;
-    for (double leaf : {0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.75, 1.0, 1.5}) {
-      ChangeAccuracy a;
-      a.add(pclNewPoints(ptgt, pref, leaf), truth.reference_changed);
-      a.add(pclNewPoints(pref, ptgt, leaf), truth.target_changed);
-      if (a.f1() > octree.accuracy.f1() || octree.parameter == 0.0) octree = {a, leaf};
-    }
-    const std::vector<float> ref_to_tgt = nearestDistances(ptgt, pref), tgt_to_ref = nearestDistances(pref, ptgt);
-    Best c2c;
-    for (double t = 0.04; t <= 1.0; t += 0.02) {
-      std::vector<std::uint8_t> fr(ref_to_tgt.size()), ft(tgt_to_ref.size());
-      for (std::size_t i = 0; i < fr.size(); ++i) fr[i] = ref_to_tgt[i] > t;
-      for (std::size_t i = 0; i < ft.size(); ++i) ft[i] = tgt_to_ref[i] > t;
-      ChangeAccuracy a;
-      a.add(fr, truth.reference_changed);
-      a.add(ft, truth.target_changed);
-      if (a.f1() > c2c.accuracy.f1() || c2c.parameter == 0.0) c2c = {a, t};
-    }
+    const bench::PairAnchors anchors(ref, tgt);
+    const bench::PairTruth labels{truth.reference_changed, truth.target_changed};
+    const bench::Best octree = bench::bestOctree(anchors, labels, {0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.75, 1.0, 1.5});
+    std::vector<double> thresholds;
+    for (double t = 0.04; t <= 1.0; t += 0.02) thresholds.push_back(t);
+    const bench::Best c2c = bench::bestNearest(anchors, labels, thresholds);
     const auto row = [&](const char* method, const ChangeAccuracy& a, const std::string& parameter) {
       std::printf("%-6s %-34s %9.4f %9.4f %9.4f %10s\n", pair.c_str(), method, a.precision(), a.recall(), a.f1(),
                   parameter.c_str());
@@ -214,8 +155,8 @@ SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, in
   std::filesystem::create_directories(dir);
   writeCloud(dir + "/reference.ply", pair.dates[0].cloud);
   writeCloud(dir + "/target.ply", pair.dates[1].cloud);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr a, b;
-  if (with_pcl) a = toPcl(pair.dates[0].cloud), b = toPcl(pair.dates[1].cloud);
+  bench::PclCloud::Ptr a, b;
+  if (with_pcl) a = bench::toPcl(pair.dates[0].cloud), b = bench::toPcl(pair.dates[1].cloud);
   SpeedResult r;
   for (int round = 0; round < repeat; ++round) {
     const Run detect = runProcess({std::string(VOLCHANGE_BINARY_DIR) + "/bin/volchange", "detect", dir + "/reference.ply",
@@ -227,8 +168,8 @@ SpeedResult speed(std::size_t points, bool with_pcl, const std::string& work, in
     if (with_pcl) {
       const auto t0 = Clock::now();
       const double cpu0 = threadCpuSeconds();
-      const auto added = pclNewPoints(a, b, 0.25);
-      const auto removed = pclNewPoints(b, a, 0.25);
+      const auto added = bench::pclNewPoints(a, b, 0.25);
+      const auto removed = bench::pclNewPoints(b, a, 0.25);
       r.pcl.seconds.push_back(since(t0));
       r.pcl.cpu_seconds.push_back(threadCpuSeconds() - cpu0);
     }

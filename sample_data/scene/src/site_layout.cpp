@@ -33,7 +33,34 @@ double Heap::distanceToSurfaceFromInside(double rho, double z) const {
                   distanceToSegment(p, {top_radius, height}, {0.0, height}));
 }
 
+double Pit::volume() const { return M_PI * depth * radius * radius / 3.0; }
+
+double Pit::maxSlope() const { return 8.0 / (3.0 * std::sqrt(3.0)) * depth / radius; }
+
+double Terrain::maxSlope() const {
+  double slope = 0.35;
+  for (const Pit& p : pits) slope += p.maxSlope();
+  return slope;
+}
+
 double Terrain::height(double x, double y) const { return height(x, y, nullptr); }
+
+namespace {
+/// The pits' (negative) contribution to the height at (x, y), its gradient added to \p gradient.
+double pitsHeight(const std::vector<Pit>& pits, double x, double y, Eigen::Vector2d* gradient) {
+  double h = 0.0;
+  for (const Pit& p : pits) {
+    const double ex = x - p.centre.x(), ey = y - p.centre.y();
+    const double r2 = ex * ex + ey * ey, R2 = p.radius * p.radius;
+    if (r2 >= R2) continue;
+    const double v = 1.0 - r2 / R2;
+    h -= p.depth * v * v;
+    // d/dx of -depth v^2 = -2 depth v dv/dx, dv/dx = -2 ex / R^2.
+    if (gradient) *gradient += 4.0 * p.depth * v / R2 * Eigen::Vector2d(ex, ey);
+  }
+  return h;
+}
+}  // namespace
 
 double Terrain::height(double x, double y, Eigen::Vector2d* gradient) const {
   if (gradient) gradient->setZero();
@@ -41,7 +68,8 @@ double Terrain::height(double x, double y, Eigen::Vector2d* gradient) const {
   const double dx = x < pad_min.x() ? x - pad_min.x() : (x > pad_max.x() ? x - pad_max.x() : 0.0);
   const double dy = y < pad_min.y() ? y - pad_min.y() : (y > pad_max.y() ? y - pad_max.y() : 0.0);
   const double d = std::sqrt(dx * dx + dy * dy);
-  if (d <= 0.0) return 0.0;
+  const double pit = pits.empty() ? 0.0 : pitsHeight(pits, x, y, gradient);
+  if (d <= 0.0) return pit;
   const double t = std::min(1.0, d / blend);
   const double w = t * t * (3.0 - 2.0 * t);
   const double s = scale;
@@ -54,9 +82,9 @@ double Terrain::height(double x, double y, Eigen::Vector2d* gradient) const {
   if (gradient) {
     const Eigen::Vector2d du(s * (0.7 * ka * ca * cb + 0.35 * kc * cc), s * (-0.7 * kb * sa * sb - 0.21 * kc * cc));
     const double dw = t < 1.0 ? 6.0 * t * (1.0 - t) / blend : 0.0;  // dw/dd
-    *gradient = w * du + u * dw * Eigen::Vector2d(dx / d, dy / d);
+    *gradient += w * du + u * dw * Eigen::Vector2d(dx / d, dy / d);
   }
-  return w * u;
+  return w * u + pit;
 }
 
 Eigen::Vector2d Terrain::gradient(double x, double y) const {

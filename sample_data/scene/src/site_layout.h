@@ -46,18 +46,31 @@ struct Heap {
   double distanceToSurfaceFromInside(double rho, double z) const;
 };
 
+/// A smooth excavation dug into the terrain: depth * (1 - (r / radius)^2)^2 below it within radius
+/// (zero slope at the rim and at the bottom; its volume is pi * depth * radius^2 / 3 whatever the
+/// ground it is dug into, since the depth adds to the terrain's height).
+struct Pit {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 1.0;
+  double depth = 0.0;
+  double volume() const;
+  /// Steepest slope of the pit's profile: 8 / (3 sqrt 3) * depth / radius, at r = radius / sqrt 3.
+  double maxSlope() const;
+};
+
 /// Gently undulating ground, flat (z = 0) on the construction pad, the undulation blending in outside it.
 struct Terrain {
   Eigen::Vector2d pad_min = Eigen::Vector2d::Zero();
   Eigen::Vector2d pad_max = Eigen::Vector2d::Zero();
   double blend = 1.0;      ///< width of the transition from the pad to the undulation, m
   double scale = 1.0;      ///< the scene's scale (undulation wavelengths and amplitude)
+  std::vector<Pit> pits;   ///< excavations of this date (the demolition scene has none)
   double height(double x, double y) const;
   /// Height and its exact gradient, in one evaluation.
   double height(double x, double y, Eigen::Vector2d* gradient) const;
   Eigen::Vector2d gradient(double x, double y) const;
-  /// Bound on |gradient| over the site, for the areal rejection sampler.
-  double maxSlope() const { return 0.35; }
+  /// Bound on |gradient| over the site, for the areal rejection sampler: the undulation's and the pits'.
+  double maxSlope() const;
 };
 
 struct Tree {

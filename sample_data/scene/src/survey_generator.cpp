@@ -48,7 +48,8 @@ SurveyDate generateSurveyDate(const SceneOptions& options, const SiteLayout& lay
 
   SurveyDate out;
   out.registration_error = registrationError(options, layout, date);
-  SurveyFrame frame{out.registration_error.topLeftCorner<3, 3>(), out.registration_error.topRightCorner<3, 1>()};
+  SurveyFrame frame{out.registration_error.topLeftCorner<3, 3>() * parameters.orientation,
+                    out.registration_error.topRightCorner<3, 1>()};
   frame.translation += parameters.origin - parameters.shift;  // site frame -> cloud frame
   out.cloud.shift = parameters.shift;
 

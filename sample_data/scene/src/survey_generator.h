@@ -29,6 +29,9 @@ struct SurveyParameters {
   double tau = 0.09;
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();  ///< the cloud's shift (global)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero(); ///< the site frame's origin (global)
+  /// Turns the layout's frame into the site frame before the misregistration: a layout built lying
+  /// down (a facade as a height field) is stood up by it. Identity for the demolition scene.
+  Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();
   std::string stage;                                ///< progress stage name
 };
 
