@@ -67,6 +67,7 @@ Score score(const scene::Series& pair, const bench::PairFlags& flags) {
 }
 
 HierarchicalOctreeComparator::Options detector_options;
+bool verbose = false;
 
 Score runVolchange(const scene::Series& pair, const HierarchicalOctreeComparator::Options& options) {
   HierarchicalOctreeComparator comparator;
@@ -74,10 +75,30 @@ Score runVolchange(const scene::Series& pair, const HierarchicalOctreeComparator
   comparator.setReferenceCloud(pair.dates[0].cloud);
   comparator.setTargetCloud(pair.dates[1].cloud);
   const auto t0 = std::chrono::steady_clock::now();
-  comparator.compute();
+  const auto summary = comparator.compute();
+  if (verbose)
+    std::printf("     %s; surface %.3f m, plane %.3f m, %zu without evidence, components %zu kept %zu dropped\n",
+                summary.BriefReport().c_str(), summary.surface_distance, summary.plane_distance,
+                summary.points_without_free_space_evidence, summary.components_kept, summary.components_dropped);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Score s = score(pair, {comparator.referenceChanged(), comparator.targetChanged()});
   s.seconds = seconds;
+  if (verbose) {
+    // False positives and negatives by point class.
+    std::size_t fp[8] = {}, fn[8] = {};
+    const std::vector<std::uint8_t>* flags[2] = {&comparator.referenceChanged(), &comparator.targetChanged()};
+    const std::vector<std::uint8_t>* truth[2] = {&pair.intervals[0].reference_changed, &pair.intervals[0].target_changed};
+    for (int d = 0; d < 2; ++d)
+      for (std::size_t i = 0; i < flags[d]->size(); ++i) {
+        const std::size_t c = std::min<std::size_t>(pair.dates[static_cast<std::size_t>(d)].point_class[i], 7);
+        fp[c] += (*flags[d])[i] && !(*truth[d])[i];
+        fn[c] += !(*flags[d])[i] && (*truth[d])[i];
+      }
+    std::printf("     FP/FN by class:");
+    for (int c = 0; c < 8; ++c)
+      if (fp[c] + fn[c]) std::printf(" %s %zu/%zu", scene::pointClassName(static_cast<scene::PointClass>(c)), fp[c], fn[c]);
+    std::printf("\n");
+  }
   return s;
 }
 
@@ -130,6 +151,11 @@ int main(int argc, char** argv) {
     ("threads", po::value(&detector_options.threads)->default_value(0), "detector threads (0: all cores)")
     ("min-component", po::value(&detector_options.min_component), "detector min component (default: its own)")
     ("max-hole-size", po::value(&detector_options.max_hole_size), "detector max hole size, m")
+    ("displacement-reach", po::value(&detector_options.displacement_reach), "detector displacement reach, m")
+    ("leaf-size", po::value(&detector_options.leaf_size), "detector leaf size, m (default: automatic)")
+    ("surface-distance", po::value(&detector_options.surface_distance), "detector surface distance, m")
+    ("plane-distance", po::value(&detector_options.plane_distance), "detector plane distance, m")
+    ("verbose", "the detector's brief report on each pair")
     ("no-anchors", "skip PCL's detector and C2C (faster)")
     ("ablation", "also F1 per family with each point-level rule off");
   po::variables_map vm;
@@ -141,6 +167,7 @@ int main(int argc, char** argv) {
   }
   anchors = !vm.count("no-anchors");
   ablation = vm.count("ablation") > 0;
+  verbose = vm.count("verbose") > 0;
   const std::vector<int> seeds = parseSeeds(seeds_text);
   std::vector<scene::Family> families;
   {
@@ -207,11 +234,19 @@ int main(int argc, char** argv) {
     all_hold = all_hold && holds;
 
     if (ablation) {
+      using PR = HierarchicalOctreeComparator::PointRule;
       const Rule rules[] = {
-          {"min_component 1 (no component filter)", [](HierarchicalOctreeComparator::Options& o) { o.min_component = 1; }},
-          {"max_hole_size 0 (no hole test)", [](HierarchicalOctreeComparator::Options& o) { o.max_hole_size = 0.0; }},
+          {"plane offset", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::PlaneOffset); }},
+          {"column free-space evidence", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::ColumnEvidence); }},
+          {"wall hiding evidence", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::WallHiding); }},
+          {"hole test (max_hole_size 0)", [](HierarchicalOctreeComparator::Options& o) { o.max_hole_size = 0.0; }},
+          {"displacement along the normal", [](HierarchicalOctreeComparator::Options& o) { o.displacement_reach = 0.0; }},
+          {"moving clutter", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::MovingClutter); }},
+          {"outliers never change", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::Outliers); }},
+          {"component filter", [](HierarchicalOctreeComparator::Options& o) { o.min_component = 1; }},
       };
-      std::printf("ablation (%s): worst / mean F1, worst control flagged, over the seeds\n", scene::familyName(family));
+      std::printf("ablation (%s): each rule off in turn; worst / mean F1 and worst control flagged over the seeds\n",
+                  scene::familyName(family));
       const auto summary = [&](const char* name, const HierarchicalOctreeComparator::Options& o) {
         double worst_f1 = 1.0, sum = 0.0, control = 0.0;
         for (std::size_t k = 0; k < changes.size(); ++k) {
@@ -220,7 +255,7 @@ int main(int argc, char** argv) {
           sum += f;
           control = std::max(control, runVolchange(controls[k], o).flaggedShare());
         }
-        std::printf("  %-44s %7.4f %7.4f %10.5f\n", name, worst_f1, sum / double(changes.size()), control);
+        std::printf("  %-36s worst F1 %7.4f  mean F1 %7.4f  control %9.5f\n", name, worst_f1, sum / double(changes.size()), control);
       };
       summary("all rules (defaults)", detector_options);
       for (const Rule& r : rules) {

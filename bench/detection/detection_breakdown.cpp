@@ -66,6 +66,11 @@ int main(int argc, char** argv) {
     ("threshold", po::value(&options.threshold)->default_value(options.threshold), "detector threshold (0 = automatic)")
     ("min-component", po::value(&options.min_component)->default_value(options.min_component), "detector min component")
     ("threads", po::value(&options.threads)->default_value(options.threads), "detector threads")
+    ("max-hole-size", po::value(&options.max_hole_size)->default_value(options.max_hole_size), "detector max hole size, m")
+    ("displacement-reach", po::value(&options.displacement_reach)->default_value(options.displacement_reach),
+     "detector displacement reach, m (0 = no displacement test)")
+    ("disabled-rules", po::value(&options.disabled_rules)->default_value(options.disabled_rules),
+     "detector PointRule bits switched off (ablation)")
     ("volumes", po::value<double>()->implicit_value(0.1),
      "also the removed / added volumes: from the detector's voxels, and from the voxels of edge ARG (m, "
      "default 0.1) of the detector's and of the truth's changed points")

@@ -221,6 +221,8 @@ bool HierarchicalOctreeComparator::Options::IsValid(std::string* error) const {
     return fail("plane_distance must be >= 0 (0 = automatic)");
   if (min_component < 1) return fail("min_component must be >= 1 voxel");
   if (!(max_hole_size >= 0.0) || !std::isfinite(max_hole_size)) return fail("max_hole_size must be >= 0 m (0 = no hole test)");
+  if (!(displacement_reach >= 0.0) || !std::isfinite(displacement_reach))
+    return fail("displacement_reach must be >= 0 m (0 = no displacement test)");
   if (threads < 0) return fail("threads must be >= 0 (0 = all cores)");
   return true;
 }
@@ -564,6 +566,23 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   scales.max_hole_size = opt.max_hole_size;
   scales.column_size = column_size;
   scales.evidence_points = kEvidencePoints;
+  scales.displacement_reach = static_cast<float>(opt.displacement_reach);
+  scales.disabled = opt.disabled_rules;
+  {
+    // The median count of a point's own neighbours within two surface distances, over a sample of each
+    // date: what a surface holds at this spacing and radius.
+    std::vector<double> counts;
+    for (const auto& [pts, columns] : {std::pair{&ref_pts, ref_columns.get()}, std::pair{&tgt_pts, tgt_columns.get()}}) {
+      const std::size_t samples = std::min<std::size_t>(pts->size(), 2000);
+      const std::size_t stride = pts->size() / samples;
+      const std::size_t first = counts.size();
+      counts.resize(first + samples);
+      parallelFor(samples, 256, threads, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) counts[first + i] = double(columns->surfaceNear((*pts)[i * stride], 2 * r).points);
+      });
+    }
+    scales.isolated_below = static_cast<std::size_t>(kIsolatedFraction * detail::median(std::move(counts)));
+  }
   const DateView dates[2] = {{&ref_sorted, &ref_pts, {*ref_columns, *tgt_columns, scales}, &reference_changed_},
                              {&tgt_sorted, &tgt_pts, {*tgt_columns, *ref_columns, scales}, &target_changed_}};
   parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {

@@ -272,8 +272,8 @@ bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::
 }
 
 PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, float radius, float z_low, float z_high,
-                                                    bool sphere) const {
-  const float r2 = radius * radius;
+                                                    bool sphere, float inner) const {
+  const float r2 = radius * radius, inner2 = inner * inner;
   LocalSurface surface;
   // Moments about p: well conditioned, the offsets are small.
   PointMoments moments;
@@ -281,7 +281,8 @@ PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, fl
     const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, z_low, z_high);
     for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
       const Eigen::Vector3f d = *q - p;
-      if ((sphere ? d.squaredNorm() : d.head<2>().squaredNorm()) > r2) continue;
+      const float d2 = sphere ? d.squaredNorm() : d.head<2>().squaredNorm();
+      if (d2 > r2 || d2 < inner2) continue;
       moments.add(d.x(), d.y(), d.z());
     }
     return true;
@@ -300,6 +301,10 @@ PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, fl
 
 PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, float radius) const {
   return fitSurface(p, radius, p.z() - radius, p.z() + radius, true);
+}
+
+PointColumns::LocalSurface PointColumns::surfaceAround(const Eigen::Vector3f& p, float inner, float radius) const {
+  return fitSurface(p, radius, p.z() - radius, p.z() + radius, true, inner);
 }
 
 float PointColumns::lowestAbove(const Eigen::Vector3f& p, float radius, float z) const {

@@ -78,6 +78,7 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
       if (near.planar) {
         if (std::abs(near.distance) <= s_.plane_distance) return Verdict::Unchanged;
         const auto wide = other_.surfaceNear(p, 2 * r);
+        if (off(PointRule::PlaneOffset)) return Verdict::Unchanged;
         return wide.planar && std::abs(wide.distance) <= s_.plane_distance ? Verdict::Unchanged : Verdict::Changed;
       }
       if (near.points >= PointColumns::kMinPlanePoints)  // the cheapest test first
@@ -89,20 +90,66 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
         if (wallMayHide(p) && hiddenBehindWall(p, mine, cover)) return Verdict::Changed;
         if (levelInColumn(p, s_.plane_distance)) return Verdict::Unchanged;
         const auto wide = other_.surfaceNear(p, 2 * r);
-        return wide.planar && std::abs(wide.distance) > s_.plane_distance ? Verdict::Changed : Verdict::Unchanged;
+        return !off(PointRule::PlaneOffset) && wide.planar && std::abs(wide.distance) > s_.plane_distance
+                   ? Verdict::Changed
+                   : Verdict::Unchanged;
       }
     }
     // The same a little farther out: a plane of the other date that p stands off by more than the plane
     // distance (a slab revealed beside the old facade, the ground beside a new container).
     const auto wide = other_.surfaceNear(p, 2 * r);
-    if (wide.planar && std::abs(wide.distance) > s_.plane_distance) return Verdict::Changed;
-    return surfaceMoved(p, mine, cover) ? Verdict::Changed : Verdict::NoEvidence;
+    if (!off(PointRule::PlaneOffset) && wide.planar && std::abs(wide.distance) > s_.plane_distance) return Verdict::Changed;
+    return surfaceMoved(p, mine, cover) || displacedAlongNormal(p, mine) ? Verdict::Changed : Verdict::NoEvidence;
   }();
-  return {verdict, verdict == Verdict::Changed && !movingClutter(p, mine)};
+  if (verdict != Verdict::Changed) return {verdict, false};
+  if (!off(PointRule::Outliers) && s_.isolated_below > 0 && outlier(p)) return {verdict, false};
+  return {verdict, off(PointRule::MovingClutter) || !movingClutter(p, mine)};
+}
+
+// Outliers are never change: a point alone in free space (few points of its own date within two surface
+// distances), or one standing off the plane its own date's points around it make (an isolated point or
+// a small cluster floating over a surface): the shell from half a surface distance to two leaves out
+// the cluster's own points, which lie within a few decimetres of each other. A point of a surface lies
+// on the plane of its shell, or its shell is no plane (an edge, a corner, a wall's foot).
+bool PointVerdict::outlier(const Eigen::Vector3f& p) const {
+  const float r = s_.surface_distance;
+  const auto shell = own_.surfaceAround(p, 0.5f * r, 2 * r);
+  return shell.points < s_.isolated_below || (shell.planar && std::abs(shell.distance) > s_.plane_distance);
+}
+
+// The other date's surface has moved along p's normal, in front of p or behind it, to where p's own
+// date saw nothing: a wall built in front of a facade, an opening bricked up, a storey or a balcony
+// added. The column test (surfaceMoved) asks the same question along the vertical only, where a nadir
+// view looks; this one asks it along p's normal, whatever the surface's orientation, of a plane of the
+// other date parallel to p's (a displaced surface, not the edge or the clutter of something else). What both dates see in front of p (a tree, a balcony, a parked car that
+// did not move) is no displaced surface: that is where holes come from.
+bool PointVerdict::displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mine) const {
+  if (s_.displacement_reach <= 0.0f) return false;
+  const auto& own = mine.get();
+  if (!own.planar) return false;
+  const float r = s_.surface_distance;
+  const int steps = std::min(64, std::max(1, static_cast<int>(std::ceil(s_.displacement_reach / r)) - 1));
+  const float step = std::max(r, s_.displacement_reach / static_cast<float>(steps + 1));
+  const float probe = 0.9f * r;
+  for (const float sign : {1.0f, -1.0f}) {
+    const Eigen::Vector3f n = sign * own.normal;
+    const Eigen::Vector3f start = p + n * r;
+    if (!other_.hasPointNearSteps(start, n, step, steps, probe)) continue;
+    for (int i = 1; i <= steps; ++i) {
+      const Eigen::Vector3f q = start + n * (step * static_cast<float>(i));
+      if (!other_.hasPointWithin(q, probe)) continue;
+      if (own_.hasPointWithin(q, r)) break;  // both dates see this surface: an occluder, not a displaced surface
+      // The displaced surface: a plane about parallel to p's (within 37 degrees), not stray points.
+      const auto moved = other_.surfaceNear(q, 2 * r);
+      return moved.points >= PointColumns::kMinPlanePoints && std::abs(moved.normal.dot(own.normal)) > 0.8f;
+    }
+  }
+  return false;
 }
 
 // The other date's surface moved away from p (rather than missing there): see the header.
 bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine, CoverAbove& cover) const {
+  if (off(PointRule::ColumnEvidence)) return false;
   const float r = s_.surface_distance;
   const std::int32_t cx = other_.cellOf(p.x(), 0), cy = other_.cellOf(p.y(), 1);
   PointColumns::HeightCounts counts = other_.countByHeight(cx, cy, p.z(), r);
@@ -177,6 +224,7 @@ bool PointVerdict::wallMayHide(const Eigen::Vector3f& p) const {
 // wall (the building's inside): missing data stays unchanged. The probes reach 0.9 surface distances,
 // short of the wall's own points a surface distance away.
 bool PointVerdict::hiddenBehindWall(const Eigen::Vector3f& p, OwnSurface& mine, CoverAbove& cover) const {
+  if (off(PointRule::WallHiding)) return false;
   const float r = s_.surface_distance;
   const auto behind = [&](int radii) {
     const auto& wall = cover.within(radii);

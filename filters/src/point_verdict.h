@@ -4,6 +4,8 @@
 
 #include "point_columns.h"
 
+#include <volchange/filters/hierarchical_octree_comparator.h>
+
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -18,7 +20,16 @@ struct PointStepScales {
   double max_hole_size = 0.0;     ///< 0 = no hole test
   float column_size = 0.0f;
   std::size_t evidence_points = 0;
+  /// A point with fewer points of its own date than this within two surface distances stands alone in
+  /// free space (an outlier, a few of a cluster): never change. 0 = no such test.
+  std::size_t isolated_below = 0;
+  /// How far along a point's normal the other date's displaced surface is looked for, m; 0 = not.
+  float displacement_reach = 0.0f;
+  /// PointRule bits switched off (ablation studies).
+  unsigned disabled = 0;
 };
+
+using PointRule = HierarchicalOctreeComparator::PointRule;
 
 enum class Verdict { Unchanged, Changed, NoEvidence };
 
@@ -51,6 +62,9 @@ class PointVerdict {
   bool wallGoesOnAbove(CoverAbove& cover, const PointColumns::LocalSurface& mine) const;
   bool roofAbove(CoverAbove& cover) const;
   bool movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const;
+  bool outlier(const Eigen::Vector3f& p) const;
+  bool off(PointRule rule) const { return (s_.disabled & static_cast<unsigned>(rule)) != 0; }
+  bool displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mine) const;
 
   const PointColumns& own_;
   const PointColumns& other_;

@@ -77,6 +77,15 @@ class ChangeOcTree;
 
 class HierarchicalOctreeComparator {
  public:
+  /// The point-level rules of step 3, for Options::disabled_rules (ablation studies: what each adds).
+  enum class PointRule : unsigned {
+    PlaneOffset = 1,     ///< changed when standing off the other date's nearby plane
+    ColumnEvidence = 2,  ///< free-space evidence in the point's vertical column (roof over, surface below)
+    WallHiding = 4,      ///< free-space evidence from a wall of the other date that hid the point
+    MovingClutter = 8,   ///< scattered points (crowns, clusters) with the other date around are not change
+    Outliers = 16,       ///< points alone or standing off their own date's surface are not change
+  };
+
   struct Options {
     /// First depth at which every occupied node is scored; clamped to the finest depth. 0 = automatic:
     /// kAutoCoarseLevels depths above the finest. Why two: at the automatic finest depth a sub-voxel on
@@ -139,6 +148,14 @@ class HierarchicalOctreeComparator {
     /// narrower than this with the other date's surface going on, in the same plane, on both sides (a
     /// slice cut out of one wall) is taken for a hole. 0 disables the test.
     double max_hole_size = 4.0;
+    /// How far in metres along a point's normal the other date's surface is looked for, when the
+    /// vertical column of the point gave no free-space evidence: a surface of the other date there,
+    /// where the point's own date saw nothing, has moved (a bricked-up opening, a storey or a balcony
+    /// added, a car gone from the ground). Metres, like the changes it finds; 0 disables the test.
+    double displacement_reach = 4.0;
+    /// PointRule bits switched off: for ablation studies only (bench_families --ablation); 0 = every
+    /// rule on. The hole test, the displacement test and the component filter have their own options.
+    unsigned disabled_rules = 0;
     /// Worker threads, 0 = hardware concurrency. Results are identical whatever the number.
     int threads = 0;
     ProgressCallback progress;
@@ -153,6 +170,10 @@ class HierarchicalOctreeComparator {
   static constexpr double kSurfaceDistanceFactor = 3.0;
   static constexpr double kPlaneDistanceFactor = 4.0;
   static constexpr std::size_t kEvidencePoints = 2;
+  /// A point with fewer of its own date's points within two surface distances than this fraction of
+  /// the median such count (measured on both dates) stands alone in free space: an outlier, or one of
+  /// a cluster of them, is never change (a surface's edge holds half the median, a corner a quarter).
+  static constexpr double kIsolatedFraction = 0.3;
 
   struct DepthSummary {
     int depth = 0;
