@@ -187,8 +187,17 @@ bool PointVerdict::bracketedAlongPlane(const PointColumns::LocalSurface& mine, c
   along.normalize();
   const Eigen::Vector3f across = n.cross(along).normalized();
   const Eigen::Vector3f foot = p - n * mine.distance;  // p on its own plane
+  // The other date's surface goes on where p's own date's surface, continuous from p, still runs: a hole
+  // in one surface. Where p's own surface ends first (the roof of a car gone from its bay, beside the
+  // roofs of the cars that stayed), what the other date has beyond is another surface, not a rim.
   const auto goesOn = [&](const Eigen::Vector3f& direction) {
-    return other_.hasPointNearSteps(foot, direction, r, hole_steps_, r);
+    if (!other_.hasPointNearSteps(foot, direction, r, hole_steps_, r)) return false;
+    for (int i = 1; i <= hole_steps_; ++i) {
+      const Eigen::Vector3f q = foot + direction * (r * static_cast<float>(i));
+      if (other_.hasPointWithin(q, r)) return true;
+      if (!own_.hasPointWithin(q, r)) return false;
+    }
+    return false;
   };
   return (goesOn(along) && goesOn(-along)) || (goesOn(across) && goesOn(-across));
 }
@@ -196,7 +205,17 @@ bool PointVerdict::bracketedAlongPlane(const PointColumns::LocalSurface& mine, c
 bool PointVerdict::bracketedAtHeight(const Eigen::Vector3f& p) const {
   const float r = s_.surface_distance;
   const std::int32_t cx = other_.cellOf(p.x(), 0), cy = other_.cellOf(p.y(), 1);
-  const auto side = [&](int sx, int sy) { return other_.anyInHeightRangeAlong(cx, cy, sx, sy, hole_columns_, p.z() - r, p.z() + r); };
+  const float lo = p.z() - r, hi = p.z() + r;
+  // As along a plane: the other date's points at p's height where p's own date's run on from p.
+  const auto side = [&](int sx, int sy) {
+    if (!other_.anyInHeightRangeAlong(cx, cy, sx, sy, hole_columns_, lo, hi)) return false;
+    for (int i = 0; i < hole_columns_; ++i) {
+      const std::int32_t x = cx + sx * i, y = cy + sy * i;
+      if (other_.anyInHeightRangeAlong(x, y, sx, sy, 1, lo, hi)) return true;
+      if (!own_.anyInHeightRangeAlong(x, y, sx, sy, 1, lo, hi)) return false;
+    }
+    return false;
+  };
   return (side(-1, 0) && side(1, 0)) || (side(0, -1) && side(0, 1));
 }
 
