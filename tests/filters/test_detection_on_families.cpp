@@ -59,14 +59,15 @@ Measured detect(scene::Family family, std::uint32_t seed, bool no_change,
 TEST(DetectionOnFamilies, MovedCarsAndContainersAreFoundInTheYard) {
   const Measured m = detect(scene::Family::Yard, 1, false);
   ASSERT_GT(m.small_changed, 5000u);
-  // Measured PLACEHOLDER_YARD
+  // Measured: 0.474 of the moved objects' points (0.438 before the hole test asked for the own surface's
+  // continuity, 0.437 before this issue), precision 0.972. The issue's target, 0.90, is not met.
   EXPECT_GE(m.smallRecall(), 0.45);
   EXPECT_GE(m.accuracy.precision(), 0.95);
 }
 
 TEST(DetectionOnFamilies, FacadeChangeIsFoundAlongTheWallsNormal) {
   const Measured m = detect(scene::Family::Facade, 1, false);
-  // Measured PLACEHOLDER_FACADE
+  // Measured: precision 0.997, F1 0.935 (F1 0.648 before this issue); 0.484 recall without it, 0.880 with.
   EXPECT_GE(m.accuracy.precision(), 0.98);
   EXPECT_GE(m.accuracy.f1(), 0.90);
   // The displacement test is what finds it: a storey, balconies and bricked openings stand in front of
@@ -82,13 +83,13 @@ TEST(DetectionOnFamilies, OutliersInFreeSpaceAreNotChange) {
   without.disabled_rules = static_cast<unsigned>(HierarchicalOctreeComparator::PointRule::Outliers);
   const Measured w = detect(scene::Family::Earthworks, 1, false, without);
   ASSERT_GT(m.free_outliers, 500u);
-  // Measured PLACEHOLDER_OUTLIERS
+  // Measured: 3.8% of the outliers the truth leaves unchanged flagged; 7.4% without the rule.
   EXPECT_LT(m.outliersFlagged(), 0.12);
   EXPECT_LT(m.outliersFlagged(), 0.75 * w.outliersFlagged());
 }
 
 TEST(DetectionOnFamilies, NoChangeControlsFlagAlmostNothing) {
-  // Measured PLACEHOLDER_CONTROLS
+  // Measured: 0.035% and 0.038% of the points flagged (the issue's target: 0.05%).
   EXPECT_LT(detect(scene::Family::Earthworks, 2, true).flaggedShare(), 0.002);
   EXPECT_LT(detect(scene::Family::Yard, 2, true).flaggedShare(), 0.003);
 }

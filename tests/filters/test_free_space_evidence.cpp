@@ -127,12 +127,18 @@ TEST(Components, AnIsolatedSpeckIsDropped) {
   test::addSite(a, reference);
   test::addSite(b, target);
   b.ball(target, {30, 10, 2.0}, 0.08, 12, 1);
+  // The outlier rule alone drops it (points alone in free space are never change): the component
+  // filter is tested with the rule off.
   HierarchicalOctreeComparator::Options options;
   options.min_component = 1;
+  HierarchicalOctreeComparator outliers_rule;
+  compare(outliers_rule, reference.cloud, target.cloud, options);
+  EXPECT_EQ(count(outliers_rule.targetChanged()), 0u) << "a floating speck is an outlier, not change";
+  options.disabled_rules = static_cast<unsigned>(HierarchicalOctreeComparator::PointRule::Outliers);
   HierarchicalOctreeComparator keep_all;
   compare(keep_all, reference.cloud, target.cloud, options);
   EXPECT_GE(test::flaggedFraction(keep_all.targetChanged(), target.label, [](auto l) { return l == 1; }), 0.9)
-      << "without the component filter the speck is a change";
+      << "without the outlier rule and the component filter the speck is a change";
   options.min_component = 9;
   HierarchicalOctreeComparator filtered;
   const auto summary = compare(filtered, reference.cloud, target.cloud, options);
