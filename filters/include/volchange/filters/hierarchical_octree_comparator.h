@@ -35,6 +35,14 @@
 ///     clutter: the other date's nearest point within half of Options::max_hole_size is scattered too,
 ///     p's own date has a point by it, and the other date goes on beyond p (holes are metres wide
 ///     whatever the spacing, while the voxel shrinks with it).
+///     Two rules of issue 16 on top: when p's column gives no free-space evidence, a plane of the other
+///     date about parallel to p's own, along p's normal within Options::displacement_reach, where p's
+///     own date saw nothing, is a displaced surface (a storey, a balcony, a bricked-up opening in front
+///     of the facade the other date saw); and outliers are never change: a point with few points of its
+///     own date within two surface distances (kIsolatedFraction of the median count), or off the plane
+///     of its own date's shell from half a surface distance to two (a point or a cluster floating over
+///     a surface). PointRule and Options::disabled_rules switch the point-level rules off one by one
+///     (bench_families --ablation measures what each adds).
 ///  4. The finest voxels holding changed points are grouped in 26-connected components; components of
 ///     fewer than min_component voxels are dropped with their points.
 ///
