@@ -16,6 +16,8 @@
 
 #include "anchors.h"
 
+#include "command_line.h"
+
 #include <boost/program_options.hpp>
 
 #include <algorithm>
@@ -202,12 +204,7 @@ int main(int argc, char** argv) {
     ("work", po::value(&work)->default_value(work), "scratch folder")
     ("skip-accuracy", "skip the accuracy table")("skip-speed", "skip the speed runs");
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, desc), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return 0;
-  }
+  if (!bench::parseCommandLine(argc, argv, desc, vm)) return 0;
   bool ok = true;
   if (!vm.count("skip-accuracy")) accuracyTable(threads);
   if (!vm.count("skip-speed")) {

@@ -14,6 +14,8 @@
 #include <volchange/filters/hierarchical_octree_comparator.h>
 #include <volchange/scene/family_scene.h>
 
+#include "command_line.h"
+
 #include <boost/program_options.hpp>
 
 #include <algorithm>
@@ -159,12 +161,7 @@ int main(int argc, char** argv) {
     ("no-anchors", "skip PCL's detector and C2C (faster)")
     ("ablation", "also F1 per family with each point-level rule off");
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, desc), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return 0;
-  }
+  if (!bench::parseCommandLine(argc, argv, desc, vm)) return 0;
   anchors = !vm.count("no-anchors");
   ablation = vm.count("ablation") > 0;
   verbose = vm.count("verbose") > 0;

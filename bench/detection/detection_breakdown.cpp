@@ -9,6 +9,8 @@
 #include <volchange/filters/volume_from_changed_voxels.h>
 #include <volchange/scene/demolition_scene.h>
 
+#include "command_line.h"
+
 #include <boost/program_options.hpp>
 
 #include <array>
@@ -82,12 +84,7 @@ int main(int argc, char** argv) {
      "with --volumes: the per-cell height changes as CSV (global x,y), PREFIX_FROM_TO_detector.csv and "
      "PREFIX_FROM_TO_truth.csv, to see which cells a volume difference comes from");
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, desc), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return 0;
-  }
+  if (!bench::parseCommandLine(argc, argv, desc, vm)) return 0;
   const scene::Series series = scene::generateDemolitionSeries(scene_options);
   bool ok = true;
   for (const scene::IntervalTruth& truth : series.intervals) {

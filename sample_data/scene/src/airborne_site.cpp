@@ -11,11 +11,9 @@
 namespace volchange::scene::detail {
 
 FamilySite makeAirborneSite(RandomStream& rng) {
-  FamilySite site;
-  site.spacing = 1.0 / std::sqrt(rng.uniform(0.7, 2.5));
-  site.noise_sigma = rng.uniform(0.03, 0.05);
-  site.facade_density = 0.06;
-  site.crown_sway = 0.3;
+  const double spacing = 1.0 / std::sqrt(rng.uniform(0.7, 2.5));
+  const double noise = rng.uniform(0.03, 0.05);
+  FamilySite site = sensor(spacing, noise, 0.06, 0.3);
   SiteLayout& layout = site.layout;
   setGround(layout, {-110.0, -110.0}, {110.0, 110.0}, {-80.0, -80.0}, {80.0, 80.0}, 15.0, 2.0);
 

@@ -123,15 +123,18 @@ namespace detail {
 
 int addBox(SiteLayout& layout, const Eigen::Vector3d& min, const Eigen::Vector3d& max, PointClass kind, int first,
            int gone) {
-  Box b;
-  b.min = min;
-  b.max = max;
-  b.kind = kind;
-  b.id = static_cast<int>(layout.boxes.size());
-  b.first_date = first;
-  b.gone_date = gone;
-  layout.boxes.push_back(b);
-  return b.id;
+  const int id = static_cast<int>(layout.boxes.size());
+  layout.boxes.push_back({min, max, kind, id, first, gone});
+  return id;
+}
+
+FamilySite sensor(double spacing, double noise_sigma, double facade_density, double crown_sway) {
+  FamilySite site;
+  site.spacing = spacing;
+  site.noise_sigma = noise_sigma;
+  site.facade_density = facade_density;
+  site.crown_sway = crown_sway;
+  return site;
 }
 
 void addTree(SiteLayout& layout, double x, double y, double trunk_radius, double crown_z, double crown_radius,

@@ -30,6 +30,8 @@ FamilySite makeEarthworksSite(RandomStream& rng);
 FamilySite makeFacadeSite(RandomStream& rng);
 
 /// Helpers shared by the families' builders.
+/// A site with no solids yet and this sensor.
+FamilySite sensor(double spacing, double noise_sigma, double facade_density, double crown_sway);
 /// Adds a box of \p kind present on the dates [first, gone) and returns its id.
 int addBox(SiteLayout& layout, const Eigen::Vector3d& min, const Eigen::Vector3d& max, PointClass kind, int first,
            int gone);

@@ -52,11 +52,9 @@ void addItem(SiteLayout& layout, const Bay& bay, RandomStream& rng, int first, i
 }  // namespace
 
 FamilySite makeYardSite(RandomStream& rng) {
-  FamilySite site;
-  site.spacing = rng.uniform(0.15, 0.25);
-  site.noise_sigma = rng.uniform(0.015, 0.03);
-  site.facade_density = 0.7;
-  site.crown_sway = 0.15;
+  const double spacing = rng.uniform(0.15, 0.25);
+  const double noise = rng.uniform(0.015, 0.03);
+  FamilySite site = sensor(spacing, noise, 0.7, 0.15);
   SiteLayout& layout = site.layout;
   setGround(layout, {-30.0, -25.0}, {30.0, 25.0}, {-27.0, -22.0}, {27.0, 22.0}, 6.0, 1.0);
 
