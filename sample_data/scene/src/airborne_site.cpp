@@ -11,9 +11,8 @@
 namespace volchange::scene::detail {
 
 FamilySite makeAirborneSite(RandomStream& rng) {
-  const double spacing = 1.0 / std::sqrt(rng.uniform(0.7, 2.5));
-  const double noise = rng.uniform(0.03, 0.05);
-  FamilySite site = sensor(spacing, noise, 0.06, 0.3);
+  FamilySite site = sensor(rng, 0.7, 2.5, 0.03, 0.05, 0.06, 0.3);  // the first draw is a density, points/m^2
+  site.spacing = 1.0 / std::sqrt(site.spacing);
   SiteLayout& layout = site.layout;
   setGround(layout, {-110.0, -110.0}, {110.0, 110.0}, {-80.0, -80.0}, {80.0, 80.0}, 15.0, 2.0);
 

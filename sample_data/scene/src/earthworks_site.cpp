@@ -10,18 +10,8 @@
 
 namespace volchange::scene::detail {
 
-namespace {
-/// A pile of \p base_radius with flat top radius \p top_radius and height \p height at \p centre.
-void addHeap(SiteLayout& layout, const Eigen::Vector2d& centre, double base_radius, double top_radius, double height,
-             int pile, int first, int gone) {
-  layout.heaps.push_back({centre, base_radius, top_radius, height, static_cast<int>(layout.heaps.size()), pile, first, gone});
-}
-}  // namespace
-
 FamilySite makeEarthworksSite(RandomStream& rng) {
-  const double spacing = rng.uniform(0.2, 0.35);
-  const double noise = rng.uniform(0.02, 0.035);
-  FamilySite site = sensor(spacing, noise, 0.7, 0.15);
+  FamilySite site = sensor(rng, 0.2, 0.35, 0.02, 0.035, 0.7, 0.15);
   SiteLayout& layout = site.layout;
   setGround(layout, {-60.0, -45.0}, {60.0, 45.0}, {-52.0, -37.0}, {2.0, 37.0}, 10.0, 1.5);
 

@@ -24,9 +24,7 @@ const double kSills[3] = {0.9, 3.9, 6.9};           // window bottoms up the fac
 }  // namespace
 
 FamilySite makeFacadeSite(RandomStream& rng) {
-  const double spacing = rng.uniform(0.03, 0.05);
-  const double noise = rng.uniform(0.003, 0.008);
-  FamilySite site = sensor(spacing, noise, 0.5, 0.1);  // reveals, roof and sides seen obliquely
+  FamilySite site = sensor(rng, 0.03, 0.05, 0.003, 0.008, 0.5, 0.1);  // reveals, roof and sides seen obliquely
   site.orientation << 1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0;
   SiteLayout& layout = site.layout;
   setGround(layout, {-3.0, -0.5}, {13.0, 13.0}, {-4.0, -1.5}, {14.0, 14.0}, 1.0, 0.3);

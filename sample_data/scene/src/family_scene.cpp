@@ -128,10 +128,16 @@ int addBox(SiteLayout& layout, const Eigen::Vector3d& min, const Eigen::Vector3d
   return id;
 }
 
-FamilySite sensor(double spacing, double noise_sigma, double facade_density, double crown_sway) {
+void addHeap(SiteLayout& layout, const Eigen::Vector2d& centre, double base_radius, double top_radius, double height,
+             int pile, int first, int gone) {
+  layout.heaps.push_back({centre, base_radius, top_radius, height, static_cast<int>(layout.heaps.size()), pile, first, gone});
+}
+
+FamilySite sensor(RandomStream& rng, double spacing_min, double spacing_max, double noise_min, double noise_max,
+                  double facade_density, double crown_sway) {
   FamilySite site;
-  site.spacing = spacing;
-  site.noise_sigma = noise_sigma;
+  site.spacing = rng.uniform(spacing_min, spacing_max);  // first: the draws' order is the seed's site
+  site.noise_sigma = rng.uniform(noise_min, noise_max);
   site.facade_density = facade_density;
   site.crown_sway = crown_sway;
   return site;

@@ -30,11 +30,15 @@ FamilySite makeEarthworksSite(RandomStream& rng);
 FamilySite makeFacadeSite(RandomStream& rng);
 
 /// Helpers shared by the families' builders.
-/// A site with no solids yet and this sensor.
-FamilySite sensor(double spacing, double noise_sigma, double facade_density, double crown_sway);
+/// A site with no solids yet and a sensor whose spacing, then noise, are drawn from \p rng in those ranges.
+FamilySite sensor(RandomStream& rng, double spacing_min, double spacing_max, double noise_min, double noise_max,
+                  double facade_density, double crown_sway);
 /// Adds a box of \p kind present on the dates [first, gone) and returns its id.
 int addBox(SiteLayout& layout, const Eigen::Vector3d& min, const Eigen::Vector3d& max, PointClass kind, int first,
            int gone);
+/// Adds phase \p pile of a stockpile (a truncated cone on the flat pad) present on the dates [first, gone).
+void addHeap(SiteLayout& layout, const Eigen::Vector2d& centre, double base_radius, double top_radius, double height,
+             int pile, int first, int gone);
 /// Adds a tree standing on \p layout.terrain.
 void addTree(SiteLayout& layout, double x, double y, double trunk_radius, double crown_z, double crown_radius,
              double crown_half_height);

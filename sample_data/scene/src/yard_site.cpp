@@ -52,9 +52,7 @@ void addItem(SiteLayout& layout, const Bay& bay, RandomStream& rng, int first, i
 }  // namespace
 
 FamilySite makeYardSite(RandomStream& rng) {
-  const double spacing = rng.uniform(0.15, 0.25);
-  const double noise = rng.uniform(0.015, 0.03);
-  FamilySite site = sensor(spacing, noise, 0.7, 0.15);
+  FamilySite site = sensor(rng, 0.15, 0.25, 0.015, 0.03, 0.7, 0.15);
   SiteLayout& layout = site.layout;
   setGround(layout, {-30.0, -25.0}, {30.0, 25.0}, {-27.0, -22.0}, {27.0, 22.0}, 6.0, 1.0);
 
