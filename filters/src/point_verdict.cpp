@@ -133,8 +133,9 @@ bool PointVerdict::displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mi
   const auto& own = mine.get();
   if (!own.planar) return false;
   const float r = s_.surface_distance;
-  const int steps = std::min(64, std::max(1, static_cast<int>(std::ceil(s_.displacement_reach / r)) - 1));
-  const float step = std::max(r, s_.displacement_reach / static_cast<float>(steps + 1));
+  // Probes of 0.9 r every 1.5 r leave no gap along the walk: a surface across it is met.
+  const int steps = std::min(64, std::max(1, static_cast<int>(std::ceil(s_.displacement_reach / (1.5f * r))) - 1));
+  const float step = std::max(1.5f * r, s_.displacement_reach / static_cast<float>(steps + 1));
   const float probe = 0.9f * r;
   for (const float sign : {1.0f, -1.0f}) {
     const Eigen::Vector3f n = sign * own.normal;
