@@ -9,6 +9,8 @@
 #include <volchange/filters/volume_from_changed_voxels.h>
 #include <volchange/scene/demolition_scene.h>
 
+#include "command_line.h"
+
 #include <boost/program_options.hpp>
 
 #include <array>
@@ -66,6 +68,11 @@ int main(int argc, char** argv) {
     ("threshold", po::value(&options.threshold)->default_value(options.threshold), "detector threshold (0 = automatic)")
     ("min-component", po::value(&options.min_component)->default_value(options.min_component), "detector min component")
     ("threads", po::value(&options.threads)->default_value(options.threads), "detector threads")
+    ("max-hole-size", po::value(&options.max_hole_size)->default_value(options.max_hole_size), "detector max hole size, m")
+    ("displacement-reach", po::value(&options.displacement_reach)->default_value(options.displacement_reach),
+     "detector displacement reach, m (0 = no displacement test)")
+    ("disabled-rules", po::value(&options.disabled_rules)->default_value(options.disabled_rules),
+     "detector PointRule bits switched off (ablation)")
     ("volumes", po::value<double>()->implicit_value(0.1),
      "also the removed / added volumes: from the detector's voxels, and from the voxels of edge ARG (m, "
      "default 0.1) of the detector's and of the truth's changed points")
@@ -77,12 +84,7 @@ int main(int argc, char** argv) {
      "with --volumes: the per-cell height changes as CSV (global x,y), PREFIX_FROM_TO_detector.csv and "
      "PREFIX_FROM_TO_truth.csv, to see which cells a volume difference comes from");
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, desc), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << desc << "\n";
-    return 0;
-  }
+  if (!bench::parseCommandLine(argc, argv, desc, vm)) return 0;
   const scene::Series series = scene::generateDemolitionSeries(scene_options);
   bool ok = true;
   for (const scene::IntervalTruth& truth : series.intervals) {
