@@ -27,6 +27,10 @@ int runAlign(const std::vector<std::string>& args) {
          "estimates a scale: dates from separate photogrammetric blocks)")
         ("max-offset", po::value<double>()->default_value(0.0), "largest displacement expected between the "
          "dates, m (consumer GPS: ~15); 0 = unbounded. Bounds the global search and refuses clouds further apart")
+        ("prefer-small-motion", "on a repetitive site (bay grid, parking rows, repeated windows) where two "
+         "motions explain the scene about equally, take the smaller instead of refusing")
+        ("initial", po::value<std::string>(), "a known target -> reference transform (a transform.json, e.g. "
+         "from an earlier run): searched from, and between look-alike motions the nearer to it is taken")
         ("no-coarse", "skip the global stage: the dates are known to be within about a metre")
         ("no-change-detection", "rely on the robust loss alone, without the change detector's rounds");
     po::variables_map vm;
@@ -34,7 +38,9 @@ int runAlign(const std::vector<std::string>& args) {
                "Aligns TARGET onto REFERENCE: a global feature-based alignment for dates metres and degrees\n"
                "apart, then rounds of change detection and robust point-to-plane fitting on the space that did\n"
                "not change, until the transform stops moving. Writes the aligned cloud and transform.json.\n"
-               "Refuses (exit 1) clouds that do not overlap and scenes too planar to fix every motion.",
+               "Refuses (exit 1) clouds that do not overlap, scenes too planar to fix every motion, and\n"
+               "repetitive scenes where two different motions explain the data nearly equally (both named,\n"
+               "with their scores; --prefer-small-motion, --max-offset or --initial decide).",
                options, {{"REFERENCE"}, {"TARGET"}}, args, vm))
       return 0;
     const std::string reference_path = vm["REFERENCE"].as<std::string>();
@@ -52,6 +58,8 @@ int runAlign(const std::vector<std::string>& args) {
     if (!(opt.max_offset >= 0.0)) throw po::error("--max-offset must be >= 0");
     opt.coarse = !vm.count("no-coarse");
     opt.detect_change = !vm.count("no-change-detection");
+    opt.prefer_small_motion = vm.count("prefer-small-motion") > 0;
+    if (vm.count("initial")) opt.initial = registration::readTransformJson(vm["initial"].as<std::string>());
     opt.progress = terminalProgress(showProgress(vm));
 
     const auto [reference, target] = readCloudPair(reference_path, target_path);

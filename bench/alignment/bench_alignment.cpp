@@ -3,6 +3,10 @@
 // volchange's change-robust alignment and, from the same start, by PCL's ICP and GICP (the anchors).
 // Prints one table row per (displacement, method): translation and rotation error against the truth,
 // RMS on the truly stable points, and time.
+// bench_alignment POINTS --no-anchors: volchange align alone.
+// bench_alignment --repetitive [SITES] [FIRST_SEED] [--single]: see repetitive_sites.h.
+
+#include "repetitive_sites.h"
 
 #include <volchange/registration/change_robust_alignment.h>
 #include <volchange/registration/point_to_plane_accuracy.h>
@@ -102,7 +106,9 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--repetitive") return volchange::bench::runRepetitiveSites(argc, argv);
   const std::size_t points = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 500000;
+  const bool anchors = !(argc > 2 && std::string(argv[2]) == "--no-anchors");
   scene::SceneOptions options;
   const auto t0 = std::chrono::steady_clock::now();
   const scene::Series pair = scene::generateDemolitionPair(options, points);
@@ -168,6 +174,7 @@ int main(int argc, char** argv) {
     }
     // The anchors from the same start (the data as they come), each on a voxel-thinned copy as a
     // practitioner would run them, with a correspondence distance that covers the displacement.
+    if (!anchors) continue;
     const auto target_thin = thinned(target, leaf);
     const double reach = std::max(1.0, 1.5 * d.translation.norm());
     auto runPcl = [&](const char* name, pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>& r) {

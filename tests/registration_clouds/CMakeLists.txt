@@ -2,6 +2,8 @@
 # displacements, and the align / accuracy commands as a user runs them.
 set(sources
   synthetic_site.cpp
+  repetitive_site.cpp
+  test_repetitive_site_alignment.cpp
   test_similarity_transform.cpp
   test_coarse_and_fine_alignment.cpp
   test_change_robust_alignment.cpp

@@ -44,6 +44,20 @@ void writeTransformJson(const std::string& path, const AlignmentResult& r) {
     j["predicted_standard_deviation"] = {{"x_m", d(3)},          {"y_m", d(4)},         {"z_m", d(5)},
                                          {"roll_degrees", d(0)}, {"pitch_degrees", d(1)}, {"yaw_degrees", d(2)}};
   }
+  {
+    // The honest figures: the prediction widened where disjoint parts of the stable space disagree.
+    const auto& d = r.standard_deviation;
+    const auto& k = r.precision_inflation;
+    j["standard_deviation"] = {{"x_m", d(3)},          {"y_m", d(4)},           {"z_m", d(5)},
+                               {"roll_degrees", d(0)}, {"pitch_degrees", d(1)}, {"yaw_degrees", d(2)},
+                               {"about", vec(r.deviation_centre + r.origin)}};
+    j["precision_check"] = {{"parts", r.precision_parts},
+                            {"inflation", {k(0), k(1), k(2), k(3), k(4), k(5)}}};
+  }
+  nlohmann::json motions = nlohmann::json::array();
+  for (const auto& c : r.candidates) motions.push_back({{"matrix", rows(c.global.matrix())}, {"agreement", c.agreement}});
+  j["motions_compared"] = motions;
+  j["decided_by"] = r.decided_by;
   if (r.coarse.voxel > 0.0)
     j["coarse"] = {{"voxel_m", r.coarse.voxel},
                    {"matches", r.coarse.correspondences},

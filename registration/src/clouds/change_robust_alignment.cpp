@@ -1,6 +1,7 @@
 #include <volchange/registration/change_robust_alignment.h>
 
 #include "clouds/changed_space.h"
+#include "clouds/precision_check.h"
 #include "clouds/voxel_sampling.h"
 
 #include <volchange/common/error.h>
@@ -9,7 +10,10 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <cstdio>
+#include <cstdlib>
 
 namespace volchange::registration {
 
@@ -21,6 +25,16 @@ constexpr std::size_t kMinPoints = 100;
 constexpr std::size_t kDetectionPoints = 300000;
 constexpr double kChangeCellSpacings = 8.0;
 constexpr double kChangeReachSpacings = 2.0;
+/// Iterations of each competing motion's fit before they are compared (the chosen one then goes on).
+constexpr int kCompareIterations = 30;
+constexpr std::size_t kScoutSamples = 10000;
+constexpr std::size_t kScoutPlanes = 60000;
+/// Motions explaining at least this share of what the best explains, at one voxel's scale, are
+/// finished and compared at the noise's scale; the rest are out of the running.
+constexpr double kContenderShare = 0.75;
+/// The noise's scale for that comparison, in residual sigmas of the best fit (Tukey's 95 % efficiency
+/// constant: what the fit itself counts as explained).
+constexpr double kAgreementSigmas = 4.685;
 
 void requireUsable(const PointCloud& cloud, const char* which) {
   if (cloud.empty()) throw Error(std::string("align: the ") + which + " cloud is empty");
@@ -71,11 +85,72 @@ bool AlignmentOptions::IsValid(std::string* error) const {
   if (max_rounds < 1) return fail("max_rounds must be at least 1");
   if (!(round_tolerance > 0.0)) return fail("round_tolerance must be positive");
   if (!(min_constraint_ratio >= 0.0 && min_constraint_ratio < 1.0)) return fail("min_constraint_ratio must be in [0, 1)");
+  if (searches < 1) return fail("searches must be at least 1");
+  if (hypotheses < 1) return fail("hypotheses must be at least 1");
+  if (!(ambiguity_ratio > 0.0 && ambiguity_ratio <= 1.0)) return fail("ambiguity_ratio must be in (0, 1]");
+  if (!(max_precision_inflation >= 1.0)) return fail("max_precision_inflation must be at least 1");
+  if (initial && !initial->matrix().allFinite()) return fail("initial must be finite");
   std::string why;
   if (!coarse_options.IsValid(&why)) return fail("coarse: " + why);
   if (!fine_options.IsValid(&why)) return fail("fine: " + why);
   return true;
 }
+
+namespace {
+
+/// How far \p t moves the point \p p: the size of a motion, for prefer_small_motion and the prior.
+double motionAt(const SimilarityTransform& t, const SimilarityTransform& from, const Eigen::Vector3d& p) {
+  return (t(p) - from(p)).norm();
+}
+
+/// The starting motions: every search's finalists (best overlap first, a few per search) and the prior.
+/// \p first_summary: the summary of the first search that ran.
+std::vector<SimilarityTransform> startingMotions(const AlignmentOptions& o, const std::vector<Eigen::Vector3f>& reference,
+                                                 const std::vector<Eigen::Vector3f>& target,
+                                                 const std::optional<SimilarityTransform>& prior,
+                                                 std::vector<CoarseAlignment::Summary>& summaries) {
+  std::vector<SimilarityTransform> starts;
+  if (prior) starts.push_back(*prior);
+  if (!o.coarse) {
+    if (!prior) starts.push_back(SimilarityTransform{});
+    return starts;
+  }
+  std::vector<std::vector<CoarseAlignment::Hypothesis>> found;
+  std::string first_error;
+  static constexpr double kRadiusSteps[] = {1.0, 1.6};
+  for (int k = 0; k < o.searches; ++k) {
+    CoarseAlignment coarse;
+    CoarseAlignment::Options co = o.coarse_options;
+    co.model = o.model;
+    co.max_offset = o.max_offset;
+    co.progress = o.progress;
+    co.seed = o.coarse_options.seed + std::uint32_t(k);
+    co.feature_radius_voxels *= kRadiusSteps[k % 2];
+    coarse.setOptions(co);
+    try {
+      CoarseAlignment::Result c = coarse.compute(reference, target);
+      summaries.push_back(c.summary);
+      if (std::getenv("VC_DEBUG")) std::fprintf(stderr, "%s, %zu hypotheses\n", c.summary.BriefReport().c_str(), c.hypotheses.size());
+      found.push_back(std::move(c.hypotheses));
+    } catch (const Error& e) {
+      if (first_error.empty()) first_error = e.what();
+    }
+  }
+  if (found.empty() && !prior) throw Error("align: " + first_error);
+  // Round robin over the searches, so that each search's best come before any search's also-rans.
+  for (std::size_t rank = 0;; ++rank) {
+    bool any = false;
+    for (const auto& f : found)
+      if (rank < f.size()) {
+        any = true;
+        starts.push_back(f[rank].transform);
+      }
+    if (!any) break;
+  }
+  return starts;
+}
+
+}  // namespace
 
 AlignmentResult ChangeRobustAlignment::compute() const {
   const auto start = std::chrono::steady_clock::now();
@@ -106,6 +181,7 @@ AlignmentResult ChangeRobustAlignment::compute() const {
       throw Error(m.str());
     }
   }
+  const Eigen::Vector3d target_centre = 0.5 * (lo + hi);
 
   RobustPointToPlaneIcp fine;
   RobustPointToPlaneIcp::Options fine_options = options_.fine_options;
@@ -122,50 +198,163 @@ AlignmentResult ChangeRobustAlignment::compute() const {
       << " needed); a planar or single-surface scene cannot be aligned without control points";
     throw Error(m.str());
   }
+  fine.setTarget(target);
+  auto dbg = [&](const char* what) { if (std::getenv("VC_DEBUG")) std::fprintf(stderr, "%s at %.1f s\n", what, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()); };
+  dbg("prepared");
 
-  SimilarityTransform current;
-  if (options_.coarse) {
-    CoarseAlignment coarse;
-    CoarseAlignment::Options coarse_options = options_.coarse_options;
-    coarse_options.model = options_.model;
-    coarse_options.max_offset = options_.max_offset;
-    coarse_options.progress = options_.progress;
-    coarse.setOptions(coarse_options);
-    const CoarseAlignment::Result c = coarse.compute(reference, target);
-    result.coarse = c.summary;
-    current = c.transform;
-    if (fine_options.initial_max_distance <= 0.0) {
-      fine_options.initial_max_distance = 3.0 * c.summary.voxel;
-      fine.setOptions(fine_options);
+  // Every distinct starting motion refined by one robust fit (no change mask yet: the loss alone),
+  // then compared by how much of both dates it explains.
+  const std::optional<SimilarityTransform> prior =
+      options_.initial ? std::optional<SimilarityTransform>(options_.initial->rebased(result.origin, result.origin))
+                       : std::nullopt;
+  std::vector<CoarseAlignment::Summary> searches;
+  const std::vector<SimilarityTransform> starts = startingMotions(options_, reference, target, prior, searches);
+  if (!searches.empty()) result.coarse = searches.front();
+  dbg("searched");
+  // The motions are compared on a scout: the same fit on a quarter of the samples and coarser planes,
+  // enough to tell basins apart at the noise's scale; the chosen one is then fitted on everything.
+  RobustPointToPlaneIcp::Options scout_options = fine_options;
+  scout_options.target_points = std::min(scout_options.target_points, kScoutSamples);
+  scout_options.reference_points = std::min(scout_options.reference_points, kScoutPlanes);
+  if (scout_options.initial_max_distance <= 0.0 && !searches.empty())
+    scout_options.initial_max_distance = 3.0 * searches.front().voxel;
+  RobustPointToPlaneIcp scout;
+  scout.setOptions(scout_options);
+  scout.setReference(reference);
+  scout.setTarget(target);
+  struct Fitted {
+    RobustPointToPlaneIcp::Result fit;
+  };
+  std::vector<Fitted> fitted;
+  std::string first_error;
+  const double voxel = searches.empty() ? 0.0 : searches.front().voxel;
+  auto same = [&](const SimilarityTransform& a, const SimilarityTransform& b, double within) {
+    return largestDisagreement(a, b, lo, hi) < within;
+  };
+  // The comparison needs each motion in its basin, not polished: a few iterations, at one voxel's scale.
+  RobustPointToPlaneIcp::Options compare_options = scout_options;
+  compare_options.max_iterations = std::min(compare_options.max_iterations, kCompareIterations);
+  scout.setOptions(compare_options);
+  std::vector<SimilarityTransform> tried;
+  for (const SimilarityTransform& s0 : starts) {
+    if (int(fitted.size()) >= options_.hypotheses) break;
+    bool seen = false;
+    for (const auto& t : tried) seen = seen || same(t, s0, voxel);
+    for (const auto& f : fitted) seen = seen || same(f.fit.transform, s0, voxel);
+    if (seen) continue;
+    tried.push_back(s0);
+    reportProgress(options_.progress, "comparing hypotheses", double(tried.size()) / options_.hypotheses);
+    try {
+      RobustPointToPlaneIcp::Result r = scout.align(s0);
+      if (options_.max_offset > 0.0 && motionAt(r.transform, SimilarityTransform{}, target_centre) > options_.max_offset)
+        continue;
+      bool twin = false;
+      for (auto& f : fitted)
+        if (same(f.fit.transform, r.transform, std::max(0.05, 0.5 * r.summary.reference_voxel))) {
+          twin = true;
+          if (r.summary.agreement > f.fit.summary.agreement) f.fit = r;
+        }
+      if (!twin) fitted.push_back({r});
+      if (std::getenv("VC_DEBUG")) std::fprintf(stderr, "  fit %s agreement %.4f twin %d\n", r.summary.BriefReport().c_str(), r.summary.agreement, int(twin));
+    } catch (const Error& e) {
+      if (first_error.empty()) first_error = e.what();
+    }
+  }
+  if (fitted.empty()) throw Error("align: " + first_error);
+  dbg("hypotheses fitted");
+  auto by_agreement = [](const Fitted& a, const Fitted& b) { return a.fit.summary.agreement > b.fit.summary.agreement; };
+  std::stable_sort(fitted.begin(), fitted.end(), by_agreement);
+  // The contenders, finished: a motion left a fraction of a voxel off by the short fit is often the
+  // right one still converging, not a rival.
+  scout.setOptions(scout_options);
+  std::vector<Fitted> contenders;
+  for (Fitted& f : fitted) {
+    if (f.fit.summary.agreement < kContenderShare * fitted.front().fit.summary.agreement) break;
+    if (!f.fit.summary.converged) {
+      try {
+        f.fit = scout.align(f.fit.transform);
+      } catch (const Error&) {
+        continue;
+      }
+    }
+    bool twin = false;
+    for (auto& c : contenders)
+      if (same(c.fit.transform, f.fit.transform, std::max(0.05, 0.5 * f.fit.summary.reference_voxel))) twin = true;
+    if (!twin) contenders.push_back(f);
+  }
+  // Rescored at one scale, a few times the best fit's residual sigma: what each explains to the noise.
+  double sigma = HUGE_VAL;
+  for (const auto& c : contenders) sigma = std::min(sigma, c.fit.summary.sigma);
+  RobustPointToPlaneIcp::Options score_options = scout_options;
+  score_options.agreement_scale = kAgreementSigmas * sigma;
+  scout.setOptions(score_options);
+  for (auto& c : contenders) c.fit.summary.agreement = scout.evaluate(c.fit.transform).summary.agreement;
+  scout.setOptions(scout_options);
+  std::stable_sort(contenders.begin(), contenders.end(), by_agreement);
+  fitted = contenders;
+  const Eigen::Vector3d centre_global = target_centre + result.origin;
+  for (const auto& f : fitted)
+    result.candidates.push_back({f.fit.transform.rebased(-result.origin, -result.origin), f.fit.summary.agreement});
+  dbg("contenders rescored");
+  if (std::getenv("VC_DEBUG"))
+    for (const auto& c : result.candidates) std::fprintf(stderr, "  contender %s\n", c.describe(centre_global).c_str());
+
+  // The chosen motion: the best, unless another explains nearly as much; then a prior decides, or none.
+  std::size_t chosen = 0;
+  result.decided_by = "agreement";
+  std::vector<std::size_t> rivals;
+  for (std::size_t k = 1; k < fitted.size(); ++k)
+    if (fitted[k].fit.summary.agreement >= options_.ambiguity_ratio * fitted[0].fit.summary.agreement) rivals.push_back(k);
+  if (!rivals.empty()) {
+    if (prior || options_.prefer_small_motion) {
+      const SimilarityTransform from = prior ? *prior : SimilarityTransform{};
+      rivals.push_back(0);
+      for (std::size_t k : rivals)
+        if (motionAt(fitted[k].fit.transform, from, target_centre) < motionAt(fitted[chosen].fit.transform, from, target_centre))
+          chosen = k;
+      result.decided_by = prior ? "initial" : "prefer-small-motion";
+    } else {
+      const std::size_t k = rivals.front();
+      std::ostringstream m;
+      m.precision(3);
+      m << "align: ambiguous: two different motions explain the scene nearly equally (the site repeats itself: "
+        << "a bay grid, parking rows, repeated windows, or a symmetric layout): 1) "
+        << result.candidates[0].describe(centre_global) << "; 2) " << result.candidates[k].describe(centre_global)
+        << " (" << 100.0 * fitted[k].fit.summary.agreement / fitted[0].fit.summary.agreement << "% of the first's; "
+        << "they differ by " << largestDisagreement(fitted[0].fit.transform, fitted[k].fit.transform, lo, hi)
+        << " m). Decide with --prefer-small-motion, --max-offset, or --initial (a known transform)";
+      throw AmbiguousAlignment(m.str(), {result.candidates[0], result.candidates[k]});
     }
   }
 
-  // Round 0 relies on the robust loss alone; each later round first asks the change detector which
-  // space changed under the current transform, then refits without it.
-  const double spacing = detail::medianSpacing(reference);
-  const double cell = options_.change_cell > 0.0 ? options_.change_cell : kChangeCellSpacings * spacing;
-  const std::vector<Eigen::Vector3f> reference_thin = options_.detect_change ? thinned(reference, spacing)
-                                                                             : std::vector<Eigen::Vector3f>();
-  const std::vector<Eigen::Vector3f> target_thin = options_.detect_change ? thinned(target, spacing)
-                                                                          : std::vector<Eigen::Vector3f>();
-  const double reach = options_.change_reach > 0.0
-                          ? options_.change_reach
-                          : kChangeReachSpacings * std::max(spacing, detail::medianSpacing(reference_thin));
-  RobustPointToPlaneIcp::Result last = fine.align(target, current);
+  // Rounds of change detection and refit on the chosen motion, the first (the loss alone) finished.
+  if (fine_options.initial_max_distance <= 0.0)
+    fine_options.initial_max_distance = 2.0 * fitted[chosen].fit.summary.reference_voxel + 6.0 * fitted[chosen].fit.summary.sigma;
+  fine.setOptions(fine_options);
+  RobustPointToPlaneIcp::Result last = fine.align(fitted[chosen].fit.transform);
+  SimilarityTransform current = last.transform;
   result.fine.push_back(last.summary);
-  current = last.transform;
   result.rounds = 1;
   result.converged = !options_.detect_change;
+  const double spacing = detail::medianSpacing(reference);
+  const double cell = options_.change_cell > 0.0 ? options_.change_cell : kChangeCellSpacings * spacing;
+  std::optional<detail::ChangedSpace> changed;
   if (options_.detect_change) {
+    // Round 0 relied on the robust loss alone; each later round first asks the change detector which
+    // space changed under the current transform, then refits without it.
+    const std::vector<Eigen::Vector3f> reference_thin = thinned(reference, spacing);
+    const std::vector<Eigen::Vector3f> target_thin = thinned(target, spacing);
+    const double reach = options_.change_reach > 0.0
+                             ? options_.change_reach
+                             : kChangeReachSpacings * std::max(spacing, detail::medianSpacing(reference_thin));
     int unsettled_rounds = 0;
-    // Later rounds start close: tighten the first correspondence gate to what the fit left.
     for (int round = 1; round < options_.max_rounds + 1; ++round) {
       reportProgress(options_.progress, "change-robust alignment", double(round) / (options_.max_rounds + 1));
-      const detail::ChangedSpace changed =
-          detail::ChangedSpace::detect(reference_thin, moved(target_thin, current), cell, reach, options_.progress);
+      changed = detail::ChangedSpace::detect(reference_thin, moved(target_thin, current), cell, reach, options_.progress);
+      // Later rounds start close: tighten the first correspondence gate to what the fit left.
       fine_options.initial_max_distance = 2.0 * last.summary.reference_voxel + 6.0 * last.summary.sigma;
       fine.setOptions(fine_options);
-      last = fine.align(target, current, [&](const Eigen::Vector3d& p) { return changed.contains(p); });
+      last = fine.align(current, [&](const Eigen::Vector3d& p) { return changed->contains(p); });
       result.fine.push_back(last.summary);
       // A round starts where the last one ended: a fit that still moves at its iteration limit twice in a
       // row slides along what the stable surfaces leave free, however well their planes seem to hold it (a
@@ -192,14 +381,48 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   }
 
   result.transform = current;
+  dbg("rounds");
   result.rms = last.summary.rms;
   result.sigma = last.summary.sigma;
   result.fraction_used = double(last.summary.used) / double(std::max<std::size_t>(1, last.summary.samples));
   result.changed_fraction = double(last.summary.excluded) / double(std::max<std::size_t>(1, last.summary.samples));
   for (const auto& f : result.fine) result.fine_iterations += f.iterations;
+  result.deviation_centre = last.summary.covariance_centre;
+  result.standard_deviation = last.summary.predicted_deviation;
+  if (options_.check_precision) {
+    reportProgress(options_.progress, "checking the precision on parts", 0.0);
+    const detail::PrecisionCheck check = detail::checkPrecision(
+        fine, last, [&](const Eigen::Vector3d& p) { return changed && changed->contains(p); });
+    result.precision_parts = check.parts;
+    result.precision_inflation = check.inflation;
+    const Eigen::Matrix<double, 6, 6> cov =
+        detail::covarianceAbout(last.summary.covariance, last.summary.covariance_centre, result.deviation_centre);
+    result.standard_deviation = cov.diagonal().cwiseSqrt().cwiseProduct(check.inflation);
+    result.standard_deviation.head<3>() *= 180.0 / M_PI;
+    if (check.inflation.maxCoeff() > options_.max_precision_inflation) {
+      const char* names[] = {"roll", "pitch", "yaw", "x", "y", "z"};
+      int worst = 0;
+      check.inflation.maxCoeff(&worst);
+      std::ostringstream m;
+      m << "align: the parts of the stable space disagree: fitted alone, " << check.parts << " disjoint parts "
+        << "(halves, quadrants) depart from the whole's fit by up to " << check.inflation(worst)
+        << " times what their precision allows (in " << names[worst] << ", at most " << options_.max_precision_inflation
+        << " accepted): the scene does not fix one rigid motion (a wrong match, or a deformed date)";
+      throw Error(m.str());
+    }
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   reportProgress(options_.progress, "change-robust alignment", 1.0);
   return result;
+}
+
+std::string AlignmentCandidate::describe(const Eigen::Vector3d& centre) const {
+  std::ostringstream s;
+  s.precision(4);
+  const Eigen::Vector3d t = global(centre) - centre, e = global.eulerAnglesDegrees();
+  s << "translation (" << t.x() << ", " << t.y() << ", " << t.z() << ") m, rotation (" << e.x() << ", " << e.y() << ", "
+    << e.z() << ") deg, explains " << 100.0 * agreement << "%";
+  return s.str();
 }
 
 AlignmentResult alignToReference(const PointCloud& reference, const PointCloud& target,
@@ -238,7 +461,9 @@ std::string AlignmentResult::BriefReport() const {
   const Eigen::Vector3d e = transform.eulerAnglesDegrees();
   s << "aligned (" << transformModelName(model) << "): translation " << transform.translation.transpose()
     << " m, rotation " << e.transpose() << " deg, scale " << transform.scale << ", rms " << rms << " m on "
-    << 100.0 * fraction_used << "% of the samples, " << rounds << " rounds, " << seconds << " s";
+    << 100.0 * fraction_used << "% of the samples, " << rounds << " rounds, sd x/y/z " << 1e3 * standard_deviation(3)
+    << "/" << 1e3 * standard_deviation(4) << "/" << 1e3 * standard_deviation(5) << " mm, yaw " << standard_deviation(2)
+    << " deg, " << candidates.size() << " motions compared, " << seconds << " s";
   return s.str();
 }
 
@@ -256,7 +481,15 @@ std::string AlignmentResult::FullReport() const {
     << " %\n"
     << "  rounds                   " << rounds << (converged ? " (converged)" : " (round limit)") << ", "
     << fine_iterations << " ICP iterations\n"
+    << "  standard deviation       x " << 1e3 * standard_deviation(3) << ", y " << 1e3 * standard_deviation(4)
+    << ", z " << 1e3 * standard_deviation(5) << " mm; roll " << standard_deviation(0) << ", pitch "
+    << standard_deviation(1) << ", yaw " << standard_deviation(2) << " deg (about " << deviation_centre.transpose()
+    << "; widened by " << precision_inflation.transpose() << " after " << precision_parts << " parts)\n"
     << "  time                     " << seconds << " s\n";
+  const Eigen::Vector3d centre = origin + deviation_centre;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    s << "motion " << i + 1 << ": " << candidates[i].describe(centre) << "\n";
+  s << "chosen by " << decided_by << "\n";
   if (coarse.voxel > 0.0) s << coarse.FullReport();
   for (std::size_t i = 0; i < fine.size(); ++i) s << "round " << i << ": " << fine[i].BriefReport() << "\n";
   return s.str();

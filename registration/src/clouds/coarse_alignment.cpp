@@ -121,11 +121,6 @@ SimilarityTransform fit(const std::vector<Eigen::Vector3f>& src, const std::vect
   return t;
 }
 
-struct Hypothesis {
-  SimilarityTransform transform;
-  std::size_t votes = 0;
-};
-
 }  // namespace
 
 bool CoarseAlignment::Options::IsValid(std::string* error) const {
@@ -204,6 +199,7 @@ CoarseAlignment::Result CoarseAlignment::compute(const std::vector<Eigen::Vector
   // low inlier ratios affordable), a closed-form fit, and a vote of all matches.
   std::mt19937 rng(options_.seed);
   std::uniform_int_distribution<std::size_t> pick(0, matches.size() - 1);
+  using Hypothesis = CoarseAlignment::Hypothesis;
   std::vector<Hypothesis> finalists;
   auto consider = [&](const SimilarityTransform& t) {
     const std::size_t v = votes(t);
@@ -212,12 +208,12 @@ CoarseAlignment::Result CoarseAlignment::compute(const std::vector<Eigen::Vector
     for (auto& f : finalists) {
       if ((f.transform.translation - t.translation).norm() < 2.0 * tau &&
           (f.transform.rotation.transpose() * t.rotation).trace() > 3.0 - 1e-3) {
-        if (v > f.votes) f = {t, v};
+        if (v > f.votes) f = {t, v, 0.0};
         std::sort(finalists.begin(), finalists.end(), [](const auto& x, const auto& y) { return x.votes > y.votes; });
         return;
       }
     }
-    finalists.push_back({t, v});
+    finalists.push_back({t, v, 0.0});
     std::sort(finalists.begin(), finalists.end(), [](const auto& x, const auto& y) { return x.votes > y.votes; });
     if (finalists.size() > kFinalists) finalists.pop_back();
   };
@@ -293,12 +289,15 @@ CoarseAlignment::Result CoarseAlignment::compute(const std::vector<Eigen::Vector
       h.votes = src.size();
     }
     const double overlap = overlapOf(h.transform);
+    result.hypotheses.push_back({h.transform, h.votes, overlap});
     if (overlap > best_overlap) {
       best_overlap = overlap;
       result.transform = h.transform;
       s.consensus = h.votes;
     }
   }
+  std::stable_sort(result.hypotheses.begin(), result.hypotheses.end(),
+                   [](const Hypothesis& a, const Hypothesis& b) { return a.overlap > b.overlap; });
   s.overlap = std::max(0.0, best_overlap);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (s.overlap < options_.min_overlap) {

@@ -96,6 +96,7 @@ ConstraintStrength constraintStrength(const std::vector<Eigen::Vector3f>& points
   s.ratio = std::max(0.0, eig.eigenvalues()(0)) / top;
   s.weakest = eig.eigenvectors().col(0);
   s.radius = radius;
+  s.centre = c;
   s.eigenvalues = eig.eigenvalues();
   s.eigenvectors = eig.eigenvectors();
   return s;
@@ -116,6 +117,21 @@ Eigen::Matrix<double, 6, 1> ConstraintStrength::predictedDeviation(double sigma)
   Eigen::Matrix<double, 6, 1> deviation = sigma * variance.cwiseSqrt();
   deviation.head<3>() /= radius;  // the information was on rotations scaled by the radius
   return deviation;
+}
+
+Eigen::Matrix<double, 6, 6> ConstraintStrength::covariance(double sigma) const {
+  const double top = eigenvalues(5);
+  Eigen::Matrix<double, 6, 6> c = Eigen::Matrix<double, 6, 6>::Zero();
+  if (!(top > 0.0)) return Eigen::Matrix<double, 6, 6>::Identity() * 1e30;
+  for (int j = 0; j < 6; ++j) {
+    // A blind motion: huge but finite, so that the products below stay numbers.
+    const double inverse = eigenvalues(j) > 1e-12 * top ? 1.0 / eigenvalues(j) : 1e30;
+    c += inverse * eigenvectors.col(j) * eigenvectors.col(j).transpose();
+  }
+  // Back from rotations scaled by the radius.
+  c.topRows<3>() /= radius;
+  c.leftCols<3>() /= radius;
+  return sigma * sigma * c;
 }
 
 std::string ConstraintStrength::describePredictedDeviation(double sigma) const {

@@ -60,6 +60,10 @@ struct ConstraintStrength {
   /// The same as text: "x 3.1 mm, y 2.9 mm, z 0.2 mm, roll 0.0010, pitch 0.0011, yaw 0.0520 deg".
   std::string describePredictedDeviation(double sigma) const;
 
+  /// sigma^2 times the inverse information: (roll, pitch, yaw) in radians, (x, y, z) in m, about centre.
+  Eigen::Matrix<double, 6, 6> covariance(double sigma) const;
+
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< the points' weighted centroid
   double radius = 0.0;  ///< RMS distance of the points from their centroid: the rotations' scale, m
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();  ///< ascending, radius-scaled
   Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Zero();

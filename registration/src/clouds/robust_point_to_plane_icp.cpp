@@ -27,6 +27,9 @@ constexpr double kMadToSigma = 1.4826;
 /// squared; at four voxels a plane's tilt noise is ~16 times smaller, so a flat site scores orders of
 /// magnitude under the threshold while walls and roofs, larger than a patch, keep their hold.
 constexpr double kConstraintVoxels = 4.0;
+/// Summary::agreement counts residuals under this many reference voxels (Tukey-weighted): several
+/// noise levels, far under the shift between look-alike structures.
+constexpr double kAgreementVoxels = 1.0;
 }  // namespace
 
 namespace {
@@ -100,6 +103,11 @@ struct RobustPointToPlaneIcp::Reference {
   std::unique_ptr<detail::PointSearch> wide_search;
 };
 
+struct RobustPointToPlaneIcp::Target {
+  std::vector<Eigen::Vector3d> samples;  // measured against the reference's planes
+  PlaneSet planes;                       // what the reference's samples are measured against
+};
+
 RobustPointToPlaneIcp::RobustPointToPlaneIcp() = default;
 RobustPointToPlaneIcp::~RobustPointToPlaneIcp() = default;
 
@@ -119,6 +127,7 @@ bool RobustPointToPlaneIcp::Options::IsValid(std::string* error) const {
   if (max_iterations < 1) return fail("max_iterations must be at least 1");
   if (!(tolerance > 0.0)) return fail("tolerance must be positive");
   if (!(min_sigma > 0.0)) return fail("min_sigma must be positive");
+  if (!(agreement_scale >= 0.0)) return fail("agreement_scale must be >= 0 (0: one reference voxel)");
   if (!(min_constraint_ratio >= 0.0 && min_constraint_ratio < 1.0)) return fail("min_constraint_ratio must be in [0, 1)");
   return true;
 }
@@ -157,14 +166,49 @@ double RobustPointToPlaneIcp::referenceConstraintRatio(std::string* weakest_dire
   return s.ratio;
 }
 
+void RobustPointToPlaneIcp::setTarget(const std::vector<Eigen::Vector3f>& target) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw Error("fine alignment: " + why);
+  target_ = prepareTarget(target);
+}
+
+std::unique_ptr<RobustPointToPlaneIcp::Target> RobustPointToPlaneIcp::prepareTarget(
+    const std::vector<Eigen::Vector3f>& target) const {
+  if (target.size() < kMinPlanes)
+    throw Error("fine alignment: the target has fewer than " + std::to_string(kMinPlanes) + " points");
+  auto out = std::make_unique<Target>();
+  const double spacing = detail::medianSpacing(target);
+  out->samples = samplesOf(target, spacing, options_.target_points);
+  if (options_.symmetric || options_.plane_candidates > 1)
+    out->planes = fitPlaneSet(target, planeVoxel(target, spacing, options_.reference_points), options_.plane_neighbours,
+                              options_.max_surface_variation);
+  return out;
+}
+
 RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eigen::Vector3f>& target,
                                                            const SimilarityTransform& initial,
                                                            const Exclusion& exclude) const {
+  if (!reference_) throw Error("fine alignment: setReference() was not called");
+  return align(*prepareTarget(target), initial, exclude, options_.max_iterations);
+}
+
+RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const SimilarityTransform& initial,
+                                                           const Exclusion& exclude) const {
+  if (!target_) throw Error("fine alignment: setTarget() was not called");
+  return align(*target_, initial, exclude, options_.max_iterations);
+}
+
+RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::evaluate(const SimilarityTransform& transform,
+                                                              const Exclusion& exclude) const {
+  if (!target_) throw Error("fine alignment: setTarget() was not called");
+  return align(*target_, transform, exclude, 0);
+}
+
+RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const Target& prepared, const SimilarityTransform& initial,
+                                                           const Exclusion& exclude, int max_iterations) const {
   const auto start = std::chrono::steady_clock::now();
   if (!reference_) throw Error("fine alignment: setReference() was not called");
   const Reference& ref = *reference_;
-  if (target.size() < kMinPlanes)
-    throw Error("fine alignment: the target has fewer than " + std::to_string(kMinPlanes) + " points");
   Result result;
   Summary& s = result.summary;
   s.reference_voxel = ref.planes.voxel;
@@ -176,13 +220,9 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     });
   // Target samples [0, forward) against the reference's planes; in a symmetric fit the reference's
   // samples after them, against the target's planes carried by the transform.
-  const double spacing = detail::medianSpacing(target);
-  std::vector<Eigen::Vector3d> samples = samplesOf(target, spacing, options_.target_points);
+  std::vector<Eigen::Vector3d> samples = prepared.samples;
   const std::size_t forward = samples.size();
-  PlaneSet target_planes;
-  if (options_.symmetric || options_.plane_candidates > 1)
-    target_planes = fitPlaneSet(target, planeVoxel(target, spacing, options_.reference_points), options_.plane_neighbours,
-                                options_.max_surface_variation);
+  const PlaneSet& target_planes = prepared.planes;
   if (options_.symmetric) samples.insert(samples.end(), ref.samples.begin(), ref.samples.end());
   s.samples = samples.size();
 
@@ -293,8 +333,8 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     return Error(m.str());
   };
 
-  for (s.iterations = 0; s.iterations < options_.max_iterations;) {
-    reportProgress(options_.progress, "fine alignment", double(s.iterations) / options_.max_iterations);
+  for (s.iterations = 0; s.iterations < max_iterations;) {
+    reportProgress(options_.progress, "fine alignment", double(s.iterations) / max_iterations);
     match(t);
     const double sigma = robustScale();
     if (sigma < 0.0) throw fail_few();
@@ -354,11 +394,20 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const std::vector<Eig
     used_weights.push_back(weight[i]);
   }
   s.rms = std::sqrt(ss / double(s.used));
+  // How much of both dates this motion explains, at one scale whatever the fit's own sigma, so that the
+  // figures of different hypotheses compare: residuals well beyond the noise count nothing.
+  const double c = options_.agreement_scale > 0.0 ? options_.agreement_scale : kAgreementVoxels * ref.planes.voxel;
+  double agreeing = 0.0;
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (state[i] == 1 && std::abs(residual[i]) < c) agreeing += std::pow(1.0 - std::pow(residual[i] / c, 2), 2);
+  s.agreement = agreeing / double(std::max<std::size_t>(1, samples.size()));
 
   const detail::ConstraintStrength strength = detail::constraintStrength(used_points, used_normals, used_weights);
   s.constraint_ratio = strength.ratio;
   s.predicted_deviation = strength.predictedDeviation(s.sigma);
   s.predicted_deviation.head<3>() *= 180.0 / M_PI;
+  s.covariance = strength.covariance(s.sigma);
+  s.covariance_centre = strength.centre;
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (strength.ratio < options_.min_constraint_ratio)
     throw Error("fine alignment: degenerate geometry: the stable surfaces do not constrain the " +

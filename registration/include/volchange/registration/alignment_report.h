@@ -6,7 +6,10 @@
 /// "origin" and "local_matrix" (the same map about the reference's shift, where the numbers are
 /// readable), "translation" (m, about the origin), "rotation_degrees" {roll, pitch, yaw, angle},
 /// "scale", "rms_stable_m", "sigma_m", "fraction_used", "fraction_in_changed_space", "iterations"
-/// {coarse, fine, rounds}, "converged", "model", and the coarse stage's figures.
+/// {coarse, fine, rounds}, "converged", "model", "predicted_standard_deviation" (the last fit's, a
+/// floor), "standard_deviation" (checked on disjoint parts and widened; "about": the global point the
+/// translations' figures hold at), "precision_check" {parts, inflation}, "motions_compared" (each a
+/// global "matrix" and its "agreement", best first), "decided_by", and the coarse stage's figures.
 
 #include <volchange/registration/change_robust_alignment.h>
 

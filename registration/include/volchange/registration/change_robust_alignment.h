@@ -15,7 +15,16 @@
 ///   volchange::PointCloud date2_aligned = volchange::registration::applyAlignment(date2, r);
 /// \endcode
 /// or, in one call, `alignToReference(date1, date2, options)`.
+///
+/// Never confidently wrong on repetitive sites (bay grids, parking rows, repeated windows): the coarse
+/// stage runs at several feature scales and seeds, every distinct motion it finds is refined by the fine
+/// fit, and the one that explains most of both dates wins. When a second, different motion explains
+/// nearly as much (a shift by one bay), compute() throws AmbiguousAlignment naming both, unless a prior
+/// decides (prefer_small_motion, initial, or max_offset leaving only one). The standard deviations it
+/// reports are checked against fits on disjoint parts of the stable space (halves, quadrants) and
+/// widened where those disagree more than the prediction allows.
 
+#include <volchange/common/error.h>
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
 #include <volchange/registration/coarse_alignment.h>
@@ -24,6 +33,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,11 +70,57 @@ struct AlignmentOptions {
   /// Refuse a scene whose reference surfaces constrain some motion this much less than the strongest
   /// (a planar site): the answer along that motion would be noise.
   double min_constraint_ratio = 5.0e-4;
+  /// Global searches (coarse stage runs), each with its own seed, their feature radius alternating
+  /// between coarse_options' and 1.6 times it: a larger radius tells repeated structure apart by more
+  /// context, a smaller one keeps more features outside changed space. More searches find a look-alike
+  /// motion more surely, at one coarse stage's time each.
+  int searches = 2;
+  /// Distinct motions refined by the fine fit and compared, at most (the searches' best by overlap).
+  int hypotheses = 8;
+  /// Refuse as ambiguous when the runner-up, a different motion, explains at least this share of what
+  /// the best explains (RobustPointToPlaneIcp::Summary::agreement). Higher accepts more repetitive
+  /// sites and risks more a wrong one; a site shifted by one of its repetitions scores 0.6-0.9.
+  double ambiguity_ratio = 0.9;
+  /// Between two motions that explain the scene about equally, take the smaller (the one moving the
+  /// target's centre less, measured from `initial` when given) instead of refusing.
+  bool prefer_small_motion = false;
+  /// A prior: target -> reference on global (file) coordinates (a previous transform.json, a survey's
+  /// georeference). Searched from as a hypothesis too, and between ambiguous motions the one nearer
+  /// to it is taken.
+  std::optional<SimilarityTransform> initial;
+  /// Check the precision on disjoint parts of the stable space (two halves each way, four quadrants):
+  /// each part fitted alone, its departure from the whole's fit compared with what both predictions
+  /// allow; a standard deviation is widened by how far they disagree. Costs eight short fits.
+  bool check_precision = true;
+  /// Refuse when the parts disagree by more than this many times what their predictions allow: the
+  /// fit's model (a rigid motion on stable surfaces) does not hold.
+  double max_precision_inflation = 30.0;
   CoarseAlignment::Options coarse_options;
   RobustPointToPlaneIcp::Options fine_options;
   ProgressCallback progress;
 
   bool IsValid(std::string* error) const;
+};
+
+/// A motion the alignment considered: target -> reference on global coordinates, and how much of both
+/// dates it explains (RobustPointToPlaneIcp::Summary::agreement after its fine fit).
+struct AlignmentCandidate {
+  SimilarityTransform global;
+  double agreement = 0.0;
+  /// "translation (x, y, z) m, rotation (roll, pitch, yaw) deg, explains 61.2%", about \p centre.
+  std::string describe(const Eigen::Vector3d& centre) const;
+};
+
+/// Thrown by ChangeRobustAlignment::compute() when two different motions explain the stable space
+/// nearly equally; what() names both and what would decide. candidates(): best first.
+class AmbiguousAlignment : public Error {
+ public:
+  AmbiguousAlignment(const std::string& message, std::vector<AlignmentCandidate> candidates)
+      : Error(message), candidates_(std::move(candidates)) {}
+  const std::vector<AlignmentCandidate>& candidates() const { return candidates_; }
+
+ private:
+  std::vector<AlignmentCandidate> candidates_;
 };
 
 struct AlignmentResult {
@@ -81,7 +137,19 @@ struct AlignmentResult {
   int rounds = 0;                ///< detection-and-refit rounds
   int fine_iterations = 0;       ///< ICP iterations over all rounds
   bool converged = false;        ///< the last round moved the target by less than round_tolerance
-  CoarseAlignment::Summary coarse;
+  /// Standard deviations of (roll, pitch, yaw) in degrees and (x, y, z) in m of the transform about
+  /// deviation_centre: the last fit's prediction (RobustPointToPlaneIcp::Summary::predicted_deviation),
+  /// widened by precision_inflation where fits on disjoint parts disagree more than it allows.
+  Eigen::Matrix<double, 6, 1> standard_deviation = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Vector3d deviation_centre = Eigen::Vector3d::Zero();  ///< relative to origin (reference frame)
+  /// Per motion: how many times the parts' spread exceeds the prediction (1 = agrees; never under 1).
+  Eigen::Matrix<double, 6, 1> precision_inflation = Eigen::Matrix<double, 6, 1>::Ones();
+  int precision_parts = 0;        ///< parts fitted for the check (0: not checked)
+  /// The distinct motions refined and compared, best agreement first; the chosen one among them.
+  std::vector<AlignmentCandidate> candidates;
+  /// What chose the result: "agreement" (no other motion came close), "prefer-small-motion", "initial".
+  std::string decided_by;
+  CoarseAlignment::Summary coarse;   ///< the search that found the chosen motion (or the first)
   std::vector<RobustPointToPlaneIcp::Summary> fine;  ///< one per round
   double seconds = 0.0;
 
@@ -100,9 +168,10 @@ class ChangeRobustAlignment {
   void setTargetCloud(const PointCloud& target) { target_ = &target; }
 
   /// Throws volchange::Error on invalid options, empty or tiny clouds, non-finite points, clouds that do
-  /// not overlap, and a degenerate scene (planar; or stable surfaces that leave a motion so weakly held
-  /// that a refinement round's fit still moves at its iteration limit); the message says which. Never
-  /// returns a transform it could not verify.
+  /// not overlap, a degenerate scene (planar; or stable surfaces that leave a motion so weakly held
+  /// that a refinement round's fit still moves at its iteration limit), and parts of the stable space
+  /// that disagree beyond max_precision_inflation; AmbiguousAlignment when two motions explain the
+  /// scene nearly equally. The message says which. Never returns a transform it could not verify.
   AlignmentResult compute() const;
 
  private:

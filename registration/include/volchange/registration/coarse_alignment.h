@@ -75,9 +75,19 @@ class CoarseAlignment {
     std::string FullReport() const;
   };
 
+  /// One distinct motion the consensus found, refined on its own agreeing matches.
+  struct Hypothesis {
+    SimilarityTransform transform;
+    std::size_t votes = 0;  ///< matches agreeing with it
+    double overlap = 0.0;   ///< fraction of the thinned target on the reference after it
+  };
+
   struct Result {
     SimilarityTransform transform;  ///< target -> reference, in the frame the points were given in
     Summary summary;
+    /// Every finalist, best overlap first (transform is the first's). On a repetitive site a look-alike
+    /// shift (one bay, one parking row) is often among them: the caller refines and compares them.
+    std::vector<Hypothesis> hypotheses;
   };
 
   Options& options() { return options_; }

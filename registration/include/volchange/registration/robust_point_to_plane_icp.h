@@ -88,6 +88,10 @@ class RobustPointToPlaneIcp {
     /// generated building sites and the demolition scene 0.06-0.22. Only noise as large as the spacing
     /// (10 cm at 0.1 m) reaches the threshold.
     double min_constraint_ratio = 5.0e-4;
+    /// Summary::agreement counts residuals under this (m, Tukey-weighted); 0 = one reference voxel.
+    /// Competing motions compare only at one scale: a few times the residuals' sigma separates a
+    /// motion a fraction of a voxel off from the right one, a voxel does not.
+    double agreement_scale = 0.0;
     ProgressCallback progress;
 
     bool IsValid(std::string* error) const;
@@ -106,6 +110,15 @@ class RobustPointToPlaneIcp {
     /// information, on the constraint check's wide planes): roll, pitch, yaw in degrees, then x, y, z in
     /// m, about the used samples' centroid. A lower bound on the error: a bias adds to it.
     Eigen::Matrix<double, 6, 1> predicted_deviation = Eigen::Matrix<double, 6, 1>::Zero();
+    /// The same as a covariance (roll, pitch, yaw in radians, then x, y, z in m) about
+    /// covariance_centre (the used samples' weighted centroid, reference frame).
+    Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Vector3d covariance_centre = Eigen::Vector3d::Zero();
+    /// Share of all samples offered (both dates') that lie on the other date's surface after the fit,
+    /// Tukey-weighted at Options::agreement_scale whatever the fit's sigma: what the motion explains. A
+    /// motion off by a look-alike shift explains the repeated structure only; the true one, everything
+    /// that did not change.
+    double agreement = 0.0;
     double reference_voxel = 0.0;     ///< voxel of the reference planes, m
     double seconds = 0.0;
     std::string BriefReport() const;
@@ -138,10 +151,23 @@ class RobustPointToPlaneIcp {
   Result align(const std::vector<Eigen::Vector3f>& target, const SimilarityTransform& initial,
                const Exclusion& exclude = {}) const;
 
+  /// Samples the target and fits its planes once, for several align(initial, exclude) calls (competing
+  /// hypotheses, fits on parts of the scene). Throws volchange::Error on a target too small.
+  void setTarget(const std::vector<Eigen::Vector3f>& target);
+  /// align() on the target given to setTarget().
+  Result align(const SimilarityTransform& initial, const Exclusion& exclude = {}) const;
+  /// The Summary's figures of the target given to setTarget() at \p transform, without fitting.
+  Result evaluate(const SimilarityTransform& transform, const Exclusion& exclude = {}) const;
+
  private:
   struct Reference;
+  struct Target;
+  std::unique_ptr<Target> prepareTarget(const std::vector<Eigen::Vector3f>& target) const;
+  Result align(const Target& target, const SimilarityTransform& initial, const Exclusion& exclude,
+               int max_iterations) const;
   Options options_;
   std::unique_ptr<Reference> reference_;
+  std::unique_ptr<Target> target_;
 };
 
 }  // namespace volchange::registration

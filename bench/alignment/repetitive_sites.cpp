@@ -1,0 +1,86 @@
+#include "repetitive_sites.h"
+
+#include "repetitive_site.h"
+
+#include <volchange/common/error.h>
+#include <volchange/registration/change_robust_alignment.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace volchange::bench {
+
+namespace reg = volchange::registration;
+
+int runRepetitiveSites(int argc, char** argv) {
+  const int sites = argc > 2 ? std::atoi(argv[2]) : 50;
+  const int first = argc > 3 ? std::atoi(argv[3]) : 1;
+  // --single: the ablation, what align did before issue 18 (one search, its best motion, no check).
+  const bool single = argc > 4 && std::string(argv[4]) == "--single";
+  reg::AlignmentOptions options;
+  if (single) options.searches = 1, options.hypotheses = 1, options.check_precision = false;
+  int accepted = 0, refused = 0, within_2cm = 0, off_5cm = 0, covered = 0;
+  std::printf("| seed | changed | result | translation error (mm) | rotation error (deg) | error / sd (max) | time (s) | note |\n");
+  std::printf("|---:|---:|---|---:|---:|---:|---:|---|\n");
+  for (int seed = first; seed < first + sites; ++seed) {
+    test::RepetitiveSiteOptions o;
+    o.seed = std::uint32_t(seed);
+    const test::RepetitivePair pair = test::makeRepetitivePair(o);
+    std::fprintf(stderr, "%s\n", pair.layout.c_str());
+    try {
+      const reg::AlignmentResult r = reg::alignToReference(pair.reference, pair.target, options);
+      ++accepted;
+      const reg::SimilarityTransform got = r.global();
+      const Eigen::Vector3d centre = r.deviation_centre + r.origin;
+      const double t = (got(centre) - pair.truth(centre)).norm();
+      const Eigen::AngleAxisd d(Eigen::Quaterniond(got.rotation * pair.truth.rotation.transpose()));
+      const double a = d.angle() * 180.0 / M_PI;
+      // Each of the six motions against its own standard deviation.
+      Eigen::Matrix<double, 6, 1> e;
+      e.head<3>() = (d.angle() * d.axis() * 180.0 / M_PI).cwiseAbs();
+      e.tail<3>() = (got(centre) - pair.truth(centre)).cwiseAbs();
+      const double ratio = e.cwiseQuotient(r.standard_deviation.cwiseMax(1e-12)).maxCoeff();
+      if (std::getenv("VC_DEBUG")) {
+        const Eigen::Matrix<double, 6, 1> raw = e.cwiseQuotient(r.standard_deviation).cwiseProduct(r.precision_inflation);
+        std::fprintf(stderr, "error/predicted %.2f %.2f %.2f %.2f %.2f %.2f; inflation %.2f %.2f %.2f %.2f %.2f %.2f\n",
+                     raw(0), raw(1), raw(2), raw(3), raw(4), raw(5), r.precision_inflation(0), r.precision_inflation(1),
+                     r.precision_inflation(2), r.precision_inflation(3), r.precision_inflation(4), r.precision_inflation(5));
+      }
+      within_2cm += t < 0.02 && a < 0.01;
+      off_5cm += t > 0.05;
+      covered += ratio <= 3.0;
+      const double runner = r.candidates.size() > 1 ? r.candidates[1].agreement / r.candidates[0].agreement : 0.0;
+      std::printf("| %d | %.0f%% | accepted | %.1f | %.4f | %.2f | %.1f | %zu motions, runner-up %.2f, sd x %.1f mm yaw "
+                  "%.4f deg, widened up to %.1f |\n",
+                  seed, 100.0 * pair.changed_fraction, 1e3 * t, a, ratio, r.seconds, r.candidates.size(), runner,
+                  1e3 * r.standard_deviation(3), r.standard_deviation(2), r.precision_inflation.maxCoeff());
+    } catch (const reg::AmbiguousAlignment& e) {
+      ++refused;
+      // Is the truth one of the two named?
+      std::string which = "truth not named";
+      for (std::size_t k = 0; k < e.candidates().size(); ++k) {
+        const reg::SimilarityTransform c = e.candidates()[k].global;
+        if ((c(pair.centre) - pair.truth(pair.centre)).norm() < 0.05) which = "truth is candidate " + std::to_string(k + 1);
+      }
+      std::printf("| %d | %.0f%% | refused (ambiguous) | - | - | - | - | %s: %s |\n", seed, 100.0 * pair.changed_fraction,
+                  which.c_str(), e.what());
+    } catch (const Error& e) {
+      ++refused;
+      std::printf("| %d | %.0f%% | refused | - | - | - | - | %s |\n", seed, 100.0 * pair.changed_fraction, e.what());
+    }
+    std::fflush(stdout);
+  }
+  std::printf("\n%d sites: %d accepted (%d within 2 cm and 0.01 deg, %d off by more than 5 cm), %d refused (%.0f%%); "
+              "error within 3 sd on %d of %d accepted (%.0f%%)\n",
+              sites, accepted, within_2cm, off_5cm, refused, 100.0 * refused / std::max(1, sites), covered, accepted,
+              100.0 * covered / std::max(1, accepted));
+  return 0;
+}
+
+}  // namespace volchange::bench

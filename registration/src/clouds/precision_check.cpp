@@ -1,0 +1,95 @@
+#include "clouds/precision_check.h"
+
+#include <volchange/common/error.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <vector>
+
+namespace volchange::registration::detail {
+
+namespace {
+
+constexpr int kPartIterations = 20;
+/// Fewer parts that fit cannot say how far the prediction is off: the check is reported as not done.
+constexpr int kMinParts = 3;
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// (rotation vector, translation of the point the whole maps to \p centre) of \p part relative to \p whole.
+Eigen::Matrix<double, 6, 1> departure(const SimilarityTransform& part, const SimilarityTransform& whole,
+                                      const Eigen::Vector3d& centre) {
+  Eigen::Matrix<double, 6, 1> d;
+  const Eigen::AngleAxisd r(part.rotation * whole.rotation.transpose());
+  d.head<3>() = r.angle() * r.axis();
+  const Eigen::Vector3d x = whole.inverse()(centre);
+  d.tail<3>() = part(x) - whole(x);
+  return d;
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 6> covarianceAbout(const Eigen::Matrix<double, 6, 6>& covariance, const Eigen::Vector3d& from,
+                                            const Eigen::Vector3d& to) {
+  // A small motion (w, v) about `from` is (w, v + w x (to - from)) about `to`.
+  Eigen::Matrix<double, 6, 6> j = Eigen::Matrix<double, 6, 6>::Identity();
+  j.bottomLeftCorner<3, 3>() = -skew(to - from);
+  return j * covariance * j.transpose();
+}
+
+PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPlaneIcp::Result& whole,
+                              const RobustPointToPlaneIcp::Exclusion& stable_exclusion) {
+  const Eigen::Vector3d c = whole.summary.covariance_centre;
+  const Eigen::Matrix<double, 6, 6>& whole_cov = whole.summary.covariance;
+  // Cut through the stable samples' centroid along the reference frame's x and y: halves, then quadrants.
+  std::vector<std::function<bool(const Eigen::Vector3d&)>> parts;
+  for (int axis = 0; axis < 2; ++axis)
+    for (int side = 0; side < 2; ++side)
+      parts.push_back([=](const Eigen::Vector3d& p) { return (p(axis) < c(axis)) == (side == 0); });
+  for (int q = 0; q < 4; ++q)
+    parts.push_back([=](const Eigen::Vector3d& p) { return (p.x() < c.x()) == (q & 1) && (p.y() < c.y()) == (q >> 1); });
+
+  // A part starts at the whole's answer, within its noise of its own: one that still moves after this
+  // many iterations slides along what its own surfaces leave free, and says nothing of the whole's.
+  const RobustPointToPlaneIcp::Options saved = fine.options();
+  RobustPointToPlaneIcp::Options o = saved;
+  o.max_iterations = std::min(o.max_iterations, kPartIterations);
+  o.initial_max_distance = 2.0 * whole.summary.reference_voxel + 6.0 * whole.summary.sigma;
+  fine.setOptions(o);
+  PrecisionCheck check;
+  std::vector<Eigen::Matrix<double, 6, 1>> z2;
+  for (const auto& inside : parts) {
+    RobustPointToPlaneIcp::Result r;
+    try {
+      r = fine.align(whole.transform, [&](const Eigen::Vector3d& p) { return !inside(p) || stable_exclusion(p); });
+    } catch (const Error&) {
+      continue;  // too little stable surface in this part, or none that fixes every motion
+    }
+    if (!r.summary.converged) continue;
+    const Eigen::Matrix<double, 6, 1> d = departure(r.transform, whole.transform, c);
+    const Eigen::Matrix<double, 6, 6> cov = covarianceAbout(r.summary.covariance, r.summary.covariance_centre, c);
+    // A part's fit shares its data with the whole's: the departure's variance is the difference of the
+    // two (a half: about the whole's own), never taken under half the whole's.
+    const Eigen::Matrix<double, 6, 1> var = (cov.diagonal() - whole_cov.diagonal()).cwiseMax(0.5 * whole_cov.diagonal());
+    z2.push_back(d.cwiseAbs2().cwiseQuotient(var.cwiseMax(1e-30)));
+  }
+  fine.setOptions(saved);
+  check.parts = int(z2.size());
+  if (check.parts < kMinParts) return check;
+  // The mean over the parts that settled: a part that still slides was skipped above, every other
+  // disagreement counts (the median, tried first, left the error over 3 standard deviations on a third
+  // of the generated repetitive sites).
+  Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const auto& z : z2) mean += z;
+  check.inflation = (mean / double(z2.size())).cwiseSqrt().cwiseMax(1.0);
+  return check;
+}
+
+}  // namespace volchange::registration::detail

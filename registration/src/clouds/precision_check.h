@@ -1,0 +1,28 @@
+#pragma once
+// Are the fine fit's predicted standard deviations honest? Each disjoint part of the stable space (two
+// halves each way, four quadrants) is fitted alone from the whole's transform; its departure from the
+// whole's fit, against what both predictions allow for it, says by how much the prediction is short.
+
+#include <volchange/registration/robust_point_to_plane_icp.h>
+
+#include <Eigen/Core>
+
+namespace volchange::registration::detail {
+
+struct PrecisionCheck {
+  /// Per motion (roll, pitch, yaw, x, y, z): RMS of the parts' departures in units of their predicted
+  /// standard deviation, at least 1.
+  Eigen::Matrix<double, 6, 1> inflation = Eigen::Matrix<double, 6, 1>::Ones();
+  int parts = 0;  ///< parts that could be fitted (a part without enough stable surface is skipped)
+};
+
+/// \p fine: reference and target set (its options are restored on return); \p whole: its fit on the stable space (\p stable_exclusion true
+/// for changed space). Covariances are compared at whole.summary.covariance_centre.
+PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPlaneIcp::Result& whole,
+                              const RobustPointToPlaneIcp::Exclusion& stable_exclusion);
+
+/// \p covariance (rotation, translation) about \p from, expressed about \p to.
+Eigen::Matrix<double, 6, 6> covarianceAbout(const Eigen::Matrix<double, 6, 6>& covariance, const Eigen::Vector3d& from,
+                                            const Eigen::Vector3d& to);
+
+}  // namespace volchange::registration::detail

@@ -1,0 +1,50 @@
+#pragma once
+// Generated sites made of repeated structure, the case where a feature-based global alignment finds a
+// look-alike motion as readily as the true one: an open parking garage on a regular bay grid, rows of
+// parked cars on a stall grid, a facade with repeated windows, and trees. Between the two dates part of
+// the site really changes (garage bays demolished, cars come and go, a stockpile appears), 30-60 % of
+// the points in all; the second date is displaced as consumer GPS leaves it. Shared by the tests and
+// bench_alignment, so that the bench measures the scenes the tests check.
+
+#include "synthetic_site.h"
+
+#include <volchange/common/point_cloud.h>
+#include <volchange/registration/similarity_transform.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace volchange::test {
+
+struct RepetitiveSiteOptions {
+  std::uint32_t seed = 1;
+  double spacing = 0.35;          ///< mean sample spacing, m
+  double noise = 0.015;           ///< Gaussian along the surface normal, m
+  double min_changed = 0.30;      ///< the layout is redrawn until this share ...
+  double max_changed = 0.60;      ///< ... to this share of both dates' points lies in changed space
+  double max_offset = 15.0;       ///< largest translation of the second date, m
+  double max_rotation = 5.0;      ///< largest rotation angle of the second date, degrees
+  double bay = 16.0;              ///< garage bay grid, m
+  /// false: nothing changes between the dates (no demolition, the same cars, no stockpile).
+  bool changes = true;
+  /// > 0: the second date covers only the square of this half width (m) about a column near the
+  /// garage's centre: a survey of the middle of a regular grid, which a shift by one bay fits as well.
+  double target_window = 0.0;
+  Eigen::Vector3d origin{512000.0, 5403000.0, 120.0};
+};
+
+struct RepetitivePair {
+  PointCloud reference, target;                      ///< target: the second date, displaced
+  std::vector<std::uint8_t> reference_changed, target_changed;
+  double changed_fraction = 0.0;                     ///< of both dates' points
+  registration::SimilarityTransform truth;           ///< target global -> reference global
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< the site's centre, global
+  Eigen::Vector3d column = Eigen::Vector3d::Zero();  ///< a column near the garage's centre, global (at its foot)
+  std::string layout;                                ///< what was generated, for messages
+};
+
+/// Deterministic in options.seed.
+RepetitivePair makeRepetitivePair(const RepetitiveSiteOptions& options);
+
+}  // namespace volchange::test
