@@ -46,12 +46,6 @@ int runRepetitiveSites(int argc, char** argv) {
       e.head<3>() = (d.angle() * d.axis() * 180.0 / M_PI).cwiseAbs();
       e.tail<3>() = (got(centre) - pair.truth(centre)).cwiseAbs();
       const double ratio = e.cwiseQuotient(r.standard_deviation.cwiseMax(1e-12)).maxCoeff();
-      if (std::getenv("VC_DEBUG")) {
-        const Eigen::Matrix<double, 6, 1> raw = e.cwiseQuotient(r.standard_deviation).cwiseProduct(r.precision_inflation);
-        std::fprintf(stderr, "error/predicted %.2f %.2f %.2f %.2f %.2f %.2f; inflation %.2f %.2f %.2f %.2f %.2f %.2f\n",
-                     raw(0), raw(1), raw(2), raw(3), raw(4), raw(5), r.precision_inflation(0), r.precision_inflation(1),
-                     r.precision_inflation(2), r.precision_inflation(3), r.precision_inflation(4), r.precision_inflation(5));
-      }
       within_2cm += t < 0.02 && a < 0.01;
       off_5cm += t > 0.05;
       covered += ratio <= 3.0;

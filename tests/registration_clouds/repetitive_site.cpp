@@ -61,7 +61,8 @@ double pileHeight(const Eigen::Vector3d& pile, double x, double y) {
   return r < pile.z() ? 0.7 * (pile.z() - r) : 0.0;
 }
 
-Layout drawLayout(std::mt19937& rng, double bay) {
+Layout drawLayout(std::mt19937& rng, const RepetitiveSiteOptions& o) {
+  const double bay = o.bay;
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   auto between = [&](double a, double b) { return a + (b - a) * uni(rng); };
   auto integer = [&](int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); };
@@ -291,12 +292,7 @@ RepetitivePair makeRepetitivePair(const RepetitiveSiteOptions& o) {
   std::mt19937 rng(o.seed * 7919u + 17u);
   Layout layout;
   for (int attempt = 0; attempt < 100; ++attempt) {
-    layout = drawLayout(rng, o.bay);
-    if (!o.changes) {
-      layout.demolished_strips = 0;
-      layout.occupied[1] = layout.occupied[0];
-      layout.pile.setZero();
-    }
+    layout = drawLayout(rng, o);
     pair = RepetitivePair{};
     pair.reference.shift = pair.target.shift = o.origin;
     Sampler(layout, o, 0, o.seed * 2u + 1u).run(pair.reference, pair.reference_changed);
@@ -305,18 +301,7 @@ RepetitivePair makeRepetitivePair(const RepetitiveSiteOptions& o) {
     for (auto c : pair.reference_changed) changed += c;
     for (auto c : pair.target_changed) changed += c;
     pair.changed_fraction = double(changed) / double(pair.reference.size() + pair.target.size());
-    if (!o.changes || (pair.changed_fraction >= o.min_changed && pair.changed_fraction <= o.max_changed)) break;
-  }
-  const Eigen::Vector2d column(layout.gx + (layout.nx / 2) * o.bay, layout.gy + (layout.ny / 2) * o.bay);
-  pair.column = o.origin + Eigen::Vector3d(column.x(), column.y(), ground(column.x(), column.y()));
-  if (o.target_window > 0.0) {
-    std::vector<std::size_t> keep;
-    std::vector<std::uint8_t> changed;
-    for (std::size_t i = 0; i < pair.target.size(); ++i)
-      if ((pair.target.points[i].head<2>().cast<double>() - column).cwiseAbs().maxCoeff() < o.target_window)
-        keep.push_back(i), changed.push_back(pair.target_changed[i]);
-    pair.target = pair.target.subset(keep);
-    pair.target_changed = changed;
+    if (pair.changed_fraction >= o.min_changed && pair.changed_fraction <= o.max_changed) break;
   }
   std::ostringstream s;
   s.precision(3);

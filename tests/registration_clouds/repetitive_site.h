@@ -6,14 +6,9 @@
 // the points in all; the second date is displaced as consumer GPS leaves it. Shared by the tests and
 // bench_alignment, so that the bench measures the scenes the tests check.
 
-#include "synthetic_site.h"
+#include "synthetic_site.h"  // PointCloud, SimilarityTransform, displacement()
 
-#include <volchange/common/point_cloud.h>
-#include <volchange/registration/similarity_transform.h>
-
-#include <cstdint>
 #include <string>
-#include <vector>
 
 namespace volchange::test {
 
@@ -26,11 +21,6 @@ struct RepetitiveSiteOptions {
   double max_offset = 15.0;       ///< largest translation of the second date, m
   double max_rotation = 5.0;      ///< largest rotation angle of the second date, degrees
   double bay = 16.0;              ///< garage bay grid, m
-  /// false: nothing changes between the dates (no demolition, the same cars, no stockpile).
-  bool changes = true;
-  /// > 0: the second date covers only the square of this half width (m) about a column near the
-  /// garage's centre: a survey of the middle of a regular grid, which a shift by one bay fits as well.
-  double target_window = 0.0;
   Eigen::Vector3d origin{512000.0, 5403000.0, 120.0};
 };
 
@@ -40,7 +30,6 @@ struct RepetitivePair {
   double changed_fraction = 0.0;                     ///< of both dates' points
   registration::SimilarityTransform truth;           ///< target global -> reference global
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< the site's centre, global
-  Eigen::Vector3d column = Eigen::Vector3d::Zero();  ///< a column near the garage's centre, global (at its foot)
   std::string layout;                                ///< what was generated, for messages
 };
 

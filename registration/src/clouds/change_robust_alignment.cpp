@@ -12,8 +12,6 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
-#include <cstdio>
-#include <cstdlib>
 
 namespace volchange::registration {
 
@@ -130,7 +128,6 @@ std::vector<SimilarityTransform> startingMotions(const AlignmentOptions& o, cons
     try {
       CoarseAlignment::Result c = coarse.compute(reference, target);
       summaries.push_back(c.summary);
-      if (std::getenv("VC_DEBUG")) std::fprintf(stderr, "%s, %zu hypotheses\n", c.summary.BriefReport().c_str(), c.hypotheses.size());
       found.push_back(std::move(c.hypotheses));
     } catch (const Error& e) {
       if (first_error.empty()) first_error = e.what();
@@ -199,8 +196,6 @@ AlignmentResult ChangeRobustAlignment::compute() const {
     throw Error(m.str());
   }
   fine.setTarget(target);
-  auto dbg = [&](const char* what) { if (std::getenv("VC_DEBUG")) std::fprintf(stderr, "%s at %.1f s\n", what, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()); };
-  dbg("prepared");
 
   // Every distinct starting motion refined by one robust fit (no change mask yet: the loss alone),
   // then compared by how much of both dates it explains.
@@ -210,7 +205,6 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   std::vector<CoarseAlignment::Summary> searches;
   const std::vector<SimilarityTransform> starts = startingMotions(options_, reference, target, prior, searches);
   if (!searches.empty()) result.coarse = searches.front();
-  dbg("searched");
   // The motions are compared on a scout: the same fit on a quarter of the samples and coarser planes,
   // enough to tell basins apart at the noise's scale; the chosen one is then fitted on everything.
   RobustPointToPlaneIcp::Options scout_options = fine_options;
@@ -255,13 +249,11 @@ AlignmentResult ChangeRobustAlignment::compute() const {
           if (r.summary.agreement > f.fit.summary.agreement) f.fit = r;
         }
       if (!twin) fitted.push_back({r});
-      if (std::getenv("VC_DEBUG")) std::fprintf(stderr, "  fit %s agreement %.4f twin %d\n", r.summary.BriefReport().c_str(), r.summary.agreement, int(twin));
     } catch (const Error& e) {
       if (first_error.empty()) first_error = e.what();
     }
   }
   if (fitted.empty()) throw Error("align: " + first_error);
-  dbg("hypotheses fitted");
   auto by_agreement = [](const Fitted& a, const Fitted& b) { return a.fit.summary.agreement > b.fit.summary.agreement; };
   std::stable_sort(fitted.begin(), fitted.end(), by_agreement);
   // The contenders, finished: a motion left a fraction of a voxel off by the short fit is often the
@@ -277,10 +269,7 @@ AlignmentResult ChangeRobustAlignment::compute() const {
         continue;
       }
     }
-    bool twin = false;
-    for (auto& c : contenders)
-      if (same(c.fit.transform, f.fit.transform, std::max(0.05, 0.5 * f.fit.summary.reference_voxel))) twin = true;
-    if (!twin) contenders.push_back(f);
+    contenders.push_back(f);
   }
   // Rescored at one scale, a few times the best fit's residual sigma: what each explains to the noise.
   double sigma = HUGE_VAL;
@@ -291,13 +280,18 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   for (auto& c : contenders) c.fit.summary.agreement = scout.evaluate(c.fit.transform).summary.agreement;
   scout.setOptions(scout_options);
   std::stable_sort(contenders.begin(), contenders.end(), by_agreement);
-  fitted = contenders;
+  // Motions closer than the working voxel are one basin, poorly held or not yet settled: the best of
+  // them stands for it, and the fine fit's own checks judge how well it is held. Look-alikes (a bay, a
+  // parking row, a window apart) lie metres apart.
+  fitted.clear();
+  for (const Fitted& c : contenders) {
+    bool twin = false;
+    for (const Fitted& f : fitted) twin = twin || same(f.fit.transform, c.fit.transform, std::max(0.05, voxel));
+    if (!twin) fitted.push_back(c);
+  }
   const Eigen::Vector3d centre_global = target_centre + result.origin;
   for (const auto& f : fitted)
     result.candidates.push_back({f.fit.transform.rebased(-result.origin, -result.origin), f.fit.summary.agreement});
-  dbg("contenders rescored");
-  if (std::getenv("VC_DEBUG"))
-    for (const auto& c : result.candidates) std::fprintf(stderr, "  contender %s\n", c.describe(centre_global).c_str());
 
   // The chosen motion: the best, unless another explains nearly as much; then a prior decides, or none.
   std::size_t chosen = 0;
@@ -381,24 +375,21 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   }
 
   result.transform = current;
-  dbg("rounds");
   result.rms = last.summary.rms;
   result.sigma = last.summary.sigma;
   result.fraction_used = double(last.summary.used) / double(std::max<std::size_t>(1, last.summary.samples));
   result.changed_fraction = double(last.summary.excluded) / double(std::max<std::size_t>(1, last.summary.samples));
   for (const auto& f : result.fine) result.fine_iterations += f.iterations;
   result.deviation_centre = last.summary.covariance_centre;
-  result.standard_deviation = last.summary.predicted_deviation;
+  result.standard_deviation = last.summary.covariance.diagonal().cwiseSqrt();
+  result.standard_deviation.head<3>() *= 180.0 / M_PI;
   if (options_.check_precision) {
     reportProgress(options_.progress, "checking the precision on parts", 0.0);
     const detail::PrecisionCheck check = detail::checkPrecision(
         fine, last, [&](const Eigen::Vector3d& p) { return changed && changed->contains(p); });
     result.precision_parts = check.parts;
     result.precision_inflation = check.inflation;
-    const Eigen::Matrix<double, 6, 6> cov =
-        detail::covarianceAbout(last.summary.covariance, last.summary.covariance_centre, result.deviation_centre);
-    result.standard_deviation = cov.diagonal().cwiseSqrt().cwiseProduct(check.inflation);
-    result.standard_deviation.head<3>() *= 180.0 / M_PI;
+    result.standard_deviation = result.standard_deviation.cwiseProduct(check.inflation);
     if (check.inflation.maxCoeff() > options_.max_precision_inflation) {
       const char* names[] = {"roll", "pitch", "yaw", "x", "y", "z"};
       int worst = 0;

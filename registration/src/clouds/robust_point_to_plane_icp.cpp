@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <unordered_map>
 
 namespace volchange::registration {
 
@@ -30,6 +31,9 @@ constexpr double kConstraintVoxels = 4.0;
 /// Summary::agreement counts residuals under this many reference voxels (Tukey-weighted): several
 /// noise levels, far under the shift between look-alike structures.
 constexpr double kAgreementVoxels = 1.0;
+/// Cells of the clustered covariance (clusteredCovariance): as wide as the constraint check's planes,
+/// about twice a reference plane's own neighbourhood, so that residuals sharing a plane share a cell.
+constexpr double kClusterVoxels = 4.0;
 }  // namespace
 
 namespace {
@@ -90,6 +94,37 @@ std::vector<Eigen::Vector3d> samplesOf(const std::vector<Eigen::Vector3f>& point
 /// planes are less noisy than the points measured against them.
 double planeVoxel(const std::vector<Eigen::Vector3f>& points, double spacing, std::size_t count) {
   return detail::voxelForCount(points, count, std::max(2.0 * spacing, 1e-4));
+}
+/// The fit's covariance by the cluster-robust (sandwich) estimate H^-1 B H^-1: H the weighted normal
+/// matrix of every used residual, B the sum over cells of \p cell metres of each cell's score (weight x
+/// residual x Jacobian, summed over its samples) squared. Residuals in one cell share the planes they
+/// are measured against, and a misfit spans a surface; counted per sample as independent (sigma^2 H^-1)
+/// they made the prediction 2-9 times too small on the generated repetitive sites. (roll, pitch, yaw)
+/// in radians, (x, y, z) in m, about \p centre.
+Eigen::Matrix<double, 6, 6> clusteredCovariance(const std::vector<Eigen::Vector3d>& at, const std::vector<Eigen::Vector3d>& normal,
+                                                const std::vector<double>& residual, const std::vector<double>& weight,
+                                                const Eigen::Vector3d& centre, double cell) {
+  Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
+  std::unordered_map<std::uint64_t, Eigen::Matrix<double, 6, 1>> score;
+  auto key = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = ((p - centre) / cell).array().floor();
+    return (std::uint64_t(std::int64_t(q.x()) & 0x1FFFFF) << 42) | (std::uint64_t(std::int64_t(q.y()) & 0x1FFFFF) << 21) |
+           std::uint64_t(std::int64_t(q.z()) & 0x1FFFFF);
+  };
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    if (weight[i] <= 0.0) continue;
+    Eigen::Matrix<double, 6, 1> j;
+    j << (at[i] - centre).cross(normal[i]), normal[i];
+    h += weight[i] * j * j.transpose();
+    auto [it, fresh] = score.try_emplace(key(at[i]), Eigen::Matrix<double, 6, 1>::Zero());
+    it->second += weight[i] * residual[i] * j;
+  }
+  Eigen::Matrix<double, 6, 6> b = Eigen::Matrix<double, 6, 6>::Zero();
+  for (const auto& [k, g] : score) b += g * g.transpose();
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(h);
+  if (ldlt.info() != Eigen::Success) return Eigen::Matrix<double, 6, 6>::Identity() * 1e30;
+  const Eigen::Matrix<double, 6, 6> hi = ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  return hi * b * hi;
 }
 }  // namespace
 
@@ -406,8 +441,11 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const Target& prepare
   s.constraint_ratio = strength.ratio;
   s.predicted_deviation = strength.predictedDeviation(s.sigma);
   s.predicted_deviation.head<3>() *= 180.0 / M_PI;
-  s.covariance = strength.covariance(s.sigma);
   s.covariance_centre = strength.centre;
+  s.covariance = clusteredCovariance(moved, normal, residual, weight, strength.centre, kClusterVoxels * ref.planes.voxel);
+  // Never under what the noise alone leaves (a cell structure that happens to cancel).
+  const Eigen::Matrix<double, 6, 6> noise_only = strength.covariance(s.sigma);
+  for (int k = 0; k < 6; ++k) s.covariance(k, k) = std::max(s.covariance(k, k), noise_only(k, k));
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (strength.ratio < options_.min_constraint_ratio)
     throw Error("fine alignment: degenerate geometry: the stable surfaces do not constrain the " +

@@ -138,7 +138,7 @@ struct AlignmentResult {
   int fine_iterations = 0;       ///< ICP iterations over all rounds
   bool converged = false;        ///< the last round moved the target by less than round_tolerance
   /// Standard deviations of (roll, pitch, yaw) in degrees and (x, y, z) in m of the transform about
-  /// deviation_centre: the last fit's prediction (RobustPointToPlaneIcp::Summary::predicted_deviation),
+  /// deviation_centre: the last fit's clustered covariance (RobustPointToPlaneIcp::Summary::covariance),
   /// widened by precision_inflation where fits on disjoint parts disagree more than it allows.
   Eigen::Matrix<double, 6, 1> standard_deviation = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Vector3d deviation_centre = Eigen::Vector3d::Zero();  ///< relative to origin (reference frame)

@@ -110,8 +110,10 @@ class RobustPointToPlaneIcp {
     /// information, on the constraint check's wide planes): roll, pitch, yaw in degrees, then x, y, z in
     /// m, about the used samples' centroid. A lower bound on the error: a bias adds to it.
     Eigen::Matrix<double, 6, 1> predicted_deviation = Eigen::Matrix<double, 6, 1>::Zero();
-    /// The same as a covariance (roll, pitch, yaw in radians, then x, y, z in m) about
-    /// covariance_centre (the used samples' weighted centroid, reference frame).
+    /// The fit's covariance (roll, pitch, yaw in radians, then x, y, z in m) about covariance_centre
+    /// (the used samples' weighted centroid, reference frame): the cluster-robust estimate, where the
+    /// residuals of one neighbourhood (sharing planes, a misfit along a surface) count as one
+    /// observation, never under the noise-only figure predicted_deviation gives.
     Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Vector3d covariance_centre = Eigen::Vector3d::Zero();
     /// Share of all samples offered (both dates') that lie on the other date's surface after the fit,
