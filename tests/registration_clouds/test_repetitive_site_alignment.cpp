@@ -62,3 +62,18 @@ TEST(RepetitiveSiteAlignment, AlignedWithinTwoCentimetresOrRefusedNamingTheTruth
     }
   }
 }
+
+// A known transform (here the truth, 0.6 m and 0.3 degrees off) is searched from: without the global
+// stage the alignment starts there alone, in global coordinates whatever the clouds' shifts.
+TEST(RepetitiveSiteAlignment, StartsFromAGivenInitialTransform) {
+  RepetitiveSiteOptions o;
+  o.seed = 104;
+  const RepetitivePair p = makeRepetitivePair(o);
+  reg::AlignmentOptions prior;
+  prior.coarse = false;
+  prior.initial = volchange::test::displacement(p.centre, {0.5, -0.3, 0.1}, 0.0, 0.1, 0.3) * p.truth;
+  const reg::AlignmentResult r = reg::alignToReference(p.reference, p.target, prior);
+  EXPECT_TRUE(nearTruth(r.global(), p, 0.02)) << p.layout << "\n" << r.FullReport();
+  ASSERT_EQ(r.candidates.size(), 1u);
+  EXPECT_EQ(r.decided_by, "agreement");
+}
