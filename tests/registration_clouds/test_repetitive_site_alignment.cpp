@@ -1,0 +1,79 @@
+// Issue 18: on sites made of repeated structure (a garage's bay grid, parking rows, repeated windows)
+// the alignment is right, or refuses naming the look-alike motions; never confidently wrong.
+
+#include "repetitive_site.h"
+
+#include <volchange/common/error.h>
+#include <volchange/registration/change_robust_alignment.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace reg = volchange::registration;
+using volchange::test::makeRepetitivePair;
+using volchange::test::RepetitivePair;
+using volchange::test::RepetitiveSiteOptions;
+
+namespace {
+
+bool nearTruth(const reg::SimilarityTransform& t, const RepetitivePair& p, double metres) {
+  return (t(p.centre) - p.truth(p.centre)).norm() < metres;
+}
+
+}  // namespace
+
+TEST(RepetitiveSite, ChangesThirtyToSixtyPercentAndIsDeterministic) {
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    RepetitiveSiteOptions o;
+    o.seed = seed;
+    const RepetitivePair p = makeRepetitivePair(o);
+    EXPECT_GE(p.changed_fraction, 0.30) << p.layout;
+    EXPECT_LE(p.changed_fraction, 0.60) << p.layout;
+    EXPECT_EQ(p.reference.size(), p.reference_changed.size());
+    EXPECT_EQ(p.target.size(), p.target_changed.size());
+    EXPECT_LE((p.truth.inverse()(p.centre) - p.centre).norm(), o.max_offset + 1e-9) << p.layout;
+    EXPECT_EQ(makeRepetitivePair(o).target.points, p.target.points);
+  }
+}
+
+// Seeds drawn for the test, not tuned on (the bench measures 50+).
+TEST(RepetitiveSiteAlignment, AlignedWithinTwoCentimetresOrRefusedNamingTheTruth) {
+  for (std::uint32_t seed : {101u, 102u, 103u}) {
+    RepetitiveSiteOptions o;
+    o.seed = seed;
+    const RepetitivePair p = makeRepetitivePair(o);
+    try {
+      const reg::AlignmentResult r = reg::alignToReference(p.reference, p.target);
+      const auto e = volchange::test::compare(r.global(), p.truth, p.centre);
+      EXPECT_LT(e.translation, 0.02) << p.layout << "\n" << r.FullReport();
+      EXPECT_LT(e.rotation_degrees, 0.01) << p.layout << "\n" << r.FullReport();
+      // The reported deviations are never under the noise-only prediction, and stay well under the
+      // accuracy the issue asks for. (That the error lies within 3 of them does not hold yet: the bench
+      // measures it.)
+      for (int k = 0; k < 6; ++k)
+        EXPECT_GE(r.standard_deviation(k), 0.999 * r.fine.back().predicted_deviation(k)) << k << "\n" << r.FullReport();
+      EXPECT_LT(r.standard_deviation.tail<3>().maxCoeff(), 0.007) << r.FullReport();
+      EXPECT_GE(r.precision_parts, 3) << r.FullReport();
+    } catch (const reg::AmbiguousAlignment& e) {
+      ASSERT_EQ(e.candidates().size(), 2u);
+      EXPECT_TRUE(nearTruth(e.candidates()[0].global, p, 0.05) || nearTruth(e.candidates()[1].global, p, 0.05))
+          << p.layout << "\n" << e.what();
+    }
+  }
+}
+
+// A known transform (here the truth, 0.6 m and 0.3 degrees off) is searched from: without the global
+// stage the alignment starts there alone, in global coordinates whatever the clouds' shifts.
+TEST(RepetitiveSiteAlignment, StartsFromAGivenInitialTransform) {
+  RepetitiveSiteOptions o;
+  o.seed = 104;
+  const RepetitivePair p = makeRepetitivePair(o);
+  reg::AlignmentOptions prior;
+  prior.coarse = false;
+  prior.initial = volchange::test::displacement(p.centre, {0.5, -0.3, 0.1}, 0.0, 0.1, 0.3) * p.truth;
+  const reg::AlignmentResult r = reg::alignToReference(p.reference, p.target, prior);
+  EXPECT_TRUE(nearTruth(r.global(), p, 0.02)) << p.layout << "\n" << r.FullReport();
+  ASSERT_EQ(r.candidates.size(), 1u);
+  EXPECT_EQ(r.decided_by, "agreement");
+}
