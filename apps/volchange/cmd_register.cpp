@@ -102,6 +102,9 @@ nlohmann::json dateJson(const DateSummary& s, const ImageBlock& model) {
           {"observations_rejected", s.observations_rejected},
           {"reprojection_rmse_px", s.reprojection_rmse_px},
           {"seconds", s.seconds},
+          {"initial_pairs_tried", s.initial_pairs_tried},
+          {"failed_adjustments", s.failed_adjustments},
+          {"linear_solver_failures", s.linear_solver_failures},
           {"pairs_matched", s.pairs_matched},
           {"pairs_tried", s.pairs_tried},
           {"datum_rotation_sigma_deg", s.datum_rotation_sigma_deg},
@@ -179,6 +182,10 @@ int runRegister(const std::vector<std::string>& args) {
       if (showProgress(vm)) std::cerr << "\n";
       std::cout << s.BriefReport() << "\n";
       for (const auto& m : s.checks.messages) std::cout << "  " << m << "\n";
+      // The date goes on without them, but the user is told which and why.
+      for (const auto& im : reg.date(reg.dateCount() - 1).images)
+        if (!im.registered)
+          std::cerr << "warning: date " << s.name << ": " << im.name << " not registered: " << im.note << "\n";
     }
     // Written once every date is done: the joint strategy changes earlier dates when a date is added.
     for (int d = static_cast<int>(first); d < reg.dateCount(); ++d) {

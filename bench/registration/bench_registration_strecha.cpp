@@ -1,19 +1,29 @@
-// Strecha fountain-P11 / Herz-Jesus-P8 split into two "dates" (even, odd images), priors = true centres +
-// 0.3 m noise. Date 1 is aligned to the truth by a similarity; the date-2 camera centres' median error and
-// the rotation error are reported, beside Debian's COLMAP mapper on all images aligned the same way.
+// A Strecha set (fountain-P11, Herz-Jesus-P8, Herz-Jesus-P25, entry-P10) split into two "dates", priors =
+// true centres + Gaussian noise, focal prior a few percent off the truth; both dates registered by
+// volchange (date 2 against date 1 held fixed) and by Debian's COLMAP 3.8 with the same protocol (date 1
+// by its mapper, then the mapper on all images with date 1's fixed, each date's camera self-calibrated from
+// the same focal prior), both measured against the true cameras.
 //
-//   bench_registration_strecha SHARED/data/strecha/fountain-P11 [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap|reuse-colmap]
-//                              [progressive|joint] [test|test-pp|centre|free|no-radial] [run|reuse-ours]
+//   bench_registration_strecha SHARED/data/strecha/SET [--work DIR] [--split even-odd|halves]
+//       [--max-image-size N] [--focal-error F] [--prior-sigma M] [--seed N] [--threads N]
+//       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial]
+//       [--reuse-ours]
+//
+// --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
+// its original size) and COLMAP's default (3200 px); otherwise both work at that long side. --focal-error is
+// the focal prior's relative error (+0.025: 2.5% long). The last line, "TABLE", is one row of the issue's
+// table: images registered per date, date-2 median centre error after a similarity fitted on date 1's
+// centres alone, worst date-2 camera over that median, self-calibrated focal errors, seconds.
 //
 // The joint strategy (both dates in one adjustment, as COLMAP's mapper has them) tells how much of a
-// difference to COLMAP comes from holding date 1 fixed at its own error. The sixth argument is how k1 k2,
-// the principal point and p1 p2 are treated: each group tested for significance (test, the default rule),
-// p1 p2 held (test-pp), principal point and p1 p2 held at the centre and zero (centre), all refined (free),
-// or k1 k2 held at zero and the rest tested (no-radial; the Strecha images are published undistorted).
-// The seventh, reuse-ours, evaluates the model an earlier run wrote to WORKDIR.
+// difference to COLMAP comes from holding date 1 fixed at its own error. --calibration is how k1 k2, the
+// principal point and p1 p2 are treated: each group tested for significance (test, the default rule), p1 p2
+// held (test-pp), principal point and p1 p2 held at the centre and zero (centre), all refined (free), or
+// k1 k2 held at zero and the rest tested (no-radial; the Strecha images are published undistorted).
+// --reuse-ours evaluates the model an earlier run wrote to WORKDIR.
 //
 // Two protocols put date 1 on the truth, both applied alike to ours and to COLMAP's:
-//  - centres: the similarity from the date-1 camera centres alone (the issue's protocol). Herz-Jesus has
+//  - centres: the similarity from the date-1 camera centres alone (the issue's protocol). Herz-Jesus-P8 has
 //    4 date-1 centres within a few decimetres of a line: the rotation about that line rests on those
 //    decimetres, and every date-2 camera inherits its error.
 //  - centres+orientations: the same similarity with the date-1 orientations in the fit as well, each
@@ -265,127 +275,205 @@ int run(const std::string& command) {
   return std::system(command.c_str());
 }
 
+struct Args {
+  std::string set, work, split = "even-odd", colmap = "run", strategy = "progressive", calibration = "test";
+  int max_size = 0, seed = 7, threads = 2;
+  double focal_error = 0.025, prior_sigma = 0.3;
+  bool reuse_ours = false;
+};
+
+bool parseArgs(int argc, char** argv, Args* a) {
+  if (argc < 2) return false;
+  a->set = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k == "--reuse-ours") {
+      a->reuse_ours = true;
+      continue;
+    }
+    if (i + 1 >= argc) return false;
+    const std::string v = argv[++i];
+    if (k == "--work") a->work = v;
+    else if (k == "--split") a->split = v;
+    else if (k == "--max-image-size") a->max_size = std::atoi(v.c_str());
+    else if (k == "--focal-error") a->focal_error = std::atof(v.c_str());
+    else if (k == "--prior-sigma") a->prior_sigma = std::atof(v.c_str());
+    else if (k == "--seed") a->seed = std::atoi(v.c_str());
+    else if (k == "--threads") a->threads = std::max(1, std::atoi(v.c_str()));
+    else if (k == "--colmap") a->colmap = v;
+    else if (k == "--strategy") a->strategy = v;
+    else if (k == "--calibration") a->calibration = v;
+    else return false;
+  }
+  return (a->split == "even-odd" || a->split == "halves") &&
+         (a->colmap == "run" || a->colmap == "skip" || a->colmap == "reuse") &&
+         (a->strategy == "progressive" || a->strategy == "joint");
+}
+
+void writeList(const std::string& path, const std::vector<std::string>& names) {
+  std::ofstream out(path);
+  for (const auto& n : names) out << n << "\n";
+}
+
+// COLMAP with the protocol the issue names: each date's images extracted as one camera from the focal
+// prior (OPENCV, self-calibrated), all pairs matched, date 1 by the mapper, then the mapper on every image
+// with date 1's images held fixed. Returns false when a step failed (its log says why).
+bool runColmap(const Args& a, const std::vector<std::string>& date1, const std::vector<std::string>& date2,
+               double focal_prior, const Eigen::Matrix3d& K, const std::string& txt) {
+  const std::string& w = a.work;
+  const std::string db = w + "/colmap.db", log = " >> " + w + "/colmap.log 2>&1";
+  fs::remove(db);
+  fs::remove(w + "/colmap.log");
+  for (const char* d : {"/colmap_date1", "/colmap_both"}) {
+    fs::remove_all(w + d);
+    fs::create_directories(w + d);
+  }
+  fs::remove_all(txt);
+  fs::create_directories(txt);
+  writeList(w + "/date1.txt", date1);
+  writeList(w + "/date2.txt", date2);
+  char params[160];
+  std::snprintf(params, sizeof params, "%.3f,%.3f,%.3f,%.3f,0,0,0,0", focal_prior, focal_prior, K(0, 2), K(1, 2));
+  const std::string size = a.max_size > 0 ? std::to_string(a.max_size) : "3200";
+  const std::string threads = " --SiftExtraction.num_threads " + std::to_string(a.threads);
+  bool ok = true;
+  for (const char* list : {"/date1.txt", "/date2.txt"})
+    ok = ok && run("colmap feature_extractor --database_path " + db + " --image_path " + a.set + "/images --image_list_path " +
+                   w + list + " --ImageReader.single_camera 1 --ImageReader.camera_model OPENCV --ImageReader.camera_params " +
+                   params + " --SiftExtraction.use_gpu 0 --SiftExtraction.max_image_size " + size + threads + log) == 0;
+  ok = ok && run("colmap exhaustive_matcher --database_path " + db + " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " +
+                 std::to_string(a.threads) + log) == 0;
+  ok = ok && run("colmap mapper --database_path " + db + " --image_path " + a.set + "/images --image_list_path " + w +
+                 "/date1.txt --output_path " + w + "/colmap_date1 --Mapper.num_threads " + std::to_string(a.threads) + log) == 0;
+  ok = ok && fs::exists(w + "/colmap_date1/0/images.bin");
+  ok = ok && run("colmap mapper --database_path " + db + " --image_path " + a.set + "/images --input_path " + w +
+                 "/colmap_date1/0 --output_path " + w + "/colmap_both --Mapper.fix_existing_images 1 --Mapper.num_threads " +
+                 std::to_string(a.threads) + log) == 0;
+  const std::string both = fs::exists(w + "/colmap_both/images.bin") ? w + "/colmap_both" : w + "/colmap_both/0";
+  ok = ok && run("colmap model_converter --input_path " + both + " --output_path " + txt + " --output_type TXT" + log) == 0;
+  return ok;
+}
+
+// One model's row: images per date, date-2 centre errors after the similarity on date 1's centres, focal errors.
+struct Row {
+  int registered1 = 0, registered2 = 0;
+  double median_mm = -1.0, worst_over_median = -1.0, focal1_pct = 0.0, focal2_pct = 0.0, seconds = 0.0;
+};
+
+std::string rowText(const Row& r, std::size_t n1, std::size_t n2) {
+  char b[200];
+  std::snprintf(b, sizeof b, "%2d/%-2zu %2d/%-2zu %8.1f mm %6.2f %+7.2f%% %+7.2f%% %7.0f s", r.registered1, n1, r.registered2,
+                n2, r.median_mm, r.worst_over_median, r.focal1_pct, r.focal2_pct, r.seconds);
+  return b;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << "usage: bench_registration_strecha STRECHA_SET [WORKDIR] [MAX_IMAGE_SIZE] [skip-colmap|colmap|reuse-colmap] "
-                 "[progressive|joint] [test|test-pp|centre|free|no-radial] [run|reuse-ours]\n";
+  Args a;
+  if (!parseArgs(argc, argv, &a)) {
+    std::cerr << "usage: bench_registration_strecha STRECHA_SET [--work DIR] [--split even-odd|halves] [--max-image-size N] "
+                 "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
+                 "[--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial] [--reuse-ours]\n";
     return 2;
   }
-  const std::string set = argv[1];
-  const std::string work = argc > 2 ? argv[2] : (fs::temp_directory_path() / "volchange-bench-strecha").string();
-  const int max_size = argc > 3 ? std::atoi(argv[3]) : 2000;
-  fs::create_directories(work);
-  const auto truth = readTruth(set);
-  std::vector<std::string> even, odd, all;
-  for (const auto& [n, t] : truth) {
-    (all.size() % 2 == 0 ? even : odd).push_back(n);
-    all.push_back(n);
+  const std::string set_name = fs::path(a.set).filename().string();
+  if (a.work.empty()) a.work = (fs::temp_directory_path() / ("volchange-bench-strecha-" + set_name + "-" + a.split)).string();
+  fs::create_directories(a.work);
+  const auto truth = readTruth(a.set);
+  const Eigen::Matrix3d K = truthK(a.set);
+  const double true_focal = 0.5 * (K(0, 0) + K(1, 1));  // one focal length in both models
+  const double focal_prior = true_focal * (1.0 + a.focal_error);
+  std::vector<std::string> date1, date2, all;
+  for (const auto& [n, t] : truth) all.push_back(n);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const bool first = a.split == "even-odd" ? k % 2 == 0 : k < (all.size() + 1) / 2;
+    (first ? date1 : date2).push_back(all[k]);
   }
-  std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, 0.3);
+  std::mt19937 rng(static_cast<unsigned>(a.seed));
+  std::normal_distribution<double> noise(0.0, a.prior_sigma);
   ProgressiveImplicitRegistration reg;
   ProgressiveImplicitRegistration::Options opt;
-  opt.features.max_image_size = max_size;
-  opt.full_size_pixels = 0.0;  // ours and COLMAP compared at the one working size
-  opt.num_threads = 2;
-  const std::string strategy = argc > 5 ? argv[5] : "progressive";
-  if (strategy == "joint") opt.strategy = RegistrationStrategy::JointAdjustment;
-  else if (strategy != "progressive") {
-    std::cerr << "strategy must be progressive or joint\n";
-    return 2;
+  if (a.max_size > 0) {
+    opt.features.max_image_size = a.max_size;
+    opt.full_size_pixels = 0.0;  // ours and COLMAP compared at the one working size
   }
-  const std::string calibration = argc > 6 ? argv[6] : "test";
-  if (calibration == "centre") {
+  opt.num_threads = a.threads;
+  if (a.strategy == "joint") opt.strategy = RegistrationStrategy::JointAdjustment;
+  if (a.calibration == "centre") {
     opt.reconstruction.bundle.refine_principal_point = opt.reconstruction.bundle.refine_tangential = false;
-  } else if (calibration == "test-pp") {
+  } else if (a.calibration == "test-pp") {
     opt.reconstruction.bundle.refine_tangential = false;
-  } else if (calibration == "free") {
+  } else if (a.calibration == "free") {
     opt.reconstruction.bundle.calibration_significance = 0.0;
-  } else if (calibration == "no-radial") {
+  } else if (a.calibration == "no-radial") {
     opt.reconstruction.bundle.refine_radial = false;
-  } else if (calibration != "test") {
+  } else if (a.calibration != "test") {
     std::cerr << "the calibration rule must be test, test-pp, centre, free or no-radial\n";
     return 2;
   }
   reg.setOptions(opt);
-  // Ours is kept as COLMAP text so that a change of the evaluation does not need the 3-4 minutes again.
-  const std::string ours_txt = work + "/volchange-" + strategy + "-" + calibration;
-  const bool reuse_ours = argc > 7 && std::string(argv[7]) == "reuse-ours" && fs::exists(ours_txt + "/odd/images.txt");
+  // Ours is kept as COLMAP text so that a change of the evaluation does not need the run again.
+  const std::string ours_txt = a.work + "/volchange-" + a.strategy + "-" + a.calibration;
+  const bool reuse_ours = a.reuse_ours && fs::exists(ours_txt + "/date2/images.txt");
   std::map<std::string, CameraPose> ours;
-  double ours_seconds = 0.0;
+  std::map<std::string, double> ours_focal;  // per image, original pixels
+  Row ours_row;
+  std::string failure;
+  auto keepModel = [](const ImageBlock& model, std::map<std::string, CameraPose>* poses, std::map<std::string, double>* focal) {
+    for (const auto& im : model.images)
+      if (im.registered) {
+        (*poses)[im.name] = im.pose;
+        (*focal)[im.name] = model.cameras[im.camera].intrinsics.atOriginalSize().focal();
+      }
+  };
   if (reuse_ours) {
     std::printf("volchange: the model of an earlier run, %s\n", ours_txt.c_str());
-    for (const char* date : {"even", "odd"})
-      for (const auto& im : readColmapText(ours_txt + "/" + date, set + "/images", Eigen::Vector3d::Zero()).images)
-        ours[im.name] = im.pose;
+    for (const char* date : {"date1", "date2"})
+      keepModel(readColmapText(ours_txt + "/" + date, a.set + "/images", Eigen::Vector3d::Zero()), &ours, &ours_focal);
   } else {
     const auto start = std::chrono::steady_clock::now();
-    for (const auto* names : {&even, &odd}) {
-      DateInput d;
-      d.name = names == &even ? "even" : "odd";
-      for (const auto& n : *names) {
-        ImageInput in;
-        in.path = set + "/images/" + n;
-        in.name = n;
-        in.prior.centre = truth.at(n).C + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-        in.prior.sigma_m = 0.3;
-        in.prior.valid = true;
-        in.focal_px = truth.at(n).focal;
-        d.images.push_back(in);
+    try {
+      for (const auto* names : {&date1, &date2}) {
+        DateInput d;
+        d.name = names == &date1 ? "date1" : "date2";
+        for (const auto& n : *names) {
+          ImageInput in;
+          in.path = a.set + "/images/" + n;
+          in.name = n;
+          in.prior.centre = truth.at(n).C + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+          in.prior.sigma_m = a.prior_sigma;
+          in.prior.valid = true;
+          in.focal_px = focal_prior;
+          d.images.push_back(in);
+        }
+        std::cout << reg.addDate(d).FullReport() << "\n";
       }
-      std::cout << reg.addDate(d).FullReport() << "\n";
+    } catch (const std::exception& e) {
+      failure = e.what();
+      std::printf("volchange failed: %s\n", e.what());
     }
-    ours_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("true K (original pixels): f %.1f %.1f, principal point %.1f %.1f\n", truthK(set)(0, 0),
-                truthK(set)(1, 1), truthK(set)(0, 2), truthK(set)(1, 2));
-    for (int d = 0; d < 2; ++d) {
-      for (const auto& cam : reg.date(d).cameras) {
-        const CameraIntrinsics c = cam.intrinsics.atOriginalSize();
-        std::printf("date %d camera (original pixels): f %.1f, principal point %.1f %.1f, k1 %.4f k2 %.4f p1 %.5f p2 %.5f\n",
-                    d + 1, c.params[CameraIntrinsics::kFocal], c.params[CameraIntrinsics::kCx],
-                    c.params[CameraIntrinsics::kCy], c.params[CameraIntrinsics::kK1], c.params[CameraIntrinsics::kK2],
-                    c.params[CameraIntrinsics::kP1], c.params[CameraIntrinsics::kP2]);
-      }
+    ours_row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (int d = 0; d < reg.dateCount(); ++d) {
       writeColmapText(ours_txt + "/" + reg.dateName(d), reg.date(d), Eigen::Vector3d::Zero());
-      for (const auto& im : reg.date(d).images)
-        if (im.registered) ours[im.name] = im.pose;
+      keepModel(reg.date(d), &ours, &ours_focal);
     }
   }
 
   std::map<std::string, CameraPose> colmap;
-  double colmap_seconds = 0.0;
-  const std::string colmap_mode = argc > 4 ? argv[4] : "colmap";
-  const std::string txt = work + "/colmap_txt";
-  const bool reuse = colmap_mode == "reuse-colmap" && fs::exists(txt + "/images.txt");
-  auto readColmap = [&] {
-    for (const auto& im : readColmapText(txt, set + "/images", Eigen::Vector3d::Zero()).images) colmap[im.name] = im.pose;
-  };
-  if (reuse) {
+  std::map<std::string, double> colmap_focal;
+  Row colmap_row;
+  const std::string txt = a.work + "/colmap_txt";
+  if (a.colmap == "reuse" && fs::exists(txt + "/images.txt")) {
     std::printf("COLMAP: the model of an earlier run, %s\n", txt.c_str());
-    readColmap();
-  } else if (colmap_mode != "skip-colmap" && std::system("command -v colmap > /dev/null 2>&1") == 0) {
-    const std::string db = work + "/colmap.db", sparse = work + "/colmap_sparse";
-    fs::remove(db);
-    fs::remove_all(sparse);
-    fs::create_directories(sparse);
-    fs::create_directories(txt);
-    const auto cstart = std::chrono::steady_clock::now();
-    const std::string size = std::to_string(max_size);
-    bool ok = run("colmap feature_extractor --database_path " + db + " --image_path " + set +
-                  "/images --ImageReader.single_camera 1 --ImageReader.camera_model OPENCV --SiftExtraction.use_gpu 0 "
-                  "--SiftExtraction.max_image_size " + size + " > " + work + "/colmap.log 2>&1") == 0;
-    ok = ok && run("colmap exhaustive_matcher --database_path " + db + " --SiftMatching.use_gpu 0 >> " + work +
-                   "/colmap.log 2>&1") == 0;
-    ok = ok && run("colmap mapper --database_path " + db + " --image_path " + set + "/images --output_path " + sparse +
-                   " >> " + work + "/colmap.log 2>&1") == 0;
-    ok = ok && run("colmap model_converter --input_path " + sparse + "/0 --output_path " + txt +
-                   " --output_type TXT >> " + work + "/colmap.log 2>&1") == 0;
-    colmap_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - cstart).count();
-    if (ok) readColmap();
-    else std::printf("COLMAP failed: see %s/colmap.log\n", work.c_str());
-  } else {
+    keepModel(readColmapText(txt, a.set + "/images", Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
+  } else if (a.colmap != "skip" && std::system("command -v colmap > /dev/null 2>&1") == 0) {
+    const auto start = std::chrono::steady_clock::now();
+    const bool ok = runColmap(a, date1, date2, focal_prior, K, txt);
+    colmap_row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (ok) keepModel(readColmapText(txt, a.set + "/images", Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
+    else std::printf("COLMAP failed: see %s/colmap.log\n", a.work.c_str());
+  } else if (a.colmap != "skip") {
     std::printf("colmap is not installed: its column is empty\n");
   }
 
@@ -400,37 +488,59 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d X = axesMeetingPoint(R, C);
     for (const auto& c : C) lever_m += (X - c).norm() / static_cast<double>(C.size());
   }
-  std::printf("\n%s, %zu images (date 1: %zu even, date 2: %zu odd), working size %d px; cameras %.2f m from the "
-              "scene\n", set.c_str(), all.size(), even.size(), odd.size(), max_size, lever_m);
+  std::printf("\n%s split %s, %zu images (date 1: %zu, date 2: %zu), working size %d px (0: default), focal prior %.1f px "
+              "(truth %.1f, %+.1f%%); cameras %.2f m from the scene\n",
+              a.set.c_str(), a.split.c_str(), all.size(), date1.size(), date2.size(), a.max_size, focal_prior, true_focal,
+              100.0 * a.focal_error, lever_m);
   {
     // How weakly the date-1 centres fix the rotation about their own line: a millimetre of centre error
     // across it turns the fitted similarity by 1 mm / this spread.
     std::vector<Eigen::Vector3d> centres;
-    for (const auto& n : even) centres.push_back(truth.at(n).C);
+    for (const auto& n : date1) centres.push_back(truth.at(n).C);
     const auto eig = spreadOf(centres);
     const double across = std::sqrt(eig.eigenvalues()(0) + eig.eigenvalues()(1)), along = std::sqrt(eig.eigenvalues()(2));
     std::printf("date-1 centres: %.2f m along their line, %.3f m RMS across it: 1 mm across turns the fit by %.3f deg "
                 "about the line\n", along, across, 0.001 / across * 180.0 / M_PI);
   }
-  const std::string ours_label = "volchange " + strategy + " " + calibration;
+  const std::string ours_label = "volchange " + a.strategy + " " + a.calibration;
+  auto fillRow = [&](const std::map<std::string, CameraPose>& poses, const std::map<std::string, double>& focal,
+                     const Errors& e, Row* r) {
+    for (const auto& n : date1) r->registered1 += poses.count(n) ? 1 : 0;
+    r->registered2 = e.registered;
+    r->median_mm = 1000.0 * e.median_centre_m;
+    double worst = 0.0;
+    for (const auto& [n, pi] : e.per_image) worst = std::max(worst, pi.centre_m);
+    r->worst_over_median = e.median_centre_m > 0.0 ? worst / e.median_centre_m : -1.0;
+    auto focalError = [&](const std::vector<std::string>& names) {
+      for (const auto& n : names)
+        if (focal.count(n)) return 100.0 * (focal.at(n) / true_focal - 1.0);
+      return 0.0;
+    };
+    r->focal1_pct = focalError(date1);
+    r->focal2_pct = focalError(date2);
+  };
   for (const Protocol protocol : {Protocol::Centres, Protocol::CentresAndOrientations}) {
-    const Errors e_ours = evaluate(ours, truth, even, odd, protocol, lever_m);
-    const Errors e_colmap = evaluate(colmap, truth, even, odd, protocol, lever_m);
+    const Errors e_ours = evaluate(ours, truth, date1, date2, protocol, lever_m);
+    const Errors e_colmap = evaluate(colmap, truth, date1, date2, protocol, lever_m);
+    if (protocol == Protocol::Centres) {
+      fillRow(ours, ours_focal, e_ours, &ours_row);
+      fillRow(colmap, colmap_focal, e_colmap, &colmap_row);
+    }
     std::printf("\ndate 1 on the truth by its %s\n", protocolName(protocol));
-    std::printf("%-28s %9s %9s %9s %9s %11s %9s %9s %9s %9s %9s %7s\n", "", "date-2", "median C", "median R", "common R",
-                "about line", "rest R", "rel. R", "d1 C rms", "d1 across", "d1 R", "seconds");
-    auto row = [&](const std::string& label, const Errors& e, double seconds) {
-      std::printf("%-28s %7d/%zu %6.1f mm %5.3f deg %5.3f deg %+7.3f deg %5.3f deg %5.3f deg %6.1f mm %6.1f mm %5.3f deg %7.1f\n",
-                  label.c_str(), e.registered, odd.size(), 1000.0 * e.median_centre_m, e.median_rotation_deg,
+    std::printf("%-28s %9s %9s %9s %9s %11s %9s %9s %9s %9s %9s\n", "", "date-2", "median C", "median R", "common R",
+                "about line", "rest R", "rel. R", "d1 C rms", "d1 across", "d1 R");
+    auto row = [&](const std::string& label, const Errors& e) {
+      std::printf("%-28s %7d/%zu %6.1f mm %5.3f deg %5.3f deg %+7.3f deg %5.3f deg %5.3f deg %6.1f mm %6.1f mm %5.3f deg\n",
+                  label.c_str(), e.registered, date2.size(), 1000.0 * e.median_centre_m, e.median_rotation_deg,
                   e.common_rotation_deg, e.common_about_line_deg, e.median_residual_rotation_deg,
                   e.median_relative_rotation_deg, 1000.0 * e.date1_centre_rmse_m, 1000.0 * e.date1_centre_across_rmse_m,
-                  e.date1_median_rotation_deg, seconds);
+                  e.date1_median_rotation_deg);
     };
-    row(ours_label, e_ours, ours_seconds);
-    row("COLMAP 3.8 mapper (all)", e_colmap, colmap_seconds);
+    row(ours_label, e_ours);
+    row("COLMAP 3.8 mapper", e_colmap);
     std::printf("per date-2 image: centre error mm / rotation error / relative rotation error / error less the common, deg\n"
                 "%-10s %36s %36s\n", "image", "volchange", "COLMAP");
-    for (const auto& n : odd) {
+    for (const auto& n : date2) {
       auto cell = [&](const Errors& e) {
         char b[80];
         const auto it = e.per_image.find(n);
@@ -443,5 +553,10 @@ int main(int argc, char** argv) {
       std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
     }
   }
+  std::printf("\nset / split | date 1, date 2 registered, date-2 median centre error, worst / median, focal error date 1, "
+              "date 2, seconds: volchange | COLMAP\n");
+  std::printf("TABLE %-15s %-8s | %s | %s%s\n", set_name.c_str(), a.split.c_str(), rowText(ours_row, date1.size(), date2.size()).c_str(),
+              a.colmap == "skip" ? "not run" : rowText(colmap_row, date1.size(), date2.size()).c_str(),
+              failure.empty() ? "" : (" | volchange: " + failure).c_str());
   return 0;
 }

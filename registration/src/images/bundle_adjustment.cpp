@@ -1,6 +1,7 @@
 #include <volchange/registration/bundle_adjustment.h>
 
 #include "images/reprojection_cost.h"
+#include "images/solver_log.h"
 
 #include <volchange/registration/intrinsics_precision.h>
 
@@ -37,12 +38,19 @@ std::string BundleAdjustmentSummary::BriefReport() const {
   std::ostringstream s;
   s << "bundle adjustment: " << images << " images (+" << fixed_images << " fixed), " << points << " points, "
     << observations << " observations, RMSE " << initial_rmse_px << " -> " << final_rmse_px << " px, "
-    << seconds << " s" << (converged ? "" : " (not converged)");
+    << seconds << " s" << (failed ? " (failed: block restored)" : converged ? "" : " (not converged)");
+  if (linear_solver_failures > 0) s << ", " << linear_solver_failures << " linear solver failures";
   return s.str();
 }
 
 std::string BundleAdjustmentSummary::FullReport() const {
-  return BriefReport() + "\n" + calibration_report + solver_report;
+  std::string s = BriefReport() + "\n" + calibration_report;
+  if (solver_message_count > 0) {
+    s += "Ceres logged " + std::to_string(solver_message_count) + " messages";
+    s += solver_message_count > static_cast<int>(solver_messages.size()) ? ", the first:\n" : ":\n";
+    for (const auto& m : solver_messages) s += "  " + m + "\n";
+  }
+  return s + solver_report;
 }
 
 namespace {
@@ -229,11 +237,30 @@ BundleAdjustmentSummary adjustBundle(ImageBlock& block, const BundleAdjustmentOp
     ++summary.fixed_images;
   }
   summary.initial_rmse_px = block.reprojectionRmse();
+  // What a failed solve puts back.
+  std::vector<CameraPose> poses;
+  std::vector<BlockCamera> cameras = block.cameras;
+  std::vector<Eigen::Vector3d> positions;
+  for (const auto& im : block.images) poses.push_back(im.pose);
+  for (int p : layout.points) positions.push_back(block.points[p].position);
   std::vector<std::vector<int>> held_of_camera(block.cameras.size(), heldIntrinsics(options));
+  const SolverLogCapture log;
   ceres::Solver::Summary ceres_summary = solve(block, options, layout, held_of_camera);
-  if (options.refine_intrinsics && options.calibration_significance > 0.0 &&
+  if (ceres_summary.IsSolutionUsable() && options.refine_intrinsics && options.calibration_significance > 0.0 &&
       holdInsignificantCalibration(block, options, layout, &held_of_camera, &summary.calibration_report))
     ceres_summary = solve(block, options, layout, held_of_camera);
+  summary.failed = !ceres_summary.IsSolutionUsable() || !std::isfinite(ceres_summary.final_cost);
+  if (summary.failed) {
+    for (std::size_t i = 0; i < poses.size(); ++i) block.images[i].pose = poses[i];
+    block.cameras = cameras;
+    for (std::size_t k = 0; k < positions.size(); ++k) block.points[layout.points[k]].position = positions[k];
+  }
+  summary.solver_message_count = static_cast<int>(log.messages().size());
+  for (const auto& m : log.messages()) {
+    summary.linear_solver_failures += m.find("Linear solver failure") != std::string::npos ? 1 : 0;
+    if (static_cast<int>(summary.solver_messages.size()) < BundleAdjustmentSummary::kMaxSolverMessages)
+      summary.solver_messages.push_back(m);
+  }
   summary.final_rmse_px = block.reprojectionRmse();
   summary.converged = ceres_summary.termination_type == ceres::CONVERGENCE;
   summary.solver_report = ceres_summary.FullReport();

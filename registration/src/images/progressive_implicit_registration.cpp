@@ -30,6 +30,9 @@ std::string DateSummary::BriefReport() const {
   s << name << ": " << images_registered << "/" << images_given << " images registered, " << tie_points
     << " tie points (" << cross_date_tie_points << " cross-date), " << observations_rejected
     << " observations rejected, RMSE " << reprojection_rmse_px << " px, " << seconds << " s";
+  if (failed_adjustments + linear_solver_failures > 0)
+    s << "; Ceres: " << failed_adjustments << " adjustments failed (undone), " << linear_solver_failures
+      << " linear solver failures (damped)";
   return s.str();
 }
 
@@ -244,8 +247,20 @@ void putOnGps(ImageBlock& block, DateSummary* summary) {
   summary->datum_rotation_sigma_deg = weakestRotationSigmaDegrees(kept, sigmas[sigmas.size() / 2]);
 }
 
+// Why the images of \p date are not registered, one "name: note" each, for the error of a date that
+// registered none.
+std::string unregisteredReasons(const ImageBlock& block, int date) {
+  std::string s;
+  for (const auto& im : block.images)
+    if (im.date == date && !im.registered) s += "\n  " + im.name + ": " + (im.note.empty() ? "no reason recorded" : im.note);
+  return s;
+}
+
 void finishSummary(const ImageBlock& block, int date, const ReconstructionSummary& rec, DateSummary* summary) {
   summary->images_registered = block.registeredCount(date);
+  summary->initial_pairs_tried = rec.initial_pairs_tried;
+  summary->failed_adjustments += rec.failed_adjustments;
+  summary->linear_solver_failures += rec.linear_solver_failures;
   summary->observations_rejected += rec.observations_rejected;
   summary->reconstruction = rec.FullReport();
   summary->adjustment = rec.final_adjustment.FullReport();
@@ -275,7 +290,9 @@ void ProgressiveImplicitRegistration::registerAlone(ImageBlock& block, DateSumma
   const ReconstructionSummary rec = reconstructIncrementally(block, options_.reconstruction);
   if (rec.images_registered == 0)
     throw Error("date " + summary->name + ": no image could be registered (" + std::to_string(summary->pairs_matched) +
-                " of " + std::to_string(summary->pairs_tried) + " candidate pairs matched)");
+                " of " + std::to_string(summary->pairs_tried) + " candidate pairs matched, " +
+                std::to_string(rec.initial_pairs_tried) + " initial pairs tried):" +
+                unregisteredReasons(block, block.images.front().date));
   putOnGps(block, summary);
   finishSummary(block, block.images.front().date, rec, summary);
 }
@@ -329,9 +346,9 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
   int cut = 0;
   for (std::size_t t = 0; t < tracks.size(); ++t) {
     if (first.track_set[t] < 0 || first.track_set[t] == first.stable_set) continue;
-    auto& obs = tracks[t].observations;
-    obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const Observation& o) { return block.images[o.image].fixed; }),
-              obs.end());
+    for (auto* obs : {&tracks[t].observations, &tracks[t].matched})
+      obs->erase(std::remove_if(obs->begin(), obs->end(), [&](const Observation& o) { return block.images[o.image].fixed; }),
+                 obs->end());
     ++cut;
   }
   if (cut > 0) {
@@ -370,7 +387,9 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
   if (registered == 0)
     throw Error("date " + summary->name + " does not connect to date " + names_.back() + ": 0 of " +
                 std::to_string(new_images.size()) + " images registered (" + std::to_string(summary->pairs_matched) +
-                " of " + std::to_string(summary->pairs_tried) + " candidate pairs matched)");
+                " of " + std::to_string(summary->pairs_tried) + " candidate pairs matched, " +
+                std::to_string(rec.anchor_points) + " tie points of the fixed date triangulated):" +
+                unregisteredReasons(block, date));
   finishSummary(block, date, rec, summary);
   fresh = std::move(block);
 }

@@ -79,4 +79,21 @@ int triangulateTracks(ImageBlock& block, const TriangulationOptions& options, co
   return n;
 }
 
+double maxTriangulationAngleDeg(const ImageBlock& block, const TiePoint& point) {
+  std::vector<Observation> obs;
+  for (const auto& o : point.observations)
+    if (block.images[o.image].registered) obs.push_back(o);
+  return maxAngleDeg(block, obs, point.position);
+}
+
+int removeNarrowPoints(ImageBlock& block, double min_angle_deg) {
+  int n = 0;
+  for (auto& p : block.points) {
+    if (!p.triangulated || maxTriangulationAngleDeg(block, p) >= min_angle_deg) continue;
+    p.triangulated = false;
+    ++n;
+  }
+  return n;
+}
+
 }  // namespace volchange::registration

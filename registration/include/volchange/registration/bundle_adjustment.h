@@ -13,6 +13,7 @@
 #include <volchange/registration/image_block.h>
 
 #include <string>
+#include <vector>
 
 namespace volchange::registration {
 
@@ -54,6 +55,17 @@ struct BundleAdjustmentSummary {
   double final_rmse_px = 0.0;
   double seconds = 0.0;
   bool converged = false;
+  /// Ceres failed (no usable solution): the block was put back as it was before the adjustment.
+  bool failed = false;
+  /// Steps Ceres' linear solver could not compute (an indefinite or rank-deficient reduced camera matrix,
+  /// "CHOLMOD warning: Matrix not positive definite"): Levenberg-Marquardt raises its damping and goes on,
+  /// so they cost iterations, not the result. Counted here rather than printed.
+  int linear_solver_failures = 0;
+  /// What Ceres logged through glog during the adjustment (kept here, never on stderr), the first
+  /// kMaxSolverMessages of them.
+  std::vector<std::string> solver_messages;
+  int solver_message_count = 0;
+  static constexpr int kMaxSolverMessages = 5;
   std::string solver_report;  ///< Ceres' FullReport
   /// Per self-calibrated camera and tested group: its shift, standard deviations, p-value, kept or held.
   std::string calibration_report;

@@ -46,7 +46,11 @@ struct Observation {
 
 /// A track of matched features; a tie point once triangulated.
 struct TiePoint {
+  /// The observations in use: those of the track, less the ones rejected as outliers.
   std::vector<Observation> observations;
+  /// The track as built from the matches (empty: the same as observations), from which re-triangulation
+  /// takes observations back once the block has moved enough to explain them.
+  std::vector<Observation> matched;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   bool triangulated = false;
 };

@@ -66,6 +66,11 @@ struct DateSummary {
   int pairs_matched = 0;          ///< candidate pairs with enough verified matches
   int pairs_tried = 0;
   double reprojection_rmse_px = 0.0;  ///< working pixels
+  int initial_pairs_tried = 0;
+  /// Bundle adjustments Ceres failed (the block was put back) and the linear-solver failures it logged
+  /// (handled by its damping): counted here, never printed by Ceres.
+  int failed_adjustments = 0;
+  int linear_solver_failures = 0;
   double seconds = 0.0;
   int gps_inliers = 0;            ///< images the datum similarity kept (date 1, independent strategy)
   double gps_rmse_m = 0.0;
@@ -117,8 +122,11 @@ class ProgressiveImplicitRegistration {
   void setOptions(const Options& options);
   const Options& options() const { return options_; }
 
-  /// Extracts, matches and registers a new date, and returns its summary. Throws volchange::Error when
-  /// the date does not connect to the previous one (saying how many images did) or has no image.
+  /// Extracts, matches and registers a new date, and returns its summary. An image that cannot be
+  /// registered keeps registered == false and a note saying why (no matches, too few tie points or PnP
+  /// inliers, contradicted by the fixed date); the date goes on without it. Throws volchange::Error when
+  /// no image of the date is registered (saying what was tried and why each image failed) or it has no
+  /// image.
   const DateSummary& addDate(const DateInput& date);
 
   /// Adds a date registered elsewhere (a COLMAP model, an earlier run) as the reference for the next

@@ -8,9 +8,11 @@
 
 namespace volchange::registration {
 
-/// Joins \p block.pairs into tracks (union-find) and stores them in \p block.points, untriangulated.
-/// A component holding two different features of one image is ambiguous (a repeated pattern, or two
-/// wrong matches) and is dropped whole. Returns the number of tracks dropped that way.
+/// Joins \p block.pairs into tracks (union-find, the pairs with most matches first) and stores them in
+/// \p block.points, untriangulated. A match that would put two features of one image in one track (a
+/// repeated pattern, or a wrong match) is refused, and the track keeps the matches of the stronger pairs:
+/// dropping such a component whole loses the long tracks that tie a long walk together. Returns the
+/// number of matches refused.
 int buildTracks(ImageBlock& block);
 
 }  // namespace volchange::registration

@@ -28,4 +28,12 @@ bool triangulatePoint(const ImageBlock& block, const TriangulationOptions& optio
 /// Triangulates every untriangulated track with at least two usable observations. Returns how many.
 int triangulateTracks(ImageBlock& block, const TriangulationOptions& options, const std::vector<char>* use = nullptr);
 
+/// The largest angle between two rays of \p point's observations in registered images, degrees.
+double maxTriangulationAngleDeg(const ImageBlock& block, const TiePoint& point);
+
+/// Marks untriangulated the points whose registered observations' rays meet at less than \p min_angle_deg
+/// (an adjustment can slide a point along its rays until they are nearly parallel: its depth is then
+/// noise). Returns how many.
+int removeNarrowPoints(ImageBlock& block, double min_angle_deg);
+
 }  // namespace volchange::registration
