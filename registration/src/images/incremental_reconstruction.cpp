@@ -270,7 +270,9 @@ struct ImageAttempts {
 void growBlock(ImageBlock& block, const ReconstructionOptions& options, ReconstructionSummary* summary) {
   const int total = static_cast<int>(block.images.size());
   std::vector<ImageAttempts> tried(total);
-  int at_last_global = freeRegistered(block);
+  int at_last_global = std::max(1, freeRegistered(block));
+  const bool anchored = std::any_of(block.images.begin(), block.images.end(),
+                                    [](const BlockImage& im) { return im.fixed && im.registered; });
   for (;;) {
     std::vector<std::vector<Eigen::Vector2d>> visible(total);
     for (const auto& p : block.points)
@@ -307,7 +309,9 @@ void growBlock(ImageBlock& block, const ReconstructionOptions& options, Reconstr
     completeAndTriangulate(block, options.triangulation, options.max_error_px);
     const int n = freeRegistered(block);
     reportProgress(options.progress, "bundle adjustment", static_cast<double>(block.registeredCount()) / total);
-    if (n >= at_last_global * options.global_bundle_growth || n <= 4) {
+    // A free network's first images get a global adjustment each, which fixes its shape; against a fixed
+    // date the shape is held, and the local adjustments carry the block to the growth threshold.
+    if (n >= at_last_global * options.global_bundle_growth || (n <= 4 && !anchored)) {
       // Focal length and radial distortion once enough images constrain them: an initial focal a few
       // percent off otherwise makes every new PnP pose worse than the last.
       adjustGlobally(block, options, n >= 6, summary);
@@ -370,9 +374,10 @@ int completeAndTriangulate(ImageBlock& block, const TriangulationOptions& triang
     if (!triangulatePoint(block, triangulation, &candidate)) continue;
     p.position = candidate.position;
     p.triangulated = true;
+    // Those of unregistered images join when their image is registered, checked against its pose then.
     p.observations.clear();
     for (const auto& o : p.matched)
-      if (!block.images[o.image].registered || block.reprojectionError(o, p.position) <= max_error_px)
+      if (block.images[o.image].registered && block.reprojectionError(o, p.position) <= max_error_px)
         p.observations.push_back(o);
     ++n;
   }
@@ -426,15 +431,14 @@ int registerImageByPnp(ImageBlock& block, int image, const ReconstructionOptions
   if (inliers == 0) return 0;
   im.registered = true;
   im.note.clear();
-  // Its observations are judged against the new pose by the next filter.
-  for (std::size_t p = 0; p < block.points.size(); ++p) {
-    auto& tp = block.points[p];
-    if (!tp.triangulated || (!use_point.empty() && !use_point[p])) continue;
+  // Its observations of the triangulated points are those its pose explains: an observation a track
+  // carried while the image was unregistered was never checked.
+  for (auto& tp : block.points) {
+    if (!tp.triangulated) continue;
+    auto& obs = tp.observations;
+    obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const Observation& q) { return q.image == image; }), obs.end());
     for (const auto& o : tp.matched)
-      if (o.image == image && std::none_of(tp.observations.begin(), tp.observations.end(),
-                                           [&](const Observation& q) { return q.image == image; }) &&
-          block.reprojectionError(o, tp.position) <= options.max_error_px)
-        tp.observations.push_back(o);
+      if (o.image == image && block.reprojectionError(o, tp.position) <= options.max_error_px) obs.push_back(o);
   }
   return inliers;
 }
