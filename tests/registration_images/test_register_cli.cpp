@@ -121,6 +121,41 @@ TEST(RegisterCli, WritesColmapModelPosesTiePointsAndReport) {
   EXPECT_TRUE(fs::exists(dir.file("out2") + "/d3/sparse/images.txt"));
 }
 
+// An image of nothing the others show (noise) among a date's images: the date is registered without it,
+// and the user is told which image and why, on stderr and in registration.json; Ceres says nothing there.
+TEST(RegisterCli, ImageThatMatchesNothingIsNamedWithItsReasonAndTheDateGoesOn) {
+  const auto& survey = syntheticSurvey();
+  test::TempDir dir;
+  const std::string folder = dir.file("d1");
+  fs::create_directories(folder);
+  for (const auto& e : fs::directory_iterator(survey.dates[0].folder))
+    if (e.path().extension() == ".png") fs::copy_file(e.path(), folder + "/" + e.path().filename().string());
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  ASSERT_TRUE(cv::imwrite(folder + "/stray.png", noise));
+  std::string priors = test::readText(survey.dates[0].priors_csv);
+  priors += "stray.png,10,10,30,2\n";
+  std::ofstream(dir.file("priors.csv")) << priors;
+  std::ofstream(dir.file("manifest.csv")) << "date,images,priors\nd1," << folder << "," << dir.file("priors.csv") << "\n";
+  const auto r = runVolchange(args({"register", dir.file("manifest.csv"), "-o", dir.file("out")}, fastOptions()));
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.err.find("warning: date d1: stray.png not registered: no matches"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("levenberg"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("CHOLMOD"), std::string::npos) << r.err;
+  const auto report = nlohmann::json::parse(test::readText(dir.file("out") + "/registration.json"));
+  const auto& d = report["dates"][0];
+  EXPECT_EQ(d["images_given"].get<int>(), 13);
+  EXPECT_EQ(d["images_registered"].get<int>(), 12);
+  for (const auto& im : d["images"])
+    if (im["name"] == "stray.png") {
+      EXPECT_FALSE(im["registered"].get<bool>());
+      EXPECT_EQ(im["note"].get<std::string>().rfind("no matches", 0), 0u) << im["note"];
+    } else {
+      EXPECT_TRUE(im["registered"].get<bool>()) << im["name"];
+    }
+}
+
 TEST(RegisterCli, UnreadableImageIsAClearError) {
   const auto& survey = syntheticSurvey();
   test::TempDir dir;
