@@ -1,5 +1,6 @@
 #include <volchange/registration/pose_checks.h>
 
+#include <volchange/registration/similarity_datum.h>
 #include <volchange/registration/triangulation.h>
 
 #include <algorithm>
@@ -99,6 +100,27 @@ PoseCheckResult checkPoses(ImageBlock& block, const std::vector<TiePoint>& track
   std::vector<TiePoint> anchors = tracks;
   for (auto& a : anchors) a.triangulated = triangulatePoint(block, reconstruction.triangulation, &a, &fixed);
   result.prior_sigma_m = robustPriorSigma(block, options.min_images_for_scatter);
+  // The new date sits in the fixed date's frame, which that date's own GPS placed: its datum error (a
+  // rotation of a few decimetres over a short block) grows with the distance from the fixed images, and a
+  // date flown beyond them (the second half of a walk) meets its GPS a metre off without any wrong pose.
+  // The priors judge each image by its distance to its prior, or after the similarity that takes the
+  // date's centres onto them, whichever is nearer.
+  Similarity to_priors;
+  {
+    std::vector<Eigen::Vector3d> from, to;
+    std::vector<double> sigmas;
+    for (int i = 0; i < n_images; ++i)
+      if (free[i] && block.images[i].prior.valid) {
+        from.push_back(block.images[i].pose.centre());
+        to.push_back(block.images[i].prior.centre);
+        sigmas.push_back(block.images[i].prior.sigma_m);
+      }
+    if (from.size() >= 4) {
+      std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
+      const RobustSimilarity fit = estimateRobustSimilarity(from, to, 3.0 * sigmas[sigmas.size() / 2]);
+      if (fit.valid) to_priors = fit.transform;
+    }
+  }
 
   // Every image is judged against the poses as the reconstruction left them; the verdicts are applied after.
   std::vector<CameraPose> new_pose(n_images);
@@ -134,7 +156,11 @@ PoseCheckResult checkPoses(ImageBlock& block, const std::vector<TiePoint>& track
 
     const double sigma = result.prior_sigma_m > 0.0 ? std::min(im.prior.sigma_m, result.prior_sigma_m) : im.prior.sigma_m;
     const double tolerance = options.prior_tolerance_sigmas * sigma;
-    auto priorDistance = [&](const CameraPose& pose) { return im.prior.valid ? (pose.centre() - im.prior.centre).norm() : 0.0; };
+    auto priorDistance = [&](const CameraPose& pose) {
+      if (!im.prior.valid) return 0.0;
+      // The nearer of the two: the fit only forgives the datum's error, never adds its own noise.
+      return std::min((pose.centre() - im.prior.centre).norm(), (to_priors.apply(pose.centre()) - im.prior.centre).norm());
+    };
     record.prior_distance_m = im.prior.valid ? priorDistance(im.pose) : -1.0;
     const bool prior_ok = priorDistance(im.pose) <= tolerance;
     const Judgement& judging = by_mates.usable ? by_mates : by_anchors;
@@ -151,7 +177,8 @@ PoseCheckResult checkPoses(ImageBlock& block, const std::vector<TiePoint>& track
             std::to_string(by_mates.usable ? record.neighbour_points : record.anchor_points) + " tie points agree, " +
             std::to_string(judging.candidate_agreeing) + " with another pose)";
     else
-      why = "its centre is " + fmt(priorDistance(im.pose)) + " m from its GPS prior (tolerance " + fmt(tolerance) + " m)";
+      why = "its centre is " + fmt(priorDistance(im.pose)) + " m from its GPS prior, with or without its date fitted to its GPS (tolerance " +
+            fmt(tolerance) + " m)";
     const CameraPose& candidate = judging.candidate;
     const int confirming = judging.candidate_inliers > 0 ? agreeing(block, i, candidate, anchored, threshold) : 0;
     const bool candidate_ok = judging.candidate_inliers > 0 && confirming >= options.min_check_observations &&

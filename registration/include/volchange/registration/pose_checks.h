@@ -25,7 +25,9 @@
 namespace volchange::registration {
 
 struct PoseCheckOptions {
-  /// A camera centre farther than this many sigmas from its GPS position fails the check. The sigma is
+  /// A camera centre farther than this many sigmas from its GPS position, as it is and once the similarity
+  /// from the date's centres to their GPS positions (robust, from 4 images) is applied (which forgives the
+  /// fixed date's datum error, large far from its images), fails the check. The sigma is
   /// the priors' own, or the block's robust scatter about its priors when smaller (a GPS better than
   /// stated then catches smaller errors). Lower catches smaller errors but rejects good images.
   double prior_tolerance_sigmas = 5.0;
