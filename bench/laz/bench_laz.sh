@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # LAZ decoding speed: whole-process `volchange convert IN.laz OUT.las` against laz-perf (LASzip compiled to
 # WebAssembly, npm) decoding the same file in node, runs alternated, medians of wall and CPU (user+sys)
-# time. Files: the 697,721-point format-8 file of ../shared/data/laz, and the LAZ volchange writes of it.
+# time. Files: the 697,721-point format-8 file of ../shared/data/laz, the LAZ volchange writes of it, and a
+# format-6 LAZ of the same points volchange writes.
 # Also volchange at --threads 1 and 2 (the decoding's scaling). Nothing is written outside a temp folder.
 # Usage: bench/laz/bench_laz.sh [BUILD_DIR] [RUNS]      (laz-perf from .deps/node: scripts/install-deps.sh)
 set -euo pipefail
@@ -29,9 +30,17 @@ median() { sort -n | awk '{v[NR]=$1} END {print (NR % 2) ? v[(NR+1)/2] : (v[NR/2
 big=$shared/data/laz/las_with_several_extra_byte_bloc.laz
 [[ -f $big ]] || { echo "bench_laz: $big is absent" >&2; exit 1; }
 "$volchange" convert -q "$big" "$tmp/own.laz"
+# A format-6 LAZ of the same points written by volchange: the PLY without colour, NIR and confidence but with
+# a scanner channel (a LAS 1.4 field), which the writer stores as point format 6.
+"$volchange" convert -q --ascii "$big" "$tmp/big.ply"
+awk 'BEGIN {h = 1} h && /^property/ {if (++p <= 11) print; next}
+     h && /^end_header/ {print "property uchar scanner_channel"; print; h = 0; next}
+     h {print; next} {for (i = 1; i <= 11; ++i) printf "%s ", $i; print 1}' "$tmp/big.ply" > "$tmp/f6.ply"
+"$volchange" convert -q "$tmp/f6.ply" "$tmp/own_format6.laz"
+rm -f "$tmp/big.ply" "$tmp/f6.ply"
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)   runs: $runs"
 printf "%-28s %-18s %9s %9s\n" file decoder wall_s cpu_s
-for file in "$big" "$tmp/own.laz"; do
+for file in "$big" "$tmp/own.laz" "$tmp/own_format6.laz"; do
   name=$(basename "$file")
   : > "$tmp/v2"; : > "$tmp/v1"; : > "$tmp/lp"
   for ((i = 0; i < runs; ++i)); do
