@@ -31,6 +31,8 @@ void addDetectOptions(po::options_description& options) {
        "score threshold at the finest depth, 1/m^6; 0 = automatic (Poisson model of the counts)")
       ("min-component", po::value<int>()->default_value(o.min_component),
        "smallest connected change kept, in finest voxels")
+      ("min-component-extent", po::value<double>()->default_value(o.min_component_extent),
+       "smallest span of a connected change kept, m (along its widest axis); 0 = no extent test")
       ("surface-distance", po::value<double>()->default_value(o.surface_distance),
        "distance under which a point has a counterpart in the other date, m; 0 = automatic")
       ("plane-distance", po::value<double>()->default_value(o.plane_distance),
@@ -63,6 +65,7 @@ PairChangeOptions detectOptionsFrom(const po::variables_map& vm) {
   o.detection.subvoxels = vm["subvoxels"].as<int>();
   o.detection.threshold = vm["threshold"].as<double>();
   o.detection.min_component = vm["min-component"].as<int>();
+  o.detection.min_component_extent = vm["min-component-extent"].as<double>();
   o.detection.surface_distance = vm["surface-distance"].as<double>();
   o.detection.plane_distance = vm["plane-distance"].as<double>();
   o.detection.max_hole_size = vm["max-hole-size"].as<double>();

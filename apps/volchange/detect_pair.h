@@ -13,7 +13,7 @@
 namespace volchange::cli {
 
 /// detect's options (--depth, --coarse-depth, --leaf-size, --subvoxels, --threshold, --min-component,
-/// --surface-distance, --plane-distance, --max-hole-size, --grid-size, --registration-residual, --threads,
+/// --min-component-extent, --surface-distance, --plane-distance, --max-hole-size, --grid-size, --registration-residual, --threads,
 /// --format); their defaults are the library's.
 void addDetectOptions(po::options_description& options);
 /// The extension --format gives the per-point cloud outputs: "ply" (the default), "las" or "laz".

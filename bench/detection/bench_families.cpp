@@ -152,6 +152,7 @@ int main(int argc, char** argv) {
      "seeds, e.g. 1-3 or 1,5 (the defaults were tuned on 1-3: report on others)")
     ("threads", po::value(&detector_options.threads)->default_value(0), "detector threads (0: all cores)")
     ("min-component", po::value(&detector_options.min_component), "detector min component (default: its own)")
+    ("min-component-extent", po::value(&detector_options.min_component_extent), "detector min component extent, m")
     ("max-hole-size", po::value(&detector_options.max_hole_size), "detector max hole size, m")
     ("displacement-reach", po::value(&detector_options.displacement_reach), "detector displacement reach, m")
     ("leaf-size", po::value(&detector_options.leaf_size), "detector leaf size, m (default: automatic)")
@@ -241,6 +242,7 @@ int main(int argc, char** argv) {
           {"moving clutter", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::MovingClutter); }},
           {"outliers never change", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::Outliers); }},
           {"component filter", [](HierarchicalOctreeComparator::Options& o) { o.min_component = 1; }},
+          {"component extent (0 m)", [](HierarchicalOctreeComparator::Options& o) { o.min_component_extent = 0.0; }},
       };
       std::printf("ablation (%s): each rule off in turn; worst / mean F1 and worst control flagged over the seeds\n",
                   scene::familyName(family));

@@ -222,6 +222,8 @@ bool HierarchicalOctreeComparator::Options::IsValid(std::string* error) const {
   if (!(plane_distance >= 0.0) || !std::isfinite(plane_distance))
     return fail("plane_distance must be >= 0 (0 = automatic)");
   if (min_component < 1) return fail("min_component must be >= 1 voxel");
+  if (!(min_component_extent >= 0.0) || !std::isfinite(min_component_extent))
+    return fail("min_component_extent must be >= 0 m (0 = no extent test)");
   if (!(max_hole_size >= 0.0) || !std::isfinite(max_hole_size)) return fail("max_hole_size must be >= 0 m (0 = no hole test)");
   if (!(displacement_reach >= 0.0) || !std::isfinite(displacement_reach))
     return fail("displacement_reach must be >= 0 m (0 = no displacement test)");
@@ -634,6 +636,17 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   const std::uint32_t components = component.empty() ? 0 : *std::max_element(component.begin(), component.end()) + 1;
   std::vector<std::uint32_t> component_size(components, 0);
   for (auto id : component) ++component_size[id];
+  {
+    // Each component's span in voxels along its widest axis; one too narrow is dropped like one too small.
+    std::vector<Eigen::Vector3i> lo(components, Eigen::Vector3i::Constant(cells_per_axis)), hi(components, Eigen::Vector3i::Constant(-1));
+    for (std::size_t v = 0; v < changed_codes.size(); ++v) {
+      const detail::VoxelKey k = detail::mortonDecode(changed_codes[v]);
+      lo[component[v]] = lo[component[v]].cwiseMin(Eigen::Vector3i(k.x, k.y, k.z));
+      hi[component[v]] = hi[component[v]].cwiseMax(Eigen::Vector3i(k.x, k.y, k.z));
+    }
+    for (std::uint32_t c = 0; c < components; ++c)
+      if ((hi[c] - lo[c]).maxCoeff() + 1 < opt.min_component_extent / leaf - 1e-9) component_size[c] = 0;
+  }
   for (auto n : component_size) (n >= static_cast<std::uint32_t>(opt.min_component) ? summary.components_kept : summary.components_dropped)++;
 
   // The voxels handed on are the tree's leaves (the finest depth's sub-voxels) that hold kept changed

@@ -131,6 +131,7 @@ TEST(Components, AnIsolatedSpeckIsDropped) {
   // filter is tested with the rule off.
   HierarchicalOctreeComparator::Options options;
   options.min_component = 1;
+  options.min_component_extent = 0.0;
   HierarchicalOctreeComparator outliers_rule;
   compare(outliers_rule, reference.cloud, target.cloud, options);
   EXPECT_EQ(count(outliers_rule.targetChanged()), 0u) << "a floating speck is an outlier, not change";
@@ -145,4 +146,11 @@ TEST(Components, AnIsolatedSpeckIsDropped) {
   EXPECT_EQ(count(filtered.targetChanged()), 0u);
   EXPECT_EQ(summary.finest_changed_voxels, 0u);
   EXPECT_GE(summary.components_dropped, 1u);
+  // The extent test alone drops it too: a component spanning one 0.625 m voxel is under 1.5 m.
+  options.min_component = 1;
+  options.min_component_extent = 1.5;
+  HierarchicalOctreeComparator narrow;
+  const auto narrow_summary = compare(narrow, reference.cloud, target.cloud, options);
+  EXPECT_EQ(count(narrow.targetChanged()), 0u);
+  EXPECT_GE(narrow_summary.components_dropped, 1u);
 }

@@ -44,7 +44,8 @@
 ///     a surface). PointRule and Options::disabled_rules switch the point-level rules off one by one
 ///     (bench_families --ablation measures what each adds).
 ///  4. The finest voxels holding changed points are grouped in 26-connected components; components of
-///     fewer than min_component voxels are dropped with their points.
+///     fewer than min_component voxels, or spanning less than min_component_extent metres along every
+///     axis, are dropped with their points.
 ///
 /// Free-space evidence (step 3). Photogrammetric clouds have holes where a date saw nothing, so "date B
 /// has no point near p" alone is not change: B's surface must be seen to have moved away from p. In the
@@ -133,6 +134,17 @@ class HierarchicalOctreeComparator {
     /// cannot reach: it can straddle at most 8 voxels (a voxel corner). Larger = fewer false alarms, but
     /// small true changes go.
     int min_component = 9;
+    /// Connected components whose voxels span less than this, in metres, along every axis are dropped
+    /// too, however many voxels they hold: at a fine leaf (0.3 m on 0.04 m facade clouds) a patch of
+    /// noise or a cluster of outliers under a metre across fills min_component voxels, which the count
+    /// alone cannot tell from a change. Metres, not voxels, because what is too small to be a change
+    /// does not shrink with the leaf. At a leaf over a third of it the count already demands it
+    /// (min_component 9 voxels of 26-connected cubes span at least 3 leaves), so coarse leaves are not
+    /// affected. The default, 1.5 m: keeps a 2 m object whatever the leaf that keeps its voxels; on the
+    /// facade family, tuning seeds 1-3, the no-change controls flagged 0.00233 / 0.00080 / 0.00081 of
+    /// their points without it, 0.00132 / 0 / 0 with it, recall unchanged (2 m cost seed 2 0.04 of recall:
+    /// bricked-up openings). Larger = fewer false alarms, small true changes go; 0 = no extent test.
+    double min_component_extent = 1.5;
     /// Distance in metres under which a point has a counterpart in the other date (noise, sampling and
     /// registration residual). 0 = automatic: kSurfaceDistanceFactor times the median distance from a
     /// sample of reference points to their nearest target point (dominated by stable surfaces).
