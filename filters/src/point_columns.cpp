@@ -272,25 +272,42 @@ bool PointColumns::hasPointNearSteps(const Eigen::Vector3f& start, const Eigen::
 }
 
 PointColumns::LocalSurface PointColumns::fitSurface(const Eigen::Vector3f& p, float radius, float z_low, float z_high,
-                                                    bool sphere, float inner) const {
+                                                    bool sphere, float inner, float trim) const {
   const float r2 = radius * radius, inner2 = inner * inner;
   LocalSurface surface;
   // Moments about p: well conditioned, the offsets are small.
-  PointMoments moments;
-  forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
-    const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, z_low, z_high);
-    for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
-      const Eigen::Vector3f d = *q - p;
-      const float d2 = sphere ? d.squaredNorm() : d.head<2>().squaredNorm();
-      if (d2 > r2 || d2 < inner2) continue;
-      moments.add(d.x(), d.y(), d.z());
+  const auto gather = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& normal, double band) {
+    PointMoments moments;
+    forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
+      const Eigen::Vector3f* first = firstInBand(points_.data() + b, points_.data() + e, z_low, z_high);
+      for (const Eigen::Vector3f* q = first; q != points_.data() + e && q->z() <= z_high; ++q) {
+        const Eigen::Vector3f d = *q - p;
+        const float d2 = sphere ? d.squaredNorm() : d.head<2>().squaredNorm();
+        if (d2 > r2 || d2 < inner2) continue;
+        if (band > 0.0 && std::abs((d.cast<double>() - centre).dot(normal)) > band) continue;
+        moments.add(d.x(), d.y(), d.z());
+      }
+      return true;
+    });
+    return moments;
+  };
+  PointMoments moments = gather(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0);
+  if (moments.n < kMinPlanePoints) {
+    surface.points = moments.n;
+    return surface;
+  }
+  Eigen::Vector3d mean = moments.mean();
+  PlaneFromMoments plane = planeFromCovariance(moments.covariance());
+  if (trim > 0.0f) {
+    moments = gather(mean, plane.normal, trim);
+    if (moments.n < kMinPlanePoints) {
+      surface.points = moments.n;
+      return surface;
     }
-    return true;
-  });
+    mean = moments.mean();
+    plane = planeFromCovariance(moments.covariance());
+  }
   surface.points = moments.n;
-  if (surface.points < kMinPlanePoints) return surface;
-  const Eigen::Vector3d mean = moments.mean();
-  const PlaneFromMoments plane = planeFromCovariance(moments.covariance());
   surface.planar = plane.spread(0) <= kPlanarity * plane.spread(1);
   surface.spread = plane.spread.cast<float>();
   surface.normal = plane.normal.cast<float>();
@@ -305,6 +322,11 @@ PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, f
 
 PointColumns::LocalSurface PointColumns::surfaceAround(const Eigen::Vector3f& p, float inner, float radius) const {
   return fitSurface(p, radius, p.z() - radius, p.z() + radius, true, inner);
+}
+
+PointColumns::LocalSurface PointColumns::surfaceAroundTrimmed(const Eigen::Vector3f& p, float inner, float radius,
+                                                              float band) const {
+  return fitSurface(p, radius, p.z() - radius, p.z() + radius, true, inner, band);
 }
 
 float PointColumns::lowestAbove(const Eigen::Vector3f& p, float radius, float z) const {

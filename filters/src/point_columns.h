@@ -56,6 +56,10 @@ class PointColumns {
   /// The same over the shell between \p inner and \p radius: p's surrounding surface without what lies
   /// right by p (a cluster p belongs to).
   LocalSurface surfaceAround(const Eigen::Vector3f& p, float inner, float radius) const;
+  /// surfaceAround's plane fitted again on the points within \p band of it: the surface a few points
+  /// standing off it (a cluster of outliers over the ground, beside p) would tilt or make no plane.
+  /// LocalSurface::points counts the points kept.
+  LocalSurface surfaceAroundTrimmed(const Eigen::Vector3f& p, float inner, float radius, float band) const;
   /// The first surface over p: the points in the vertical cylinder of \p radius about p, from the lowest
   /// one higher than p + radius up to 2 radii over it (a roof over p, or a wall going up from p).
   LocalSurface firstSurfaceAbove(const Eigen::Vector3f& p, float radius) const;
@@ -90,8 +94,9 @@ class PointColumns {
  private:
   /// The points of the columns within \p radius of p with height in [z_low, z_high], within \p radius of
   /// p in 3-D (\p sphere) or horizontally; with \p inner > 0 (sphere only), not within \p inner of p.
+  /// With \p trim > 0 (sphere only), fitted a second time on the points within \p trim of the first plane.
   LocalSurface fitSurface(const Eigen::Vector3f& p, float radius, float z_low, float z_high, bool sphere,
-                          float inner = 0.0f) const;
+                          float inner = 0.0f, float trim = 0.0f) const;
   /// The [begin, end) range of column (cx, cy) in points_, empty when the column holds no point.
   std::pair<std::size_t, std::size_t> column(std::int32_t cx, std::int32_t cy) const;
   /// The bit of column (cx, cy) of the occupied rectangle in occupied_, and how many columns before it

@@ -8,6 +8,10 @@ namespace volchange::detail {
 
 namespace {
 constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper than 60 degrees)
+// The share of a shell that must lie on its trimmed plane for p to be an outlier standing off it: the
+// members of p's own cluster in the shell are a few of its tens of points, while at the foot of a wall
+// or by an edge the other face is a third to a half of them (see outlier()).
+constexpr double kTrimmedShare = 0.9;
 }  // namespace
 
 class PointVerdict::OwnSurface {
@@ -114,12 +118,24 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
 // more than 0.35 surface distances as well as the plane distance, since a curved surface (a bump of
 // sparse terrain, a heap's crest) bends away from its shell's plane by a fraction of the shell's radius
 // (Autzen: 0.25 loses two cores of agreement with M3C2, 0.5 costs the sparse LiDAR family 0.1 of
-// precision on seeds 4 and 6).
+// precision on seeds 4 and 6). The members of p's own cluster that fall in the shell (a cluster of
+// 4-12 points is 0.3-0.5 m across, the shell's inner radius half a surface distance) tilt its plane or
+// make it no plane at all: where the shell is no plane, its plane is fitted again on its points within
+// the same distance of it, and p is an outlier when that plane holds kTrimmedShare of the shell and p
+// stands off it. At the foot of a wall or by an edge the other face is too large a share of the shell
+// for that. Tuning seeds 1-3 of the families: free outliers flagged 0.125-0.137 -> 0.103-0.127 (yard),
+// 0.010-0.023 -> 0.006-0.016 (facade), 0.036-0.049 -> 0.030-0.038 (earthworks), the demolition series
+// no worse. Shares of 0.75 and 0.85 cut more (yard 0.075-0.116) but cost the demolition series up to
+// 0.0006 of F1 and Autzen a core of agreement with M3C2 (its real changed points by sparse edges).
 bool PointVerdict::outlier(const Eigen::Vector3f& p) const {
   const float r = s_.surface_distance;
   const auto shell = own_.surfaceAround(p, 0.5f * r, 2 * r);
-  return shell.points < s_.isolated_below ||
-         (shell.planar && std::abs(shell.distance) > std::max(s_.plane_distance, 0.3f * r));
+  if (shell.points < s_.isolated_below) return true;
+  const float off_by = std::max(s_.plane_distance, 0.3f * r);
+  if (shell.planar) return std::abs(shell.distance) > off_by;
+  const auto kept = own_.surfaceAroundTrimmed(p, 0.5f * r, 2 * r, off_by);
+  return kept.planar && static_cast<double>(kept.points) >= kTrimmedShare * static_cast<double>(shell.points) &&
+         std::abs(kept.distance) > off_by;
 }
 
 // The other date's surface has moved along p's normal, in front of p or behind it, to where p's own
