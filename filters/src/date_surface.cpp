@@ -1,5 +1,6 @@
 #include "date_surface.h"
 
+#include "covered_points.h"
 #include "median.h"
 #include "nearest_in_plane.h"
 #include "plane_from_moments.h"
@@ -208,6 +209,21 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
     if (b)
       for (std::uint32_t j : *b)
         if (usable(j) && !off_surface_[j]) near.push_back(points_[j].cast<double>());
+  // Where this date holds two surfaces over one place (a canopy over ground it also saw), the top one
+  // is its surface: the points under it are set apart, each sample's nearest among them kept as the
+  // lower alternative (Height::z_lower); covered_points.h says which points are under another surface.
+  const std::vector<std::uint8_t> covered = coveredPoints(near, spacing, leaf_, [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+    return walls.crosses(walls.start(p.x(), p.y()), q.x(), q.y());
+  });
+  const double reach2 = 9.0 * spacing * spacing;
+  std::vector<Eigen::Vector3d> under;
+  if (std::find(covered.begin(), covered.end(), 1) != covered.end()) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < near.size(); ++i)
+      if (covered[i]) under.push_back(near[i]);
+      else near[kept++] = near[i];
+    near.resize(kept);
+  }
   const NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
   h.z.resize(static_cast<std::size_t>(m) * m);
   for (int b = 0; b < m; ++b)
@@ -237,6 +253,18 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
       h.z[static_cast<std::size_t>(b) * m + a] =
           q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
     }
+  if (!under.empty()) {
+    const NearestInPlane below(under, x0 - s, y0 - s, 3.0 * s);
+    h.z_lower = h.z;
+    for (int b = 0; b < m; ++b)
+      for (int a = 0; a < m; ++a) {
+        double& z_lower = h.z_lower[static_cast<std::size_t>(b) * m + a];
+        if (std::isnan(z_lower)) continue;
+        const double x = x0 + (a + 0.5) * s / m, y = y0 + (b + 0.5) * s / m;
+        if (const auto q = below.nearestAccepted(x, y, reach2, [](std::size_t) { return true; }))
+          z_lower = std::min(z_lower, std::max(under[*q].z(), lo));
+      }
+  }
   h.top_points = surface;
   return h;
 }

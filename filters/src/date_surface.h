@@ -56,7 +56,19 @@ class DateSurface {
     /// The clipped surface at the cell's m x m samples, row by row; NaN at a sample whose nearest
     /// surface points of this date all lie across a wall (a hole on the sample's side of it).
     std::vector<double> z;
+    /// Where the date holds a second surface under the top one within the extent (a canopy over ground
+    /// it saw): the lower surface at the samples (z where there is none); empty in a one-surface cell.
+    std::vector<double> z_lower;
     std::size_t top_points = 0;
+    /// How much lower the cell's mean would be on the lower surface (<= 0; 0 in a one-surface cell).
+    double lowerBy() const {
+      if (z_lower.empty()) return 0.0;
+      double sum = 0.0;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < z.size(); ++k)
+        if (!std::isnan(z[k])) sum += z_lower[k] - z[k], ++n;
+      return n ? sum / static_cast<double>(n) : 0.0;
+    }
     /// Over the samples seen; NaN when none is.
     double mean() const {
       double sum = 0.0;

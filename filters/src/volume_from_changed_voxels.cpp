@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <future>
 #include <limits>
@@ -111,6 +112,7 @@ struct HeightErrors {
   double spread[2];
   std::size_t points[2];
   bool filled[2];
+  double lower_by[2];  // how much lower the date's second surface under its top would put it (<= 0)
 };
 
 /// Each cell's height_change_sigma and the volumes' intervals from the cells' \p errors (parallel to
@@ -134,6 +136,8 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
   // thresholded volume. Every cell may be one.
   const double chance_beyond = std::exp(-0.5 * z95 * z95) / std::sqrt(2.0 * 3.14159265358979323846);
   double random2[2] = {0.0, 0.0}, above[2] = {0.0, 0.0}, area_counted[2] = {0.0, 0.0}, by_chance = 0.0;
+  double below[2] = {0.0, 0.0}, beyond[2] = {0.0, 0.0};  // the two-surface columns' other choices
+  summary.cells_two_surface = 0;
   std::vector<double> lods;
   lods.reserve(errors.size());
   summary.cells_below_detection = 0;
@@ -150,6 +154,21 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     const double dh = cell.height_change;
     summary.cells_below_detection += std::abs(dh) < lod ? 1 : 0;
     by_chance += area * cell.height_change_sigma * chance_beyond;
+    // A column where a date holds two surfaces (a canopy over ground it saw) is measured from its top;
+    // the volume from either date's lower surface is as likely (the space between was seen empty, and
+    // what counts as solid there is the user's call): the interval spans every choice.
+    if (e.lower_by[0] < 0.0 || e.lower_by[1] < 0.0) {
+      ++summary.cells_two_surface;
+      double least[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()}, most[2] = {0.0, 0.0};
+      for (const double r : {0.0, e.lower_by[0]})
+        for (const double t : {0.0, e.lower_by[1]}) {
+          const double alternative = dh + t - r;
+          const double part[2] = {std::max(0.0, -alternative), std::max(0.0, alternative)};
+          for (int k = 0; k < 2; ++k) least[k] = std::min(least[k], part[k]), most[k] = std::max(most[k], part[k]);
+        }
+      const double part[2] = {std::max(0.0, -dh), std::max(0.0, dh)};
+      for (int k = 0; k < 2; ++k) below[k] += area * (part[k] - least[k]), beyond[k] += area * (most[k] - part[k]);
+    }
     if (dh == 0.0) continue;  // in neither volume
     const int k = dh < 0.0 ? 0 : 1;  // removed, added
     random2[k] += area * area * variance;
@@ -164,6 +183,18 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     intervals[k]->above_detection_m3 = above[k] - by_chance;
     intervals[k]->random_sigma_m3 = std::sqrt(random2[k]);
     intervals[k]->systematic_sigma_m3 = area_counted[k] * summary.registration_sigma_m;
+    intervals[k]->two_surface_below_m3 = below[k];
+    intervals[k]->two_surface_above_m3 = beyond[k];
+  }
+  if (summary.cells_two_surface > 0) {
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "%d volume cells (%.1f m2) hold two surfaces of one date (a canopy or an overhang over ground that "
+                  "date also saw): measured from the top surface; from the lower one the volumes could be "
+                  "removed %.1f to %.1f m3, added %.1f to %.1f m3 (in the 95%% intervals)",
+                  summary.cells_two_surface, summary.cells_two_surface * area, volumes[0] - below[0],
+                  volumes[0] + beyond[0], volumes[1] - below[1], volumes[1] + beyond[1]);
+    summary.warnings.push_back(text);
   }
 }
 
@@ -314,6 +345,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     // The height's independent error: the surface's spread over the cell (samples' variance) with the
     // points it comes from, or, for a filled hole, the spread of its ring about the filled height.
     double spread[2] = {0.0, 0.0};
+    double lower_by[2] = {0.0, 0.0};  // the date's lower surface under its top (DateSurface::Height::lowerBy)
   };
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
@@ -346,7 +378,9 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
         const double mean =
             heights[d].found == detail::DateSurface::Found::Surface ? heights[d].mean() : std::numeric_limits<double>::quiet_NaN();
         m.hole[d] = std::isnan(mean);
-        if (!m.hole[d]) *height[d] = mean, m.used[d] = heights[d].top_points, m.spread[d] = heights[d].variance();
+        if (!m.hole[d])
+          *height[d] = mean, m.used[d] = heights[d].top_points, m.spread[d] = heights[d].variance(),
+          m.lower_by[d] = heights[d].lowerBy();
       }
     }
   });
@@ -446,7 +480,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     cell.height_change = cell.target_height - cell.reference_height;
     summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
     summary.cells.push_back(cell);
-    errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]}});
+    errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]},
+                      {m.lower_by[0], m.lower_by[1]}});
     min_ix = std::min(min_ix, cell.ix), max_ix = std::max(max_ix, cell.ix);
     min_iy = std::min(min_iy, cell.iy), max_iy = std::max(max_iy, cell.iy);
   }

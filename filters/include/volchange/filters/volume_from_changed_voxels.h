@@ -165,6 +165,11 @@ class VolumeFromChangedVoxels {
     double reference_noise_m = 0.0, target_noise_m = 0.0;  ///< each date's surface noise in a cell, m
     double median_level_of_detection_m = 0.0;  ///< median over the cells of 1.96 Cell::height_change_sigma
     int cells_below_detection = 0;             ///< cells whose |height_change| is under their level of detection
+    /// Cells where a date holds two surfaces (a canopy or an overhang over ground it also saw): measured
+    /// from the top one; the intervals reach the volumes from the lower ones (VolumeInterval::two_surface_*).
+    int cells_two_surface = 0;
+    /// What the user should know about these volumes (two-surface columns), one sentence each.
+    std::vector<std::string> warnings;
     double seconds = 0.0;
     std::string BriefReport() const;
     std::string FullReport() const;

@@ -31,16 +31,20 @@ struct VolumeInterval {
   /// Standard deviation from errors common to every cell of the pair (the registration's vertical
   /// offset over the cells' area): it does not average out, however many cells.
   double systematic_sigma_m3 = 0.0;
+  /// Where a date holds two surfaces over one place (a canopy over ground it saw), the volume is measured
+  /// from the top one; from the lower one it could be this much less, or more (both >= 0). Not noise: a
+  /// choice the data cannot make, so the interval's ends move by them whole.
+  double two_surface_below_m3 = 0.0, two_surface_above_m3 = 0.0;
 
   double sigma_m3() const;
-  /// max(0, above_detection - z95 sigma).
+  /// max(0, above_detection - two_surface_below - z95 sigma).
   double lo95() const;
-  /// volume + z95 sigma.
+  /// volume + two_surface_above + z95 sigma.
   double hi95() const;
   bool contains(double v) const { return v >= lo95() && v <= hi95(); }
 
-  /// The volumes of several pairs added up (a series' cumulative volume): volumes and detection parts
-  /// add, the random parts add in quadrature, the systematic parts linearly (consecutive pairs share a
+  /// The volumes of several pairs added up (a series' cumulative volume): volumes, detection and
+  /// two-surface parts add, the random parts add in quadrature, the systematic parts linearly (consecutive pairs share a
   /// date and its registration, so their offsets are not independent: adding them is the safe bound).
   static VolumeInterval sum(const std::vector<VolumeInterval>& parts);
 };
