@@ -19,6 +19,8 @@
 #include <boost/program_options.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <set>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -49,6 +51,40 @@ struct Tally {
     if (relative_widths.empty()) return 0.0;
     std::sort(relative_widths.begin(), relative_widths.end());
     return relative_widths[relative_widths.size() / 2];
+  }
+};
+
+/// The area a cloud covers, m2: its occupied 1 m ground cells (the no-change target is per 1,000 m2 surveyed).
+double surveyedArea(const PointCloud& cloud) {
+  std::set<std::pair<long, long>> cells;
+  for (const auto& p : cloud.points) cells.emplace(std::lround(std::floor(p.x())), std::lround(std::floor(p.y())));
+  return static_cast<double>(cells.size());
+}
+
+/// One family's worst seed: the volumes' relative errors, the intervals holding the truth, the controls.
+struct FamilyTally {
+  std::string name;
+  double removed_error = 0.0, added_error = 0.0;  // worst |estimate - truth| / truth, truths > 0
+  int removed_in = 0, added_in = 0, pairs = 0;
+  double control_per_1000 = 0.0;  // worst (removed + added) / area * 1000
+  int control_zero = 0, controls = 0;  // control volumes whose interval holds 0
+  void change(double removed_truth, const VolumeInterval& removed, double added_truth, const VolumeInterval& added) {
+    ++pairs;
+    if (removed_truth > 0.0) removed_error = std::max(removed_error, std::abs(removed.volume_m3 - removed_truth) / removed_truth);
+    if (added_truth > 0.0) added_error = std::max(added_error, std::abs(added.volume_m3 - added_truth) / added_truth);
+    removed_in += removed.contains(removed_truth);
+    added_in += added.contains(added_truth);
+  }
+  void control(const VolumeInterval& removed, const VolumeInterval& added, double area) {
+    control_per_1000 = std::max(control_per_1000, 1000.0 * (removed.volume_m3 + added.volume_m3) / area);
+    std::printf("      (control surveyed %.0f m2: %.2f m3 per 1,000 m2)\n", area,
+                1000.0 * (removed.volume_m3 + added.volume_m3) / area);
+    control_zero += removed.contains(0.0) + added.contains(0.0);
+    controls += 2;
+  }
+  void print() const {
+    std::printf("%-16s %8.1f%% %8.1f%% %5d/%-3d %5d/%-3d %10.2f %5d/%-3d\n", name.c_str(), 100.0 * removed_error,
+                100.0 * added_error, removed_in, pairs, added_in, pairs, control_per_1000, control_zero, controls);
   }
 };
 
@@ -101,6 +137,7 @@ int main(int argc, char** argv) {
     return volume.compute();
   };
   Tally removed, added, controls, cumulative;
+  std::vector<FamilyTally> by_family;
   std::printf("%-5s %-6s %-8s %-7s %10s %10s %10s %10s %6s %9s %8s\n", "seed", "space", "interval", "volume", "truth",
               "estimate", "lo95", "hi95", "inside", "reg_sig", "rel_wid");
   const auto row = [](std::uint32_t seed, double spacing, const std::string& interval, const char* what, double truth,
@@ -118,6 +155,7 @@ int main(int argc, char** argv) {
       scene_options.dates = dates;
       scene_options.scale = scale;
       const scene::Series series = scene::generateDemolitionSeries(scene_options);
+      if (by_family.empty()) by_family.push_back({"demolition"});
       std::vector<VolumeInterval> removed_so_far;
       double truth_so_far = 0.0;
       for (const scene::IntervalTruth& t : series.intervals) {
@@ -127,6 +165,7 @@ int main(int argc, char** argv) {
         row(seed, spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);
         removed.add(t.removed_m3, v.removed_interval);
         added.add(t.added_m3, v.added_interval);
+        by_family.front().change(t.removed_m3, v.removed_interval, t.added_m3, v.added_interval);
         removed_so_far.push_back(v.removed_interval);
         truth_so_far += t.removed_m3;
       }
@@ -145,6 +184,7 @@ int main(int argc, char** argv) {
       row(seed, spacing, "1-1'", "added", 0.0, r.volume.added_interval, r.volume.registration_sigma_m);
       controls.add(0.0, r.volume.removed_interval);
       controls.add(0.0, r.volume.added_interval);
+      by_family.front().control(r.volume.removed_interval, r.volume.added_interval, surveyedArea(series.dates[1].cloud));
     }
 #ifdef VOLCHANGE_HAVE_FAMILIES
   std::vector<scene::Family> families;
@@ -156,7 +196,8 @@ int main(int argc, char** argv) {
     else if (!name.empty())
       families.push_back(scene::familyFromName(name));
   }
-  for (const scene::Family family : families)
+  for (const scene::Family family : families) {
+    by_family.push_back({scene::familyName(family)});
     for (const auto seed : listOf<std::uint32_t>(seeds_text))
       for (const bool control : {false, true}) {
         if (control && truth_voxels) continue;
@@ -171,8 +212,15 @@ int main(int argc, char** argv) {
         row(seed, pair.options.point_spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);
         (control ? controls : removed).add(t.removed_m3, v.removed_interval);
         (control ? controls : added).add(t.added_m3, v.added_interval);
+        if (control) by_family.back().control(v.removed_interval, v.added_interval, surveyedArea(pair.dates[0].cloud));
+        else by_family.back().change(t.removed_m3, v.removed_interval, t.added_m3, v.added_interval);
       }
+  }
 #endif
+  std::printf("\nper family (worst seed): %-6s %9s %9s %9s %9s %10s %9s\n", "", "removed", "added", "rem in", "add in",
+              "control", "0 inside");
+  std::printf("%-16s %9s %9s %9s %9s %10s\n", "", "error", "error", "", "", "m3/1000m2");
+  for (const FamilyTally& f : by_family) f.print();
   std::printf("removed: %d of %d intervals inside (%.3f), median relative width %.3f\n", removed.inside, removed.rows,
               removed.rows ? double(removed.inside) / removed.rows : 0.0, removed.medianWidth());
   std::printf("added:   %d of %d intervals inside (%.3f), median relative width %.3f\n", added.inside, added.rows,
