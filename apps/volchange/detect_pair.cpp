@@ -110,6 +110,8 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
   const auto parts = [](const VolumeInterval& i) {
     return nlohmann::json{{"random_sigma_m3", i.random_sigma_m3},
                           {"systematic_sigma_m3", i.systematic_sigma_m3},
+                          {"two_surface_below_m3", i.two_surface_below_m3},
+                          {"two_surface_above_m3", i.two_surface_above_m3},
                           {"above_detection_m3", i.above_detection_m3}};
   };
   j["volume_uncertainty"] = {{"removed", parts(v.removed_interval)},
@@ -135,6 +137,7 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
   j["plane_distance_m"] = d.plane_distance;
   j["max_hole_size_m"] = options.detection.max_hole_size;
   j["warnings"] = d.warnings;
+  j["volume_warnings"] = v.warnings;
   j["changed_voxels"] = d.finest_changed_voxels;
   j["components_kept"] = d.components_kept;
   j["components_dropped"] = d.components_dropped;
@@ -187,6 +190,7 @@ PairChange detectPair(const PointCloud& reference, const PointCloud& target, con
   for (auto& w : written) w.get();  // runs the deferred ones; rethrows a write's FileError
   // Doubtful automatic choices are printed whatever --quiet says: they are about the result, not progress.
   for (const std::string& w : r.detection.warnings) std::cerr << "volchange: warning: " << w << "\n";
+  for (const std::string& w : r.volume.warnings) std::cerr << "volchange: warning: " << w << "\n";
   if (outdir.empty()) return r;
 
   // No change, no raster (a GeoTIFF needs at least one cell); one left by an earlier run into this folder

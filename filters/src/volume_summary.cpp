@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace volchange {
 
@@ -64,7 +65,12 @@ std::string VolumeFromChangedVoxels::Summary::FullReport() const {
                 added_interval.hi95(), added_interval.sigma_m3(), added_interval.random_sigma_m3,
                 added_interval.systematic_sigma_m3, added_interval.above_detection_m3, reference_noise_m,
                 target_noise_m, registration_sigma_m, median_level_of_detection_m, cells_below_detection, seconds);
-  return buf;
+  std::string report = buf;
+  if (cells_two_surface > 0)
+    report += "  two-surface cells      " + std::to_string(cells_two_surface) +
+              " (a date's second surface under its top: the intervals span both)\n";
+  for (const std::string& w : warnings) report += "  warning: " + w + "\n";
+  return report;
 }
 
 }  // namespace volchange

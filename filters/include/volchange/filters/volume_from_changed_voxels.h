@@ -41,6 +41,13 @@
 ///   in the nearest ring of cells that has any (up to Options::hole_fill_distance away, clipped to this
 ///   cell's extent, not across a wall of that date), or the cell is left out and counted in
 ///   Summary::cells_left_out. A hole is never a drop to zero.
+/// - Where a date holds two surfaces over one place within the extent (a canopy, a balcony or an
+///   overhang over ground that date also saw), its surface is the top one: a point surrounded in plane
+///   by points a leaf higher (filters/src/covered_points.h) is set apart, and the samples take the
+///   nearest of the others. The nearest in plane of both layers made such a column's height follow
+///   the points' order (0 to 48 m3 on one canopy). Whether the space between was solid the data cannot
+///   say: the interval reaches the volume measured from either date's lower surface
+///   (VolumeInterval::two_surface_below_m3, two_surface_above_m3), and Summary::warnings names the cells.
 /// - Walls have no ground area: a cell whose date holds only wall points in the extent is a hole of that
 ///   date (its top would make a storey of the sliver a facade's foot covers). A 2.5D grid counts thin
 ///   walls and parapets by the cells their top surface covers: that is the limit of any projection to a
@@ -75,10 +82,8 @@
 /// volume is in neither the estimate nor the interval), horizontal misregistration (the heights are
 /// clipped to the change extent, so a shifted surface that stays moves no volume but at its edges'
 /// few cells, which their spread covers), and the limits of a 2.5D grid (volume under overhangs and
-/// balconies, openings bricked up in a wall, objects that cover few cells: biases, not noise; where one
-/// date holds two surfaces over the same place, a canopy over ground it also saw, the samples take the
-/// nearest point in plane, not the top one, so such a column's height follows the points' order and
-/// spacing, with no warning). The
+/// balconies the other date did not see under, openings bricked up in a wall, objects that cover few
+/// cells: biases, not noise). The
 /// series' cumulative interval adds the pairs' systematic parts linearly (VolumeInterval::sum).
 /// bench/volume/volume_calibration measures how often the intervals hold the analytic volumes.
 
