@@ -110,6 +110,7 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
   const auto parts = [](const VolumeInterval& i) {
     return nlohmann::json{{"random_sigma_m3", i.random_sigma_m3},
                           {"systematic_sigma_m3", i.systematic_sigma_m3},
+                          {"edge_sigma_m3", i.edge_sigma_m3},
                           {"two_surface_below_m3", i.two_surface_below_m3},
                           {"two_surface_above_m3", i.two_surface_above_m3},
                           {"above_detection_m3", i.above_detection_m3}};

@@ -105,6 +105,11 @@ int main(int argc, char** argv) {
     ("registration-residual", po::value(&options.volume.registration_residual)->default_value(0.0),
      "the volume's registration residual option, m (0 = the detector's estimate alone)")
     ("threads", po::value(&options.detection.threads)->default_value(0), "threads")
+    ("grid-size", po::value(&options.volume.grid_size)->default_value(0.0), "the volume's ground cell, m (0 = automatic)")
+    ("hole-fill-distance", po::value(&options.volume.hole_fill_distance)->default_value(options.volume.hole_fill_distance),
+     "the volume's hole fill distance, m")
+    ("leaf-size", po::value(&options.detection.leaf_size)->default_value(0.0), "the detector's leaf, m (0 = automatic)")
+    ("verbose", "each family pair's volume report")
     ("truth-voxels", "the volume stage alone: fed the voxels of the truly changed points, not the detector's")
 #ifdef VOLCHANGE_HAVE_FAMILIES
     ("families", po::value<std::string>()->default_value(""),
@@ -207,6 +212,7 @@ int main(int argc, char** argv) {
         const scene::Series pair = scene::generateFamilyPair(family, family_options);
         const scene::IntervalTruth& t = pair.intervals.front();
         const VolumeFromChangedVoxels::Summary v = measure(pair.dates[0].cloud, pair.dates[1].cloud, t);
+        if (vm.count("verbose")) std::printf("      %s\n", v.BriefReport().c_str());
         const std::string name = std::string(scene::familyName(family)).substr(0, 6) + (control ? "'" : "");
         row(seed, pair.options.point_spacing, name, "removed", t.removed_m3, v.removed_interval, v.registration_sigma_m);
         row(seed, pair.options.point_spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);

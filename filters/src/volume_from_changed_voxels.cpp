@@ -115,6 +115,11 @@ struct HeightErrors {
   double lower_by[2];  // how much lower the date's second surface under its top would put it (<= 0)
 };
 
+/// A cell of side s and n points that a step of height h crosses halfway spreads by h / 2 beyond the
+/// noise; its edge lies anywhere over a point's spacing s / sqrt(n) (uniform: s / sqrt(12 n)), a volume
+/// error of h s^2 / sqrt(12 n) = (spread / n)^(1/2) s^2 / sqrt(3).
+constexpr double kEdgePlacement = 0.57735026918962576;
+
 /// Each cell's height_change_sigma and the volumes' intervals from the cells' \p errors (parallel to
 /// summary.cells) and summary.registration_sigma_m: the model in the header.
 void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, VolumeFromChangedVoxels::Summary& summary) {
@@ -137,16 +142,30 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
   const double chance_beyond = std::exp(-0.5 * z95 * z95) / std::sqrt(2.0 * 3.14159265358979323846);
   double random2[2] = {0.0, 0.0}, above[2] = {0.0, 0.0}, area_counted[2] = {0.0, 0.0}, by_chance = 0.0;
   double below[2] = {0.0, 0.0}, beyond[2] = {0.0, 0.0};  // the two-surface columns' other choices
+  double edges[2] = {0.0, 0.0};  // the footprint edges' placement, summed whole
   summary.cells_two_surface = 0;
   std::vector<double> lods;
   lods.reserve(errors.size());
   summary.cells_below_detection = 0;
   for (std::size_t c = 0; c < errors.size(); ++c) {
     const HeightErrors& e = errors[c];
-    double variance = 0.0;
-    for (int d = 0; d < 2; ++d)
-      variance += e.filled[d] ? e.spread[d] + noise2[d]
-                              : std::max(e.spread[d], noise2[d]) / static_cast<double>(std::max<std::size_t>(e.points[d], 1));
+    // A measured height's error is the noise over its points, independent from cell to cell, and, where
+    // the surface spreads beyond the noise (a footprint edge crosses the cell), where the edge lies:
+    // anywhere between the last points either side, by rules that place every edge of a footprint
+    // alike, so that part is summed whole over the cells (a footprint shrunk by a fraction of a spacing
+    // is shrunk all round). A filled hole's error is its ring's spread, independent.
+    double variance = 0.0, independent = 0.0, edge = 0.0;
+    for (int d = 0; d < 2; ++d) {
+      const double n = static_cast<double>(std::max<std::size_t>(e.points[d], 1));
+      if (e.filled[d]) {
+        independent += e.spread[d] + noise2[d];
+        variance += e.spread[d] + noise2[d];
+      } else {
+        independent += noise2[d] / n;
+        edge += kEdgePlacement * std::sqrt(std::max(0.0, e.spread[d] - noise2[d]) / n);
+        variance += std::max(e.spread[d], noise2[d]) / n;
+      }
+    }
     VolumeFromChangedVoxels::Cell& cell = summary.cells[c];
     cell.height_change_sigma = std::sqrt(variance);
     const double lod = z95 * cell.height_change_sigma;
@@ -171,7 +190,8 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     }
     if (dh == 0.0) continue;  // in neither volume
     const int k = dh < 0.0 ? 0 : 1;  // removed, added
-    random2[k] += area * area * variance;
+    random2[k] += area * area * independent;
+    edges[k] += area * edge;
     area_counted[k] += area;
     if (std::abs(dh) > lod) above[k] += area * std::abs(dh);
   }
@@ -183,10 +203,15 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     intervals[k]->above_detection_m3 = above[k] - by_chance;
     intervals[k]->random_sigma_m3 = std::sqrt(random2[k]);
     intervals[k]->systematic_sigma_m3 = area_counted[k] * summary.registration_sigma_m;
+    intervals[k]->edge_sigma_m3 = edges[k];
     intervals[k]->two_surface_below_m3 = below[k];
     intervals[k]->two_surface_above_m3 = beyond[k];
   }
-  if (summary.cells_two_surface > 0) {
+  // Said when it matters: when a choice of surface moves a volume by more than its noise does.
+  const auto material = [&](int k) {
+    return below[k] + beyond[k] > VolumeInterval::kZ95 * intervals[k]->sigma_m3();
+  };
+  if (summary.cells_two_surface > 0 && (material(0) || material(1))) {
     char text[512];
     std::snprintf(text, sizeof text,
                   "%d volume cells (%.1f m2) hold two surfaces of one date (a canopy or an overhang over ground that "

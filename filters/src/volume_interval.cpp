@@ -5,7 +5,7 @@
 
 namespace volchange {
 
-double VolumeInterval::sigma_m3() const { return std::hypot(random_sigma_m3, systematic_sigma_m3); }
+double VolumeInterval::sigma_m3() const { return std::hypot(random_sigma_m3, systematic_sigma_m3, edge_sigma_m3); }
 
 double VolumeInterval::lo95() const {
   return std::max(0.0, above_detection_m3 - two_surface_below_m3 - kZ95 * sigma_m3());
@@ -21,6 +21,7 @@ VolumeInterval VolumeInterval::sum(const std::vector<VolumeInterval>& parts) {
     total.above_detection_m3 += p.above_detection_m3;
     random2 += p.random_sigma_m3 * p.random_sigma_m3;
     total.systematic_sigma_m3 += p.systematic_sigma_m3;
+    total.edge_sigma_m3 += p.edge_sigma_m3;
     total.two_surface_below_m3 += p.two_surface_below_m3;
     total.two_surface_above_m3 += p.two_surface_above_m3;
   }

@@ -49,9 +49,9 @@ std::string VolumeFromChangedVoxels::Summary::FullReport() const {
                 "  outliers rejected      %zu\n"
                 "  removed                %.4f m3\n"
                 "  added                  %.4f m3\n"
-                "  removed, 95%% interval  %.4f - %.4f m3 (sigma %.4f: cells %.4f, registration %.4f; beyond the "
+                "  removed, 95%% interval  %.4f - %.4f m3 (sigma %.4f: cells %.4f, registration %.4f, edges %.4f; beyond the "
                 "cells' level of detection, less chance, %.4f)\n"
-                "  added, 95%% interval    %.4f - %.4f m3 (sigma %.4f: cells %.4f, registration %.4f; beyond the "
+                "  added, 95%% interval    %.4f - %.4f m3 (sigma %.4f: cells %.4f, registration %.4f, edges %.4f; beyond the "
                 "cells' level of detection, less chance, %.4f)\n"
                 "  height noise           %.4f m reference, %.4f m target (a cell's surface spread, median)\n"
                 "  registration (vertical) %.4f m (1 sigma, common to every cell)\n"
@@ -61,9 +61,9 @@ std::string VolumeFromChangedVoxels::Summary::FullReport() const {
                 origin.x(), origin.y(), cells.size(), cells_filled, cells_left_out, hole_fill_rings, reference_points_used,
                 target_points_used, outliers_rejected, removed_m3, added_m3, removed_interval.lo95(),
                 removed_interval.hi95(), removed_interval.sigma_m3(), removed_interval.random_sigma_m3,
-                removed_interval.systematic_sigma_m3, removed_interval.above_detection_m3, added_interval.lo95(),
+                removed_interval.systematic_sigma_m3, removed_interval.edge_sigma_m3, removed_interval.above_detection_m3, added_interval.lo95(),
                 added_interval.hi95(), added_interval.sigma_m3(), added_interval.random_sigma_m3,
-                added_interval.systematic_sigma_m3, added_interval.above_detection_m3, reference_noise_m,
+                added_interval.systematic_sigma_m3, added_interval.edge_sigma_m3, added_interval.above_detection_m3, reference_noise_m,
                 target_noise_m, registration_sigma_m, median_level_of_detection_m, cells_below_detection, seconds);
   std::string report = buf;
   if (cells_two_surface > 0)

@@ -107,6 +107,27 @@ TEST(VolumeFromChangedVoxels, FootprintEdgeCellsSumToTheirCoveredArea) {
   EXPECT_NEAR(total_error, 0.0, 0.01 * total_truth);
 }
 
+TEST(VolumeFromChangedVoxels, SmallObjectsIntervalsHoldTheirVolumeAtEveryPhase) {
+  // Car-sized boxes (4.5 x 1.8 x 1.5 m) at sub-cell placements: most of their volume is in cells their
+  // edges cross, and where an edge falls between the last points either side is one error for the
+  // whole footprint, not one per cell.
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> offset(0.0, 1.0);
+  int inside = 0, trials = 8;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Eigen::Vector2d min(9.0 + offset(rng), 11.0 + offset(rng)), max(min + Eigen::Vector2d(1.8, 4.5));
+    const double truth = 1.8 * 4.5 * 1.5;
+    const Volume::Summary v = run(removedBox(min, max, 1.5, 300 + trial));
+    const VolumeInterval& r = v.removed_interval;
+    std::cout << "removed " << r.volume_m3 << " in [" << r.lo95() << ", " << r.hi95() << "] (edges " << r.edge_sigma_m3
+              << ", cells " << r.random_sigma_m3 << "), truth " << truth << "\n";
+    EXPECT_GT(r.edge_sigma_m3, 0.5 * r.random_sigma_m3) << "edge cells hold much of a small object's error";
+    inside += r.contains(truth);
+    EXPECT_LT(r.hi95() - r.lo95(), 0.25 * truth) << "not so wide as to say nothing";
+  }
+  EXPECT_GE(inside, trials - 1);
+}
+
 TEST(VolumeFromChangedVoxels, ConeHeapAddedVolumeNearAnalytic) {
   Pair p;
   SiteSampler s(kSpacing, kNoise, 21);

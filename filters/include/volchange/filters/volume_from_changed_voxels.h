@@ -59,8 +59,12 @@
 /// - Each date's cell height has an independent error: the spread of the surface over the cell (the
 ///   variance of its area samples, never below the date's noise squared: the point noise the detector
 ///   measured, or else the median of that variance over the date's cells of 3 points or more;
-///   Summary::reference_noise_m / target_noise_m) over the number of the cell's surface points. A flat cell gives noise^2 / n; a cell across a footprint edge gives the edge's place
-///   to about a point's spacing, the largest term of most volumes. A hole filled from its ring takes the
+///   Summary::reference_noise_m / target_noise_m) over the number of the cell's surface points. A flat
+///   cell gives noise^2 / n, independent from cell to cell. A cell across a footprint edge spreads beyond
+///   the noise: its edge lies anywhere between the last points either side (uniform over a spacing,
+///   (spread - noise^2)^(1/2) / sqrt(3 n) of height over the cell), placed by rules that place every edge
+///   alike, so that part is summed whole over the cells (VolumeInterval::edge_sigma_m3), the largest
+///   term of small objects' volumes. A hole filled from its ring takes the
 ///   spread of the ring's surface about the filled height, plus the noise, undivided: its height is a
 ///   guess from its neighbours. sigma_dh = sqrt(sigma_reference^2 + sigma_target^2), per cell
 ///   (Cell::height_change_sigma), and the cell's level of detection LoD = 1.96 sigma_dh.
@@ -173,7 +177,8 @@ class VolumeFromChangedVoxels {
     /// Cells where a date holds two surfaces (a canopy or an overhang over ground it also saw): measured
     /// from the top one; the intervals reach the volumes from the lower ones (VolumeInterval::two_surface_*).
     int cells_two_surface = 0;
-    /// What the user should know about these volumes (two-surface columns), one sentence each.
+    /// What the user should know about these volumes, one sentence each: two-surface columns, when the
+    /// choice of surface moves a volume by more than 1.96 of its sigmas.
     std::vector<std::string> warnings;
     double seconds = 0.0;
     std::string BriefReport() const;

@@ -26,11 +26,16 @@ struct VolumeInterval {
   /// change within a cell's noise may be none at all, and the positive part of noise has a positive mean
   /// (a survey repeated with nothing changed gives a volume > 0 whose interval must still reach 0).
   double above_detection_m3 = 0.0;
-  /// Standard deviation from the cells' independent height errors (in quadrature over the cells).
+  /// Standard deviation from the cells' independent height errors, the noise over each cell's points (in
+  /// quadrature over the cells).
   double random_sigma_m3 = 0.0;
   /// Standard deviation from errors common to every cell of the pair (the registration's vertical
   /// offset over the cells' area): it does not average out, however many cells.
   double systematic_sigma_m3 = 0.0;
+  /// Standard deviation from where the footprints' edges lie in the cells they cross (a cell's surface
+  /// spread beyond the noise, over its points), summed whole over the cells: the rules that place an
+  /// edge place every edge of a footprint alike, so these errors do not average out either.
+  double edge_sigma_m3 = 0.0;
   /// Where a date holds two surfaces over one place (a canopy over ground it saw), the volume is measured
   /// from the top one; from the lower one it could be this much less, or more (both >= 0). Not noise: a
   /// choice the data cannot make, so the interval's ends move by them whole.
@@ -44,7 +49,7 @@ struct VolumeInterval {
   bool contains(double v) const { return v >= lo95() && v <= hi95(); }
 
   /// The volumes of several pairs added up (a series' cumulative volume): volumes, detection and
-  /// two-surface parts add, the random parts add in quadrature, the systematic parts linearly (consecutive pairs share a
+  /// two-surface parts add, the random parts add in quadrature, the systematic and edge parts linearly (consecutive pairs share a
   /// date and its registration, so their offsets are not independent: adding them is the safe bound).
   static VolumeInterval sum(const std::vector<VolumeInterval>& parts);
 };
