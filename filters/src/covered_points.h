@@ -22,9 +22,14 @@ namespace volchange::detail {
 
 /// Flags (1 = covered) parallel to \p points (x, y, z): see above. \p spacing > 0 (the points' spacing
 /// in plane), \p gap > 0; \p apart(p, q) tells whether a wall of the date stands between two points.
+/// Only the points inside \p judge (x0, y0, x1, y1) are judged (the others are left 0): all the
+/// points are their neighbours, but only those near a cell's samples can be their nearest.
 template <typename Apart>
 std::vector<std::uint8_t> coveredPoints(const std::vector<Eigen::Vector3d>& points, double spacing, double gap,
-                                        Apart&& apart) {
+                                        const Eigen::Vector4d& judge, Apart&& apart) {
+  const auto judged = [&](const Eigen::Vector3d& p) {
+    return p.x() >= judge[0] && p.y() >= judge[1] && p.x() <= judge[2] && p.y() <= judge[3];
+  };
   std::vector<std::uint8_t> covered(points.size(), 0);
   if (points.size() < 5) return covered;
   double x0 = points[0].x(), y0 = points[0].y(), x1 = x0, y1 = y0, z0 = points[0].z(), z1 = z0;
@@ -56,8 +61,11 @@ std::vector<std::uint8_t> coveredPoints(const std::vector<Eigen::Vector3d>& poin
   // Surrounded: a higher point in each quadrant within four spacings, a spacing off both axes.
   std::vector<std::uint8_t> surrounded(points.size(), 0);
   const double r2 = radius * radius;
+  // Every point a judged one may take its cover from is tested: those within four spacings of them.
+  const Eigen::Vector4d reach = judge + Eigen::Vector4d(-radius, -radius, radius, radius);
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& p = points[i];
+    if (!(p.x() >= reach[0] && p.y() >= reach[1] && p.x() <= reach[2] && p.y() <= reach[3])) continue;
     unsigned quadrants = 0;
     around(p, [&](std::uint32_t j) {
       const Eigen::Vector3d& q = points[j];
@@ -74,11 +82,12 @@ std::vector<std::uint8_t> coveredPoints(const std::vector<Eigen::Vector3d>& poin
   // three spacings and 1.5 left 12% of its column uncounted, four and two 2.4%.)
   const double over2 = 4.0 * spacing * spacing;
   for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d& p = points[i];
+    if (!judged(p)) continue;
     if (surrounded[i]) {
       covered[i] = 1;
       continue;
     }
-    const Eigen::Vector3d& p = points[i];
     bool near_surrounded = false, under = false;
     around(p, [&](std::uint32_t j) {
       const Eigen::Vector3d& q = points[j];

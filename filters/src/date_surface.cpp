@@ -212,7 +212,9 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
   // Where this date holds two surfaces over one place (a canopy over ground it also saw), the top one
   // is its surface: the points under it are set apart, each sample's nearest among them kept as the
   // lower alternative (Height::z_lower); covered_points.h says which points are under another surface.
-  const std::vector<std::uint8_t> covered = coveredPoints(near, spacing, leaf_, [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+  // Judged: the points within two spacings of the cell, where a sample's nearest lies unless in a hole.
+  const Eigen::Vector4d judge(x0 - 2.0 * spacing, y0 - 2.0 * spacing, x0 + s + 2.0 * spacing, y0 + s + 2.0 * spacing);
+  const std::vector<std::uint8_t> covered = coveredPoints(near, spacing, leaf_, judge, [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
     return walls.crosses(walls.start(p.x(), p.y()), q.x(), q.y());
   });
   const double reach2 = 9.0 * spacing * spacing;
