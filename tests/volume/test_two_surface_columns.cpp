@@ -81,7 +81,7 @@ TEST(TwoSurfaceColumns, ACanopyColumnIsMeasuredFromItsTopWhateverTheOrder) {
     EXPECT_LT(backward.removed_m3, 0.01 * kColumn);
     // Said, and the interval honest about it: from the slab alone (the space under it was seen empty)
     // to the column (the estimate is 2-3% short of it: some ground points under the roof's edge stay
-    // uncovered and are the nearest to a few samples).
+    // uncovered and are the nearest to a few samples; the edge cells' error holds that).
     for (const Volume::Summary* v : {&forward, &backward}) {
       EXPECT_GT(v->cells_two_surface, 0);
       EXPECT_FALSE(v->warnings.empty());
@@ -91,8 +91,8 @@ TEST(TwoSurfaceColumns, ACanopyColumnIsMeasuredFromItsTopWhateverTheOrder) {
     const double slab = 4.0 * 4.0 * (2.0 * kLeaf);  // the roof's own voxels
     EXPECT_LT(removed.lo95(), slab);
     EXPECT_LT(added.lo95(), slab);
-    EXPECT_GT(removed.hi95(), 0.97 * kColumn);
-    EXPECT_GT(added.hi95(), 0.97 * kColumn);
+    EXPECT_GT(removed.hi95(), kColumn);
+    EXPECT_GT(added.hi95(), kColumn);
     EXPECT_EQ(forward.removed_m3, backward.added_m3) << "the same cells, the same heights";
   }
 }
