@@ -19,6 +19,8 @@
 #include <boost/program_options.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <set>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -52,6 +54,40 @@ struct Tally {
   }
 };
 
+/// The area a cloud covers, m2: its occupied 1 m ground cells (the no-change target is per 1,000 m2 surveyed).
+double surveyedArea(const PointCloud& cloud) {
+  std::set<std::pair<long, long>> cells;
+  for (const auto& p : cloud.points) cells.emplace(std::lround(std::floor(p.x())), std::lround(std::floor(p.y())));
+  return static_cast<double>(cells.size());
+}
+
+/// One family's worst seed: the volumes' relative errors, the intervals holding the truth, the controls.
+struct FamilyTally {
+  std::string name;
+  double removed_error = 0.0, added_error = 0.0;  // worst |estimate - truth| / truth, truths > 0
+  int removed_in = 0, added_in = 0, pairs = 0;
+  double control_per_1000 = 0.0;  // worst (removed + added) / area * 1000
+  int control_zero = 0, controls = 0;  // control volumes whose interval holds 0
+  void change(double removed_truth, const VolumeInterval& removed, double added_truth, const VolumeInterval& added) {
+    ++pairs;
+    if (removed_truth > 0.0) removed_error = std::max(removed_error, std::abs(removed.volume_m3 - removed_truth) / removed_truth);
+    if (added_truth > 0.0) added_error = std::max(added_error, std::abs(added.volume_m3 - added_truth) / added_truth);
+    removed_in += removed.contains(removed_truth);
+    added_in += added.contains(added_truth);
+  }
+  void control(const VolumeInterval& removed, const VolumeInterval& added, double area) {
+    control_per_1000 = std::max(control_per_1000, 1000.0 * (removed.volume_m3 + added.volume_m3) / area);
+    std::printf("      (control surveyed %.0f m2: %.2f m3 per 1,000 m2)\n", area,
+                1000.0 * (removed.volume_m3 + added.volume_m3) / area);
+    control_zero += removed.contains(0.0) + added.contains(0.0);
+    controls += 2;
+  }
+  void print() const {
+    std::printf("%-16s %8.1f%% %8.1f%% %5d/%-3d %5d/%-3d %10.2f %5d/%-3d\n", name.c_str(), 100.0 * removed_error,
+                100.0 * added_error, removed_in, pairs, added_in, pairs, control_per_1000, control_zero, controls);
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,6 +105,11 @@ int main(int argc, char** argv) {
     ("registration-residual", po::value(&options.volume.registration_residual)->default_value(0.0),
      "the volume's registration residual option, m (0 = the detector's estimate alone)")
     ("threads", po::value(&options.detection.threads)->default_value(0), "threads")
+    ("grid-size", po::value(&options.volume.grid_size)->default_value(0.0), "the volume's ground cell, m (0 = automatic)")
+    ("hole-fill-distance", po::value(&options.volume.hole_fill_distance)->default_value(options.volume.hole_fill_distance),
+     "the volume's hole fill distance, m")
+    ("leaf-size", po::value(&options.detection.leaf_size)->default_value(0.0), "the detector's leaf, m (0 = automatic)")
+    ("verbose", "each family pair's volume report")
     ("truth-voxels", "the volume stage alone: fed the voxels of the truly changed points, not the detector's")
 #ifdef VOLCHANGE_HAVE_FAMILIES
     ("families", po::value<std::string>()->default_value(""),
@@ -101,6 +142,7 @@ int main(int argc, char** argv) {
     return volume.compute();
   };
   Tally removed, added, controls, cumulative;
+  std::vector<FamilyTally> by_family;
   std::printf("%-5s %-6s %-8s %-7s %10s %10s %10s %10s %6s %9s %8s\n", "seed", "space", "interval", "volume", "truth",
               "estimate", "lo95", "hi95", "inside", "reg_sig", "rel_wid");
   const auto row = [](std::uint32_t seed, double spacing, const std::string& interval, const char* what, double truth,
@@ -118,6 +160,7 @@ int main(int argc, char** argv) {
       scene_options.dates = dates;
       scene_options.scale = scale;
       const scene::Series series = scene::generateDemolitionSeries(scene_options);
+      if (by_family.empty()) by_family.push_back({"demolition"});
       std::vector<VolumeInterval> removed_so_far;
       double truth_so_far = 0.0;
       for (const scene::IntervalTruth& t : series.intervals) {
@@ -127,6 +170,7 @@ int main(int argc, char** argv) {
         row(seed, spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);
         removed.add(t.removed_m3, v.removed_interval);
         added.add(t.added_m3, v.added_interval);
+        by_family.front().change(t.removed_m3, v.removed_interval, t.added_m3, v.added_interval);
         removed_so_far.push_back(v.removed_interval);
         truth_so_far += t.removed_m3;
       }
@@ -145,6 +189,7 @@ int main(int argc, char** argv) {
       row(seed, spacing, "1-1'", "added", 0.0, r.volume.added_interval, r.volume.registration_sigma_m);
       controls.add(0.0, r.volume.removed_interval);
       controls.add(0.0, r.volume.added_interval);
+      by_family.front().control(r.volume.removed_interval, r.volume.added_interval, surveyedArea(series.dates[1].cloud));
     }
 #ifdef VOLCHANGE_HAVE_FAMILIES
   std::vector<scene::Family> families;
@@ -156,7 +201,8 @@ int main(int argc, char** argv) {
     else if (!name.empty())
       families.push_back(scene::familyFromName(name));
   }
-  for (const scene::Family family : families)
+  for (const scene::Family family : families) {
+    by_family.push_back({scene::familyName(family)});
     for (const auto seed : listOf<std::uint32_t>(seeds_text))
       for (const bool control : {false, true}) {
         if (control && truth_voxels) continue;
@@ -166,13 +212,21 @@ int main(int argc, char** argv) {
         const scene::Series pair = scene::generateFamilyPair(family, family_options);
         const scene::IntervalTruth& t = pair.intervals.front();
         const VolumeFromChangedVoxels::Summary v = measure(pair.dates[0].cloud, pair.dates[1].cloud, t);
+        if (vm.count("verbose")) std::printf("      %s\n", v.BriefReport().c_str());
         const std::string name = std::string(scene::familyName(family)).substr(0, 6) + (control ? "'" : "");
         row(seed, pair.options.point_spacing, name, "removed", t.removed_m3, v.removed_interval, v.registration_sigma_m);
         row(seed, pair.options.point_spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);
         (control ? controls : removed).add(t.removed_m3, v.removed_interval);
         (control ? controls : added).add(t.added_m3, v.added_interval);
+        if (control) by_family.back().control(v.removed_interval, v.added_interval, surveyedArea(pair.dates[0].cloud));
+        else by_family.back().change(t.removed_m3, v.removed_interval, t.added_m3, v.added_interval);
       }
+  }
 #endif
+  std::printf("\nper family (worst seed): %-6s %9s %9s %9s %9s %10s %9s\n", "", "removed", "added", "rem in", "add in",
+              "control", "0 inside");
+  std::printf("%-16s %9s %9s %9s %9s %10s\n", "", "error", "error", "", "", "m3/1000m2");
+  for (const FamilyTally& f : by_family) f.print();
   std::printf("removed: %d of %d intervals inside (%.3f), median relative width %.3f\n", removed.inside, removed.rows,
               removed.rows ? double(removed.inside) / removed.rows : 0.0, removed.medianWidth());
   std::printf("added:   %d of %d intervals inside (%.3f), median relative width %.3f\n", added.inside, added.rows,

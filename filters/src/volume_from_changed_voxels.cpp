@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <future>
 #include <limits>
@@ -111,7 +112,13 @@ struct HeightErrors {
   double spread[2];
   std::size_t points[2];
   bool filled[2];
+  double lower_by[2];  // how much lower the date's second surface under its top would put it (<= 0)
 };
+
+/// A cell of side s and n points that a step of height h crosses halfway spreads by h / 2 beyond the
+/// noise; its edge lies anywhere over a point's spacing s / sqrt(n) (uniform: s / sqrt(12 n)), a volume
+/// error of h s^2 / sqrt(12 n) = (spread / n)^(1/2) s^2 / sqrt(3).
+constexpr double kEdgePlacement = 0.57735026918962576;
 
 /// Each cell's height_change_sigma and the volumes' intervals from the cells' \p errors (parallel to
 /// summary.cells) and summary.registration_sigma_m: the model in the header.
@@ -134,15 +141,31 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
   // thresholded volume. Every cell may be one.
   const double chance_beyond = std::exp(-0.5 * z95 * z95) / std::sqrt(2.0 * 3.14159265358979323846);
   double random2[2] = {0.0, 0.0}, above[2] = {0.0, 0.0}, area_counted[2] = {0.0, 0.0}, by_chance = 0.0;
+  double below[2] = {0.0, 0.0}, beyond[2] = {0.0, 0.0};  // the two-surface columns' other choices
+  double edges[2] = {0.0, 0.0};  // the footprint edges' placement, summed whole
+  summary.cells_two_surface = 0;
   std::vector<double> lods;
   lods.reserve(errors.size());
   summary.cells_below_detection = 0;
   for (std::size_t c = 0; c < errors.size(); ++c) {
     const HeightErrors& e = errors[c];
-    double variance = 0.0;
-    for (int d = 0; d < 2; ++d)
-      variance += e.filled[d] ? e.spread[d] + noise2[d]
-                              : std::max(e.spread[d], noise2[d]) / static_cast<double>(std::max<std::size_t>(e.points[d], 1));
+    // A measured height's error is the noise over its points, independent from cell to cell, and, where
+    // the surface spreads beyond the noise (a footprint edge crosses the cell), where the edge lies:
+    // anywhere between the last points either side, by rules that place every edge of a footprint
+    // alike, so that part is summed whole over the cells (a footprint shrunk by a fraction of a spacing
+    // is shrunk all round). A filled hole's error is its ring's spread, independent.
+    double variance = 0.0, independent = 0.0, edge = 0.0;
+    for (int d = 0; d < 2; ++d) {
+      const double n = static_cast<double>(std::max<std::size_t>(e.points[d], 1));
+      if (e.filled[d]) {
+        independent += e.spread[d] + noise2[d];
+        variance += e.spread[d] + noise2[d];
+      } else {
+        independent += noise2[d] / n;
+        edge += kEdgePlacement * std::sqrt(std::max(0.0, e.spread[d] - noise2[d]) / n);
+        variance += std::max(e.spread[d], noise2[d]) / n;
+      }
+    }
     VolumeFromChangedVoxels::Cell& cell = summary.cells[c];
     cell.height_change_sigma = std::sqrt(variance);
     const double lod = z95 * cell.height_change_sigma;
@@ -150,9 +173,25 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     const double dh = cell.height_change;
     summary.cells_below_detection += std::abs(dh) < lod ? 1 : 0;
     by_chance += area * cell.height_change_sigma * chance_beyond;
+    // A column where a date holds two surfaces (a canopy over ground it saw) is measured from its top;
+    // the volume from either date's lower surface is as likely (the space between was seen empty, and
+    // what counts as solid there is the user's call): the interval spans every choice.
+    if (e.lower_by[0] < 0.0 || e.lower_by[1] < 0.0) {
+      ++summary.cells_two_surface;
+      double least[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()}, most[2] = {0.0, 0.0};
+      for (const double r : {0.0, e.lower_by[0]})
+        for (const double t : {0.0, e.lower_by[1]}) {
+          const double alternative = dh + t - r;
+          const double part[2] = {std::max(0.0, -alternative), std::max(0.0, alternative)};
+          for (int k = 0; k < 2; ++k) least[k] = std::min(least[k], part[k]), most[k] = std::max(most[k], part[k]);
+        }
+      const double part[2] = {std::max(0.0, -dh), std::max(0.0, dh)};
+      for (int k = 0; k < 2; ++k) below[k] += area * (part[k] - least[k]), beyond[k] += area * (most[k] - part[k]);
+    }
     if (dh == 0.0) continue;  // in neither volume
     const int k = dh < 0.0 ? 0 : 1;  // removed, added
-    random2[k] += area * area * variance;
+    random2[k] += area * area * independent;
+    edges[k] += area * edge;
     area_counted[k] += area;
     if (std::abs(dh) > lod) above[k] += area * std::abs(dh);
   }
@@ -164,6 +203,23 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     intervals[k]->above_detection_m3 = above[k] - by_chance;
     intervals[k]->random_sigma_m3 = std::sqrt(random2[k]);
     intervals[k]->systematic_sigma_m3 = area_counted[k] * summary.registration_sigma_m;
+    intervals[k]->edge_sigma_m3 = edges[k];
+    intervals[k]->two_surface_below_m3 = below[k];
+    intervals[k]->two_surface_above_m3 = beyond[k];
+  }
+  // Said when it matters: when a choice of surface moves a volume by more than its noise does.
+  const auto material = [&](int k) {
+    return below[k] + beyond[k] > VolumeInterval::kZ95 * intervals[k]->sigma_m3();
+  };
+  if (summary.cells_two_surface > 0 && (material(0) || material(1))) {
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "%d volume cells (%.1f m2) hold two surfaces of one date (a canopy or an overhang over ground that "
+                  "date also saw): measured from the top surface; from the lower one the volumes could be "
+                  "removed %.1f to %.1f m3, added %.1f to %.1f m3 (in the 95%% intervals)",
+                  summary.cells_two_surface, summary.cells_two_surface * area, volumes[0] - below[0],
+                  volumes[0] + beyond[0], volumes[1] - below[1], volumes[1] + beyond[1]);
+    summary.warnings.push_back(text);
   }
 }
 
@@ -314,6 +370,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     // The height's independent error: the surface's spread over the cell (samples' variance) with the
     // points it comes from, or, for a filled hole, the spread of its ring about the filled height.
     double spread[2] = {0.0, 0.0};
+    double lower_by[2] = {0.0, 0.0};  // the date's lower surface under its top (DateSurface::Height::lowerBy)
   };
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
@@ -346,7 +403,9 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
         const double mean =
             heights[d].found == detail::DateSurface::Found::Surface ? heights[d].mean() : std::numeric_limits<double>::quiet_NaN();
         m.hole[d] = std::isnan(mean);
-        if (!m.hole[d]) *height[d] = mean, m.used[d] = heights[d].top_points, m.spread[d] = heights[d].variance();
+        if (!m.hole[d])
+          *height[d] = mean, m.used[d] = heights[d].top_points, m.spread[d] = heights[d].variance(),
+          m.lower_by[d] = heights[d].lowerBy();
       }
     }
   });
@@ -446,7 +505,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     cell.height_change = cell.target_height - cell.reference_height;
     summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
     summary.cells.push_back(cell);
-    errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]}});
+    errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]},
+                      {m.lower_by[0], m.lower_by[1]}});
     min_ix = std::min(min_ix, cell.ix), max_ix = std::max(max_ix, cell.ix);
     min_iy = std::min(min_iy, cell.iy), max_iy = std::max(max_iy, cell.iy);
   }

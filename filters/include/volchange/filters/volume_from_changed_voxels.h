@@ -41,6 +41,13 @@
 ///   in the nearest ring of cells that has any (up to Options::hole_fill_distance away, clipped to this
 ///   cell's extent, not across a wall of that date), or the cell is left out and counted in
 ///   Summary::cells_left_out. A hole is never a drop to zero.
+/// - Where a date holds two surfaces over one place within the extent (a canopy, a balcony or an
+///   overhang over ground that date also saw), its surface is the top one: a point surrounded in plane
+///   by points a leaf higher (filters/src/covered_points.h) is set apart, and the samples take the
+///   nearest of the others. The nearest in plane of both layers made such a column's height follow
+///   the points' order (0 to 48 m3 on one canopy). Whether the space between was solid the data cannot
+///   say: the interval reaches the volume measured from either date's lower surface
+///   (VolumeInterval::two_surface_below_m3, two_surface_above_m3), and Summary::warnings names the cells.
 /// - Walls have no ground area: a cell whose date holds only wall points in the extent is a hole of that
 ///   date (its top would make a storey of the sliver a facade's foot covers). A 2.5D grid counts thin
 ///   walls and parapets by the cells their top surface covers: that is the limit of any projection to a
@@ -52,8 +59,12 @@
 /// - Each date's cell height has an independent error: the spread of the surface over the cell (the
 ///   variance of its area samples, never below the date's noise squared: the point noise the detector
 ///   measured, or else the median of that variance over the date's cells of 3 points or more;
-///   Summary::reference_noise_m / target_noise_m) over the number of the cell's surface points. A flat cell gives noise^2 / n; a cell across a footprint edge gives the edge's place
-///   to about a point's spacing, the largest term of most volumes. A hole filled from its ring takes the
+///   Summary::reference_noise_m / target_noise_m) over the number of the cell's surface points. A flat
+///   cell gives noise^2 / n, independent from cell to cell. A cell across a footprint edge spreads beyond
+///   the noise: its edge lies anywhere between the last points either side (uniform over a spacing,
+///   (spread - noise^2)^(1/2) / sqrt(3 n) of height over the cell), placed by rules that place every edge
+///   alike, so that part is summed whole over the cells (VolumeInterval::edge_sigma_m3), the largest
+///   term of small objects' volumes. A hole filled from its ring takes the
 ///   spread of the ring's surface about the filled height, plus the noise, undivided: its height is a
 ///   guess from its neighbours. sigma_dh = sqrt(sigma_reference^2 + sigma_target^2), per cell
 ///   (Cell::height_change_sigma), and the cell's level of detection LoD = 1.96 sigma_dh.
@@ -75,10 +86,8 @@
 /// volume is in neither the estimate nor the interval), horizontal misregistration (the heights are
 /// clipped to the change extent, so a shifted surface that stays moves no volume but at its edges'
 /// few cells, which their spread covers), and the limits of a 2.5D grid (volume under overhangs and
-/// balconies, openings bricked up in a wall, objects that cover few cells: biases, not noise; where one
-/// date holds two surfaces over the same place, a canopy over ground it also saw, the samples take the
-/// nearest point in plane, not the top one, so such a column's height follows the points' order and
-/// spacing, with no warning). The
+/// balconies the other date did not see under, openings bricked up in a wall, objects that cover few
+/// cells: biases, not noise). The
 /// series' cumulative interval adds the pairs' systematic parts linearly (VolumeInterval::sum).
 /// bench/volume/volume_calibration measures how often the intervals hold the analytic volumes.
 
@@ -165,6 +174,12 @@ class VolumeFromChangedVoxels {
     double reference_noise_m = 0.0, target_noise_m = 0.0;  ///< each date's surface noise in a cell, m
     double median_level_of_detection_m = 0.0;  ///< median over the cells of 1.96 Cell::height_change_sigma
     int cells_below_detection = 0;             ///< cells whose |height_change| is under their level of detection
+    /// Cells where a date holds two surfaces (a canopy or an overhang over ground it also saw): measured
+    /// from the top one; the intervals reach the volumes from the lower ones (VolumeInterval::two_surface_*).
+    int cells_two_surface = 0;
+    /// What the user should know about these volumes, one sentence each: two-surface columns, when the
+    /// choice of surface moves a volume by more than 1.96 of its sigmas.
+    std::vector<std::string> warnings;
     double seconds = 0.0;
     std::string BriefReport() const;
     std::string FullReport() const;
