@@ -18,7 +18,7 @@ volchange_warnings(volchange_cli_shared)
 set(shared_sources ${cli_dir}/main.cpp ${cli_dir}/command_line.cpp ${cli_dir}/detect_pair.cpp ${light_commands})
 list(REMOVE_ITEM full_sources ${shared_sources})
 add_executable(volchange-full ${cli_dir}/main.cpp ${full_sources})
-target_link_libraries(volchange-full PRIVATE volchange_cli_shared volchange::registration
+target_link_libraries(volchange-full PRIVATE volchange_cli_shared volchange::registration volchange::dense
   opencv_core opencv_imgproc opencv_imgcodecs)  # opencv: the PNG renderings of `volchange series`
 target_compile_definitions(volchange-full PRIVATE VOLCHANGE_VERSION="${PROJECT_VERSION}")
 volchange_warnings(volchange-full)
