@@ -57,6 +57,8 @@ struct Window {
 constexpr float kOutOfViewCost = 1.0f;
 // Windows flatter than this (grey-level variance) carry no texture to match.
 constexpr float kMinVariance = 0.25f;
+// How far (pixels, odd) propagation looks for a neighbour's plane in each direction.
+constexpr int kReach = 15;
 
 class Matcher {
  public:
@@ -249,7 +251,8 @@ class Matcher {
       return;
     }
     PixelRandom rnd(o_.seed, 0, x, y);
-    const float d = dmin_ + rnd.uniform() * (dmax_ - dmin_);
+    // Uniform in inverse depth: as many samples per pixel of disparity near as far.
+    const float d = 1.0f / (1.0f / dmax_ + rnd.uniform() * (1.0f / dmin_ - 1.0f / dmax_));
     const Vec3 n = randomNormal(x, y, rnd);
     store(i, d, n, cost(x, y, d, n, w));
   }
@@ -269,20 +272,31 @@ class Matcher {
         best_n = n;
       }
     };
-    // Propagation: the neighbours' planes (of the other colour, fixed during this half-sweep), each
-    // intersected with this pixel's ray.
-    static constexpr int kNeighbours[8][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}, {-5, 0}, {5, 0}, {0, -5}, {0, 5}};
-    for (const auto& o : kNeighbours) {
-      const int nx = x + o[0], ny = y + o[1];
-      if (nx < 0 || ny < 0 || nx >= ref_.width || ny >= ref_.height) continue;
-      const std::size_t j = index(nx, ny);
-      const float dj = map_.depth[j];
-      if (dj <= 0.0f) continue;
-      const Vec3 nj = normalAt(j);
-      const Vec3 rj = ray(nx, ny);
+    // Propagation (the adaptive checkerboard of ACMH): in each of the four directions, of the pixels of
+    // the other colour on the line up to kReach away (fixed during this half-sweep), the plane with the
+    // lowest cost, intersected with this pixel's ray. One evaluation per direction reaches as far as 15
+    // pixels.
+    static constexpr int kDirections[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+    for (const auto& dir : kDirections) {
+      std::size_t pick = 0;
+      float pick_cost = 3.0f;
+      int pick_x = 0, pick_y = 0;
+      for (int dist = 1; dist <= kReach; dist += 2) {
+        const int nx = x + dir[0] * dist, ny = y + dir[1] * dist;
+        if (nx < 0 || ny < 0 || nx >= ref_.width || ny >= ref_.height) break;
+        const std::size_t j = index(nx, ny);
+        if (map_.depth[j] > 0.0f && map_.cost[j] < pick_cost) {
+          pick = j;
+          pick_cost = map_.cost[j];
+          pick_x = nx;
+          pick_y = ny;
+        }
+      }
+      if (pick_cost > 2.0f) continue;
+      const Vec3 nj = normalAt(pick);
       const float denom = dot(nj, rp);
       if (denom >= -1e-6f) continue;
-      tryPlane(dj * dot(nj, rj) / denom, nj);
+      tryPlane(map_.depth[pick] * dot(nj, ray(pick_x, pick_y)) / denom, nj);
     }
     // Refinement: a coarse and a fine random step about the best plane, shrinking every iteration.
     PixelRandom rnd(o_.seed, 1 + 2 * it + colour, x, y);
@@ -290,8 +304,7 @@ class Matcher {
     const Vec3 n0 = best_n;
     const float d0 = best_d;
     tryPlane(d0 + 0.25f * scale * (dmax_ - dmin_) * rnd.symmetric(), perturbNormal(n0, 0.5f * scale, x, y, rnd));
-    tryPlane(d0 * (1.0f + 0.02f * scale * rnd.symmetric()), n0);
-    tryPlane(d0, perturbNormal(n0, 0.2f * scale, x, y, rnd));
+    tryPlane(d0 * (1.0f + 0.02f * scale * rnd.symmetric()), perturbNormal(n0, 0.1f * scale, x, y, rnd));
     store(i, best_d, best_n, best_c);
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace volchange::dense {
@@ -10,6 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Under this many tie points seen, an image's own points are not trusted for its depth range.
 constexpr std::size_t kMinPointsForRange = 20;
+constexpr double kMinAxisAngleDeg = 10.0;
 
 double quantile(std::vector<double> v, double q) {
   const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
@@ -45,12 +47,14 @@ std::vector<Eigen::Vector3d> axisConvergencePoints(const std::vector<DenseView>&
       const Eigen::Vector3d w0 = views[i].centre - views[j].centre;
       const double b = ai.dot(aj), d = ai.dot(w0), e = aj.dot(w0);
       const double denom = 1.0 - b * b;
-      if (denom < std::pow(std::sin(2.0 * kPi / 180.0), 2)) continue;  // nearly parallel axes
+      // Nearly parallel axes (neighbours in a strip) meet far behind the scene, if at all: only axes at
+      // kMinAxisAngleDeg or more say where the cameras look.
+      if (denom < std::pow(std::sin(kMinAxisAngleDeg * kPi / 180.0), 2)) continue;
       const double si = (b * e - d) / denom, sj = (e - b * d) / denom;
       if (si <= 0.0 || sj <= 0.0) continue;
       const Eigen::Vector3d pi = views[i].centre + si * ai, pj = views[j].centre + sj * aj;
       // Axes that pass far from each other do not look at a common point.
-      if ((pi - pj).norm() > 0.25 * std::min(si, sj)) continue;
+      if ((pi - pj).norm() > 0.1 * std::min(si, sj)) continue;
       out.push_back(0.5 * (pi + pj));
     }
   }
@@ -88,20 +92,33 @@ std::vector<ViewNeighbourhood> selectViews(const std::vector<DenseView>& views, 
         const double z = ref.toCamera(X).z();
         if (z > 0.0) fd.push_back(z);
       }
-      if (fd.empty()) {
-        nb.skip_reason = "no tie point in view and its optical axis meets no other camera's: no depth range";
-        continue;
+      double mid;
+      if (!fd.empty()) {
+        // The focus points say where the cameras look, not how far the scene extends: a wide range.
+        mid = quantile(fd, 0.5);
+        nb.depth_min = 0.2 * std::min(mid, quantile(fd, 0.1));
+        nb.depth_max = 3.0 * std::max(mid, quantile(fd, 0.9));
+      } else {
+        // Parallel axes (a nadir block): the depth at which the nearest camera's image would overlap
+        // this one by about 60% (a survey's usual overlap), widened 4 times each way.
+        double baseline = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < n; ++j)
+          if (j != i) baseline = std::min(baseline, (views[j].centre - ref.centre).norm());
+        if (!(baseline > 0.0 && std::isfinite(baseline))) {
+          nb.skip_reason = "no tie point in view and no other camera apart from it: no depth range";
+          continue;
+        }
+        mid = baseline * ref.f / (0.4 * std::max(ref.width, ref.height));
+        nb.depth_min = 0.25 * mid;
+        nb.depth_max = 4.0 * mid;
       }
-      // The focus points give where the cameras look, not the extent of the scene: a wide range.
-      const double mid = quantile(fd, 0.5);
-      nb.depth_min = 0.5 * std::min(mid, quantile(fd, 0.1));
-      nb.depth_max = 2.0 * std::max(mid, quantile(fd, 0.9));
-      // Frusta overlap: the reference's view sampled on a grid at the median focus depth.
+      // Frusta overlap: the reference's view sampled on a grid at depths about and before the focus.
       samples.clear();
       const int g = 12;
-      for (int a = 0; a < g; ++a)
-        for (int b = 0; b < g; ++b)
-          samples.push_back(ref.backproject((a + 0.5) * ref.width / g - 0.5, (b + 0.5) * ref.height / g - 0.5, mid));
+      for (double depth : {0.5 * mid, 0.7 * mid, mid})
+        for (int a = 0; a < g; ++a)
+          for (int b = 0; b < g; ++b)
+            samples.push_back(ref.backproject((a + 0.5) * ref.width / g - 0.5, (b + 0.5) * ref.height / g - 0.5, depth));
     }
     struct Candidate {
       int view;

@@ -1,0 +1,186 @@
+// bench_densify: issue 19's bars for `volchange densify`.
+//
+//  bench_densify rendered [--root DIR] [--width W] [--max-image-size PX] [--seeds a,b,..] [--poses-only]
+//                         [--threads J] [--iterations N] [--report]
+//    The synthetic site (registration/synthetic_uav_block.h) flown with flight seed s (another flight over
+//    the same site: stations and headings differ), rendered at W x 3W/4, densified from its true cameras
+//    (tie points: true surface points seen twice; --poses-only: none). Per seed: median and 90th-percentile
+//    distance to the true surface in GSD (flying height / focal length at the working size), the share of
+//    the visible textured surface (seen by 3 cameras) with a point within 2 GSD, points, seconds.
+//    Bars: median <= 0.5 GSD, completeness >= 90%.
+//  bench_densify strecha --set DIR [--first N] [--max-image-size PX] [--threads J] [--out DIR]
+//    The first N images of a Strecha set with their true cameras (gt_dense_cameras/*.camera) written as a
+//    COLMAP text model and densified: seconds and points (measure peak memory with /usr/bin/time -v).
+//    Bar (15 images of 3072 x 2048 at the default size): <= 10 min on 2 cores, <= 4 GB.
+
+#include <volchange/common/cloud_io.h>
+#include <volchange/dense/densify.h>
+#include <volchange/dense/synthetic_dense_accuracy.h>
+#include <volchange/registration/colmap_text.h>
+#include <volchange/registration/synthetic_survey.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace volchange;
+using namespace volchange::registration;
+
+namespace {
+
+std::map<std::string, std::string> parseArgs(int argc, char** argv, int first) {
+  std::map<std::string, std::string> a;
+  for (int i = first; i < argc; ++i) {
+    std::string k = argv[i];
+    if (k.rfind("--", 0) != 0) throw std::runtime_error("unexpected argument " + k);
+    k = k.substr(2);
+    if (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) a[k] = argv[++i];
+    else a[k] = "1";
+  }
+  return a;
+}
+
+std::string get(const std::map<std::string, std::string>& a, const std::string& k, const std::string& d) {
+  const auto it = a.find(k);
+  return it == a.end() ? d : it->second;
+}
+
+ImageBlock blockOf(const std::vector<SyntheticCamera>& cameras, const std::vector<std::string>& names) {
+  ImageBlock block;
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    block.cameras.push_back({cameras[i].intrinsics, 0, false});
+    BlockImage im;
+    im.name = names[i];
+    im.camera = static_cast<int>(i);
+    im.pose = cameras[i].pose;
+    im.registered = true;
+    block.images.push_back(im);
+  }
+  return block;
+}
+
+int rendered(const std::map<std::string, std::string>& a) {
+  const int width = std::stoi(get(a, "width", "640"));
+  const std::string root = get(a, "root", "/tmp/bench_densify_rendered");
+  dense::DensifyOptions options;
+  options.max_image_size = std::stoi(get(a, "max-image-size", std::to_string(options.max_image_size)));
+  options.threads = std::stoi(get(a, "threads", "0"));
+  options.patch_match_iterations = std::stoi(get(a, "iterations", std::to_string(options.patch_match_iterations)));
+  options.use_depth_cache = false;
+  const bool poses_only = a.count("poses-only") > 0;
+  std::vector<unsigned> seeds;
+  {
+    std::stringstream s(get(a, "seeds", "1,2,3"));
+    std::string item;
+    while (std::getline(s, item, ',')) seeds.push_back(static_cast<unsigned>(std::stoul(item)));
+  }
+  std::printf("seed  images  working    points  median_gsd  p90_gsd  complete_2gsd  seconds  bars\n");
+  int failures = 0;
+  for (unsigned seed : seeds) {
+    SyntheticBlockOptions flight;
+    flight.width = width;
+    flight.height = width * 3 / 4;
+    flight.focal_px = 0.875 * width;
+    flight.seed = seed;
+    flight.supersampling = width >= 1600 ? 1 : 2;
+    const std::string dir = root + "/w" + std::to_string(width) + "_s" + std::to_string(seed);
+    const SyntheticSurvey survey = renderSurvey(dir, {0.0}, Eigen::Vector3d::Zero(), 0.0, 1, flight);
+    const SyntheticScene scene = SyntheticScene::demolition(survey.scene, 0.0);
+    const auto& cams = survey.dates[0].truth;
+    std::vector<std::string> names;
+    for (const auto& im : survey.dates[0].input.images) names.push_back(im.name);
+    ImageBlock block = blockOf(cams, names);
+    for (auto& im : block.images) im.path = survey.dates[0].folder + "/" + im.name;
+    if (!poses_only)
+      for (const auto& X : dense::visibleSurfaceSamples(scene, cams, std::max(8, width / 13), 2)) {
+        TiePoint p;
+        p.position = X;
+        p.triangulated = true;
+        block.points.push_back(p);
+      }
+    const auto summary = dense::densify(block, Eigen::Vector3d::Zero(), dir + "/dense.ply", options);
+    const PointCloud cloud = readCloud(dir + "/dense.ply");
+    const int working = summary.images.front().width;
+    const double gsd = syntheticGsd(flight) * width / working;
+    const auto truth = dense::visibleSurfaceSamples(scene, cams, std::max(2, width / 80), 3);
+    const auto acc = dense::measureDenseAccuracy(cloud, scene, truth, 2.0 * gsd);
+    const bool ok = acc.median_distance <= 0.5 * gsd && acc.completeness >= 0.9;
+    failures += ok ? 0 : 1;
+    std::printf("%4u  %6d  %4dx%-4d %8zu  %10.3f  %7.3f  %13.3f  %7.1f  %s\n", seed, summary.images_used, working,
+                summary.images.front().height, acc.points, acc.median_distance / gsd, acc.p90_distance / gsd,
+                acc.completeness, summary.seconds_total, ok ? "hold" : "FAIL");
+    if (a.count("report")) std::cout << summary.FullReport();
+    std::fflush(stdout);
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+// A Strecha camera file: K (3 rows), distortion (1 row), R (3 rows, camera to world), the camera centre,
+// then the image size; P = K [R^T | -R^T C].
+SyntheticCamera readStrechaCamera(const std::string& path) {
+  std::ifstream in(path);
+  double v[26];
+  for (double& x : v)
+    if (!(in >> x)) throw std::runtime_error(path + ": expected K, distortion, R, C, width height");
+  Eigen::Matrix3d K, R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      K(r, c) = v[3 * r + c];
+      R(r, c) = v[12 + 3 * r + c];
+    }
+  SyntheticCamera cam;
+  cam.intrinsics = CameraIntrinsics::fromFocal(static_cast<int>(v[24]), static_cast<int>(v[25]), 0.5 * (K(0, 0) + K(1, 1)));
+  cam.intrinsics.params[CameraIntrinsics::kCx] = K(0, 2);
+  cam.intrinsics.params[CameraIntrinsics::kCy] = K(1, 2);
+  cam.pose = CameraPose::fromRotationAndCentre(R.transpose(), Eigen::Vector3d(v[21], v[22], v[23]));
+  return cam;
+}
+
+int strecha(const std::map<std::string, std::string>& a) {
+  const std::string set = get(a, "set", "");
+  if (set.empty()) throw std::runtime_error("strecha: --set DIR is required");
+  const int first = std::stoi(get(a, "first", "15"));
+  const std::string out = get(a, "out", "/tmp/bench_densify_strecha");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(set + "/gt_dense_cameras")) files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  if (static_cast<int>(files.size()) > first) files.resize(static_cast<std::size_t>(first));
+  std::vector<SyntheticCamera> cams;
+  std::vector<std::string> names;
+  for (const auto& f : files) {
+    cams.push_back(readStrechaCamera(set + "/gt_dense_cameras/" + f));
+    names.push_back(f.substr(0, f.size() - std::string(".camera").size()));
+  }
+  fs::create_directories(out);
+  writeColmapText(out + "/sparse", blockOf(cams, names), Eigen::Vector3d::Zero());
+  dense::DensifyOptions options;
+  options.max_image_size = std::stoi(get(a, "max-image-size", std::to_string(options.max_image_size)));
+  options.threads = std::stoi(get(a, "threads", "0"));
+  options.use_depth_cache = false;
+  const auto summary = dense::densify(out + "/sparse", set + "/images", out + "/dense.ply", options);
+  std::cout << summary.FullReport();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string mode = argc > 1 ? argv[1] : "";
+    if (mode == "rendered") return rendered(parseArgs(argc, argv, 2));
+    if (mode == "strecha") return strecha(parseArgs(argc, argv, 2));
+    std::cerr << "usage: bench_densify rendered|strecha [options] (see the source's header)\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "bench_densify: " << e.what() << "\n";
+    return 1;
+  }
+}
