@@ -192,7 +192,7 @@ DensifySummary densify(const registration::ImageBlock& block, const Eigen::Vecto
   std::vector<Eigen::Vector3d> points;
   for (const auto& p : block.points)
     if (p.triangulated) points.push_back(p.position);
-  const auto neighbours = selectViews(views, points, {options.num_source_views, options.min_triangulation_angle_deg});
+  const auto neighbours = selectViews(views, points, options);
 
   // Where the depth maps go: the cache, or a temporary folder removed at the end.
   TemporaryFolder temporary;
@@ -210,16 +210,6 @@ DensifySummary densify(const registration::ImageBlock& block, const Eigen::Vecto
 
   // Depth maps, one image after the other, each on all threads.
   const auto depth_start = Clock::now();
-  PatchMatchOptions pm;
-  pm.iterations = options.patch_match_iterations;
-  pm.best_k_views = options.best_k_views;
-  pm.window_radius = options.ncc_window_radius;
-  pm.window_step = options.ncc_window_step;
-  pm.sigma_color = options.ncc_sigma_color;
-  pm.sigma_spatial = options.ncc_sigma_spatial;
-  pm.max_cost = options.max_photometric_cost;
-  pm.seed = options.seed;
-  pm.threads = options.threads;
   const std::size_t image_capacity = 2 * static_cast<std::size_t>(options.num_source_views + 1);
   LruCache<cv::Mat> greys(image_capacity, [&](int v) { return loadGrey(views[static_cast<std::size_t>(v)]); });
   std::vector<std::uint64_t> keys(views.size(), 0);
@@ -256,7 +246,7 @@ DensifySummary densify(const registration::ImageBlock& block, const Eigen::Vecto
         held.push_back(greys.get(s));
         sources.push_back({&views[static_cast<std::size_t>(s)], held.back().get()});
       }
-      map = patchMatch(views[v], *ref_grey, sources, nb.depth_min, nb.depth_max, pm, [&](double f) {
+      map = patchMatch(views[v], *ref_grey, sources, nb.depth_min, nb.depth_max, options, [&](double f) {
         reportProgress(progress, "densify: depth maps", (static_cast<double>(v) + f) / static_cast<double>(views.size()));
       });
       writeDepthMap(depth_paths[v], map, keys[v]);
@@ -285,12 +275,7 @@ DensifySummary densify(const registration::ImageBlock& block, const Eigen::Vecto
       throw FileError(depth_paths[static_cast<std::size_t>(v)], "", "the depth map written by this run cannot be read back");
     return map;
   });
-  FusionOptions fo;
-  fo.max_reprojection_error_px = options.max_reprojection_error_px;
-  fo.max_relative_depth_difference = options.max_relative_depth_difference;
-  fo.min_views = options.min_views;
-  fo.threads = options.threads;
-  FusionResult fused = fuseDepthMaps(views, neighbours, used, depth_maps, fo, progress, "densify: fusion");
+  FusionResult fused = fuseDepthMaps(views, neighbours, used, depth_maps, options, progress, "densify: fusion");
   for (std::size_t v = 0; v < views.size(); ++v) {
     DensifyImageReport& report = summary.images[static_cast<std::size_t>(report_of_view[v])];
     report.used = used[v];

@@ -20,7 +20,7 @@ struct Fused {
 }  // namespace
 
 FusionResult fuseDepthMaps(const std::vector<DenseView>& views, const std::vector<ViewNeighbourhood>& neighbours,
-                           const std::vector<bool>& used, LruCache<DepthMap>& depth_maps, const FusionOptions& options,
+                           const std::vector<bool>& used, LruCache<DepthMap>& depth_maps, const DensifyOptions& options,
                            const ProgressCallback& progress, const std::string& stage) {
   FusionResult result;
   result.consistent_pixels.assign(views.size(), 0);

@@ -10,17 +10,11 @@
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
+#include <volchange/dense/densify.h>
 
 #include <vector>
 
 namespace volchange::dense {
-
-struct FusionOptions {
-  double max_reprojection_error_px = 1.0;
-  double max_relative_depth_difference = 0.01;
-  int min_views = 3;
-  int threads = 0;
-};
 
 struct FusionResult {
   PointCloud cloud;  ///< local frame (shift zero); fields nx ny nz red green blue scalar_views
@@ -28,9 +22,10 @@ struct FusionResult {
 };
 
 /// Fuses the depth maps of the views with \p used true. \p depth_maps gives any view's map (an empty map
-/// for an unused view); colours are read from the images, one reference at a time.
+/// for an unused view); colours are read from the images, one reference at a time. Uses the consistency
+/// thresholds, min_views and threads of \p options.
 FusionResult fuseDepthMaps(const std::vector<DenseView>& views, const std::vector<ViewNeighbourhood>& neighbours,
-                           const std::vector<bool>& used, LruCache<DepthMap>& depth_maps, const FusionOptions& options,
+                           const std::vector<bool>& used, LruCache<DepthMap>& depth_maps, const DensifyOptions& options,
                            const ProgressCallback& progress, const std::string& stage);
 
 }  // namespace volchange::dense

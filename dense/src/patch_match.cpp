@@ -63,7 +63,7 @@ constexpr int kReach = 15;
 class Matcher {
  public:
   Matcher(const DenseView& ref, const cv::Mat& grey, const std::vector<PatchMatchSource>& sources, double dmin,
-          double dmax, const PatchMatchOptions& o)
+          double dmax, const DensifyOptions& o)
       : ref_(ref), grey_(grey), dmin_(static_cast<float>(dmin)), dmax_(static_cast<float>(dmax)), o_(o) {
     for (const auto& s : sources) {
       const Eigen::Matrix3d R = s.view->R * ref.R.transpose();
@@ -79,13 +79,13 @@ class Matcher {
       src.height = s.view->height;
       sources_.push_back(src);
     }
-    for (int dy = -o.window_radius; dy <= o.window_radius; dy += o.window_step)
-      for (int dx = -o.window_radius; dx <= o.window_radius; dx += o.window_step) {
+    for (int dy = -o.ncc_window_radius; dy <= o.ncc_window_radius; dy += o.ncc_window_step)
+      for (int dx = -o.ncc_window_radius; dx <= o.ncc_window_radius; dx += o.ncc_window_step) {
         offsets_dx_.push_back(dx);
         offsets_dy_.push_back(dy);
-        spatial_.push_back(static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma_spatial * o.sigma_spatial))));
+        spatial_.push_back(static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2.0 * o.ncc_sigma_spatial * o.ncc_sigma_spatial))));
       }
-    for (int d = 0; d < 256; ++d) colour_lut_[d] = static_cast<float>(std::exp(-(d * d) / (2.0 * o.sigma_color * o.sigma_color)));
+    for (int d = 0; d < 256; ++d) colour_lut_[d] = static_cast<float>(std::exp(-(d * d) / (2.0 * o.ncc_sigma_color * o.ncc_sigma_color)));
     f_ = static_cast<float>(ref.f);
     cx_ = static_cast<float>(ref.cx);
     cy_ = static_cast<float>(ref.cy);
@@ -93,17 +93,17 @@ class Matcher {
   }
 
   DepthMap run(const std::function<void(double)>& step) {
-    const int passes = 1 + 2 * o_.iterations;
+    const int passes = 1 + 2 * o_.patch_match_iterations;
     int pass = 0;
     sweep([&](int x, int y, Window& w) { initialise(x, y, w); }, -1);
     if (step) step(static_cast<double>(++pass) / passes);
-    for (int it = 0; it < o_.iterations; ++it)
+    for (int it = 0; it < o_.patch_match_iterations; ++it)
       for (int colour = 0; colour < 2; ++colour) {
         sweep([&](int x, int y, Window& w) { update(x, y, it, colour, w); }, colour);
         if (step) step(static_cast<double>(++pass) / passes);
       }
     for (std::size_t i = 0; i < map_.depth.size(); ++i)
-      if (map_.cost[i] > o_.max_cost) map_.depth[i] = 0.0f;
+      if (map_.cost[i] > o_.max_photometric_cost) map_.depth[i] = 0.0f;
     return std::move(map_);
   }
 
@@ -111,7 +111,7 @@ class Matcher {
   // Calls fn on every interior pixel of the colour (-1: all), rows in parallel.
   template <typename Fn>
   void sweep(const Fn& fn, int colour) {
-    const int r = o_.window_radius;
+    const int r = o_.ncc_window_radius;
     parallelFor(static_cast<std::size_t>(std::max(0, ref_.height - 2 * r)), 4, o_.threads,
                 [&](std::size_t begin, std::size_t end) {
                   Window w;
@@ -173,18 +173,27 @@ class Matcher {
     toPixel(c0);
     toPixel(c1);
     toPixel(base);
+    // The window's corners: when all four are in front of the source and inside it, so is every sample
+    // (with a positive depth over the window, the homography keeps the window's image convex).
     const float max_x = static_cast<float>(s.width - 1), max_y = static_cast<float>(s.height - 1);
+    const float r = static_cast<float>(o_.ncc_window_radius);
+    for (const float cxs : {-r, r})
+      for (const float cys : {-r, r}) {
+        const float hz = base[2] + cxs * c0[2] + cys * c1[2];
+        if (hz <= 1e-6f) return kOutOfViewCost;
+        const float u = (base[0] + cxs * c0[0] + cys * c1[0]) / hz;
+        const float v = (base[1] + cxs * c0[1] + cys * c1[1]) / hz;
+        if (!(u >= 0.0f && v >= 0.0f && u < max_x && v < max_y)) return kOutOfViewCost;
+      }
     const std::size_t n_samples = offsets_dx_.size();
     const std::size_t stride = s.grey->step1();
     const float* img = s.grey->ptr<float>(0);
     float sws = 0, swss = 0, swrs = 0;
     for (std::size_t k = 0; k < n_samples; ++k) {
       const float fx = static_cast<float>(offsets_dx_[k]), fy = static_cast<float>(offsets_dy_[k]);
-      const float hz = base[2] + fx * c0[2] + fy * c1[2];
-      if (hz <= 1e-6f) return kOutOfViewCost;
-      const float u = (base[0] + fx * c0[0] + fy * c1[0]) / hz;
-      const float v = (base[1] + fx * c0[1] + fy * c1[1]) / hz;
-      if (!(u >= 0.0f && v >= 0.0f && u < max_x && v < max_y)) return kOutOfViewCost;
+      const float inv_z = 1.0f / (base[2] + fx * c0[2] + fy * c1[2]);
+      const float u = (base[0] + fx * c0[0] + fy * c1[0]) * inv_z;
+      const float v = (base[1] + fx * c0[1] + fy * c1[1]) * inv_z;
       const int iu = static_cast<int>(u), iv = static_cast<int>(v);
       const float au = u - iu, av = v - iv;
       const float* p = img + static_cast<std::size_t>(iv) * stride + iu;
@@ -311,7 +320,7 @@ class Matcher {
   const DenseView& ref_;
   const cv::Mat& grey_;
   float dmin_, dmax_;
-  PatchMatchOptions o_;
+  DensifyOptions o_;
   std::vector<Source> sources_;
   std::vector<int> offsets_dx_, offsets_dy_;
   std::vector<float> spatial_;
@@ -323,7 +332,7 @@ class Matcher {
 }  // namespace
 
 DepthMap patchMatch(const DenseView& ref, const cv::Mat& ref_grey, const std::vector<PatchMatchSource>& sources,
-                    double depth_min, double depth_max, const PatchMatchOptions& options,
+                    double depth_min, double depth_max, const DensifyOptions& options,
                     const std::function<void(double)>& step) {
   Matcher matcher(ref, ref_grey, sources, depth_min, depth_max, options);
   return matcher.run(step);

@@ -7,7 +7,7 @@
 #include "dense_view.h"
 #include "depth_map.h"
 
-#include <volchange/common/progress.h>
+#include <volchange/dense/densify.h>
 
 #include <opencv2/core.hpp>
 
@@ -16,28 +16,17 @@
 
 namespace volchange::dense {
 
-struct PatchMatchOptions {
-  int iterations = 6;
-  int best_k_views = 3;
-  int window_radius = 4;
-  int window_step = 2;
-  double sigma_color = 12.0;
-  double sigma_spatial = 3.0;
-  double max_cost = 0.7;
-  unsigned seed = 1;
-  int threads = 0;
-};
-
 struct PatchMatchSource {
   const DenseView* view = nullptr;
   const cv::Mat* grey = nullptr;  ///< CV_32F at the view's working size
 };
 
 /// The depth map of \p ref (grey image \p ref_grey) against \p sources, searching z-depths in
-/// [depth_min, depth_max]. Depths whose cost exceeds options.max_cost are 0. \p step is called on the
+/// [depth_min, depth_max], with the PatchMatch options of \p options (iterations, views, window, seed,
+/// threads). Depths whose cost exceeds options.max_photometric_cost are 0. \p step is called on the
 /// calling thread with the fraction done (it may throw to cancel).
 DepthMap patchMatch(const DenseView& ref, const cv::Mat& ref_grey, const std::vector<PatchMatchSource>& sources,
-                    double depth_min, double depth_max, const PatchMatchOptions& options,
+                    double depth_min, double depth_max, const DensifyOptions& options,
                     const std::function<void(double)>& step = {});
 
 }  // namespace volchange::dense

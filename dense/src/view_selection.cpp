@@ -62,7 +62,7 @@ std::vector<Eigen::Vector3d> axisConvergencePoints(const std::vector<DenseView>&
 }
 
 std::vector<ViewNeighbourhood> selectViews(const std::vector<DenseView>& views, const std::vector<Eigen::Vector3d>& points,
-                                           const ViewSelectionOptions& options) {
+                                           const DensifyOptions& options) {
   const int n = static_cast<int>(views.size());
   std::vector<ViewNeighbourhood> out(views.size());
   std::vector<Eigen::Vector3d> focus;  // computed only if an image needs it

@@ -5,6 +5,8 @@
 
 #include "dense_view.h"
 
+#include <volchange/dense/densify.h>
+
 #include <Eigen/Core>
 
 #include <string>
@@ -19,11 +21,6 @@ struct ViewNeighbourhood {
   std::string skip_reason;   ///< set when the image cannot be densified
 };
 
-struct ViewSelectionOptions {
-  int num_source_views = 5;
-  double min_triangulation_angle_deg = 1.5;
-};
-
 /// Points where the optical axes of two cameras pass within a small distance of each other, in front of
 /// both: a stand-in for tie points when the model has none.
 std::vector<Eigen::Vector3d> axisConvergencePoints(const std::vector<DenseView>& views);
@@ -32,6 +29,6 @@ std::vector<Eigen::Vector3d> axisConvergencePoints(const std::vector<DenseView>&
 /// project into an image, its depth range comes from the axis convergence points (widened) and its
 /// neighbours from the overlap of frusta sampled at that depth.
 std::vector<ViewNeighbourhood> selectViews(const std::vector<DenseView>& views, const std::vector<Eigen::Vector3d>& points,
-                                           const ViewSelectionOptions& options);
+                                           const DensifyOptions& options);
 
 }  // namespace volchange::dense
