@@ -12,6 +12,11 @@
 //    The first N images of a Strecha set with their true cameras (gt_dense_cameras/*.camera) written as a
 //    COLMAP text model and densified: seconds and points (measure peak memory with /usr/bin/time -v).
 //    Bar (15 images of 3072 x 2048 at the default size): <= 10 min on 2 cores, <= 4 GB.
+// Measured 2026-12-25 (machine shared, load 14-32 on 2 cores, nice): rendered --width 640 --seeds 1,2 (no
+// resampling): 0.050 / 0.049 GSD median, 91.6% / 93.2% within 2 GSD, 226 s CPU for both, 346 MB peak;
+// --width 320 --seeds 3 --poses-only: 0.048 GSD, 94.9%. strecha Herz-Jesus-P25 --first 15 --threads 2
+// (1600 x 1067): 15 images used, 6.6 M points, 871 s user + 6 s system CPU (56:53 wall at 25% of the
+// cores), peak RSS 1.45 GB.
 
 #include <volchange/common/cloud_io.h>
 #include <volchange/dense/densify.h>
