@@ -7,7 +7,7 @@
 //   bench_registration_strecha SHARED/data/strecha/SET [--work DIR] [--split even-odd|halves]
 //       [--max-image-size N] [--focal-error F] [--prior-sigma M] [--seed N] [--threads N]
 //       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial]
-//       [--reuse-ours]
+//       [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]
 //
 // --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
 // its original size) and COLMAP's default (3200 px); otherwise both work at that long side. --focal-error is
@@ -20,7 +20,10 @@
 // principal point and p1 p2 are treated: each group tested for significance (test, the default rule), p1 p2
 // held (test-pp), principal point and p1 p2 held at the centre and zero (centre), all refined (free), or
 // k1 k2 held at zero and the rest tested (no-radial; the Strecha images are published undistorted).
-// --reuse-ours evaluates the model an earlier run wrote to WORKDIR.
+// --reuse-ours evaluates the model an earlier run wrote to WORKDIR. --object paints a textured box (or wall)
+// into the date-2 images through the true cameras, in front of the scene (tests/support/strecha): a new
+// structure of date 2, covering about --object-coverage of each image (default 0.25), at --object-depth of
+// the way from the cameras to the scene (default 0.5); both programs are given the painted images.
 //
 // Two protocols put date 1 on the truth, both applied alike to ours and to COLMAP's:
 //  - centres: the similarity from the date-1 camera centres alone (the issue's protocol). Herz-Jesus-P8 has
@@ -36,6 +39,8 @@
 #include <volchange/registration/progressive_implicit_registration.h>
 #include <volchange/registration/similarity_datum.h>
 
+#include <strecha/strecha_set.h>
+
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
@@ -47,86 +52,20 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <random>
 
 namespace fs = std::filesystem;
 using namespace volchange::registration;
+using volchange::strecha::StrechaSet;
 
 namespace {
-
-struct Truth {
-  Eigen::Matrix3d R_w2c;
-  Eigen::Vector3d C;
-  double focal;
-};
 
 Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& m) {
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
   d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
   return svd.matrixU() * d * svd.matrixV().transpose();
-}
-
-// The point nearest to every camera's optical axis (least squares).
-Eigen::Vector3d axesMeetingPoint(const std::vector<Eigen::Matrix3d>& R_w2c, const std::vector<Eigen::Vector3d>& C) {
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < C.size(); ++i) {
-    const Eigen::Vector3d z = R_w2c[i].row(2).transpose();
-    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - z * z.transpose();
-    A += P;
-    b += P * C[i];
-  }
-  return A.ldlt().solve(b);
-}
-
-// The file holds K, distortion, a rotation and the centre. Which way the rotation goes is settled from
-// the data: the cameras all look at the scene, so the optical axes must meet in front of every camera.
-std::map<std::string, Truth> readTruth(const std::string& set) {
-  std::map<std::string, Eigen::Matrix3d> raw;
-  std::map<std::string, Truth> truth;
-  for (const auto& e : fs::directory_iterator(set + "/gt_dense_cameras")) {
-    std::ifstream in(e.path());
-    Eigen::Matrix3d K, R;
-    Eigen::Vector3d d, C;
-    for (int i = 0; i < 9; ++i) in >> K(i / 3, i % 3);
-    for (int i = 0; i < 3; ++i) in >> d(i);
-    for (int i = 0; i < 9; ++i) in >> R(i / 3, i % 3);
-    for (int i = 0; i < 3; ++i) in >> C(i);
-    const std::string name = e.path().filename().string().substr(0, e.path().filename().string().size() - 7);
-    raw[name] = R;
-    truth[name] = {R, C, K(0, 0)};
-  }
-  auto frontCount = [&](bool transpose) {
-    std::vector<Eigen::Matrix3d> R;
-    std::vector<Eigen::Vector3d> C;
-    for (const auto& [n, t] : truth) {
-      R.push_back(transpose ? raw[n].transpose() : raw[n]);
-      C.push_back(t.C);
-    }
-    const Eigen::Vector3d X = axesMeetingPoint(R, C);
-    int front = 0;
-    for (const auto& [n, t] : truth) front += ((transpose ? raw[n].transpose() : raw[n]).row(2).dot(X - t.C) > 0) ? 1 : 0;
-    return front;
-  };
-  const bool transpose = frontCount(true) >= frontCount(false);
-  // Six digits leave the rotations orthonormal to ~1e-6 only, as much as the cosine of a 0.05 degree
-  // error differs from 1: the nearest rotation is the truth.
-  double worst = 0.0;
-  for (auto& [n, t] : truth) {
-    worst = std::max(worst, (raw[n] * raw[n].transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff());
-    t.R_w2c = nearestRotation(transpose ? raw[n].transpose() : raw[n]);
-  }
-  std::printf("ground truth: %zu cameras, rotation read as %s, orthonormal to %.1e (re-orthonormalised)\n",
-              truth.size(), transpose ? "camera-to-world (transposed)" : "world-to-camera", worst);
-  return truth;
-}
-
-Eigen::Matrix3d truthK(const std::string& set) {
-  std::ifstream in(set + "/images/K.txt");
-  Eigen::Matrix3d K;
-  for (int i = 0; i < 9; ++i) in >> K(i / 3, i % 3);
-  return K;
 }
 
 enum class Protocol { Centres, CentresAndOrientations };
@@ -203,7 +142,7 @@ Eigen::Vector3d rotationVector(const Eigen::Matrix3d& R) {
 }
 
 // Aligns the images named in `reference` to the truth, then measures the images named in `evaluated`.
-Errors evaluate(const std::map<std::string, CameraPose>& poses, const std::map<std::string, Truth>& truth,
+Errors evaluate(const std::map<std::string, CameraPose>& poses, const StrechaSet& truth,
                 const std::vector<std::string>& reference, const std::vector<std::string>& evaluated, Protocol protocol,
                 double lever_m) {
   std::vector<Eigen::Vector3d> from, to;
@@ -211,9 +150,9 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const std::map<s
   for (const auto& n : reference)
     if (poses.count(n)) {
       from.push_back(poses.at(n).centre());
-      to.push_back(truth.at(n).C);
+      to.push_back(truth.camera(n).centre());
       R_from.push_back(poses.at(n).rotation());
-      R_to.push_back(truth.at(n).R_w2c);
+      R_to.push_back(truth.camera(n).rotation());
     }
   Errors e;
   if (from.size() < 3) return e;
@@ -221,7 +160,7 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const std::map<s
                                                      : fitWithOrientations(from, to, R_from, R_to, lever_m);
   // The world-frame error of a camera: identity when right, the same rotation for all when the datum is off.
   auto worldError = [&](const std::string& n) {
-    return Eigen::Matrix3d(truth.at(n).R_w2c.transpose() * poses.at(n).rotation() * s.rotation.transpose());
+    return Eigen::Matrix3d(truth.camera(n).rotation().transpose() * poses.at(n).rotation() * s.rotation.transpose());
   };
   auto commonOf = [&](const std::vector<std::string>& names) {
     Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
@@ -250,15 +189,16 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const std::map<s
   std::vector<double> c, r, rr, rest;
   for (const auto& n : evaluated) {
     if (!poses.count(n)) continue;
-    c.push_back((s.apply(poses.at(n).centre()) - truth.at(n).C).norm());
+    c.push_back((s.apply(poses.at(n).centre()) - truth.camera(n).centre()).norm());
     r.push_back(rotationAngleDegrees(worldError(n), Eigen::Matrix3d::Identity()));
     rest.push_back(rotationAngleDegrees(worldError(n), common));
     std::string nearest;
     for (const auto& m : reference)
-      if (poses.count(m) && (nearest.empty() || (truth.at(m).C - truth.at(n).C).norm() < (truth.at(nearest).C - truth.at(n).C).norm()))
+      if (poses.count(m) && (nearest.empty() || (truth.camera(m).centre() - truth.camera(n).centre()).norm() <
+                                                    (truth.camera(nearest).centre() - truth.camera(n).centre()).norm()))
         nearest = m;
     rr.push_back(rotationAngleDegrees(poses.at(n).rotation() * poses.at(nearest).rotation().transpose(),
-                                      truth.at(n).R_w2c * truth.at(nearest).R_w2c.transpose()));
+                                      truth.camera(n).rotation() * truth.camera(nearest).rotation().transpose()));
     e.per_image[n] = {c.back(), r.back(), rr.back(), rest.back()};
   }
   e.median_centre_m = median(c);
@@ -276,9 +216,9 @@ int run(const std::string& command) {
 }
 
 struct Args {
-  std::string set, work, split = "even-odd", colmap = "run", strategy = "progressive", calibration = "test";
+  std::string set, work, split = "even-odd", colmap = "run", strategy = "progressive", calibration = "test", object = "none";
   int max_size = 0, seed = 7, threads = 2;
-  double focal_error = 0.025, prior_sigma = 0.3;
+  double focal_error = 0.025, prior_sigma = 0.3, object_coverage = 0.25, object_depth = 0.5;
   bool reuse_ours = false;
 };
 
@@ -303,11 +243,15 @@ bool parseArgs(int argc, char** argv, Args* a) {
     else if (k == "--colmap") a->colmap = v;
     else if (k == "--strategy") a->strategy = v;
     else if (k == "--calibration") a->calibration = v;
+    else if (k == "--object") a->object = v;
+    else if (k == "--object-coverage") a->object_coverage = std::atof(v.c_str());
+    else if (k == "--object-depth") a->object_depth = std::atof(v.c_str());
     else return false;
   }
   return (a->split == "even-odd" || a->split == "halves") &&
          (a->colmap == "run" || a->colmap == "skip" || a->colmap == "reuse") &&
-         (a->strategy == "progressive" || a->strategy == "joint");
+         (a->strategy == "progressive" || a->strategy == "joint") &&
+         (a->object == "none" || a->object == "box" || a->object == "wall");
 }
 
 void writeList(const std::string& path, const std::vector<std::string>& names) {
@@ -318,8 +262,8 @@ void writeList(const std::string& path, const std::vector<std::string>& names) {
 // COLMAP with the protocol the issue names: each date's images extracted as one camera from the focal
 // prior (OPENCV, self-calibrated), all pairs matched, date 1 by the mapper, then the mapper on every image
 // with date 1's images held fixed. Returns false when a step failed (its log says why).
-bool runColmap(const Args& a, const std::vector<std::string>& date1, const std::vector<std::string>& date2,
-               double focal_prior, const Eigen::Matrix3d& K, const std::string& txt) {
+bool runColmap(const Args& a, const std::string& image_dir, const std::vector<std::string>& date1,
+               const std::vector<std::string>& date2, double focal_prior, const Eigen::Matrix3d& K, const std::string& txt) {
   const std::string& w = a.work;
   const std::string db = w + "/colmap.db", log = " >> " + w + "/colmap.log 2>&1";
   fs::remove(db);
@@ -338,15 +282,15 @@ bool runColmap(const Args& a, const std::vector<std::string>& date1, const std::
   const std::string threads = " --SiftExtraction.num_threads " + std::to_string(a.threads);
   bool ok = true;
   for (const char* list : {"/date1.txt", "/date2.txt"})
-    ok = ok && run("colmap feature_extractor --database_path " + db + " --image_path " + a.set + "/images --image_list_path " +
+    ok = ok && run("colmap feature_extractor --database_path " + db + " --image_path " + image_dir + " --image_list_path " +
                    w + list + " --ImageReader.single_camera 1 --ImageReader.camera_model OPENCV --ImageReader.camera_params " +
                    params + " --SiftExtraction.use_gpu 0 --SiftExtraction.max_image_size " + size + threads + log) == 0;
   ok = ok && run("colmap exhaustive_matcher --database_path " + db + " --SiftMatching.use_gpu 0 --SiftMatching.num_threads " +
                  std::to_string(a.threads) + log) == 0;
-  ok = ok && run("colmap mapper --database_path " + db + " --image_path " + a.set + "/images --image_list_path " + w +
+  ok = ok && run("colmap mapper --database_path " + db + " --image_path " + image_dir + " --image_list_path " + w +
                  "/date1.txt --output_path " + w + "/colmap_date1 --Mapper.num_threads " + std::to_string(a.threads) + log) == 0;
   ok = ok && fs::exists(w + "/colmap_date1/0/images.bin");
-  ok = ok && run("colmap mapper --database_path " + db + " --image_path " + a.set + "/images --input_path " + w +
+  ok = ok && run("colmap mapper --database_path " + db + " --image_path " + image_dir + " --input_path " + w +
                  "/colmap_date1/0 --output_path " + w + "/colmap_both --Mapper.fix_existing_images 1 --Mapper.num_threads " +
                  std::to_string(a.threads) + log) == 0;
   const std::string both = fs::exists(w + "/colmap_both/images.bin") ? w + "/colmap_both" : w + "/colmap_both/0";
@@ -357,13 +301,13 @@ bool runColmap(const Args& a, const std::vector<std::string>& date1, const std::
 // One model's row: images per date, date-2 centre errors after the similarity on date 1's centres, focal errors.
 struct Row {
   int registered1 = 0, registered2 = 0;
-  double median_mm = -1.0, worst_over_median = -1.0, focal1_pct = 0.0, focal2_pct = 0.0, seconds = 0.0;
+  double median_mm = -1.0, worst_mm = -1.0, worst_over_median = -1.0, focal1_pct = 0.0, focal2_pct = 0.0, seconds = 0.0;
 };
 
 std::string rowText(const Row& r, std::size_t n1, std::size_t n2) {
-  char b[200];
-  std::snprintf(b, sizeof b, "%2d/%-2zu %2d/%-2zu %8.1f mm %6.2f %+7.2f%% %+7.2f%% %7.0f s", r.registered1, n1, r.registered2,
-                n2, r.median_mm, r.worst_over_median, r.focal1_pct, r.focal2_pct, r.seconds);
+  char b[240];
+  std::snprintf(b, sizeof b, "%2d/%-2zu %2d/%-2zu %8.1f mm %8.1f mm %6.2f %+7.2f%% %+7.2f%% %7.0f s", r.registered1, n1,
+                r.registered2, n2, r.median_mm, r.worst_mm, r.worst_over_median, r.focal1_pct, r.focal2_pct, r.seconds);
   return b;
 }
 
@@ -374,24 +318,41 @@ int main(int argc, char** argv) {
   if (!parseArgs(argc, argv, &a)) {
     std::cerr << "usage: bench_registration_strecha STRECHA_SET [--work DIR] [--split even-odd|halves] [--max-image-size N] "
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
-                 "[--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial] [--reuse-ours]\n";
+                 "[--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial] [--reuse-ours] "
+                 "[--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
     return 2;
   }
-  const std::string set_name = fs::path(a.set).filename().string();
-  if (a.work.empty()) a.work = (fs::temp_directory_path() / ("volchange-bench-strecha-" + set_name + "-" + a.split)).string();
+  const StrechaSet truth = volchange::strecha::readStrechaSet(a.set);
+  const std::string& set_name = truth.name;
+  if (a.work.empty())
+    a.work = (fs::temp_directory_path() /
+              ("volchange-bench-strecha-" + set_name + "-" + a.split + (a.object == "none" ? "" : "-" + a.object))).string();
   fs::create_directories(a.work);
-  const auto truth = readTruth(a.set);
-  const Eigen::Matrix3d K = truthK(a.set);
-  const double true_focal = 0.5 * (K(0, 0) + K(1, 1));  // one focal length in both models
+  std::printf("ground truth: %zu cameras, rotation read as %s, orthonormal to %.1e (re-orthonormalised)\n", truth.cameras.size(),
+              truth.rotation_was_transposed ? "camera-to-world (transposed)" : "world-to-camera", truth.orthonormality_error);
+  const Eigen::Matrix3d K = truth.cameras.front().K;
+  const double true_focal = truth.focal();  // one focal length in both models
   const double focal_prior = true_focal * (1.0 + a.focal_error);
-  std::vector<std::string> date1, date2, all;
-  for (const auto& [n, t] : truth) all.push_back(n);
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    const bool first = a.split == "even-odd" ? k % 2 == 0 : k < (all.size() + 1) / 2;
-    (first ? date1 : date2).push_back(all[k]);
+  const auto dates = volchange::strecha::splitDates(truth, volchange::strecha::parseSplit(a.split));
+  const std::vector<std::string>& date1 = dates[0];
+  const std::vector<std::string>& date2 = dates[1];
+  const std::vector<std::string> all = truth.imageNames();
+  // The new structure of date 2: painted into its images through the true cameras, both programs given the
+  // same folder.
+  std::string image_dir = a.set + "/images";
+  std::optional<volchange::strecha::PlanarObject> object;
+  if (a.object != "none") {
+    object = a.object == "box" ? volchange::strecha::boxInFrontOfScene(truth, date2, a.object_coverage, a.object_depth)
+                               : volchange::strecha::wallInFrontOfScene(truth, date2, a.object_coverage, a.object_depth);
+    const auto rendered = volchange::strecha::renderObjectIntoImages(truth, *object, date2, a.work + "/images-" + a.object);
+    image_dir = rendered.image_dir;
+    const auto& front = object->faces.front();
+    std::printf("%s %.2f x %.2f m (volume %.2f m3) painted into %zu of the %zu date-2 images, covering", a.object.c_str(),
+                front.width, front.height, object->volume(), rendered.painted.size(), date2.size());
+    for (const auto& [n, c] : rendered.coverage) std::printf(" %s %.0f%%", n.c_str(), 100.0 * c);
+    std::printf("\n");
   }
   std::mt19937 rng(static_cast<unsigned>(a.seed));
-  std::normal_distribution<double> noise(0.0, a.prior_sigma);
   ProgressiveImplicitRegistration reg;
   ProgressiveImplicitRegistration::Options opt;
   if (a.max_size > 0) {
@@ -430,25 +391,15 @@ int main(int argc, char** argv) {
   if (reuse_ours) {
     std::printf("volchange: the model of an earlier run, %s\n", ours_txt.c_str());
     for (const char* date : {"date1", "date2"})
-      keepModel(readColmapText(ours_txt + "/" + date, a.set + "/images", Eigen::Vector3d::Zero()), &ours, &ours_focal);
+      keepModel(readColmapText(ours_txt + "/" + date, image_dir, Eigen::Vector3d::Zero()), &ours, &ours_focal);
   } else {
     const auto start = std::chrono::steady_clock::now();
     try {
-      for (const auto* names : {&date1, &date2}) {
-        DateInput d;
-        d.name = names == &date1 ? "date1" : "date2";
-        for (const auto& n : *names) {
-          ImageInput in;
-          in.path = a.set + "/images/" + n;
-          in.name = n;
-          in.prior.centre = truth.at(n).C + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-          in.prior.sigma_m = a.prior_sigma;
-          in.prior.valid = true;
-          in.focal_px = focal_prior;
-          d.images.push_back(in);
-        }
-        std::cout << reg.addDate(d).FullReport() << "\n";
-      }
+      for (int d = 0; d < 2; ++d)
+        std::cout << reg.addDate(volchange::strecha::dateInput(truth, dates[d], d == 0 ? "date1" : "date2", a.prior_sigma,
+                                                               focal_prior, &rng, image_dir))
+                         .FullReport()
+                  << "\n";
     } catch (const std::exception& e) {
       failure = e.what();
       std::printf("volchange failed: %s\n", e.what());
@@ -466,28 +417,18 @@ int main(int argc, char** argv) {
   const std::string txt = a.work + "/colmap_txt";
   if (a.colmap == "reuse" && fs::exists(txt + "/images.txt")) {
     std::printf("COLMAP: the model of an earlier run, %s\n", txt.c_str());
-    keepModel(readColmapText(txt, a.set + "/images", Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
+    keepModel(readColmapText(txt, image_dir, Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
   } else if (a.colmap != "skip" && std::system("command -v colmap > /dev/null 2>&1") == 0) {
     const auto start = std::chrono::steady_clock::now();
-    const bool ok = runColmap(a, date1, date2, focal_prior, K, txt);
+    const bool ok = runColmap(a, image_dir, date1, date2, focal_prior, K, txt);
     colmap_row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (ok) keepModel(readColmapText(txt, a.set + "/images", Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
+    if (ok) keepModel(readColmapText(txt, image_dir, Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
     else std::printf("COLMAP failed: see %s/colmap.log\n", a.work.c_str());
   } else if (a.colmap != "skip") {
     std::printf("colmap is not installed: its column is empty\n");
   }
 
-  double lever_m = 0.0;
-  {
-    std::vector<Eigen::Matrix3d> R;
-    std::vector<Eigen::Vector3d> C;
-    for (const auto& [n, t] : truth) {
-      R.push_back(t.R_w2c);
-      C.push_back(t.C);
-    }
-    const Eigen::Vector3d X = axesMeetingPoint(R, C);
-    for (const auto& c : C) lever_m += (X - c).norm() / static_cast<double>(C.size());
-  }
+  const double lever_m = truth.sceneDistance();
   std::printf("\n%s split %s, %zu images (date 1: %zu, date 2: %zu), working size %d px (0: default), focal prior %.1f px "
               "(truth %.1f, %+.1f%%); cameras %.2f m from the scene\n",
               a.set.c_str(), a.split.c_str(), all.size(), date1.size(), date2.size(), a.max_size, focal_prior, true_focal,
@@ -496,7 +437,7 @@ int main(int argc, char** argv) {
     // How weakly the date-1 centres fix the rotation about their own line: a millimetre of centre error
     // across it turns the fitted similarity by 1 mm / this spread.
     std::vector<Eigen::Vector3d> centres;
-    for (const auto& n : date1) centres.push_back(truth.at(n).C);
+    for (const auto& n : date1) centres.push_back(truth.camera(n).centre());
     const auto eig = spreadOf(centres);
     const double across = std::sqrt(eig.eigenvalues()(0) + eig.eigenvalues()(1)), along = std::sqrt(eig.eigenvalues()(2));
     std::printf("date-1 centres: %.2f m along their line, %.3f m RMS across it: 1 mm across turns the fit by %.3f deg "
@@ -510,6 +451,7 @@ int main(int argc, char** argv) {
     r->median_mm = 1000.0 * e.median_centre_m;
     double worst = 0.0;
     for (const auto& [n, pi] : e.per_image) worst = std::max(worst, pi.centre_m);
+    r->worst_mm = 1000.0 * worst;
     r->worst_over_median = e.median_centre_m > 0.0 ? worst / e.median_centre_m : -1.0;
     auto focalError = [&](const std::vector<std::string>& names) {
       for (const auto& n : names)
@@ -553,7 +495,7 @@ int main(int argc, char** argv) {
       std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
     }
   }
-  std::printf("\nset / split | date 1, date 2 registered, date-2 median centre error, worst / median, focal error date 1, "
+  std::printf("\nset / split | date 1, date 2 registered, date-2 median and worst centre error, worst / median, focal error date 1, "
               "date 2, seconds: volchange | COLMAP\n");
   std::printf("TABLE %-15s %-8s | %s | %s%s\n", set_name.c_str(), a.split.c_str(), rowText(ours_row, date1.size(), date2.size()).c_str(),
               a.colmap == "skip" ? "not run" : rowText(colmap_row, date1.size(), date2.size()).c_str(),

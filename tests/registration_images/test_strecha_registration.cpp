@@ -7,14 +7,13 @@
 #include <volchange/registration/progressive_implicit_registration.h>
 #include <volchange/registration/similarity_datum.h>
 
+#include <strecha/strecha_set.h>
+
 #include "test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -22,50 +21,14 @@
 namespace volchange::registration {
 namespace {
 
-namespace fs = std::filesystem;
-
-// The camera centres of gt_dense_cameras (K, distortion, R, then C; see ../shared/README.md).
-std::map<std::string, Eigen::Vector3d> trueCentres(const std::string& set) {
-  std::map<std::string, Eigen::Vector3d> out;
-  for (const auto& e : fs::directory_iterator(set + "/gt_dense_cameras")) {
-    std::ifstream in(e.path());
-    double skip;
-    for (int i = 0; i < 21; ++i) in >> skip;
-    Eigen::Vector3d c;
-    in >> c.x() >> c.y() >> c.z();
-    const std::string file = e.path().filename().string();
-    out[file.substr(0, file.size() - std::string(".camera").size())] = c;
-  }
-  return out;
-}
-
-double trueFocal(const std::string& set) {
-  std::ifstream in(set + "/images/K.txt");
-  double k[9];
-  for (double& v : k) in >> v;
-  return 0.5 * (k[0] + k[4]);
-}
-
 TEST(StrechaRegistration, HerzJesusP25EvenOddRegistersEveryImageOfBothDates) {
-  VOLCHANGE_REQUIRE_SHARED(set, "strecha/Herz-Jesus-P25");
-  const auto truth = trueCentres(set);
-  ASSERT_EQ(truth.size(), 25u);
+  VOLCHANGE_REQUIRE_SHARED(dir, "strecha/Herz-Jesus-P25");
+  const strecha::StrechaSet set = strecha::readStrechaSet(dir);
+  ASSERT_EQ(set.cameras.size(), 25u);
+  const auto names = strecha::splitDates(set, strecha::Split::EvenOdd);
   std::mt19937 rng(11);
-  std::normal_distribution<double> noise(0.0, 0.3);
-  DateInput dates[2];
-  int k = 0;
-  for (const auto& [name, centre] : truth) {
-    ImageInput in;
-    in.path = set + "/images/" + name;
-    in.name = name;
-    in.prior.centre = centre + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-    in.prior.sigma_m = 0.3;
-    in.prior.valid = true;
-    in.focal_px = 1.025 * trueFocal(set);
-    dates[k++ % 2].images.push_back(in);
-  }
-  dates[0].name = "even";
-  dates[1].name = "odd";
+  const DateInput dates[2] = {strecha::dateInput(set, names[0], "even", 0.3, 1.025 * set.focal(), &rng),
+                              strecha::dateInput(set, names[1], "odd", 0.3, 1.025 * set.focal(), &rng)};
   ProgressiveImplicitRegistration::Options opt;
   opt.features.max_image_size = 640;
   opt.features.max_features = 2000;
@@ -88,13 +51,13 @@ TEST(StrechaRegistration, HerzJesusP25EvenOddRegistersEveryImageOfBothDates) {
   for (const auto& im : reg.date(0).images)
     if (im.registered) {
       from.push_back(im.pose.centre());
-      to.push_back(truth.at(im.name));
+      to.push_back(set.camera(im.name).centre());
     }
   ASSERT_GE(from.size(), 3u);
   const Similarity s = estimateSimilarity(from, to);
   std::vector<double> errors;
   for (const auto& im : reg.date(1).images)
-    if (im.registered) errors.push_back((s.apply(im.pose.centre()) - truth.at(im.name)).norm());
+    if (im.registered) errors.push_back((s.apply(im.pose.centre()) - set.camera(im.name).centre()).norm());
   ASSERT_FALSE(errors.empty());
   std::sort(errors.begin(), errors.end());
   const double median = errors[errors.size() / 2];
