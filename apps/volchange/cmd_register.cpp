@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -126,6 +127,9 @@ int runRegister(const std::vector<std::string>& args) {
         "neighbours", po::value<int>()->default_value(10),
         "each image is matched with this many nearest images (by GPS) of its date and of the previous one")(
         "focal-px", po::value<double>(), "initial focal length in pixels of the original images (overrides EXIF)")(
+        "principal-point", po::value<std::string>(),
+        "X,Y: the principal point in pixels of the original images, from a calibration (default: the image centre); "
+        "self-calibration holds it unless the block determines a shift")(
         "threads", po::value<int>()->default_value(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
         "threads for features and matching (results do not depend on it)")(
         "strategy", po::value<std::string>()->default_value("progressive"),
@@ -155,6 +159,16 @@ int runRegister(const std::vector<std::string>& args) {
     std::optional<double> focal;
     if (vm.count("focal-px")) focal = vm["focal-px"].as<double>();
     if (focal && !(*focal > 0.0)) throw po::error("--focal-px must be positive");
+    std::optional<Eigen::Vector2d> principal_point;
+    if (vm.count("principal-point")) {
+      const std::string text = vm["principal-point"].as<std::string>();
+      std::istringstream in(text);
+      double x = 0.0, y = 0.0;
+      char comma = 0;
+      if (!(in >> x >> comma >> y) || comma != ',' || !(in >> std::ws).eof())
+        throw po::error("--principal-point must be X,Y in pixels, not '" + text + "'");
+      principal_point = Eigen::Vector2d(x, y);
+    }
     const double sigma = vm["gps-sigma"].as<double>();
     if (!(sigma > 0.0)) throw po::error("--gps-sigma must be positive");
     ProgressiveImplicitRegistration reg;
@@ -177,7 +191,8 @@ int runRegister(const std::vector<std::string>& args) {
       first = 1;
     }
     for (std::size_t d = first; d < manifest.size(); ++d) {
-      const DateInput input = makeDateInput(manifest[d], frame, focal, sigma);
+      DateInput input = makeDateInput(manifest[d], frame, focal, sigma);
+      for (auto& im : input.images) im.principal_point_px = principal_point;
       const DateSummary& s = reg.addDate(input);
       if (showProgress(vm)) std::cerr << "\n";
       std::cout << s.BriefReport() << "\n";

@@ -7,7 +7,7 @@
 //   bench_registration_strecha SHARED/data/strecha/SET [--work DIR] [--split even-odd|halves]
 //       [--max-image-size N] [--focal-error F] [--prior-sigma M] [--seed N] [--threads N]
 //       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial]
-//       [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]
+//       [--principal-point truth|centre] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]
 //
 // --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
 // its original size) and COLMAP's default (3200 px); otherwise both work at that long side. --focal-error is
@@ -20,7 +20,9 @@
 // principal point and p1 p2 are treated: each group tested for significance (test, the default rule), p1 p2
 // held (test-pp), principal point and p1 p2 held at the centre and zero (centre), all refined (free), or
 // k1 k2 held at zero and the rest tested (no-radial; the Strecha images are published undistorted).
-// --reuse-ours evaluates the model an earlier run wrote to WORKDIR. --object paints a textured box (or wall)
+// --principal-point is what both programs are told of the principal point: K's (truth, the default: a
+// calibrated camera) or the image centre (centre: a focal length alone, as EXIF gives it); COLMAP holds it
+// (its default), ours starts from it and keeps a shift the block determines. --reuse-ours evaluates the model an earlier run wrote to WORKDIR. --object paints a textured box (or wall)
 // into the date-2 images through the true cameras, in front of the scene (tests/support/strecha): a new
 // structure of date 2, covering about --object-coverage of each image (default 0.25), at --object-depth of
 // the way from the cameras to the scene (default 0.5); both programs are given the painted images.
@@ -58,6 +60,7 @@
 namespace fs = std::filesystem;
 using namespace volchange::registration;
 using volchange::strecha::StrechaSet;
+using volchange::strecha::TrueCamera;
 
 namespace {
 
@@ -216,7 +219,8 @@ int run(const std::string& command) {
 }
 
 struct Args {
-  std::string set, work, split = "even-odd", colmap = "run", strategy = "progressive", calibration = "test", object = "none";
+  std::string set, work, split = "even-odd", colmap = "run", strategy = "progressive", calibration = "test", object = "none",
+              principal_point = "truth";
   int max_size = 0, seed = 7, threads = 2;
   double focal_error = 0.025, prior_sigma = 0.3, object_coverage = 0.25, object_depth = 0.5;
   bool reuse_ours = false;
@@ -244,6 +248,7 @@ bool parseArgs(int argc, char** argv, Args* a) {
     else if (k == "--strategy") a->strategy = v;
     else if (k == "--calibration") a->calibration = v;
     else if (k == "--object") a->object = v;
+    else if (k == "--principal-point") a->principal_point = v;
     else if (k == "--object-coverage") a->object_coverage = std::atof(v.c_str());
     else if (k == "--object-depth") a->object_depth = std::atof(v.c_str());
     else return false;
@@ -251,7 +256,8 @@ bool parseArgs(int argc, char** argv, Args* a) {
   return (a->split == "even-odd" || a->split == "halves") &&
          (a->colmap == "run" || a->colmap == "skip" || a->colmap == "reuse") &&
          (a->strategy == "progressive" || a->strategy == "joint") &&
-         (a->object == "none" || a->object == "box" || a->object == "wall");
+         (a->object == "none" || a->object == "box" || a->object == "wall") &&
+         (a->principal_point == "truth" || a->principal_point == "centre");
 }
 
 void writeList(const std::string& path, const std::vector<std::string>& names) {
@@ -263,7 +269,7 @@ void writeList(const std::string& path, const std::vector<std::string>& names) {
 // prior (OPENCV, self-calibrated), all pairs matched, date 1 by the mapper, then the mapper on every image
 // with date 1's images held fixed. Returns false when a step failed (its log says why).
 bool runColmap(const Args& a, const std::string& image_dir, const std::vector<std::string>& date1,
-               const std::vector<std::string>& date2, double focal_prior, const Eigen::Matrix3d& K, const std::string& txt) {
+               const std::vector<std::string>& date2, double focal_prior, const Eigen::Vector2d& pp, const std::string& txt) {
   const std::string& w = a.work;
   const std::string db = w + "/colmap.db", log = " >> " + w + "/colmap.log 2>&1";
   fs::remove(db);
@@ -277,7 +283,7 @@ bool runColmap(const Args& a, const std::string& image_dir, const std::vector<st
   writeList(w + "/date1.txt", date1);
   writeList(w + "/date2.txt", date2);
   char params[160];
-  std::snprintf(params, sizeof params, "%.3f,%.3f,%.3f,%.3f,0,0,0,0", focal_prior, focal_prior, K(0, 2), K(1, 2));
+  std::snprintf(params, sizeof params, "%.3f,%.3f,%.3f,%.3f,0,0,0,0", focal_prior, focal_prior, pp.x(), pp.y());
   const std::string size = a.max_size > 0 ? std::to_string(a.max_size) : "3200";
   const std::string threads = " --SiftExtraction.num_threads " + std::to_string(a.threads);
   bool ok = true;
@@ -318,19 +324,24 @@ int main(int argc, char** argv) {
   if (!parseArgs(argc, argv, &a)) {
     std::cerr << "usage: bench_registration_strecha STRECHA_SET [--work DIR] [--split even-odd|halves] [--max-image-size N] "
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
-                 "[--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial] [--reuse-ours] "
-                 "[--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
+                 "[--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial] [--principal-point truth|centre] "
+                 "[--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
     return 2;
   }
   const StrechaSet truth = volchange::strecha::readStrechaSet(a.set);
   const std::string& set_name = truth.name;
   if (a.work.empty())
     a.work = (fs::temp_directory_path() /
-              ("volchange-bench-strecha-" + set_name + "-" + a.split + (a.object == "none" ? "" : "-" + a.object))).string();
+              ("volchange-bench-strecha-" + set_name + "-" + a.split + (a.object == "none" ? "" : "-" + a.object) +
+               (a.principal_point == "truth" ? "" : "-pp-centre"))).string();
   fs::create_directories(a.work);
   std::printf("ground truth: %zu cameras, rotation read as %s, orthonormal to %.1e (re-orthonormalised)\n", truth.cameras.size(),
               truth.rotation_was_transposed ? "camera-to-world (transposed)" : "world-to-camera", truth.orthonormality_error);
-  const Eigen::Matrix3d K = truth.cameras.front().K;
+  // The principal point both programs are given: K's (a calibrated camera) or the image centre (a focal
+  // length alone, as from EXIF). COLMAP holds it (its default); ours tests a shift from it.
+  const TrueCamera& first = truth.cameras.front();
+  const Eigen::Vector2d principal_point = a.principal_point == "truth" ? Eigen::Vector2d(first.K(0, 2), first.K(1, 2))
+                                                                        : Eigen::Vector2d(0.5 * (first.width - 1), 0.5 * (first.height - 1));
   const double true_focal = truth.focal();  // one focal length in both models
   const double focal_prior = true_focal * (1.0 + a.focal_error);
   const auto dates = volchange::strecha::splitDates(truth, volchange::strecha::parseSplit(a.split));
@@ -395,11 +406,12 @@ int main(int argc, char** argv) {
   } else {
     const auto start = std::chrono::steady_clock::now();
     try {
-      for (int d = 0; d < 2; ++d)
-        std::cout << reg.addDate(volchange::strecha::dateInput(truth, dates[d], d == 0 ? "date1" : "date2", a.prior_sigma,
-                                                               focal_prior, &rng, image_dir))
-                         .FullReport()
-                  << "\n";
+      for (int d = 0; d < 2; ++d) {
+        DateInput in = volchange::strecha::dateInput(truth, dates[d], d == 0 ? "date1" : "date2", a.prior_sigma, focal_prior,
+                                                     &rng, image_dir);
+        for (auto& im : in.images) im.principal_point_px = principal_point;
+        std::cout << reg.addDate(in).FullReport() << "\n";
+      }
     } catch (const std::exception& e) {
       failure = e.what();
       std::printf("volchange failed: %s\n", e.what());
@@ -420,7 +432,9 @@ int main(int argc, char** argv) {
     keepModel(readColmapText(txt, image_dir, Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
   } else if (a.colmap != "skip" && std::system("command -v colmap > /dev/null 2>&1") == 0) {
     const auto start = std::chrono::steady_clock::now();
-    const bool ok = runColmap(a, image_dir, date1, date2, focal_prior, K, txt);
+    const bool ok = runColmap(a, image_dir, date1, date2, focal_prior,
+                                  // COLMAP's pixel centres are at +0.5
+                                  principal_point + Eigen::Vector2d(0.5, 0.5), txt);
     colmap_row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (ok) keepModel(readColmapText(txt, image_dir, Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
     else std::printf("COLMAP failed: see %s/colmap.log\n", a.work.c_str());

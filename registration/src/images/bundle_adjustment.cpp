@@ -74,10 +74,13 @@ std::vector<int> heldIntrinsics(const BundleAdjustmentOptions& o) {
   return held;
 }
 
-// The tested parameters' values when held: the image centre, no distortion.
-double heldValue(const CameraIntrinsics& c, int param) {
-  if (param == CameraIntrinsics::kCx) return 0.5 * (c.width - 1);
-  if (param == CameraIntrinsics::kCy) return 0.5 * (c.height - 1);
+// The tested parameters' values when held: the calibrated principal point (the image centre without
+// one), no distortion.
+double heldValue(const BlockCamera& camera, int param) {
+  const CameraIntrinsics& c = camera.intrinsics;
+  const auto& pp = camera.principal_point_prior;
+  if (param == CameraIntrinsics::kCx) return pp ? pp->x() : 0.5 * (c.width - 1);
+  if (param == CameraIntrinsics::kCy) return pp ? pp->y() : 0.5 * (c.height - 1);
   return 0.0;
 }
 
@@ -176,7 +179,7 @@ bool holdInsignificantCalibration(ImageBlock& block, const BundleAdjustmentOptio
     for (const auto& [label, group] : groups) {
       const int m = static_cast<int>(group.size());
       Eigen::VectorXd shift(m);
-      for (int k = 0; k < m; ++k) shift(k) = cam.params[group[k]] - heldValue(cam, group[k]);
+      for (int k = 0; k < m; ++k) shift(k) = cam.params[group[k]] - heldValue(block.cameras[c], group[k]);
       double p_value = 1.0;
       if (precision[c].valid) {
         const Eigen::MatrixXd cov = precision[c].subCovariance(group);
@@ -194,7 +197,7 @@ bool holdInsignificantCalibration(ImageBlock& block, const BundleAdjustmentOptio
       any = true;
       auto& held = (*held_of_camera)[c];
       for (int k : group) {
-        cam.params[k] = heldValue(cam, k);
+        cam.params[k] = heldValue(block.cameras[c], k);
         held.push_back(k);
       }
       std::sort(held.begin(), held.end());

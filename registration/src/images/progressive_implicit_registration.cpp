@@ -131,6 +131,11 @@ ImageBlock ProgressiveImplicitRegistration::makeNewDate(const DateInput& date, i
       const double focal_working = focal ? *focal / scale : options_.default_focal_factor * std::max(f.width, f.height);
       BlockCamera cam;
       cam.intrinsics = CameraIntrinsics::fromFocal(f.width, f.height, focal_working, scale);
+      if (const auto& pp = date.images[i].principal_point_px) {
+        cam.principal_point_prior = ((*pp).array() + 0.5) / scale - 0.5;
+        cam.intrinsics.params[CameraIntrinsics::kCx] = cam.principal_point_prior->x();
+        cam.intrinsics.params[CameraIntrinsics::kCy] = cam.principal_point_prior->y();
+      }
       cam.date = date_index;
       it = camera_of_size.emplace(key, static_cast<int>(block.cameras.size())).first;
       block.cameras.push_back(cam);

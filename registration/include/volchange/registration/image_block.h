@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct BlockCamera {
   CameraIntrinsics intrinsics;
   int date = 0;
   bool fixed = false;  ///< calibrated in an earlier date: held constant
+  /// The principal point a calibration gave (working pixels), what the self-calibration tests a shift
+  /// against and holds when the block does not determine it; the image centre when unset.
+  std::optional<Eigen::Vector2d> principal_point_prior;
 };
 
 struct BlockImage {

@@ -49,6 +49,10 @@ struct ImageInput {
   /// Focal length in pixels of the original image (EXIF or the user's); the long side x
   /// Options::default_focal_factor when unset.
   std::optional<double> focal_px;
+  /// Principal point in pixels of the original image (OpenCV's convention: (0, 0) the centre of the
+  /// top-left pixel), from a calibration; the image centre when unset. Self-calibration starts from it,
+  /// and holds it there unless the block determines a significant shift.
+  std::optional<Eigen::Vector2d> principal_point_px;
 };
 
 struct DateInput {
