@@ -7,7 +7,8 @@
 //   bench_registration_strecha SHARED/data/strecha/SET [--work DIR] [--split even-odd|halves]
 //       [--max-image-size N] [--focal-error F] [--prior-sigma M] [--seed N] [--threads N]
 //       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial]
-//       [--principal-point truth|centre] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]
+//       [--principal-point truth|centre] [--share-calibration] [--reuse-ours]
+//       [--object none|box|wall] [--object-coverage F] [--object-depth F]
 //
 // --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
 // its original size) and COLMAP's default (3200 px); otherwise both work at that long side. --focal-error is
@@ -18,11 +19,14 @@
 // The joint strategy (both dates in one adjustment, as COLMAP's mapper has them) tells how much of a
 // difference to COLMAP comes from holding date 1 fixed at its own error. --calibration is how k1 k2, the
 // principal point and p1 p2 are treated: each group tested for significance (test, the default rule), p1 p2
-// held (test-pp), principal point and p1 p2 held at the centre and zero (centre), all refined (free), or
+// held (test-pp), principal point and p1 p2 held at the given point and zero (centre), all refined (free), or
 // k1 k2 held at zero and the rest tested (no-radial; the Strecha images are published undistorted).
 // --principal-point is what both programs are told of the principal point: K's (truth, the default: a
 // calibrated camera) or the image centre (centre: a focal length alone, as EXIF gives it); COLMAP holds it
-// (its default), ours starts from it and keeps a shift the block determines. --reuse-ours evaluates the model an earlier run wrote to WORKDIR. --object paints a textured box (or wall)
+// (its default), ours starts from it and keeps a shift the block determines ("centre" under --calibration
+// then holds it at the given point). --share-calibration adjusts date 2 with date 1's calibration held
+// (Options::share_calibration).
+// --reuse-ours evaluates the model an earlier run wrote to WORKDIR. --object paints a textured box (or wall)
 // into the date-2 images through the true cameras, in front of the scene (tests/support/strecha): a new
 // structure of date 2, covering about --object-coverage of each image (default 0.25), at --object-depth of
 // the way from the cameras to the scene (default 0.5); both programs are given the painted images.
@@ -61,15 +65,9 @@ namespace fs = std::filesystem;
 using namespace volchange::registration;
 using volchange::strecha::StrechaSet;
 using volchange::strecha::TrueCamera;
+using volchange::strecha::nearestRotation;
 
 namespace {
-
-Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& m) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
-  return svd.matrixU() * d * svd.matrixV().transpose();
-}
 
 enum class Protocol { Centres, CentresAndOrientations };
 
@@ -223,7 +221,7 @@ struct Args {
               principal_point = "truth";
   int max_size = 0, seed = 7, threads = 2;
   double focal_error = 0.025, prior_sigma = 0.3, object_coverage = 0.25, object_depth = 0.5;
-  bool reuse_ours = false;
+  bool reuse_ours = false, share_calibration = false;
 };
 
 bool parseArgs(int argc, char** argv, Args* a) {
@@ -231,8 +229,8 @@ bool parseArgs(int argc, char** argv, Args* a) {
   a->set = argv[1];
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
-    if (k == "--reuse-ours") {
-      a->reuse_ours = true;
+    if (k == "--reuse-ours" || k == "--share-calibration") {
+      (k == "--reuse-ours" ? a->reuse_ours : a->share_calibration) = true;
       continue;
     }
     if (i + 1 >= argc) return false;
@@ -325,7 +323,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: bench_registration_strecha STRECHA_SET [--work DIR] [--split even-odd|halves] [--max-image-size N] "
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
                  "[--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial] [--principal-point truth|centre] "
-                 "[--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
+                 "[--share-calibration] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
     return 2;
   }
   const StrechaSet truth = volchange::strecha::readStrechaSet(a.set);
@@ -340,8 +338,9 @@ int main(int argc, char** argv) {
   // The principal point both programs are given: K's (a calibrated camera) or the image centre (a focal
   // length alone, as from EXIF). COLMAP holds it (its default); ours tests a shift from it.
   const TrueCamera& first = truth.cameras.front();
-  const Eigen::Vector2d principal_point = a.principal_point == "truth" ? Eigen::Vector2d(first.K(0, 2), first.K(1, 2))
-                                                                        : Eigen::Vector2d(0.5 * (first.width - 1), 0.5 * (first.height - 1));
+  const Eigen::Vector2d principal_point = a.principal_point == "truth"
+                                              ? Eigen::Vector2d(first.K(0, 2), first.K(1, 2))
+                                              : Eigen::Vector2d(0.5 * (first.width - 1), 0.5 * (first.height - 1));
   const double true_focal = truth.focal();  // one focal length in both models
   const double focal_prior = true_focal * (1.0 + a.focal_error);
   const auto dates = volchange::strecha::splitDates(truth, volchange::strecha::parseSplit(a.split));
@@ -371,6 +370,7 @@ int main(int argc, char** argv) {
     opt.full_size_pixels = 0.0;  // ours and COLMAP compared at the one working size
   }
   opt.num_threads = a.threads;
+  opt.share_calibration = a.share_calibration;
   if (a.strategy == "joint") opt.strategy = RegistrationStrategy::JointAdjustment;
   if (a.calibration == "centre") {
     opt.reconstruction.bundle.refine_principal_point = opt.reconstruction.bundle.refine_tangential = false;
@@ -386,7 +386,8 @@ int main(int argc, char** argv) {
   }
   reg.setOptions(opt);
   // Ours is kept as COLMAP text so that a change of the evaluation does not need the run again.
-  const std::string ours_txt = a.work + "/volchange-" + a.strategy + "-" + a.calibration;
+  const std::string ours_txt =
+      a.work + "/volchange-" + a.strategy + "-" + a.calibration + (a.share_calibration ? "-shared" : "");
   const bool reuse_ours = a.reuse_ours && fs::exists(ours_txt + "/date2/images.txt");
   std::map<std::string, CameraPose> ours;
   std::map<std::string, double> ours_focal;  // per image, original pixels

@@ -326,6 +326,20 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
     block.images.push_back(std::move(im));
     block.images.back().camera += camera_offset;
   }
+  if (options_.share_calibration) {
+    for (int i : new_images) {
+      BlockImage& im = block.images[i];
+      const CameraIntrinsics& mine = block.cameras[im.camera].intrinsics;
+      for (int c = 0; c < camera_offset; ++c) {
+        const CameraIntrinsics& theirs = block.cameras[c].intrinsics;
+        if (theirs.width == mine.width && theirs.height == mine.height &&
+            std::abs(mine.focal() / theirs.focal() - 1.0) < 0.05) {
+          im.camera = c;
+          break;
+        }
+      }
+    }
+  }
   std::vector<Eigen::Vector3d> old_centres;
   for (int i : old_images) old_centres.push_back(block.images[i].pose.centre());
   const auto new_centres = priorCentres(block, new_images);

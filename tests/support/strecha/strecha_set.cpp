@@ -18,14 +18,14 @@ namespace fs = std::filesystem;
 using registration::CameraIntrinsics;
 using registration::CameraPose;
 
-namespace {
-
 Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& m) {
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
   d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
   return svd.matrixU() * d * svd.matrixV().transpose();
 }
+
+namespace {
 
 // The point nearest to every optical axis (least squares); z_i are the axes (unit), C_i the centres.
 Eigen::Vector3d nearestToAxes(const std::vector<Eigen::Vector3d>& z, const std::vector<Eigen::Vector3d>& C) {

@@ -65,6 +65,9 @@ struct StrechaSet {
   double sceneDistance() const;
 };
 
+/// The rotation nearest to \p m (SVD): the published six-digit rotations are re-orthonormalised by it.
+Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& m);
+
 /// Reads DIR/images (the image names) and DIR/gt_dense_cameras/*.camera. Throws std::runtime_error naming
 /// the file and what was expected when a camera is missing, short or not a rotation.
 StrechaSet readStrechaSet(const std::string& dir);

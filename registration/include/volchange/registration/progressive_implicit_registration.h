@@ -116,6 +116,13 @@ class ProgressiveImplicitRegistration {
     /// Initial focal length as a multiple of the long side when neither EXIF nor the user gives one
     /// (1.2: a 45-degree lens, typical of UAV cameras); self-calibration refines it.
     double default_focal_factor = 1.2;
+    /// Progressive strategy: a camera of the new date with the previous date's image size and a focal
+    /// prior within 5% of that date's calibrated focal length is taken to be the same camera, and the new
+    /// images are adjusted with the previous date's calibration, held. A camera calibrated on each date
+    /// alone lets the focal length trade off against the distance to the scene on each side (Strecha
+    /// fountain-P11 halves: the dates' focal lengths 0.11% apart); holding it is wrong for a camera
+    /// whose lens changed between the surveys (refocused, a zoom moved). Off: each date self-calibrates.
+    bool share_calibration = false;
     /// Threads for feature extraction and matching (the results do not depend on it).
     int num_threads = 2;
     ProgressCallback progress;
