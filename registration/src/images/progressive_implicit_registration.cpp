@@ -131,6 +131,11 @@ ImageBlock ProgressiveImplicitRegistration::makeNewDate(const DateInput& date, i
       const double focal_working = focal ? *focal / scale : options_.default_focal_factor * std::max(f.width, f.height);
       BlockCamera cam;
       cam.intrinsics = CameraIntrinsics::fromFocal(f.width, f.height, focal_working, scale);
+      if (const auto& pp = date.images[i].principal_point_px) {
+        cam.principal_point_prior = ((*pp).array() + 0.5) / scale - 0.5;
+        cam.intrinsics.params[CameraIntrinsics::kCx] = cam.principal_point_prior->x();
+        cam.intrinsics.params[CameraIntrinsics::kCy] = cam.principal_point_prior->y();
+      }
       cam.date = date_index;
       it = camera_of_size.emplace(key, static_cast<int>(block.cameras.size())).first;
       block.cameras.push_back(cam);
@@ -320,6 +325,20 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
     new_images.push_back(static_cast<int>(block.images.size()));
     block.images.push_back(std::move(im));
     block.images.back().camera += camera_offset;
+  }
+  if (options_.share_calibration) {
+    for (int i : new_images) {
+      BlockImage& im = block.images[i];
+      const CameraIntrinsics& mine = block.cameras[im.camera].intrinsics;
+      for (int c = 0; c < camera_offset; ++c) {
+        const CameraIntrinsics& theirs = block.cameras[c].intrinsics;
+        if (theirs.width == mine.width && theirs.height == mine.height &&
+            std::abs(mine.focal() / theirs.focal() - 1.0) < 0.05) {
+          im.camera = c;
+          break;
+        }
+      }
+    }
   }
   std::vector<Eigen::Vector3d> old_centres;
   for (int i : old_images) old_centres.push_back(block.images[i].pose.centre());
