@@ -34,6 +34,7 @@ add_subdirectory(plugins)
 add_subdirectory(apps)
 if(VOLCHANGE_BUILD_TESTS OR VOLCHANGE_BUILD_BENCH)
   add_subdirectory(tests/support/strecha)  # the Strecha sets, for the tests and the benches alike
+  add_subdirectory(tests/support/dense_checks)  # the dense matcher's checks on them
 endif()
 if(VOLCHANGE_BUILD_BENCH)
   add_subdirectory(bench)
