@@ -5,7 +5,7 @@ volchange_warnings(bench_densify)
 # bench_densify_strecha: the Strecha checks with true cameras (halves agreement, a painted wall's plane and
 # coverage, the wall as change); bench_run_survey: `volchange run` from rendered images to volumes.
 add_executable(bench_densify_strecha bench_densify_strecha.cpp)
-target_link_libraries(bench_densify_strecha PRIVATE volchange_dense_checks volchange::dense volchange::filters)
+target_link_libraries(bench_densify_strecha PRIVATE volchange_dense_checks)
 volchange_warnings(bench_densify_strecha)
 add_executable(bench_run_survey bench_run_survey.cpp)
 target_link_libraries(bench_run_survey PRIVATE volchange_dense_checks nlohmann_json::nlohmann_json)

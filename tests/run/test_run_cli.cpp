@@ -42,10 +42,12 @@ std::string writeManifest(const TempDir& dir, const std::vector<std::string>& da
 }
 
 std::vector<std::string> runArgs(const std::string& manifest, const std::string& out) {
-  // The registration as the register tests run it on this block; the dense matching at half the images'
-  // size (GSD 11 cm), a quarter of the time.
+  // The registration as the register tests run it on this block; the dense matching at the images' own size
+  // (GSD 5.4 cm). At half the size (GSD 11 cm) the removed volume came out 6.7% over the truth (at the full
+  // size 3.5%): the demolished footprint grows by ~2 GSD on each free side (depth edges fattened, leaf
+  // quantisation), so the bar holds from the images' own resolution.
   return {"run", manifest, "-o", out, "--threads", "2", "--max-features", "1200", "--neighbours", "6",
-          "--focal-px", "582", "--max-image-size", "320", "--gps-sigma", "0.05"};
+          "--focal-px", "582", "--max-image-size", "640", "--gps-sigma", "0.05"};
 }
 
 double removedM3(const std::string& out) {
@@ -79,7 +81,7 @@ TEST(RunCli, RemovedVolumeFromTheImagesIsWithinFivePercentOfTheDemolishedBoxes) 
     EXPECT_TRUE(fs::exists(d + "/sparse/images.txt")) << d;
     EXPECT_TRUE(fs::exists(d + "/poses.csv")) << d;
     const PointCloud dense = readCloud(d + "/dense.ply");
-    EXPECT_GT(dense.size(), 20000u) << d;
+    EXPECT_GT(dense.size(), 100000u) << d;
     EXPECT_NE(dense.field("scalar_views"), nullptr) << d;
   }
   for (const char* f : {"registration.json", "run.json", "volumes.csv", "volumes.svg", "changes_by_date.ply",

@@ -55,10 +55,53 @@ FaceCheck checkFace(const std::vector<Eigen::Vector3d>& cloud, const strecha::Pl
                     double step, double cover_distance, const std::vector<strecha::TrueCamera>& cameras,
                     int min_views);
 
-/// Per point of \p cloud: 1 when at least one of \p cameras has it in frame and every camera that has it in
-/// frame sees \p object in front of it (the point is hidden from those cameras' date); 0 otherwise.
+/// Per point of \p cloud: 1 when at least \p min_views of \p cameras frame it but fewer than \p min_views
+/// see it past \p object: a surface that date could match without the object and cannot with it (the
+/// dense matcher keeps a point that \p min_views views agree on).
 std::vector<std::uint8_t> hiddenByObject(const std::vector<Eigen::Vector3d>& cloud, const strecha::PlanarObject& object,
-                                         const std::vector<strecha::TrueCamera>& cameras);
+                                         const std::vector<strecha::TrueCamera>& cameras, int min_views);
+
+/// The rotation taking the cameras' up (against the mean of their image-down axes: photographs are taken
+/// upright) to +z: the frame the comparator expects of survey clouds (its free-space evidence looks along
+/// vertical columns), where a Strecha set's own frame has no vertical axis.
+Eigen::Matrix3d uprightRotation(const std::vector<strecha::TrueCamera>& cameras);
+
+/// The three checks of a Strecha set with its true cameras (bench_densify_strecha prints them, the test
+/// asserts them on a short case).
+struct StrechaDenseOptions {
+  int max_image_size = 800;  ///< the dense matching's working size
+  int threads = 2;
+  double coverage = 0.2;        ///< of the odd images' area the wall covers (their median)
+  double depth_fraction = 0.5;  ///< of the way from the cameras to the scene, where the wall stands
+  unsigned seed = 1;            ///< the wall's texture
+  bool halves = true;           ///< densify the odd images without the wall too, and compare the halves
+};
+
+struct StrechaDenseReport {
+  std::string set;
+  std::size_t even_images = 0, odd_images = 0;
+  std::vector<std::string> densify_reports;  ///< each densify's output and BriefReport
+  /// 1. Halves: the mean of the two densify summaries' median GSD, and the median nearest-neighbour distance
+  /// each way between the even and the odd cloud (0 when not run).
+  double gsd = 0.0, even_to_odd_m = 0.0, odd_to_even_m = 0.0;
+  /// 2. The wall painted into the odd images: its size, the images it is seen in and the mean fraction of
+  /// their pixels, the GSD on it, and checkFace(band 10 GSD, step 1 GSD, covered within 2 GSD, 3 views).
+  double wall_width = 0.0, wall_height = 0.0, wall_pixel_fraction = 0.0, wall_gsd = 0.0;
+  std::size_t wall_images = 0;
+  FaceCheck wall;
+  /// 3. comparePair(even, odd with the wall), both turned upright (uprightRotation), default options: the odd
+  /// points on the wall and those flagged changed; the even points the wall hides from the odd images
+  /// (hiddenByObject, 3 views), and the other even points, with those flagged changed.
+  std::size_t on_wall = 0, on_wall_changed = 0, hidden = 0, hidden_changed = 0, other = 0, other_changed = 0;
+  std::string detection_report, volume_report;
+  double seconds = 0.0;
+};
+
+/// Densifies the even and the odd images of the set in \p set_dir from their true cameras (depth maps kept
+/// in \p work, reused by a later call with the same options), paints the wall into the odd images and
+/// densifies them again, and measures the three checks. Throws on missing data or I/O errors.
+StrechaDenseReport measureStrechaSet(const std::string& set_dir, const std::string& work,
+                                     const StrechaDenseOptions& options);
 
 /// The machine's load average over the last minute (-1 when unknown): said beside every timing.
 double loadAverage();
