@@ -1,0 +1,106 @@
+// The dense matcher on a real Strecha set (fountain-P11, Herz-Jesus-P25, ...) with its true cameras:
+//  1. halves: the even and the odd images densified apart; the median cloud-to-cloud distance (nearest
+//     neighbour, each way) between the two clouds, in ground sampling distances (GSD: the densify summaries'
+//     median depth over the working focal length). Must be <= 1 GSD.
+//  2. object: a textured wall painted into the odd images through the true cameras (half way from the
+//     cameras to the scene, covering ~--coverage of their area), the odd images densified again; its points'
+//     median distance to its plane in GSD on the wall (<= 1), and the fraction of its area seen by at least
+//     3 odd images with a point within 2 GSD (>= 90%).
+//  3. change: the comparator (what `volchange detect` runs) between the even cloud and the odd cloud with the
+//     wall, both turned upright (the set's frame has no vertical axis; survey clouds do): the fraction of the
+//     wall's points flagged as change (found as added), and of the even points the wall hides from the odd
+//     images (framed by 3 of them, seen past the wall by fewer), the fraction flagged (must stay at the rate
+//     of the rest: the surfaces it hides are missing data, not removal).
+//
+//   bench_densify_strecha SHARED/data/strecha/SET [--work DIR] [--max-image-size N] [--threads N]
+//       [--coverage F] [--depth-fraction F] [--seed N]
+//
+// The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
+// options only fuses and measures (dense_checks::measureStrechaSet, which the test also runs). The last line, "TABLE", is one row of the table.
+
+#include <dense_checks/dense_checks.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace volchange;
+
+namespace {
+
+struct Args {
+  std::string set_dir, work;
+  int max_image_size = 800;
+  int threads = 2;
+  double coverage = 0.2, depth_fraction = 0.5;
+  unsigned seed = 1;
+};
+
+Args parseArgs(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--work") a.work = value();
+    else if (k == "--max-image-size") a.max_image_size = std::stoi(value());
+    else if (k == "--threads") a.threads = std::stoi(value());
+    else if (k == "--coverage") a.coverage = std::stod(value());
+    else if (k == "--depth-fraction") a.depth_fraction = std::stod(value());
+    else if (k == "--seed") a.seed = static_cast<unsigned>(std::stoul(value()));
+    else if (!k.empty() && k[0] == '-') throw std::invalid_argument("unknown option " + k);
+    else a.set_dir = k;
+  }
+  if (a.set_dir.empty()) throw std::invalid_argument("usage: bench_densify_strecha SHARED/data/strecha/SET [options]");
+  while (a.set_dir.size() > 1 && a.set_dir.back() == '/') a.set_dir.pop_back();
+  if (a.work.empty()) a.work = "/tmp/bench_densify_strecha/" + fs::path(a.set_dir).filename().string();
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, into a log file too
+  try {
+    const Args a = parseArgs(argc, argv);
+    dense_checks::StrechaDenseOptions o;
+    o.max_image_size = a.max_image_size;
+    o.threads = a.threads;
+    o.coverage = a.coverage;
+    o.depth_fraction = a.depth_fraction;
+    o.seed = a.seed;
+    const double load_before = dense_checks::loadAverage();
+    const dense_checks::StrechaDenseReport r = dense_checks::measureStrechaSet(a.set_dir, a.work, o);
+    std::printf("%s: %zu even + %zu odd images, max image size %d, %d threads, load %.1f\n", r.set.c_str(),
+                r.even_images, r.odd_images, a.max_image_size, a.threads, load_before);
+    for (const auto& line : r.densify_reports) std::printf("  %s\n", line.c_str());
+    std::printf("halves: GSD %.4f m; median C2C even->odd %.4f m = %.3f GSD, odd->even %.4f m = %.3f GSD (bar 1)\n",
+                r.gsd, r.even_to_odd_m, r.even_to_odd_m / r.gsd, r.odd_to_even_m, r.odd_to_even_m / r.gsd);
+    std::printf("wall: %.2f x %.2f m, in %zu of %zu odd images, %.1f%% of their pixels on average; GSD on it %.4f m\n",
+                r.wall_width, r.wall_height, r.wall_images, r.odd_images, 100.0 * r.wall_pixel_fraction, r.wall_gsd);
+    std::printf("wall: %zu points, median distance to its plane %.4f m = %.3f GSD (bar 1); covered within 2 GSD "
+                "%.1f%% of %zu samples (bar 90%%)\n",
+                r.wall.points, r.wall.median_distance, r.wall.median_distance / r.wall_gsd, 100.0 * r.wall.coverage,
+                r.wall.samples);
+    std::printf("%s\n%s\n", r.detection_report.c_str(), r.volume_report.c_str());
+    const auto rate = [](std::size_t k, std::size_t n) { return n ? 100.0 * double(k) / double(n) : 0.0; };
+    std::printf("change: wall points flagged %.1f%% of %zu; even points hidden by the wall flagged %.2f%% of %zu, "
+                "the other even points %.2f%% of %zu\n",
+                rate(r.on_wall_changed, r.on_wall), r.on_wall, rate(r.hidden_changed, r.hidden), r.hidden,
+                rate(r.other_changed, r.other), r.other);
+    std::printf("TABLE %s | %d px | halves C2C %.3f / %.3f GSD | wall plane %.3f GSD, covered %.1f%% | wall found "
+                "%.1f%%, hidden flagged %.2f%% (rest %.2f%%) | %.0f s, load %.1f\n",
+                r.set.c_str(), a.max_image_size, r.even_to_odd_m / r.gsd, r.odd_to_even_m / r.gsd,
+                r.wall.median_distance / r.wall_gsd, 100.0 * r.wall.coverage, rate(r.on_wall_changed, r.on_wall),
+                rate(r.hidden_changed, r.hidden), rate(r.other_changed, r.other), r.seconds,
+                dense_checks::loadAverage());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_densify_strecha: error: %s\n", e.what());
+    return 1;
+  }
+}
