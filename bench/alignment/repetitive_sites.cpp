@@ -4,6 +4,7 @@
 
 #include <volchange/common/error.h>
 #include <volchange/registration/change_robust_alignment.h>
+#include <volchange/registration/robust_point_to_plane_icp.h>
 
 #include <Eigen/Geometry>
 
@@ -18,11 +19,72 @@ namespace volchange::bench {
 
 namespace reg = volchange::registration;
 
+namespace {
+
+/// Each motion's error (roll, pitch, yaw in degrees; x, y, z in m at \p centre) of \p got against \p truth.
+Eigen::Matrix<double, 6, 1> motionErrors(const reg::SimilarityTransform& got, const reg::SimilarityTransform& truth,
+                                         const Eigen::Vector3d& centre) {
+  const Eigen::AngleAxisd d(Eigen::Quaterniond(got.rotation * truth.rotation.transpose()));
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = d.angle() * d.axis() * 180.0 / M_PI;
+  e.tail<3>() = got(centre) - truth(centre);
+  return e;
+}
+
+/// --detail: the fine fit started from the truth on the truly stable space (within two spacings of no
+/// truly changed point): what is left is the formulation's and the surfaces' own error, no mask's.
+void fitOnTrueMask(const test::RepetitivePair& pair) {
+  const Eigen::Vector3d o = pair.reference.shift;
+  const reg::SimilarityTransform local = pair.truth.rebased(o, o);
+  const double cell = 0.7;
+  std::vector<Eigen::Vector3f> changed;
+  for (std::size_t i = 0; i < pair.reference.size(); ++i)
+    if (pair.reference_changed[i]) changed.push_back(pair.reference.points[i]);
+  for (std::size_t i = 0; i < pair.target.size(); ++i)
+    if (pair.target_changed[i]) changed.push_back(local(pair.target.points[i].cast<double>()).cast<float>());
+  std::vector<std::int64_t> keys;
+  auto key = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3i q = (p / cell).array().floor().cast<int>();
+    return (std::int64_t(q.x() + 100000) << 40) | (std::int64_t(q.y() + 100000) << 20) | std::int64_t(q.z() + 100000);
+  };
+  for (const auto& p : changed) keys.push_back(key(p.cast<double>()));
+  std::sort(keys.begin(), keys.end());
+  auto near = [&](const Eigen::Vector3d& p) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          if (std::binary_search(keys.begin(), keys.end(), key(p + cell * Eigen::Vector3d(dx, dy, dz)))) return true;
+    return false;
+  };
+  reg::RobustPointToPlaneIcp fine;
+  reg::RobustPointToPlaneIcp::Result r;
+  try {
+    fine.setReference(pair.reference.points);
+    fine.setTarget(pair.target.points);
+    r = fine.align(local, near);
+  } catch (const Error& e) {
+    std::printf("|  | true mask, from truth | refused: %s |\n", e.what());
+    return;
+  }
+  const Eigen::Matrix<double, 6, 1> e = motionErrors(r.transform, local, r.summary.covariance_centre);
+  Eigen::Matrix<double, 6, 1> sd = r.summary.covariance.diagonal().cwiseSqrt();
+  sd.head<3>() *= 180.0 / M_PI;
+  std::printf("|  | true mask, from truth | %s | err %.4f %.4f %.4f deg %.1f %.1f %.1f mm | z %.1f %.1f %.1f %.1f %.1f %.1f |\n",
+              r.summary.converged ? "converged" : "not converged", e(0), e(1), e(2), 1e3 * e(3), 1e3 * e(4), 1e3 * e(5),
+              e(0) / sd(0), e(1) / sd(1), e(2) / sd(2), e(3) / sd(3), e(4) / sd(4), e(5) / sd(5));
+}
+
+}  // namespace
+
 int runRepetitiveSites(int argc, char** argv) {
   const int sites = argc > 2 ? std::atoi(argv[2]) : 50;
   const int first = argc > 3 ? std::atoi(argv[3]) : 1;
   // --single: the ablation, what align did before issue 18 (one search, its best motion, no check).
   const bool single = argc > 4 && std::string(argv[4]) == "--single";
+  // --detail: each motion's error in its standard deviations, and the fit from the truth on the true mask.
+  const bool detail = argc > 4 && std::string(argv[4]) == "--detail";
+  // --truth: only that fit from the truth (what the formulation itself leaves, no search, no mask).
+  const bool truth_only = argc > 4 && std::string(argv[4]) == "--truth";
   reg::AlignmentOptions options;
   if (single) options.searches = 1, options.hypotheses = 1, options.check_precision = false;
   int accepted = 0, refused = 0, within_2cm = 0, off_5cm = 0, covered = 0;
@@ -33,6 +95,11 @@ int runRepetitiveSites(int argc, char** argv) {
     o.seed = std::uint32_t(seed);
     const test::RepetitivePair pair = test::makeRepetitivePair(o);
     std::fprintf(stderr, "%s\n", pair.layout.c_str());
+    if (truth_only) {
+      std::printf("| %d |\n", seed);
+      fitOnTrueMask(pair);
+      continue;
+    }
     try {
       const reg::AlignmentResult r = reg::alignToReference(pair.reference, pair.target, options);
       ++accepted;
@@ -54,6 +121,17 @@ int runRepetitiveSites(int argc, char** argv) {
                   "%.4f deg, widened up to %.1f |\n",
                   seed, 100.0 * pair.changed_fraction, 1e3 * t, a, ratio, r.seconds, r.candidates.size(), runner,
                   1e3 * r.standard_deviation(3), r.standard_deviation(2), r.precision_inflation.maxCoeff());
+      if (detail) {
+        const Eigen::Matrix<double, 6, 1> s = motionErrors(got, pair.truth, centre);
+        std::printf("|  | align | z %.1f %.1f %.1f %.1f %.1f %.1f | sd %.4f %.4f %.4f deg %.1f %.1f %.1f mm | infl %.1f %.1f %.1f %.1f %.1f %.1f | rounds %d |\n",
+                    s(0) / r.standard_deviation(0), s(1) / r.standard_deviation(1), s(2) / r.standard_deviation(2),
+                    s(3) / r.standard_deviation(3), s(4) / r.standard_deviation(4), s(5) / r.standard_deviation(5),
+                    r.standard_deviation(0), r.standard_deviation(1), r.standard_deviation(2), 1e3 * r.standard_deviation(3),
+                    1e3 * r.standard_deviation(4), 1e3 * r.standard_deviation(5), r.precision_inflation(0),
+                    r.precision_inflation(1), r.precision_inflation(2), r.precision_inflation(3), r.precision_inflation(4),
+                    r.precision_inflation(5), r.rounds);
+        fitOnTrueMask(pair);
+      }
     } catch (const reg::AmbiguousAlignment& e) {
       ++refused;
       // Is the truth one of the two named?

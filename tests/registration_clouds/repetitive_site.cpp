@@ -24,9 +24,14 @@ struct Rect {
 
 /// One site, both dates: what stands where, and what changed.
 struct Layout {
-  // Garage: nx x ny bays from (gx, gy); bay strips [0, demolished_strips) along x are gone in date 2.
-  double gx = 0, gy = 0;
+  // What is sampled: ground over `site` (flat or gently undulating).
+  Rect site{-kHalfX, -kHalfY, kHalfX, kHalfY};
+  bool flat = false;
+  // Garage: nx x ny bays of `bay` m from (gx, gy); bay strips [0, demolished_strips) along x are gone in date 2.
+  double bay = 16.0, gx = 0, gy = 0;
   int nx = 3, ny = 2, storeys = 2, demolished_strips = 0;
+  // A row of open bays instead of a deck on columns: a partition wall on every bay line and a back wall.
+  bool walls = false;
   // Car rows: rows x stalls from (cx, cy); occupied[date][row * stalls + stall].
   double cx = 0, cy = 0;
   int rows = 3, stalls = 8;
@@ -39,15 +44,15 @@ struct Layout {
   // A stockpile cone that appears in date 2 (radius 0: none).
   Eigen::Vector3d pile = Eigen::Vector3d::Zero();
 
-  Rect garage() const { return {gx, gy, gx + nx * 16.0, gy + ny * 16.0}; }
-  Rect demolished(double bay) const { return {gx, gy, gx + demolished_strips * bay, gy + ny * bay}; }
+  Rect garage() const { return {gx, gy, gx + nx * bay, gy + ny * bay}; }
+  Rect demolished() const { return {gx, gy, gx + demolished_strips * bay, gy + ny * bay}; }
   Rect car(int row, int stall) const {
     const double x = cx + stall * kCarPitch, y = cy + row * kRowPitch;
     return {x, y, x + 4.5, y + 1.8};
   }
 };
 
-double ground(double x, double y) { return 0.06 * std::sin(x / 23.0) * std::cos(y / 17.0) + 0.004 * x; }
+double undulating(double x, double y) { return 0.06 * std::sin(x / 23.0) * std::cos(y / 17.0) + 0.004 * x; }
 
 double rubble(const Rect& r, double x, double y) {
   if (!r.contains(x, y)) return 0.0;
@@ -61,12 +66,30 @@ double pileHeight(const Eigen::Vector3d& pile, double x, double y) {
   return r < pile.z() ? 0.7 * (pile.z() - r) : 0.0;
 }
 
+/// The ambiguous site: the garage alone, every bay alike, on flat ground no larger than it.
+Layout periodicLayout(const RepetitiveSiteOptions& o) {
+  Layout l;
+  l.bay = o.bay;
+  l.nx = o.periodic_bays;
+  l.ny = 2;
+  l.storeys = 2;
+  l.gx = -0.5 * l.nx * l.bay;
+  l.gy = -0.5 * l.ny * l.bay;
+  // Open ground a bay wide around it: the wide planes that check the scene's constraints need some.
+  l.site = {l.gx - l.bay, l.gy - l.bay, -l.gx + l.bay, -l.gy + l.bay};
+  l.flat = true;
+  l.walls = true;
+  l.rows = l.stalls = 0;
+  return l;
+}
+
 Layout drawLayout(std::mt19937& rng, const RepetitiveSiteOptions& o) {
   const double bay = o.bay;
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   auto between = [&](double a, double b) { return a + (b - a) * uni(rng); };
   auto integer = [&](int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); };
   Layout l;
+  l.bay = bay;
   l.nx = integer(3, 4);
   l.ny = 2;
   l.storeys = integer(1, 3);
@@ -162,12 +185,12 @@ class Sampler {
     face({r.x0, r.y1, z0}, {0, 0, h}, {0, -d, 0}, changed);
   }
 
-  bool gone(double x, double y) const { return l_.demolished(o_.bay).contains(x, y); }
+  double ground(double x, double y) const { return l_.flat ? 0.0 : undulating(x, y); }
 
   void groundAndRubble() {
-    const Rect demolished = l_.demolished(o_.bay);
-    for (std::size_t k = 0, n = count(4.0 * kHalfX * kHalfY); k < n; ++k) {
-      const double x = -kHalfX + 2.0 * kHalfX * uni(), y = -kHalfY + 2.0 * kHalfY * uni();
+    const Rect demolished = l_.demolished(), site = l_.site;
+    for (std::size_t k = 0, n = count((site.x1 - site.x0) * (site.y1 - site.y0)); k < n; ++k) {
+      const double x = site.x0 + (site.x1 - site.x0) * uni(), y = site.y0 + (site.y1 - site.y0) * uni();
       if (l_.block.contains(x, y)) continue;
       bool under_car = false, car_changed = false;
       for (int r = 0; r < l_.rows; ++r)
@@ -189,6 +212,14 @@ class Sampler {
 
   void garage() {
     const Rect g = l_.garage();
+    if (l_.walls) {
+      // Every partition a thin sheet (one surface: a wall's two faces closer than the planes' voxel would
+      // be fitted as one between them), and the back wall's outer face; open to the sky.
+      const double h = l_.storeys * kStorey, base = ground(g.x0, g.y0), d = g.y1 - g.y0;
+      for (int i = 0; i <= l_.nx; ++i) face({g.x0 + i * l_.bay, g.y0, base}, {0, 0, h}, {0, d, 0}, false);
+      face({g.x1, g.y1, base}, {0, 0, h}, {g.x0 - g.x1, 0, 0}, false);
+      return;
+    }
     for (int k = 1; k <= l_.storeys; ++k) {
       const double top = ground(g.x0, g.y0) + k * kStorey;
       for (int side = 0; side < 2; ++side) {
@@ -196,24 +227,24 @@ class Sampler {
         for (int i = 0; i < l_.nx; ++i) {
           const bool demolished = i < l_.demolished_strips;
           if (demolished && date_ == 1) continue;
-          const double x0 = g.x0 + i * o_.bay;
-          if (side == 0) face({x0, g.y0, top}, {o_.bay, 0, 0}, {0, g.y1 - g.y0, 0}, demolished);
-          else face({x0, g.y1, top - kSlab}, {o_.bay, 0, 0}, {0, g.y0 - g.y1, 0}, demolished);
+          const double x0 = g.x0 + i * l_.bay;
+          if (side == 0) face({x0, g.y0, top}, {l_.bay, 0, 0}, {0, g.y1 - g.y0, 0}, demolished);
+          else face({x0, g.y1, top - kSlab}, {l_.bay, 0, 0}, {0, g.y0 - g.y1, 0}, demolished);
           // The slab's edges, 0.3 m high, on the outer faces of this strip.
-          face({x0, g.y0, top - kSlab}, {0, 0, kSlab}, {o_.bay, 0, 0}, demolished);
-          face({x0 + o_.bay, g.y1, top - kSlab}, {0, 0, kSlab}, {-o_.bay, 0, 0}, demolished);
+          face({x0, g.y0, top - kSlab}, {0, 0, kSlab}, {l_.bay, 0, 0}, demolished);
+          face({x0 + l_.bay, g.y1, top - kSlab}, {0, 0, kSlab}, {-l_.bay, 0, 0}, demolished);
           // The west end: strip 0's, or in date 2 the first standing strip's, newly exposed.
           if (i == 0) face({x0, g.y1, top - kSlab}, {0, 0, kSlab}, {0, g.y0 - g.y1, 0}, demolished);
           else if (date_ == 1 && i == l_.demolished_strips)
             face({x0, g.y1, top - kSlab}, {0, 0, kSlab}, {0, g.y0 - g.y1, 0}, true);
-          if (i == l_.nx - 1) face({x0 + o_.bay, g.y0, top - kSlab}, {0, 0, kSlab}, {0, g.y1 - g.y0, 0}, demolished);
+          if (i == l_.nx - 1) face({x0 + l_.bay, g.y0, top - kSlab}, {0, 0, kSlab}, {0, g.y1 - g.y0, 0}, demolished);
         }
       }
     }
     const double height = l_.storeys * kStorey;
     for (int i = 0; i <= l_.nx; ++i)
       for (int j = 0; j <= l_.ny; ++j) {
-        const double x = g.x0 + i * o_.bay, y = g.y0 + j * o_.bay;
+        const double x = g.x0 + i * l_.bay, y = g.y0 + j * l_.bay;
         // A column stands while a bay beside it stands.
         const bool demolished = i < l_.demolished_strips || l_.demolished_strips == l_.nx;
         if (demolished && date_ == 1) continue;
@@ -292,7 +323,7 @@ RepetitivePair makeRepetitivePair(const RepetitiveSiteOptions& o) {
   std::mt19937 rng(o.seed * 7919u + 17u);
   Layout layout;
   for (int attempt = 0; attempt < 100; ++attempt) {
-    layout = drawLayout(rng, o);
+    layout = o.periodic_bays > 0 ? periodicLayout(o) : drawLayout(rng, o);
     pair = RepetitivePair{};
     pair.reference.shift = pair.target.shift = o.origin;
     Sampler(layout, o, 0, o.seed * 2u + 1u).run(pair.reference, pair.reference_changed);
@@ -301,7 +332,7 @@ RepetitivePair makeRepetitivePair(const RepetitiveSiteOptions& o) {
     for (auto c : pair.reference_changed) changed += c;
     for (auto c : pair.target_changed) changed += c;
     pair.changed_fraction = double(changed) / double(pair.reference.size() + pair.target.size());
-    if (pair.changed_fraction >= o.min_changed && pair.changed_fraction <= o.max_changed) break;
+    if (o.periodic_bays > 0 || (pair.changed_fraction >= o.min_changed && pair.changed_fraction <= o.max_changed)) break;
   }
   std::ostringstream s;
   s.precision(3);

@@ -21,6 +21,11 @@ struct RepetitiveSiteOptions {
   double max_offset = 15.0;       ///< largest translation of the second date, m
   double max_rotation = 5.0;      ///< largest rotation angle of the second date, degrees
   double bay = 16.0;              ///< garage bay grid, m
+  /// A truly ambiguous site instead: a row of periodic_bays open bays of \p bay m, two bays deep (a
+  /// 6.4 m partition wall on every bay line, a back wall), on flat ground a bay wider all round, nothing
+  /// else and nothing changed, so that a shift by one bay explains all but one strip of both dates (14
+  /// of 15) as well as the truth explains all of them.
+  int periodic_bays = 0;
   Eigen::Vector3d origin{512000.0, 5403000.0, 120.0};
 };
 

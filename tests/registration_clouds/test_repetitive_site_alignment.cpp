@@ -77,3 +77,74 @@ TEST(RepetitiveSiteAlignment, StartsFromAGivenInitialTransform) {
   ASSERT_EQ(r.candidates.size(), 1u);
   EXPECT_EQ(r.decided_by, "agreement");
 }
+
+namespace {
+
+// The truly ambiguous site: 15 x 2 bays of 6 m, nothing else, nothing changed, displaced by up to 2 m and
+// 1 degree, so that the truth is the smallest motion and a shift by one bay (6 m) explains 14 of the 15
+// strips as well.
+RepetitivePair ambiguousPair() {
+  RepetitiveSiteOptions o;
+  o.seed = 5;
+  o.periodic_bays = 15;
+  o.bay = 6.0;
+  o.spacing = 0.5;
+  o.max_offset = 2.0;
+  o.max_rotation = 1.0;
+  return makeRepetitivePair(o);
+}
+
+/// Horizontal distance between where \p a and \p b put the site's centre.
+double apart(const reg::SimilarityTransform& a, const reg::SimilarityTransform& b, const RepetitivePair& p) {
+  return (a(p.centre) - b(p.centre)).head<2>().norm();
+}
+
+}  // namespace
+
+TEST(AmbiguousSite, RefusedNamingBothMotionsAndTheirScores) {
+  const RepetitivePair p = ambiguousPair();
+  try {
+    const reg::AlignmentResult r = reg::alignToReference(p.reference, p.target);
+    FAIL() << "accepted an ambiguous site: " << p.layout << "\n" << r.FullReport();
+  } catch (const reg::AmbiguousAlignment& e) {
+    ASSERT_EQ(e.candidates().size(), 2u) << e.what();
+    const auto& c = e.candidates();
+    // One is the truth, the other one bay off it, and the message names both with their scores.
+    const int truth = nearTruth(c[0].global, p, 0.05) ? 0 : nearTruth(c[1].global, p, 0.05) ? 1 : -1;
+    ASSERT_GE(truth, 0) << p.layout << "\n" << e.what();
+    EXPECT_NEAR(apart(c[0].global, c[1].global, p), 6.0, 0.1) << e.what();
+    EXPECT_GE(c[1].agreement, 0.9 * c[0].agreement) << e.what();
+    const std::string m = e.what();
+    EXPECT_NE(m.find("1) translation"), std::string::npos) << m;
+    EXPECT_NE(m.find("2) translation"), std::string::npos) << m;
+    EXPECT_NE(m.find("--prefer-small-motion"), std::string::npos) << m;
+  }
+}
+
+TEST(AmbiguousSite, DecidedByPreferSmallMotion) {
+  const RepetitivePair p = ambiguousPair();
+  reg::AlignmentOptions o;
+  o.prefer_small_motion = true;
+  const reg::AlignmentResult r = reg::alignToReference(p.reference, p.target, o);
+  EXPECT_TRUE(nearTruth(r.global(), p, 0.02)) << p.layout << "\n" << r.FullReport();
+  EXPECT_EQ(r.decided_by, "prefer-small-motion") << r.FullReport();
+  EXPECT_GE(r.candidates.size(), 2u) << r.FullReport();
+}
+
+TEST(AmbiguousSite, DecidedByMaxOffset) {
+  const RepetitivePair p = ambiguousPair();
+  reg::AlignmentOptions o;
+  o.max_offset = 3.5;  // the truth moves the site by at most 2 m, a bay's shift by 4 m or more
+  const reg::AlignmentResult r = reg::alignToReference(p.reference, p.target, o);
+  EXPECT_TRUE(nearTruth(r.global(), p, 0.02)) << p.layout << "\n" << r.FullReport();
+}
+
+TEST(AmbiguousSite, DecidedByAnInitialTransform) {
+  const RepetitivePair p = ambiguousPair();
+  reg::AlignmentOptions o;
+  // A previous transform a metre and 0.2 degrees off the truth: searched from, and nearest to the truth.
+  o.initial = volchange::test::displacement(p.centre, {0.8, -0.5, 0.1}, 0.0, 0.05, 0.2) * p.truth;
+  const reg::AlignmentResult r = reg::alignToReference(p.reference, p.target, o);
+  EXPECT_TRUE(nearTruth(r.global(), p, 0.02)) << p.layout << "\n" << r.FullReport();
+  EXPECT_EQ(r.decided_by, "initial") << r.FullReport();
+}
