@@ -45,13 +45,15 @@ void writeTransformJson(const std::string& path, const AlignmentResult& r) {
                                          {"roll_degrees", d(0)}, {"pitch_degrees", d(1)}, {"yaw_degrees", d(2)}};
   }
   {
-    // The honest figures: the prediction widened where disjoint parts of the stable space disagree.
+    // The honest figures: the prediction widened where disjoint parts of the stable space, or the
+    // delete-a-sector jackknife, disagree.
     const auto& d = r.standard_deviation;
     const auto& k = r.precision_inflation;
     j["standard_deviation"] = {{"x_m", d(3)},          {"y_m", d(4)},           {"z_m", d(5)},
                                {"roll_degrees", d(0)}, {"pitch_degrees", d(1)}, {"yaw_degrees", d(2)},
                                {"about", vec(r.deviation_centre + r.origin)}};
     j["precision_check"] = {{"parts", r.precision_parts},
+                            {"jackknife_sectors", r.precision_sectors},
                             {"inflation", {k(0), k(1), k(2), k(3), k(4), k(5)}}};
   }
   nlohmann::json motions = nlohmann::json::array();

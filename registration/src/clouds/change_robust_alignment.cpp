@@ -388,6 +388,7 @@ AlignmentResult ChangeRobustAlignment::compute() const {
     const detail::PrecisionCheck check = detail::checkPrecision(
         fine, last, [&](const Eigen::Vector3d& p) { return changed && changed->contains(p); });
     result.precision_parts = check.parts;
+    result.precision_sectors = check.sectors;
     result.precision_inflation = check.inflation;
     result.standard_deviation = result.standard_deviation.cwiseProduct(check.inflation);
     if (check.inflation.maxCoeff() > options_.max_precision_inflation) {
@@ -398,7 +399,8 @@ AlignmentResult ChangeRobustAlignment::compute() const {
       m << "align: the parts of the stable space disagree: fitted alone, " << check.parts << " disjoint parts "
         << "(halves, quadrants) depart from the whole's fit by up to " << check.inflation(worst)
         << " times what their precision allows (in " << names[worst] << ", at most " << options_.max_precision_inflation
-        << " accepted): the scene does not fix one rigid motion (a wrong match, or a deformed date)";
+        << " accepted; the jackknife over " << check.sectors << " sectors: " << check.jackknife(worst)
+        << "): the scene does not fix one rigid motion (a wrong match, or a deformed date)";
       throw Error(m.str());
     }
   }
@@ -475,7 +477,8 @@ std::string AlignmentResult::FullReport() const {
     << "  standard deviation       x " << 1e3 * standard_deviation(3) << ", y " << 1e3 * standard_deviation(4)
     << ", z " << 1e3 * standard_deviation(5) << " mm; roll " << standard_deviation(0) << ", pitch "
     << standard_deviation(1) << ", yaw " << standard_deviation(2) << " deg (about " << deviation_centre.transpose()
-    << "; widened by " << precision_inflation.transpose() << " after " << precision_parts << " parts)\n"
+    << "; widened by " << precision_inflation.transpose() << " after " << precision_parts << " parts and "
+    << precision_sectors << " sectors)\n"
     << "  time                     " << seconds << " s\n";
   const Eigen::Vector3d centre = origin + deviation_centre;
   for (std::size_t i = 0; i < candidates.size(); ++i)

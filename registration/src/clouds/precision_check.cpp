@@ -3,6 +3,7 @@
 #include <volchange/common/error.h>
 
 #include <Eigen/Geometry>
+#include <boost/math/distributions/students_t.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,10 @@ namespace {
 constexpr int kPartIterations = 20;
 /// Fewer parts that fit cannot say how far the prediction is off: the check is reported as not done.
 constexpr int kMinParts = 3;
+/// Sectors about the centre for the delete-a-sector jackknife: each left out in turn. More give the
+/// variance more degrees of freedom, at one short fit each; each must stay wide enough that what biases
+/// one (an edge's planes, a misfit along a wall) is its own, not its neighbour's.
+constexpr int kSectors = 8;
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
@@ -80,15 +85,49 @@ PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPl
     const Eigen::Matrix<double, 6, 1> var = (cov.diagonal() - whole_cov.diagonal()).cwiseMax(0.5 * whole_cov.diagonal());
     z2.push_back(d.cwiseAbs2().cwiseQuotient(var.cwiseMax(1e-30)));
   }
+  // The delete-a-sector jackknife: the whole refitted with each of kSectors disjoint sectors about the
+  // centre left out. Its variance, (G - 1) / G times the sum of the squared departures, counts whatever
+  // the sectors do not share (the planes of an edge, a misfit along a wall, a change the mask left),
+  // however it is correlated inside a sector; the clustered covariance counts only what correlates
+  // within a cell. From the truth, on the true change mask, the fine fit's yaw and x/y errors reached 4-7
+  // times the clustered prediction on the generated repetitive sites, with cells of 4 or 16 voxels alike.
+  std::vector<Eigen::Matrix<double, 6, 1>> left_out;
+  for (int g = 0; g < kSectors; ++g) {
+    auto in_sector = [=](const Eigen::Vector3d& p) {
+      const double a = std::atan2(p.y() - c.y(), p.x() - c.x()) + M_PI;
+      return std::min(kSectors - 1, int(a / (2.0 * M_PI) * kSectors)) == g;
+    };
+    RobustPointToPlaneIcp::Result r;
+    try {
+      r = fine.align(whole.transform, [&](const Eigen::Vector3d& p) { return in_sector(p) || stable_exclusion(p); });
+    } catch (const Error&) {
+      continue;
+    }
+    if (r.summary.converged) left_out.push_back(departure(r.transform, whole.transform, c));
+  }
   fine.setOptions(saved);
+  check.sectors = int(left_out.size());
+  if (check.sectors >= kMinParts) {
+    Eigen::Matrix<double, 6, 1> var = Eigen::Matrix<double, 6, 1>::Zero();
+    for (const auto& d : left_out) var += d.cwiseAbs2();
+    var *= double(check.sectors - 1) / double(check.sectors);
+    // A variance from G - 1 degrees of freedom: 3 of its standard deviations cover what 3 true ones
+    // would (99.73 %) only at Student's t quantile, 1.5 times wider at 7 (Debian's Boost.Math).
+    const boost::math::students_t t(check.sectors - 1);
+    const double widen = boost::math::quantile(t, 0.99865) / 3.0;
+    check.jackknife = widen * var.cwiseQuotient(whole_cov.diagonal().cwiseMax(1e-30)).cwiseSqrt();
+  }
   check.parts = int(z2.size());
-  if (check.parts < kMinParts) return check;
+  if (check.parts < kMinParts) {
+    check.inflation = check.jackknife.cwiseMax(1.0);
+    return check;
+  }
   // The mean over the parts that settled: a part that still slides was skipped above, every other
   // disagreement counts (the median, tried first, left the error over 3 standard deviations on a third
   // of the generated repetitive sites).
   Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
   for (const auto& z : z2) mean += z;
-  check.inflation = (mean / double(z2.size())).cwiseSqrt().cwiseMax(1.0);
+  check.inflation = (mean / double(z2.size())).cwiseSqrt().cwiseMax(check.jackknife).cwiseMax(1.0);
   return check;
 }
 

@@ -2,6 +2,8 @@
 // Are the fine fit's predicted standard deviations honest? Each disjoint part of the stable space (two
 // halves each way, four quadrants) is fitted alone from the whole's transform; its departure from the
 // whole's fit, against what both predictions allow for it, says by how much the prediction is short.
+// And the whole is refitted with each of eight sectors about its centre left out (a delete-a-group
+// jackknife): the spread of those fits is a variance that needs no model of how residuals correlate.
 
 #include <volchange/registration/robust_point_to_plane_icp.h>
 
@@ -10,10 +12,14 @@
 namespace volchange::registration::detail {
 
 struct PrecisionCheck {
-  /// Per motion (roll, pitch, yaw, x, y, z): RMS of the parts' departures in units of their predicted
-  /// standard deviation, at least 1.
+  /// Per motion (roll, pitch, yaw, x, y, z): the larger of the RMS of the parts' departures in units of
+  /// their predicted standard deviation and `jackknife`, at least 1.
   Eigen::Matrix<double, 6, 1> inflation = Eigen::Matrix<double, 6, 1>::Ones();
   int parts = 0;  ///< parts that could be fitted (a part without enough stable surface is skipped)
+  /// The delete-a-sector jackknife's standard deviation in units of the whole's predicted one, widened
+  /// to Student's t for its few degrees of freedom (0: fewer than three sectors' fits settled).
+  Eigen::Matrix<double, 6, 1> jackknife = Eigen::Matrix<double, 6, 1>::Zero();
+  int sectors = 0;  ///< sectors whose leave-one-out fit settled
 };
 
 /// \p fine: reference and target set (its options are restored on return); \p whole: its fit on the stable space (\p stable_exclusion true

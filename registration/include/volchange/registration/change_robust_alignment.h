@@ -21,8 +21,8 @@
 /// fit, and the one that explains most of both dates wins. When a second, different motion explains
 /// nearly as much (a shift by one bay), compute() throws AmbiguousAlignment naming both, unless a prior
 /// decides (prefer_small_motion, initial, or max_offset leaving only one). The standard deviations it
-/// reports are checked against fits on disjoint parts of the stable space (halves, quadrants) and
-/// widened where those disagree more than the prediction allows.
+/// reports are checked against fits on disjoint parts of the stable space (halves, quadrants) and a
+/// delete-a-sector jackknife, and widened where those disagree more than the prediction allows.
 
 #include <volchange/common/error.h>
 #include <volchange/common/point_cloud.h>
@@ -90,7 +90,12 @@ struct AlignmentOptions {
   std::optional<SimilarityTransform> initial;
   /// Check the precision on disjoint parts of the stable space (two halves each way, four quadrants):
   /// each part fitted alone, its departure from the whole's fit compared with what both predictions
-  /// allow; a standard deviation is widened by how far they disagree. Costs eight short fits.
+  /// allow; and by a delete-a-sector jackknife: the whole refitted with each of eight sectors about its
+  /// centre left out, the spread of those fits a variance that needs no model of how the residuals
+  /// correlate (widened to Student's t for its seven degrees of freedom). A standard deviation is widened
+  /// to the larger of the two. Costs sixteen short fits. Off, the standard deviations are the clustered
+  /// covariance's alone, which on the generated repetitive sites covered the error (3 sd, every motion)
+  /// on 59% of them.
   bool check_precision = true;
   /// Refuse when the parts disagree by more than this many times what their predictions allow: the
   /// fit's model (a rigid motion on stable surfaces) does not hold.
@@ -139,12 +144,15 @@ struct AlignmentResult {
   bool converged = false;        ///< the last round moved the target by less than round_tolerance
   /// Standard deviations of (roll, pitch, yaw) in degrees and (x, y, z) in m of the transform about
   /// deviation_centre: the last fit's clustered covariance (RobustPointToPlaneIcp::Summary::covariance),
-  /// widened by precision_inflation where fits on disjoint parts disagree more than it allows.
+  /// widened by precision_inflation where fits on disjoint parts, or the jackknife, disagree more than
+  /// it allows.
   Eigen::Matrix<double, 6, 1> standard_deviation = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Vector3d deviation_centre = Eigen::Vector3d::Zero();  ///< relative to origin (reference frame)
-  /// Per motion: how many times the parts' spread exceeds the prediction (1 = agrees; never under 1).
+  /// Per motion: how many times the parts' spread, or the jackknife's, exceeds the prediction (1 =
+  /// agrees; never under 1).
   Eigen::Matrix<double, 6, 1> precision_inflation = Eigen::Matrix<double, 6, 1>::Ones();
   int precision_parts = 0;        ///< parts fitted for the check (0: not checked)
+  int precision_sectors = 0;      ///< sectors whose leave-one-out fit settled, for the jackknife (0: none)
   /// The distinct motions refined and compared, best agreement first; the chosen one among them.
   std::vector<AlignmentCandidate> candidates;
   /// What chose the result: "agreement" (no other motion came close), "prefer-small-motion", "initial".
