@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 namespace reg = volchange::registration;
@@ -48,13 +50,20 @@ TEST(RepetitiveSiteAlignment, AlignedWithinTwoCentimetresOrRefusedNamingTheTruth
       const auto e = volchange::test::compare(r.global(), p.truth, p.centre);
       EXPECT_LT(e.translation, 0.02) << p.layout << "\n" << r.FullReport();
       EXPECT_LT(e.rotation_degrees, 0.01) << p.layout << "\n" << r.FullReport();
-      // The reported deviations are never under the noise-only prediction, and stay well under the
-      // accuracy the issue asks for. (That the error lies within 3 of them does not hold yet: the bench
-      // measures it.)
-      for (int k = 0; k < 6; ++k)
+      // The reported deviations are never under the noise-only prediction, cover each motion's error
+      // (3 of them), and stay under the accuracy the issue asks for.
+      const reg::SimilarityTransform got = r.global();
+      const Eigen::Vector3d c = r.deviation_centre + r.origin;
+      const Eigen::AngleAxisd d(Eigen::Quaterniond(got.rotation * p.truth.rotation.transpose()));
+      Eigen::Matrix<double, 6, 1> error;
+      error << d.angle() * d.axis() * 180.0 / M_PI, got(c) - p.truth(c);
+      for (int k = 0; k < 6; ++k) {
         EXPECT_GE(r.standard_deviation(k), 0.999 * r.fine.back().predicted_deviation(k)) << k << "\n" << r.FullReport();
-      EXPECT_LT(r.standard_deviation.tail<3>().maxCoeff(), 0.007) << r.FullReport();
+        EXPECT_LE(std::abs(error(k)), 3.0 * r.standard_deviation(k)) << k << "\n" << r.FullReport();
+      }
+      EXPECT_LT(r.standard_deviation.tail<3>().maxCoeff(), 0.02) << r.FullReport();
       EXPECT_GE(r.precision_parts, 3) << r.FullReport();
+      EXPECT_GE(r.precision_sectors, 3) << r.FullReport();
     } catch (const reg::AmbiguousAlignment& e) {
       ASSERT_EQ(e.candidates().size(), 2u);
       EXPECT_TRUE(nearTruth(e.candidates()[0].global, p, 0.05) || nearTruth(e.candidates()[1].global, p, 0.05))
