@@ -1,6 +1,6 @@
 # Dense reconstruction against known geometry (rendered scenes) and timed on the Strecha sets of ../shared.
 add_executable(bench_densify bench_densify.cpp)
-target_link_libraries(bench_densify PRIVATE volchange::dense volchange::registration ${OpenCV_LIBS})
+target_link_libraries(bench_densify PRIVATE volchange::dense volchange::registration volchange_strecha_support ${OpenCV_LIBS})
 volchange_warnings(bench_densify)
 # bench_densify_strecha: the Strecha checks with true cameras (halves agreement, a painted wall's plane and
 # coverage, the wall as change); bench_run_survey: `volchange run` from rendered images to volumes.

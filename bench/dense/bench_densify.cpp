@@ -24,13 +24,14 @@
 #include <volchange/registration/colmap_text.h>
 #include <volchange/registration/synthetic_survey.h>
 
+#include <strecha/strecha_set.h>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -128,41 +129,21 @@ int rendered(const std::map<std::string, std::string>& a) {
   return failures == 0 ? 0 : 1;
 }
 
-// A Strecha camera file: K (3 rows), distortion (1 row), R (3 rows, camera to world), the camera centre,
-// then the image size; P = K [R^T | -R^T C].
-SyntheticCamera readStrechaCamera(const std::string& path) {
-  std::ifstream in(path);
-  double v[26];
-  for (double& x : v)
-    if (!(in >> x)) throw std::runtime_error(path + ": expected K, distortion, R, C, width height");
-  Eigen::Matrix3d K, R;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      K(r, c) = v[3 * r + c];
-      R(r, c) = v[12 + 3 * r + c];
-    }
-  SyntheticCamera cam;
-  cam.intrinsics = CameraIntrinsics::fromFocal(static_cast<int>(v[24]), static_cast<int>(v[25]), 0.5 * (K(0, 0) + K(1, 1)));
-  cam.intrinsics.params[CameraIntrinsics::kCx] = K(0, 2);
-  cam.intrinsics.params[CameraIntrinsics::kCy] = K(1, 2);
-  cam.pose = CameraPose::fromRotationAndCentre(R.transpose(), Eigen::Vector3d(v[21], v[22], v[23]));
-  return cam;
-}
-
-int strecha(const std::map<std::string, std::string>& a) {
+int strechaMode(const std::map<std::string, std::string>& a) {
   const std::string set = get(a, "set", "");
   if (set.empty()) throw std::runtime_error("strecha: --set DIR is required");
   const int first = std::stoi(get(a, "first", "15"));
   const std::string out = get(a, "out", "/tmp/bench_densify_strecha");
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(set + "/gt_dense_cameras")) files.push_back(e.path().filename().string());
-  std::sort(files.begin(), files.end());
-  if (static_cast<int>(files.size()) > first) files.resize(static_cast<std::size_t>(first));
+  const volchange::strecha::StrechaSet strecha_set = volchange::strecha::readStrechaSet(set);
   std::vector<SyntheticCamera> cams;
   std::vector<std::string> names;
-  for (const auto& f : files) {
-    cams.push_back(readStrechaCamera(set + "/gt_dense_cameras/" + f));
-    names.push_back(f.substr(0, f.size() - std::string(".camera").size()));
+  for (const auto& camera : strecha_set.cameras) {
+    if (static_cast<int>(cams.size()) == first) break;
+    SyntheticCamera cam;
+    cam.intrinsics = camera.intrinsics();
+    cam.pose = camera.pose;
+    cams.push_back(cam);
+    names.push_back(camera.name);
   }
   fs::create_directories(out);
   writeColmapText(out + "/sparse", blockOf(cams, names), Eigen::Vector3d::Zero());
@@ -181,7 +162,7 @@ int main(int argc, char** argv) {
   try {
     const std::string mode = argc > 1 ? argv[1] : "";
     if (mode == "rendered") return rendered(parseArgs(argc, argv, 2));
-    if (mode == "strecha") return strecha(parseArgs(argc, argv, 2));
+    if (mode == "strecha") return strechaMode(parseArgs(argc, argv, 2));
     std::cerr << "usage: bench_densify rendered|strecha [options] (see the source's header)\n";
     return 2;
   } catch (const std::exception& e) {
