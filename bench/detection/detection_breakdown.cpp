@@ -1,13 +1,18 @@
 // detection_breakdown: where volchange's detector errs on the synthetic demolition series. Per pair,
 // precision / recall / F1 over both clouds and the false positives and false negatives by point class
 // (ground, building, vegetation, ...), for a chosen seed and point spacing, so that accuracy work is
-// judged on more than one scene.
+// judged on more than one scene. --family runs it on a family of family_scene.h instead (yard,
+// airborne_lidar, earthworks, facade). Per class, the truth's changed points by the stage that lost them:
+// outside every changed node of the coarse depth, inside one but not in or next to a changed finest
+// voxel (the finer depths' threshold), a candidate the point-level rules rejected, or dropped by the
+// component filter (min_component / min_component_extent).
 
 #include <volchange/filters/change_accuracy.h>
 #include <volchange/filters/changed_point_voxels.h>
 #include <volchange/filters/hierarchical_octree_comparator.h>
 #include <volchange/filters/volume_from_changed_voxels.h>
 #include <volchange/scene/demolition_scene.h>
+#include <volchange/scene/family_scene.h>
 
 #include "command_line.h"
 
@@ -15,8 +20,10 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <unordered_set>
 
 using namespace volchange;
 
@@ -33,6 +40,62 @@ struct ClassErrors {
       ++points[c];
       if (flags[i] && !truth[i]) ++false_positives[c];
       if (!flags[i] && truth[i]) ++false_negatives[c];
+    }
+  }
+};
+
+/// The voxels of one depth's changed nodes, by integer key, to ask whether a point lies in (or next to) one.
+class ChangedNodeSet {
+ public:
+  ChangedNodeSet(const ChangedVoxels& voxels, const Eigen::Vector3d& cube_min, double size) : cube_min_(cube_min), size_(size) {
+    for (const ChangedVoxel& v : voxels) keys_.insert(pack(((v.center - cube_min) / size).array().floor().cast<int>()));
+  }
+  /// Whether the voxel of \p p (local frame), or with \p reach one of its 26 neighbours, is changed.
+  bool holds(const Eigen::Vector3d& p, int reach) const {
+    const Eigen::Array3i k = ((p - cube_min_) / size_).array().floor().cast<int>();
+    for (int dx = -reach; dx <= reach; ++dx)
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dz = -reach; dz <= reach; ++dz)
+          if (keys_.count(pack(k + Eigen::Array3i(dx, dy, dz)))) return true;
+    return false;
+  }
+
+ private:
+  static long pack(const Eigen::Array3i& k) { return (long(k.x()) * 65536 + k.y()) * 65536 + k.z(); }
+  Eigen::Vector3d cube_min_;
+  double size_;
+  std::unordered_set<long> keys_;
+};
+
+/// Where the truth's changed points of each class were lost (see the file comment).
+struct StageLosses {
+  enum Stage { Coarse, Finer, PointRules, Components, Found, kStages };
+  std::array<std::array<std::size_t, kStages>, kClasses> count{};
+  void add(const PointCloud& cloud, const Eigen::Vector3d& frame_shift, const std::vector<std::uint8_t>& truth,
+           const std::vector<std::uint8_t>& point_class, const std::vector<std::uint8_t>& flags,
+           const std::vector<std::uint8_t>& flags_without_components, const ChangedNodeSet& coarse,
+           const ChangedNodeSet& finest) {
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      if (!truth[i]) continue;
+      const Eigen::Vector3d p = cloud.points[i].cast<double>() + frame_shift;
+      const Stage s = flags[i]                      ? Found
+                      : flags_without_components[i] ? Components
+                      : finest.holds(p, 1)          ? PointRules
+                      : coarse.holds(p, 0)          ? Finer
+                                                    : Coarse;
+      ++count[std::min<std::size_t>(point_class[i], kClasses - 1)][s];
+    }
+  }
+  void print() const {
+    std::printf("  truth-changed points by the stage that lost them:\n  %-20s %10s %10s %10s %10s %10s\n", "class",
+                "coarse", "finer", "point rule", "component", "found");
+    for (int c = 0; c < kClasses; ++c) {
+      std::size_t total = 0;
+      for (auto n : count[c]) total += n;
+      if (total == 0) continue;
+      std::printf("  %-20s", scene::pointClassName(static_cast<scene::PointClass>(c)));
+      for (auto n : count[c]) std::printf(" %10zu", n);
+      std::printf("\n");
     }
   }
 };
@@ -71,6 +134,11 @@ int main(int argc, char** argv) {
     ("max-hole-size", po::value(&options.max_hole_size)->default_value(options.max_hole_size), "detector max hole size, m")
     ("displacement-reach", po::value(&options.displacement_reach)->default_value(options.displacement_reach),
      "detector displacement reach, m (0 = no displacement test)")
+    ("family", po::value<std::string>(), "a scene family of family_scene.h (yard, airborne_lidar, earthworks, facade) "
+     "instead of the demolition series, at --seed")
+    ("control", "with --family: its no-change control")
+    ("min-component-extent", po::value(&options.min_component_extent)->default_value(options.min_component_extent),
+     "detector min component extent, m")
     ("disabled-rules", po::value(&options.disabled_rules)->default_value(options.disabled_rules),
      "detector PointRule bits switched off (ablation)")
     ("volumes", po::value<double>()->implicit_value(0.1),
@@ -85,7 +153,15 @@ int main(int argc, char** argv) {
      "PREFIX_FROM_TO_truth.csv, to see which cells a volume difference comes from");
   po::variables_map vm;
   if (!bench::parseCommandLine(argc, argv, desc, vm)) return 0;
-  const scene::Series series = scene::generateDemolitionSeries(scene_options);
+  scene::Series series;
+  if (vm.count("family")) {
+    scene::FamilyOptions family_options;
+    family_options.seed = scene_options.seed;
+    family_options.no_change = vm.count("control") > 0;
+    series = scene::generateFamilyPair(scene::familyFromName(vm["family"].as<std::string>()), family_options);
+  } else {
+    series = scene::generateDemolitionSeries(scene_options);
+  }
   bool ok = true;
   for (const scene::IntervalTruth& truth : series.intervals) {
     const scene::SurveyDate& from = series.dates[static_cast<std::size_t>(truth.from)];
@@ -111,6 +187,26 @@ int main(int argc, char** argv) {
     for (const auto& d : summary.depths)
       std::printf("  depth %d (%.3f m): %zu examined, %zu changed\n", d.depth, d.leaf_size, d.nodes_examined, d.nodes_changed);
     for (const std::string& w : summary.warnings) std::printf("  warning: %s\n", w.c_str());
+    {
+      // The same comparison without the component filter: what the point-level rules kept.
+      HierarchicalOctreeComparator::Options no_components = options;
+      no_components.min_component = 1;
+      no_components.min_component_extent = 0.0;
+      HierarchicalOctreeComparator raw;
+      raw.setOptions(no_components);
+      raw.setReferenceCloud(from.cloud);
+      raw.setTargetCloud(to.cloud);
+      raw.compute();
+      const ChangedNodeSet coarse(comparator.changedVoxels(summary.coarse_depth), summary.cube_min,
+                                  summary.cube_size / std::ldexp(1.0, summary.coarse_depth));
+      const ChangedNodeSet finest(comparator.changedVoxels(summary.depth), summary.cube_min, summary.leaf_size);
+      StageLosses losses;
+      losses.add(from.cloud, Eigen::Vector3d::Zero(), truth.reference_changed, from.point_class, comparator.referenceChanged(),
+                 raw.referenceChanged(), coarse, finest);
+      losses.add(to.cloud, to.cloud.shift - from.cloud.shift, truth.target_changed, to.point_class, comparator.targetChanged(),
+                 raw.targetChanged(), coarse, finest);
+      losses.print();
+    }
     std::printf("  %-20s %10s %10s %10s %10s\n", "class", "ref FP", "ref FN", "tgt FP", "tgt FN");
     for (int c = 0; c < kClasses; ++c) {
       if (reference_errors.points[c] + target_errors.points[c] == 0) continue;
