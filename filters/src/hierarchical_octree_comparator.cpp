@@ -324,10 +324,13 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     }
   }
   const int finest = depth + levels;  // the tree's leaf depth
-  const int coarse = opt.coarse_depth > 0 ? std::min(opt.coarse_depth, depth) : std::max(1, depth - kAutoCoarseLevels);
+  const double leaf = cube_size / std::ldexp(1.0, depth);
+  // The automatic coarse depth: its sub-voxels, 2^(coarse_levels - levels) leaves, at most kAutoCoarseSubvoxel.
+  int coarse_levels = kAutoCoarseLevels;
+  while (coarse_levels > 1 && leaf * std::ldexp(1.0, coarse_levels - levels) > kAutoCoarseSubvoxel) --coarse_levels;
+  const int coarse = opt.coarse_depth > 0 ? std::min(opt.coarse_depth, depth) : std::max(1, depth - coarse_levels);
   summary.depth = depth;
   summary.coarse_depth = coarse;
-  const double leaf = cube_size / std::ldexp(1.0, depth);
   summary.leaf_size = leaf;
 
   // The tree: one entry per occupied sub-voxel, in Morton order so that consecutive entries share
