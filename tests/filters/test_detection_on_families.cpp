@@ -15,6 +15,8 @@ namespace {
 struct Measured {
   ChangeAccuracy accuracy;
   std::size_t small_changed = 0, small_found = 0, free_outliers = 0, outliers_flagged = 0, points = 0, flagged = 0;
+  int depth = 0, coarse_depth = 0;
+  double leaf_size = 0.0;
   double smallRecall() const { return double(small_found) / double(small_changed); }
   double outliersFlagged() const { return double(outliers_flagged) / double(free_outliers); }
   double flaggedShare() const { return double(flagged) / double(points); }
@@ -30,8 +32,11 @@ Measured detect(scene::Family family, std::uint32_t seed, bool no_change,
   comparator.setOptions(options);
   comparator.setReferenceCloud(pair.dates[0].cloud);
   comparator.setTargetCloud(pair.dates[1].cloud);
-  comparator.compute();
+  const auto summary = comparator.compute();
   Measured m;
+  m.depth = summary.depth;
+  m.coarse_depth = summary.coarse_depth;
+  m.leaf_size = summary.leaf_size;
   const auto& t = pair.intervals[0];
   m.accuracy.add(comparator.referenceChanged(), t.reference_changed);
   m.accuracy.add(comparator.targetChanged(), t.target_changed);
@@ -59,10 +64,26 @@ Measured detect(scene::Family family, std::uint32_t seed, bool no_change,
 TEST(DetectionOnFamilies, MovedCarsAndContainersAreFoundInTheYard) {
   const Measured m = detect(scene::Family::Yard, 1, false);
   ASSERT_GT(m.small_changed, 5000u);
-  // Measured: 0.474 of the moved objects' points (0.438 before the hole test asked for the own surface's
-  // continuity, 0.437 before this issue), precision 0.972. The issue's target, 0.90, is not met.
+  // Measured: 0.496 of the moved objects' points (0.474 with two coarse levels at this 1.88 m leaf, 0.438
+  // before the hole test asked for the own surface's continuity, 0.437 before this issue), precision
+  // 0.974. The issue's target, 0.90, is not met: the point-level rules reject most of the rest
+  // (detection_breakdown --family yard).
   EXPECT_GE(m.smallRecall(), 0.45);
   EXPECT_GE(m.accuracy.precision(), 0.95);
+}
+
+// Sparse airborne LiDAR: the automatic leaf is metres wide, and two levels above it the coarse sub-voxels
+// (13.8 m) hold a razed building and the ground it stood on alike; one level finds them.
+TEST(DetectionOnFamilies, RazedBuildingsAreFoundUnderTheCoarseSubvoxels) {
+  const Measured m = detect(scene::Family::AirborneLidar, 1, false);
+  ASSERT_GT(m.leaf_size * 2.0, HierarchicalOctreeComparator::kAutoCoarseSubvoxel);
+  EXPECT_EQ(m.coarse_depth, m.depth - 1);
+  HierarchicalOctreeComparator::Options two_levels;
+  two_levels.coarse_depth = m.depth - 2;
+  const Measured two = detect(scene::Family::AirborneLidar, 1, false, two_levels);
+  // Measured: F1 0.920 (recall 0.880); 0.790 (recall 0.665) two levels up.
+  EXPECT_GE(m.accuracy.f1(), 0.88);
+  EXPECT_GT(m.accuracy.recall(), two.accuracy.recall() + 0.1);
 }
 
 TEST(DetectionOnFamilies, FacadeChangeIsFoundAlongTheWallsNormal) {
@@ -83,13 +104,14 @@ TEST(DetectionOnFamilies, OutliersInFreeSpaceAreNotChange) {
   without.disabled_rules = static_cast<unsigned>(HierarchicalOctreeComparator::PointRule::Outliers);
   const Measured w = detect(scene::Family::Earthworks, 1, false, without);
   ASSERT_GT(m.free_outliers, 500u);
-  // Measured: 3.8% of the outliers the truth leaves unchanged flagged; 7.4% without the rule.
+  // Measured: 4.4% of the outliers the truth leaves unchanged flagged (3.8% with two coarse levels at
+  // this 1.89 m leaf); 8.2% without the rule.
   EXPECT_LT(m.outliersFlagged(), 0.12);
   EXPECT_LT(m.outliersFlagged(), 0.75 * w.outliersFlagged());
 }
 
 TEST(DetectionOnFamilies, NoChangeControlsFlagAlmostNothing) {
-  // Measured: 0.035% and 0.038% of the points flagged (the issue's target: 0.05%).
+  // Measured: 0.030% and 0.057% of the points flagged (the issue's target: 0.05%).
   EXPECT_LT(detect(scene::Family::Earthworks, 2, true).flaggedShare(), 0.002);
   EXPECT_LT(detect(scene::Family::Yard, 2, true).flaggedShare(), 0.003);
 }
