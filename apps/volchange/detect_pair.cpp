@@ -23,7 +23,7 @@ void addDetectOptions(po::options_description& options) {
       ("depth", po::value<int>()->default_value(o.depth),
        "finest octree depth (root = bounding cube = 0); 0 = automatic from the point density")
       ("coarse-depth", po::value<int>()->default_value(o.coarse_depth),
-       "depth at which every occupied node is scored; 0 = automatic: two depths above the finest, one where its sub-voxels would be wider than 3 m")
+       "depth at which every occupied node is scored; 0 = automatic: two depths above the finest, one where its sub-voxels would be wider than 1.5 m")
       ("leaf-size", po::value<double>()->default_value(o.leaf_size),
        "finest voxel edge in m (overrides --depth); 0 = from the depth")
       ("subvoxels", po::value<int>()->default_value(o.subvoxels), "sub-voxels per node: 1, 8 or 64")

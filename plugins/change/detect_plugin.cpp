@@ -67,7 +67,7 @@ const std::string kDepth = std::to_string(kDetection.depth), kCoarse = std::to_s
 
 const vc_param_desc kParams[] = {
     {"depth", VC_PARAM_INT, kDepth.c_str(), 0, 15, "finest octree depth; 0 = chosen from the point density"},
-    {"coarse_depth", VC_PARAM_INT, kCoarse.c_str(), 0, 15, "depth at which every occupied node is scored; 0 = two above the finest, one where its sub-voxels would be wider than 3 m"},
+    {"coarse_depth", VC_PARAM_INT, kCoarse.c_str(), 0, 15, "depth at which every occupied node is scored; 0 = two above the finest, one where its sub-voxels would be wider than 1.5 m"},
     {"leaf_size", VC_PARAM_DOUBLE, kLeaf.c_str(), 0, 1e4, "finest voxel edge, m (overrides depth); 0 = from the depth"},
     {"subvoxels", VC_PARAM_INT, kSub.c_str(), 1, 64, "sub-voxels per density vector: 1, 8 or 64"},
     {"threshold", VC_PARAM_DOUBLE, kThreshold.c_str(), 0, 1e300, "change threshold on the score, 1/m^6; 0 = automatic"},

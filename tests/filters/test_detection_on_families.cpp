@@ -111,7 +111,7 @@ TEST(DetectionOnFamilies, OutliersInFreeSpaceAreNotChange) {
 }
 
 TEST(DetectionOnFamilies, NoChangeControlsFlagAlmostNothing) {
-  // Measured: 0.030% and 0.057% of the points flagged (the target: 0.05%).
+  // Measured: 0.030% and 0.056% of the points flagged (the target: 0.05%).
   EXPECT_LT(detect(scene::Family::Earthworks, 2, true).flaggedShare(), 0.002);
   EXPECT_LT(detect(scene::Family::Yard, 2, true).flaggedShare(), 0.003);
 }

@@ -105,14 +105,14 @@ class HierarchicalOctreeComparator {
     /// of the coarse node (a building razed to the ground under it, a stockpile cut or grown, a car gone
     /// from the ground it stood on) moves points from the top of the sub-voxel to its bottom and barely
     /// changes the node's density vector, so the finer depths under it are never examined; a surface
-    /// moved by h stays in one sub-voxel of edge e with probability 1 - h / e, and at e = 2 h half the
-    /// time. Two levels up the sub-voxels are two leaves: 13.8 m on sparse airborne LiDAR (leaf 6.9 m),
-    /// 3.8 m on earthworks and on the yard at 1.9 m leaves. Not fewer than one: scored at the finest depth,
-    /// nodes hold too few points for the coarse bar (tried: lower F1 and precision on LiDAR and yard).
+    /// moved by h stays in one sub-voxel of edge e with probability 1 - h / e, never when e <= h. Two
+    /// levels up the sub-voxels are two leaves: 13.8 m on sparse airborne LiDAR (leaf 6.9 m), 3.8 m on
+    /// earthworks and on the yard at 1.9 m leaves. Not fewer than one: scored at the finest depth, nodes
+    /// hold too few points for the coarse bar (tried: lower F1 and precision on LiDAR and the yard).
     /// Coarser = fewer nodes to score but a small change must stand out of a larger node; finer = the
     /// hierarchy does less, and more points are judged (one level on the 500k demolition pair, leaf
-    /// 0.63 m: +27% changed finest voxels, +5% CPU, the same changed points). The paper's 7 (with depth
-    /// 11) is had by setting both.
+    /// 0.63 m: +27% changed finest voxels, +5% CPU, the same changed points; there two levels are kept).
+    /// The paper's 7 (with depth 11) is had by setting both.
     int coarse_depth = 0;
     /// Finest depth (root = bounding cube = 0, at most 15 minus the sub-voxel levels). 0 = automatic:
     /// the largest depth at which the occupied sub-voxels of each date hold a median of at least
@@ -193,11 +193,11 @@ class HierarchicalOctreeComparator {
 
   static constexpr double kAutoDepthMedianPoints = 4.0;
   static constexpr int kAutoCoarseLevels = 2;
-  /// Widest sub-voxel of the automatic coarse depth, m: twice 1.5 m, the smallest change the default
-  /// min_component_extent keeps, so that a surface moved by that much leaves its coarse sub-voxel at
-  /// least half the time (see Options::coarse_depth). A size of the changes, not of the data: the
-  /// leaf, from the data, decides how many levels fit under it.
-  static constexpr double kAutoCoarseSubvoxel = 3.0;
+  /// Widest sub-voxel of the automatic coarse depth, m: 1.5 m, the smallest change the default
+  /// min_component_extent keeps, so that a surface moved by that much always leaves its coarse sub-voxel
+  /// (see Options::coarse_depth). A size of the changes sought, not of the data: the leaf, from the
+  /// data, decides how many levels fit under it.
+  static constexpr double kAutoCoarseSubvoxel = 1.5;
   static constexpr double kAutoThresholdFactor = 3.0;
   static constexpr double kAutoRefineSigmas = 0.5;
   static constexpr double kSurfaceDistanceFactor = 3.0;
