@@ -108,7 +108,8 @@ class HierarchicalOctreeComparator {
     /// moved by h stays in one sub-voxel of edge e with probability 1 - h / e, never when e <= h. Two
     /// levels up the sub-voxels are two leaves: 13.8 m on sparse airborne LiDAR (leaf 6.9 m), 3.8 m on
     /// earthworks and on the yard at 1.9 m leaves. Not fewer than one: scored at the finest depth, nodes
-    /// hold too few points for the coarse bar (tried: lower F1 and precision on LiDAR and the yard).
+    /// hold too few points for the coarse bar (tried, seeds 1-3: the no-change controls flagged up to
+    /// 0.12% of their points against 0.06%, LiDAR precision 0.949 against 0.953).
     /// Coarser = fewer nodes to score but a small change must stand out of a larger node; finer = the
     /// hierarchy does less, and more points are judged (one level on the 500k demolition pair, leaf
     /// 0.63 m: +27% changed finest voxels, +5% CPU, the same changed points; there two levels are kept).
