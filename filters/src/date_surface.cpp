@@ -26,6 +26,16 @@ void DateSurface::classifyCells(const std::vector<std::pair<int, int>>& cells) {
   classify(ascending(wanted));
 }
 
+void DateSurface::setSpacingFrom(const std::vector<std::pair<int, int>>& cells) {
+  std::vector<double> counts;
+  for (const auto& [ix, iy] : cells)
+    if (const auto* b = bucket(ix, iy)) {
+      const auto n = std::count_if(b->begin(), b->end(), [&](std::uint32_t j) { return surfacePoint(j); });
+      if (n > 0) counts.push_back(static_cast<double>(n));
+    }
+  spacing_ = counts.empty() ? 0.0 : lattice_.s / std::sqrt(median(std::move(counts)));
+}
+
 int DateSurface::samplesPerSide(int ix, int iy, double hi) const {
   std::size_t n = 0;
   if (const auto* own = bucket(ix, iy))
@@ -218,6 +228,7 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
     return walls.crosses(walls.start(p.x(), p.y()), q.x(), q.y());
   });
   const double reach2 = 9.0 * spacing * spacing;
+
   std::vector<Eigen::Vector3d> under;
   if (std::find(covered.begin(), covered.end(), 1) != covered.end()) {
     std::size_t kept = 0;

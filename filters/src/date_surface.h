@@ -53,8 +53,10 @@ class DateSurface {
   enum class Found { Surface, Hole };
   struct Height {
     Found found = Found::Hole;
-    /// The clipped surface at the cell's m x m samples, row by row; NaN at a sample whose nearest
-    /// surface points of this date all lie across a wall (a hole on the sample's side of it).
+    /// The clipped surface at the cell's m x m samples, row by row; NaN at a sample the date did not
+    /// see: its nearest surface points all lie across a wall (a hole on the sample's side of it), or
+    /// the nearest lies farther than two of the date's spacings (setSpacingFrom): inside a hole, the
+    /// nearest point is the far side of it, a roof's edge for the ground at a wall's foot.
     std::vector<double> z;
     /// Where the date holds a second surface under the top one within the extent (a canopy over ground
     /// it saw): the lower surface at the samples (z where there is none); empty in a one-surface cell.
@@ -92,6 +94,13 @@ class DateSurface {
       return z.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(z.size());
     }
   };
+
+  /// Sets the date's point spacing on its top surfaces from \p cells (ix, iy, classified): the cell size
+  /// over the root of the median number of surface points among the cells that hold any. A median,
+  /// because the cells along edges and holes hold fewer: it is the surfaces' own density. measure()
+  /// counts a sample farther than two spacings from the date's nearest surface point as unseen.
+  void setSpacingFrom(const std::vector<std::pair<int, int>>& cells);
+  double spacing() const { return spacing_; }
 
   /// Samples per side that cell (ix, iy) needs for this date: about two per point spacing (and per
   /// leaf) along each side, so that each sample stands for much less than one point's area whatever the
@@ -168,7 +177,8 @@ class DateSurface {
   std::vector<Bucket> buckets_;  // ranges of bucket_points_, by bucket
   VolumeFromChangedVoxels::Options options_;
   GridNeighbours grid_;  // over every gathered point: the candidates of every search
-  double outlier_limit_ = std::numeric_limits<double>::quiet_NaN();  // set by the first points judged
+  double outlier_limit_ = std::numeric_limits<double>::quiet_NaN();
+  double spacing_ = 0.0;  // setSpacingFrom; 0: every sample with a nearest point counts as seen  // set by the first points judged
   // Bytes: written from several threads. vertical_: on a wall (by the normal); off_surface_: on a wall
   // or where one meets a floor or a roof; flagged_: outlier_ and vertical_ set; judged_: off_surface_ too.
   std::vector<std::uint8_t> outlier_, vertical_, off_surface_, flagged_, judged_;

@@ -107,12 +107,48 @@ void forBothDates(int threads, const Each& each) {
   else each(1);
 }
 
+/// A part of a cell: its share of the cell's area and its mean height change.
+struct Block {
+  double weight = 1.0, height_change = 0.0;
+};
+
+/// The blocks a cell's volumes are summed over: squares of the cell's samples, each holding about
+/// \p min_points of the sparser date's \p points (at most 8 x 8 blocks). A cell is a multiple of the
+/// voxels' leaf, and at a coarse leaf it holds far more points than its height needs: one height per
+/// cell nets a removal against an addition beside it (a car gone from one bay, another parked in the
+/// next, both in a cell) and the removed and added volumes both lose their common part. Blocks of a
+/// few points keep them apart; fewer points per block would let the noise's positive parts add up
+/// (every block's volume is the positive part of its mean change). Samples either date left unseen
+/// (NaN in both) count in no block.
+std::vector<Block> subCellBlocks(const std::vector<double>& reference, const std::vector<double>& target, int m,
+                                 std::size_t points, int min_points) {
+  const int q = std::clamp(static_cast<int>(std::floor(std::sqrt(static_cast<double>(points) / min_points))), 1,
+                           std::min(8, m));
+  std::vector<double> sum(static_cast<std::size_t>(q) * q, 0.0);
+  std::vector<int> count(sum.size(), 0);
+  for (int b = 0; b < m; ++b)
+    for (int a = 0; a < m; ++a) {
+      const std::size_t k = static_cast<std::size_t>(b) * m + a;
+      if (std::isnan(reference[k]) || std::isnan(target[k])) continue;
+      const std::size_t block = static_cast<std::size_t>(b * q / m) * q + a * q / m;
+      sum[block] += target[k] - reference[k];
+      ++count[block];
+    }
+  int seen = 0;
+  for (const int n : count) seen += n;
+  std::vector<Block> blocks;
+  for (std::size_t i = 0; i < sum.size(); ++i)
+    if (count[i] > 0) blocks.push_back({static_cast<double>(count[i]) / seen, sum[i] / count[i]});
+  return blocks;
+}
+
 /// What a cell's two heights' independent errors are measured from (see Measured::spread).
 struct HeightErrors {
   double spread[2];
   std::size_t points[2];
   bool filled[2];
   double lower_by[2];  // how much lower the date's second surface under its top would put it (<= 0)
+  std::vector<Block> blocks;  // the cell's parts (subCellBlocks), never empty
 };
 
 /// A cell of side s and n points that a step of height h crosses halfway spreads by h / 2 beyond the
@@ -172,7 +208,8 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     lods.push_back(lod);
     const double dh = cell.height_change;
     summary.cells_below_detection += std::abs(dh) < lod ? 1 : 0;
-    by_chance += area * cell.height_change_sigma * chance_beyond;
+    // A block of a share w of the cell's points has its change's sigma over sqrt(w).
+    for (const Block& b : e.blocks) by_chance += area * std::sqrt(b.weight) * cell.height_change_sigma * chance_beyond;
     // A column where a date holds two surfaces (a canopy over ground it saw) is measured from its top;
     // the volume from either date's lower surface is as likely (the space between was seen empty, and
     // what counts as solid there is the user's call): the interval spans every choice.
@@ -188,12 +225,20 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
       const double part[2] = {std::max(0.0, -dh), std::max(0.0, dh)};
       for (int k = 0; k < 2; ++k) below[k] += area * (part[k] - least[k]), beyond[k] += area * (most[k] - part[k]);
     }
-    if (dh == 0.0) continue;  // in neither volume
-    const int k = dh < 0.0 ? 0 : 1;  // removed, added
-    random2[k] += area * area * independent;
-    edges[k] += area * edge;
-    area_counted[k] += area;
-    if (std::abs(dh) > lod) above[k] += area * std::abs(dh);
+    // Each volume takes the share of the cell its blocks of that sign cover: a mean over a share w of
+    // the points has w times the area and 1 / w times the variance.
+    double share[2] = {0.0, 0.0};
+    for (const Block& b : e.blocks) {
+      if (b.height_change == 0.0) continue;  // in neither volume
+      const int k = b.height_change < 0.0 ? 0 : 1;  // removed, added
+      share[k] += b.weight;
+      if (std::abs(b.height_change) > lod / std::sqrt(b.weight)) above[k] += area * b.weight * std::abs(b.height_change);
+    }
+    for (int k = 0; k < 2; ++k) {
+      random2[k] += area * area * share[k] * independent;
+      edges[k] += area * share[k] * edge;
+      area_counted[k] += area * share[k];
+    }
   }
   summary.median_level_of_detection_m = lods.empty() ? 0.0 : detail::median(std::move(lods));
   VolumeInterval* intervals[2] = {&summary.removed_interval, &summary.added_interval};
@@ -342,12 +387,16 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       for (int dx = -1; dx <= 1; ++dx) measured_cells.emplace_back(ij.second + dx, ij.first + dy);
   std::sort(measured_cells.begin(), measured_cells.end());
   measured_cells.erase(std::unique(measured_cells.begin(), measured_cells.end()), measured_cells.end());
+  std::vector<std::pair<int, int>> extent_cells;  // (ix, iy)
+  extent_cells.reserve(extents.size());
+  for (const auto& cell : extents) extent_cells.emplace_back(cell.first.second, cell.first.first);
   reportProgress(options_.progress, "volume: surfaces", 0.1);
   // The two dates' surfaces share nothing: the target's is built beside the reference's (their serial
   // parts, gathering and sorting, would otherwise leave a core idle), unless one thread is asked for.
   const auto surfaceOf = [&](const PointCloud& cloud) {
     detail::DateSurface surface(cloud, lattice, gather_top, options_, leaf);
     surface.classifyCells(measured_cells);
+    surface.setSpacingFrom(extent_cells);
     return surface;
   };
   std::future<detail::DateSurface> target_surface;
@@ -371,6 +420,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     // points it comes from, or, for a filled hole, the spread of its ring about the filled height.
     double spread[2] = {0.0, 0.0};
     double lower_by[2] = {0.0, 0.0};  // the date's lower surface under its top (DateSurface::Height::lowerBy)
+    std::vector<Block> blocks;  // the cell's parts the volumes sum (subCellBlocks); empty: the cell whole
   };
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
@@ -397,6 +447,9 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           if (std::isnan(r)) r = t;
           else if (std::isnan(t)) t = r;
         }
+      if (heights[0].found == detail::DateSurface::Found::Surface && heights[1].found == detail::DateSurface::Found::Surface)
+        m.blocks = subCellBlocks(heights[0].z, heights[1].z, m.samples,
+                                 std::min(heights[0].top_points, heights[1].top_points), options_.min_points_per_cell);
       const auto height = heightsOf(m);
       for (int d = 0; d < 2; ++d) {
         m.seen[d] = heights[d].seen();
@@ -504,20 +557,21 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     Cell& cell = m.cell;
     cell.height_change = cell.target_height - cell.reference_height;
     summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
+    // A date filled from its ring has one height over the cell: the cell is one block.
+    if (m.blocks.empty() || cell.reference_filled || cell.target_filled) m.blocks = {Block{1.0, cell.height_change}};
+    for (const Block& b : m.blocks) {
+      cell.removed_height += b.weight * std::max(0.0, -b.height_change);
+      cell.added_height += b.weight * std::max(0.0, b.height_change);
+    }
     summary.cells.push_back(cell);
     errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]},
-                      {m.lower_by[0], m.lower_by[1]}});
+                      {m.lower_by[0], m.lower_by[1]}, std::move(m.blocks)});
     min_ix = std::min(min_ix, cell.ix), max_ix = std::max(max_ix, cell.ix);
     min_iy = std::min(min_iy, cell.iy), max_iy = std::max(max_iy, cell.iy);
   }
 
   const double area = summary.grid_size * summary.grid_size;
-  for (auto& c : summary.cells) {
-    if (c.height_change < 0)
-      summary.removed_m3 -= area * c.height_change;
-    else
-      summary.added_m3 += area * c.height_change;
-  }
+  for (const auto& c : summary.cells) summary.removed_m3 += area * c.removed_height, summary.added_m3 += area * c.added_height;
   setIntervals(errors, measured_.point_noise_m, summary);
   if (!summary.cells.empty()) {
     for (auto& c : summary.cells) c.ix -= min_ix, c.iy -= min_iy;

@@ -37,6 +37,12 @@
 ///   (the wall's foot and top rows): it takes the nearest point off the line, which puts a footprint
 ///   edge halfway between the last points seen either side of the wall whatever the grid's phase
 ///   (taking the foot or the top row moved the edge to a side of that square: -3.1 to +3.1% on a box).
+/// - The volumes sum the cell's blocks, not the cell: squares of its samples holding about
+///   Options::min_points_per_cell points of the sparser date each, V_removed = s^2 sum over the blocks of
+///   w_b max(0, -dh_b) (w_b the block's share of the cell) and V_added likewise. The cell is a multiple of
+///   the voxels' leaf, so at a coarse leaf it holds many more points than a height needs, and one height
+///   per cell nets a removal against an addition beside it (a car gone from one bay, another parked in
+///   the next: 8% of both volumes on a yard at a 1.9 m leaf). Cell::height_change stays the cell's net.
 /// - A date with no surface point at all in the cell is a hole: its height is the mean of its heights
 ///   in the nearest ring of cells that has any (up to Options::hole_fill_distance away, clipped to this
 ///   cell's extent, not across a wall of that date), or the cell is left out and counted in
@@ -77,8 +83,8 @@
 ///   times less: a pure sum of independent cells gives intervals far too narrow.
 /// - The interval: [max(0, V_lod - 1.96 sigma_V), V + 1.96 sigma_V], sigma_V^2 the cells' independent
 ///   parts in quadrature plus the systematic part squared, V_lod the volume of the cells whose |dh|
-///   exceeds their LoD (the thresholded DoD volume) less the volume cells of no change put there by
-///   chance (every cell's s^2 sigma_dh phi(1.96)). The lower end starts from V_lod because a volume sums
+///   exceeds their LoD (the thresholded DoD volume; per block, a block of share w having sigma_dh / sqrt(w))
+///   less the volume blocks of no change put there by chance (every block's w s^2 sigma_dh / sqrt(w) phi(1.96)). The lower end starts from V_lod because a volume sums
 ///   the positive parts of the changes: over cells that did not change, their noise adds up to a volume
 ///   > 0 that the interval must not exclude 0 from.
 /// Not included: the detector's errors (change it missed, or flagged where nothing changed: the
@@ -148,6 +154,10 @@ class VolumeFromChangedVoxels {
   struct Cell {
     int ix = 0, iy = 0;
     double reference_height = 0, target_height = 0, height_change = 0;  ///< change = target - reference
+    /// The cell's removed and added heights (>= 0; the volumes are s^2 times their sums): the negative
+    /// and positive parts of its blocks' changes, blocks of a few points each, so that a cell that lost
+    /// a car in one bay and gained one in the next counts both (added - removed = height_change).
+    double removed_height = 0, added_height = 0;
     bool reference_filled = false;  ///< the reference had a hole here: height from neighbouring cells
     bool target_filled = false;     ///< likewise for the target
     /// Standard deviation of height_change from the two heights' independent errors (the systematic
