@@ -238,6 +238,8 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
     near.resize(kept);
   }
   const NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
+  // A random sampling leaves a gap of two spacings about a sample once in 10^5 samples (Poisson).
+  const double unseen2 = spacing_ > 0.0 ? 4.0 * spacing_ * spacing_ : std::numeric_limits<double>::infinity();
   h.z.resize(static_cast<std::size_t>(m) * m);
   for (int b = 0; b < m; ++b)
     for (int a = 0; a < m; ++a) {
@@ -263,8 +265,19 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
         // around it: each tries every point within two cells, nearly all across the wall.
         if (!q && !walls.prepared()) walls.prepare();
       }
-      h.z[static_cast<std::size_t>(b) * m + a] =
-          q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
+      const std::size_t k = static_cast<std::size_t>(b) * m + a;
+      h.z[k] = q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
+      if (!q) continue;
+      const double d2 = (near[*q].head<2>() - Eigen::Vector2d(x, y)).squaredNorm();
+      if (!(d2 > unseen2)) continue;
+      if (h.rim_lo.empty())
+        h.rim_lo.assign(h.z.size(), std::numeric_limits<double>::quiet_NaN()), h.rim_hi = h.rim_lo;
+      const double rim = std::sqrt(d2) + 2.0 * spacing_;
+      double z_lo = h.z[k], z_hi = h.z[k];
+      for (const Eigen::Vector3d& p : near)
+        if ((p.head<2>() - Eigen::Vector2d(x, y)).squaredNorm() <= rim * rim)
+          z_lo = std::min(z_lo, std::max(p.z(), lo)), z_hi = std::max(z_hi, std::max(p.z(), lo));
+      h.rim_lo[k] = z_lo, h.rim_hi[k] = z_hi;
     }
   if (!under.empty()) {
     const NearestInPlane below(under, x0 - s, y0 - s, 3.0 * s);

@@ -61,6 +61,11 @@ class DateSurface {
     /// Where the date holds a second surface under the top one within the extent (a canopy over ground
     /// it saw): the lower surface at the samples (z where there is none); empty in a one-surface cell.
     std::vector<double> z_lower;
+    /// At the samples the date did not see (the nearest surface point farther than two of its spacings,
+    /// setSpacingFrom: inside a hole, the nearest is the hole's far side), the lowest and highest
+    /// clipped surface on the hole's rim around the sample (the points within the nearest's distance
+    /// plus two spacings): its height could be any of them. NaN at the samples seen; empty when all are.
+    std::vector<double> rim_lo, rim_hi;
     std::size_t top_points = 0;
     /// How much lower the cell's mean would be on the lower surface (<= 0; 0 in a one-surface cell).
     double lowerBy() const {
@@ -98,7 +103,8 @@ class DateSurface {
   /// Sets the date's point spacing on its top surfaces from \p cells (ix, iy, classified): the cell size
   /// over the root of the median number of surface points among the cells that hold any. A median,
   /// because the cells along edges and holes hold fewer: it is the surfaces' own density. measure()
-  /// counts a sample farther than two spacings from the date's nearest surface point as unseen.
+  /// counts a sample farther than two spacings from the date's nearest surface point as unseen
+  /// (Height::rim_lo, rim_hi).
   void setSpacingFrom(const std::vector<std::pair<int, int>>& cells);
   double spacing() const { return spacing_; }
 

@@ -142,6 +142,32 @@ std::vector<Block> subCellBlocks(const std::vector<double>& reference, const std
   return blocks;
 }
 
+/// How much more (\p more) or less (\p less) removed and added height (over the cell, m) the samples one
+/// date did not see could hold: such a sample's height is its nearest point's, the far side of a hole,
+/// but could be any on the hole's rim (DateSurface::Height::rim_lo, rim_hi). Not noise: a hole's rim
+/// is the ground one side and a roof the other, and the data cannot say where the edge ran inside it.
+void unseenRanges(const detail::DateSurface::Height& reference, const detail::DateSurface::Height& target, double more[2],
+                  double less[2]) {
+  if (reference.rim_lo.empty() && target.rim_lo.empty()) return;
+  const auto range = [](const detail::DateSurface::Height& h, std::size_t k) {
+    if (h.rim_lo.empty() || std::isnan(h.rim_lo[k])) return std::pair<double, double>{h.z[k], h.z[k]};
+    return std::pair<double, double>{h.rim_lo[k], h.rim_hi[k]};
+  };
+  const double per_sample = 1.0 / static_cast<double>(reference.z.size());
+  for (std::size_t k = 0; k < reference.z.size(); ++k) {
+    const double r = reference.z[k], t = target.z[k];
+    if (std::isnan(r) || std::isnan(t)) continue;
+    const auto [r_lo, r_hi] = range(reference, k);
+    const auto [t_lo, t_hi] = range(target, k);
+    if (r_lo == r_hi && t_lo == t_hi) continue;
+    const double removed = std::max(0.0, r - t), added = std::max(0.0, t - r);
+    more[0] += per_sample * (std::max(0.0, r_hi - t_lo) - removed);
+    less[0] += per_sample * (removed - std::max(0.0, r_lo - t_hi));
+    more[1] += per_sample * (std::max(0.0, t_hi - r_lo) - added);
+    less[1] += per_sample * (added - std::max(0.0, t_lo - r_hi));
+  }
+}
+
 /// What a cell's two heights' independent errors are measured from (see Measured::spread).
 struct HeightErrors {
   double spread[2];
@@ -149,6 +175,7 @@ struct HeightErrors {
   bool filled[2];
   double lower_by[2];  // how much lower the date's second surface under its top would put it (<= 0)
   std::vector<Block> blocks;  // the cell's parts (subCellBlocks), never empty
+  double unseen_more[2], unseen_less[2];  // unseenRanges
 };
 
 /// A cell of side s and n points that a step of height h crosses halfway spreads by h / 2 beyond the
@@ -179,6 +206,7 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
   double random2[2] = {0.0, 0.0}, above[2] = {0.0, 0.0}, area_counted[2] = {0.0, 0.0}, by_chance = 0.0;
   double below[2] = {0.0, 0.0}, beyond[2] = {0.0, 0.0};  // the two-surface columns' other choices
   double edges[2] = {0.0, 0.0};  // the footprint edges' placement, summed whole
+  double unseen_more[2] = {0.0, 0.0}, unseen_less[2] = {0.0, 0.0};  // the holes' rims, summed whole
   summary.cells_two_surface = 0;
   std::vector<double> lods;
   lods.reserve(errors.size());
@@ -235,6 +263,7 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
       if (std::abs(b.height_change) > lod / std::sqrt(b.weight)) above[k] += area * b.weight * std::abs(b.height_change);
     }
     for (int k = 0; k < 2; ++k) {
+      unseen_more[k] += area * e.unseen_more[k], unseen_less[k] += area * e.unseen_less[k];
       random2[k] += area * area * share[k] * independent;
       edges[k] += area * share[k] * edge;
       area_counted[k] += area * share[k];
@@ -251,6 +280,8 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     intervals[k]->edge_sigma_m3 = edges[k];
     intervals[k]->two_surface_below_m3 = below[k];
     intervals[k]->two_surface_above_m3 = beyond[k];
+    intervals[k]->unseen_below_m3 = unseen_less[k];
+    intervals[k]->unseen_above_m3 = unseen_more[k];
   }
   // Said when it matters: when a choice of surface moves a volume by more than its noise does.
   const auto material = [&](int k) {
@@ -421,6 +452,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     double spread[2] = {0.0, 0.0};
     double lower_by[2] = {0.0, 0.0};  // the date's lower surface under its top (DateSurface::Height::lowerBy)
     std::vector<Block> blocks;  // the cell's parts the volumes sum (subCellBlocks); empty: the cell whole
+    double unseen_more[2] = {0.0, 0.0}, unseen_less[2] = {0.0, 0.0};  // unseenRanges, removed and added
+    double fill_range[2][2] = {{0.0, 0.0}, {0.0, 0.0}};  // a filled date's lowest and highest ring cell
   };
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
@@ -447,9 +480,11 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           if (std::isnan(r)) r = t;
           else if (std::isnan(t)) t = r;
         }
-      if (heights[0].found == detail::DateSurface::Found::Surface && heights[1].found == detail::DateSurface::Found::Surface)
+      if (heights[0].found == detail::DateSurface::Found::Surface && heights[1].found == detail::DateSurface::Found::Surface) {
+        unseenRanges(heights[0], heights[1], m.unseen_more, m.unseen_less);
         m.blocks = subCellBlocks(heights[0].z, heights[1].z, m.samples,
                                  std::min(heights[0].top_points, heights[1].top_points), options_.min_points_per_cell);
+      }
       const auto height = heightsOf(m);
       for (int d = 0; d < 2; ++d) {
         m.seen[d] = heights[d].seen();
@@ -513,6 +548,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           const detail::DateSurface& date = *dates[d];
           const detail::WallCrossing walls = date.wallsAround(ix, iy, ring, lo, hi, 0.25 * s);
           double sum = 0.0, sum2 = 0.0;  // of the ring cells' means, and of their second moments
+          double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;  // of the means
           int n = 0;
           for (int dy = -ring; dy <= ring; ++dy)
             for (int dx = -ring; dx <= ring; ++dx) {
@@ -520,11 +556,12 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
               if (walls.crosses(cx, cy, cx + dx * s, cy + dy * s)) continue;
               const detail::DateSurface::Height around = date.measure(ix + dx, iy + dy, lo, hi, m.samples);
               const double z = around.mean();
-              if (!std::isnan(z)) sum += z, sum2 += around.variance() + z * z, ++n;
+              if (!std::isnan(z))
+                sum += z, sum2 += around.variance() + z * z, ++n, lowest = std::min(lowest, z), highest = std::max(highest, z);
             }
           if (n > 0) {
             const double z = sum / n;
-            *heightsOf(m)[d] = z, m.filled[d] = true;
+            *heightsOf(m)[d] = z, m.filled[d] = true, m.fill_range[d][0] = lowest, m.fill_range[d][1] = highest;
             m.spread[d] = std::max(0.0, sum2 / n - z * z);  // the ring's surface about the filled height
           }
         }
@@ -557,15 +594,30 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     Cell& cell = m.cell;
     cell.height_change = cell.target_height - cell.reference_height;
     summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
-    // A date filled from its ring has one height over the cell: the cell is one block.
+    // A date filled from its ring has one height over the cell: the cell is one block. It did not see the
+    // cell: its height could be any of its ring cells' (the roof or the ground beside a hole over a
+    // car), and the volumes as much more or less (whole, as the holes' rims).
     if (m.blocks.empty() || cell.reference_filled || cell.target_filled) m.blocks = {Block{1.0, cell.height_change}};
+    if (cell.reference_filled || cell.target_filled) {
+      const auto range = [&](int d, double h) {
+        return m.filled[d] ? std::pair<double, double>{m.fill_range[d][0], m.fill_range[d][1]} : std::pair<double, double>{h, h};
+      };
+      const auto [r_lo, r_hi] = range(0, cell.reference_height);
+      const auto [t_lo, t_hi] = range(1, cell.target_height);
+      const double removed = std::max(0.0, -cell.height_change), added = std::max(0.0, cell.height_change);
+      m.unseen_more[0] += std::max(0.0, std::max(0.0, r_hi - t_lo) - removed);
+      m.unseen_less[0] += std::max(0.0, removed - std::max(0.0, r_lo - t_hi));
+      m.unseen_more[1] += std::max(0.0, std::max(0.0, t_hi - r_lo) - added);
+      m.unseen_less[1] += std::max(0.0, added - std::max(0.0, t_lo - r_hi));
+    }
     for (const Block& b : m.blocks) {
       cell.removed_height += b.weight * std::max(0.0, -b.height_change);
       cell.added_height += b.weight * std::max(0.0, b.height_change);
     }
     summary.cells.push_back(cell);
     errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]},
-                      {m.lower_by[0], m.lower_by[1]}, std::move(m.blocks)});
+                      {m.lower_by[0], m.lower_by[1]}, std::move(m.blocks), {m.unseen_more[0], m.unseen_more[1]},
+                      {m.unseen_less[0], m.unseen_less[1]}});
     min_ix = std::min(min_ix, cell.ix), max_ix = std::max(max_ix, cell.ix);
     min_iy = std::min(min_iy, cell.iy), max_iy = std::max(max_iy, cell.iy);
   }

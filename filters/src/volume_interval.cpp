@@ -8,10 +8,10 @@ namespace volchange {
 double VolumeInterval::sigma_m3() const { return std::hypot(random_sigma_m3, systematic_sigma_m3, edge_sigma_m3); }
 
 double VolumeInterval::lo95() const {
-  return std::max(0.0, above_detection_m3 - two_surface_below_m3 - kZ95 * sigma_m3());
+  return std::max(0.0, above_detection_m3 - two_surface_below_m3 - unseen_below_m3 - kZ95 * sigma_m3());
 }
 
-double VolumeInterval::hi95() const { return volume_m3 + two_surface_above_m3 + kZ95 * sigma_m3(); }
+double VolumeInterval::hi95() const { return volume_m3 + two_surface_above_m3 + unseen_above_m3 + kZ95 * sigma_m3(); }
 
 VolumeInterval VolumeInterval::sum(const std::vector<VolumeInterval>& parts) {
   VolumeInterval total;
@@ -24,6 +24,8 @@ VolumeInterval VolumeInterval::sum(const std::vector<VolumeInterval>& parts) {
     total.edge_sigma_m3 += p.edge_sigma_m3;
     total.two_surface_below_m3 += p.two_surface_below_m3;
     total.two_surface_above_m3 += p.two_surface_above_m3;
+    total.unseen_below_m3 += p.unseen_below_m3;
+    total.unseen_above_m3 += p.unseen_above_m3;
   }
   total.random_sigma_m3 = std::sqrt(random2);
   return total;

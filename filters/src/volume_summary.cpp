@@ -66,6 +66,16 @@ std::string VolumeFromChangedVoxels::Summary::FullReport() const {
                 added_interval.systematic_sigma_m3, added_interval.edge_sigma_m3, added_interval.above_detection_m3, reference_noise_m,
                 target_noise_m, registration_sigma_m, median_level_of_detection_m, cells_below_detection, seconds);
   std::string report = buf;
+  if (removed_interval.unseen_below_m3 + removed_interval.unseen_above_m3 + added_interval.unseen_below_m3 +
+          added_interval.unseen_above_m3 > 0.0) {
+    char unseen[256];
+    std::snprintf(unseen, sizeof unseen,
+                  "  holes' rims            removed -%.4f / +%.4f m3, added -%.4f / +%.4f m3 (a date's unseen samples: "
+                  "in the 95%% intervals)\n",
+                  removed_interval.unseen_below_m3, removed_interval.unseen_above_m3, added_interval.unseen_below_m3,
+                  added_interval.unseen_above_m3);
+    report += unseen;
+  }
   if (cells_two_surface > 0)
     report += "  two-surface cells      " + std::to_string(cells_two_surface) +
               " (a date's second surface under its top: the intervals span both)\n";

@@ -40,16 +40,20 @@ struct VolumeInterval {
   /// from the top one; from the lower one it could be this much less, or more (both >= 0). Not noise: a
   /// choice the data cannot make, so the interval's ends move by them whole.
   double two_surface_below_m3 = 0.0, two_surface_above_m3 = 0.0;
+  /// Where a date has a hole (no point within two of its spacings), a sample's height is the nearest
+  /// point's, the hole's far side; on the hole's rim it could be as low or as high as any point there,
+  /// and the volume this much less or more (both >= 0). Not noise either: the ends move by them whole.
+  double unseen_below_m3 = 0.0, unseen_above_m3 = 0.0;
 
   double sigma_m3() const;
-  /// max(0, above_detection - two_surface_below - z95 sigma).
+  /// max(0, above_detection - two_surface_below - unseen_below - z95 sigma).
   double lo95() const;
-  /// volume + two_surface_above + z95 sigma.
+  /// volume + two_surface_above + unseen_above + z95 sigma.
   double hi95() const;
   bool contains(double v) const { return v >= lo95() && v <= hi95(); }
 
-  /// The volumes of several pairs added up (a series' cumulative volume): volumes, detection and
-  /// two-surface parts add, the random parts add in quadrature, the systematic and edge parts linearly (consecutive pairs share a
+  /// The volumes of several pairs added up (a series' cumulative volume): volumes, detection,
+  /// two-surface and unseen parts add, the random parts add in quadrature, the systematic and edge parts linearly (consecutive pairs share a
   /// date and its registration, so their offsets are not independent: adding them is the safe bound).
   static VolumeInterval sum(const std::vector<VolumeInterval>& parts);
 };
