@@ -185,7 +185,7 @@ constexpr double kEdgePlacement = 0.57735026918962576;
 
 /// Each cell's height_change_sigma and the volumes' intervals from the cells' \p errors (parallel to
 /// summary.cells) and summary.registration_sigma_m: the model in the header.
-void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, VolumeFromChangedVoxels::Summary& summary) {
+void setIntervals(std::vector<HeightErrors>& errors, double point_noise, VolumeFromChangedVoxels::Summary& summary) {
   // Each date's noise, a floor under every cell's spread (a cell of one or two points shows none): the
   // detector's measure when given, else the median spread over the cells it measured from 3 points or more.
   double noise2[2] = {point_noise * point_noise, point_noise * point_noise};
@@ -212,7 +212,7 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
   lods.reserve(errors.size());
   summary.cells_below_detection = 0;
   for (std::size_t c = 0; c < errors.size(); ++c) {
-    const HeightErrors& e = errors[c];
+    HeightErrors& e = errors[c];
     // A measured height's error is the noise over its points, independent from cell to cell, and, where
     // the surface spreads beyond the noise (a footprint edge crosses the cell), where the edge lies:
     // anywhere between the last points either side, by rules that place every edge of a footprint
@@ -236,6 +236,21 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     lods.push_back(lod);
     const double dh = cell.height_change;
     summary.cells_below_detection += std::abs(dh) < lod ? 1 : 0;
+    // The cell's volumes are its blocks' where a block lost and another gained beyond their noise (a
+    // block of a share w of the cell's points: sigma over sqrt(w)); elsewhere the cell's net change,
+    // whose noise is the cell's, not the larger positive parts of its blocks' noise.
+    const auto beyondNoise = [&](const Block& b, double sign) {
+      return sign * b.height_change > z95 * std::sqrt(independent / b.weight);
+    };
+    const bool mixed = std::any_of(e.blocks.begin(), e.blocks.end(), [&](const Block& b) { return beyondNoise(b, -1.0); }) &&
+                       std::any_of(e.blocks.begin(), e.blocks.end(), [&](const Block& b) { return beyondNoise(b, 1.0); });
+    if (!mixed) e.blocks = {Block{1.0, dh}};
+    for (const Block& b : e.blocks) {
+      cell.removed_height += b.weight * std::max(0.0, -b.height_change);
+      cell.added_height += b.weight * std::max(0.0, b.height_change);
+    }
+    summary.removed_m3 += area * cell.removed_height;
+    summary.added_m3 += area * cell.added_height;
     // A block of a share w of the cell's points has its change's sigma over sqrt(w).
     for (const Block& b : e.blocks) by_chance += area * std::sqrt(b.weight) * cell.height_change_sigma * chance_beyond;
     // A column where a date holds two surfaces (a canopy over ground it saw) is measured from its top;
@@ -610,10 +625,6 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       m.unseen_more[1] += std::max(0.0, std::max(0.0, t_hi - r_lo) - added);
       m.unseen_less[1] += std::max(0.0, added - std::max(0.0, t_lo - r_hi));
     }
-    for (const Block& b : m.blocks) {
-      cell.removed_height += b.weight * std::max(0.0, -b.height_change);
-      cell.added_height += b.weight * std::max(0.0, b.height_change);
-    }
     summary.cells.push_back(cell);
     errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]},
                       {m.lower_by[0], m.lower_by[1]}, std::move(m.blocks), {m.unseen_more[0], m.unseen_more[1]},
@@ -622,8 +633,6 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     min_iy = std::min(min_iy, cell.iy), max_iy = std::max(max_iy, cell.iy);
   }
 
-  const double area = summary.grid_size * summary.grid_size;
-  for (const auto& c : summary.cells) summary.removed_m3 += area * c.removed_height, summary.added_m3 += area * c.added_height;
   setIntervals(errors, measured_.point_noise_m, summary);
   if (!summary.cells.empty()) {
     for (auto& c : summary.cells) c.ix -= min_ix, c.iy -= min_iy;

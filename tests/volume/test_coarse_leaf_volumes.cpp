@@ -53,12 +53,26 @@ Yard movedCars(double leaf) {
   return y;
 }
 
+/// The volumes of \p y's pair with the points' noise known, as comparePair passes the detector's (every
+/// cell here is an edge cell, whose spread is no measure of the noise).
+Volume::Summary measure(const Yard& y, const Volume::Options& options) {
+  Volume volume;
+  volume.setOptions(options);
+  volume.setReferenceCloud(y.pair.reference);
+  volume.setTargetCloud(y.pair.target);
+  volume.setChangedVoxels(y.pair.voxels);
+  Volume::MeasuredErrors errors;
+  errors.point_noise_m = 0.02;
+  volume.setMeasuredErrors(errors);
+  return volume.compute();
+}
+
 TEST(CoarseLeafVolumes, CarsMovedOneBayKeepBothVolumesAtALeafWiderThanTheGaps) {
   const double leaf = 1.9;  // the yard family's automatic leaf on some seeds: wider than a bay's gap
   const Yard y = movedCars(leaf);
   Volume::Options options;
   options.grid_size = leaf;
-  const Volume::Summary v = test::measureVolume(y.pair, options);
+  const Volume::Summary v = measure(y, options);
   std::cout << v.FullReport();
   EXPECT_NEAR(v.removed_m3, y.removed, 0.02 * y.removed);
   EXPECT_NEAR(v.added_m3, y.added, 0.02 * y.added);
@@ -67,7 +81,7 @@ TEST(CoarseLeafVolumes, CarsMovedOneBayKeepBothVolumesAtALeafWiderThanTheGaps) {
   // One height per cell (blocks as large as the cell: more points per block than a cell holds) nets
   // the car that went against the one that came: the scene does exercise the bias.
   options.min_points_per_cell = 100000;
-  const Volume::Summary whole = test::measureVolume(y.pair, options);
+  const Volume::Summary whole = measure(y, options);
   EXPECT_LT(whole.removed_m3, 0.95 * y.removed) << whole.BriefReport();
   EXPECT_LT(whole.added_m3, 0.95 * y.added) << whole.BriefReport();
 }
