@@ -116,6 +116,8 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
                           {"edge_sigma_m3", i.edge_sigma_m3},
                           {"two_surface_below_m3", i.two_surface_below_m3},
                           {"two_surface_above_m3", i.two_surface_above_m3},
+                          {"unseen_below_m3", i.unseen_below_m3},
+                          {"unseen_above_m3", i.unseen_above_m3},
                           {"above_detection_m3", i.above_detection_m3}};
   };
   j["volume_uncertainty"] = {{"removed", parts(v.removed_interval)},

@@ -236,11 +236,13 @@ void setIntervals(std::vector<HeightErrors>& errors, double point_noise, VolumeF
     lods.push_back(lod);
     const double dh = cell.height_change;
     summary.cells_below_detection += std::abs(dh) < lod ? 1 : 0;
-    // The cell's volumes are its blocks' where a block lost and another gained beyond their noise (a
-    // block of a share w of the cell's points: sigma over sqrt(w)); elsewhere the cell's net change,
-    // whose noise is the cell's, not the larger positive parts of its blocks' noise.
+    // The cell's volumes are its blocks' where a block lost and another gained far beyond their noise
+    // (a block of a share w of the cell's points: sigma over sqrt(w); 4 sigmas, so that of the many
+    // cells of a large change few split by chance); elsewhere the cell's net change, whose noise is the
+    // cell's, not the larger positive parts of its blocks' noise.
+    constexpr double kMixedSigmas = 4.0;
     const auto beyondNoise = [&](const Block& b, double sign) {
-      return sign * b.height_change > z95 * std::sqrt(independent / b.weight);
+      return sign * b.height_change > kMixedSigmas * std::sqrt(independent / b.weight);
     };
     const bool mixed = std::any_of(e.blocks.begin(), e.blocks.end(), [&](const Block& b) { return beyondNoise(b, -1.0); }) &&
                        std::any_of(e.blocks.begin(), e.blocks.end(), [&](const Block& b) { return beyondNoise(b, 1.0); });
