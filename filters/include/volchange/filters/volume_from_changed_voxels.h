@@ -87,6 +87,15 @@
 ///   less the volume blocks of no change put there by chance (every block's w s^2 sigma_dh / sqrt(w) phi(1.96)). The lower end starts from V_lod because a volume sums
 ///   the positive parts of the changes: over cells that did not change, their noise adds up to a volume
 ///   > 0 that the interval must not exclude 0 from.
+/// - Where a date saw nothing (VolumeInterval::unseen_below_m3, unseen_above_m3): a sample farther than
+///   two of the date's spacings from its nearest surface point (the spacing: the cell size over the
+///   root of the median surface points per cell) takes that point's height, the far side of a hole,
+///   but could have any height on the hole's rim (the points within the nearest's distance plus two
+///   spacings); a hole filled from its ring could have any of its ring cells' heights. The volumes
+///   could be as much more or less, summed whole like the two-surface parts: a hole over a car's edge
+///   has the roof on one side of its rim and the ground on the other, and the data cannot say where the
+///   edge ran (on the yard family, from the true changed voxels, this is what put the analytic volume
+///   outside the interval: 18 of 24 intervals held it on seeds 4-6, 24 of 24 with this part).
 /// Not included: the detector's errors (change it missed, or flagged where nothing changed: the
 /// interval holds the volume of the cells it was given), cells left out (Summary::cells_left_out: their
 /// volume is in neither the estimate nor the interval), horizontal misregistration (the heights are
