@@ -26,6 +26,16 @@ void DateSurface::classifyCells(const std::vector<std::pair<int, int>>& cells) {
   classify(ascending(wanted));
 }
 
+void DateSurface::setSpacingFrom(const std::vector<std::pair<int, int>>& cells) {
+  std::vector<double> counts;
+  for (const auto& [ix, iy] : cells)
+    if (const auto* b = bucket(ix, iy)) {
+      const auto n = std::count_if(b->begin(), b->end(), [&](std::uint32_t j) { return surfacePoint(j); });
+      if (n > 0) counts.push_back(static_cast<double>(n));
+    }
+  spacing_ = counts.empty() ? 0.0 : lattice_.s / std::sqrt(median(std::move(counts)));
+}
+
 int DateSurface::samplesPerSide(int ix, int iy, double hi) const {
   std::size_t n = 0;
   if (const auto* own = bucket(ix, iy))
@@ -218,6 +228,7 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
     return walls.crosses(walls.start(p.x(), p.y()), q.x(), q.y());
   });
   const double reach2 = 9.0 * spacing * spacing;
+
   std::vector<Eigen::Vector3d> under;
   if (std::find(covered.begin(), covered.end(), 1) != covered.end()) {
     std::size_t kept = 0;
@@ -227,6 +238,8 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
     near.resize(kept);
   }
   const NearestInPlane nearest(near, x0 - s, y0 - s, 3.0 * s);
+  // A random sampling leaves a gap of two spacings about a sample once in 10^5 samples (Poisson).
+  const double unseen2 = spacing_ > 0.0 ? 4.0 * spacing_ * spacing_ : std::numeric_limits<double>::infinity();
   h.z.resize(static_cast<std::size_t>(m) * m);
   for (int b = 0; b < m; ++b)
     for (int a = 0; a < m; ++a) {
@@ -252,8 +265,19 @@ DateSurface::Height DateSurface::surfaceWithin(int ix, int iy, double lo, double
         // around it: each tries every point within two cells, nearly all across the wall.
         if (!q && !walls.prepared()) walls.prepare();
       }
-      h.z[static_cast<std::size_t>(b) * m + a] =
-          q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
+      const std::size_t k = static_cast<std::size_t>(b) * m + a;
+      h.z[k] = q ? std::max(near[*q].z(), lo) : std::numeric_limits<double>::quiet_NaN();
+      if (!q) continue;
+      const double d2 = (near[*q].head<2>() - Eigen::Vector2d(x, y)).squaredNorm();
+      if (!(d2 > unseen2)) continue;
+      if (h.rim_lo.empty())
+        h.rim_lo.assign(h.z.size(), std::numeric_limits<double>::quiet_NaN()), h.rim_hi = h.rim_lo;
+      const double rim = std::sqrt(d2) + 2.0 * spacing_;
+      double z_lo = h.z[k], z_hi = h.z[k];
+      for (const Eigen::Vector3d& p : near)
+        if ((p.head<2>() - Eigen::Vector2d(x, y)).squaredNorm() <= rim * rim)
+          z_lo = std::min(z_lo, std::max(p.z(), lo)), z_hi = std::max(z_hi, std::max(p.z(), lo));
+      h.rim_lo[k] = z_lo, h.rim_hi[k] = z_hi;
     }
   if (!under.empty()) {
     const NearestInPlane below(under, x0 - s, y0 - s, 3.0 * s);

@@ -107,12 +107,75 @@ void forBothDates(int threads, const Each& each) {
   else each(1);
 }
 
+/// A part of a cell: its share of the cell's area and its mean height change.
+struct Block {
+  double weight = 1.0, height_change = 0.0;
+};
+
+/// The blocks a cell's volumes are summed over: squares of the cell's samples, each holding about
+/// \p min_points of the sparser date's \p points (at most 8 x 8 blocks). A cell is a multiple of the
+/// voxels' leaf, and at a coarse leaf it holds far more points than its height needs: one height per
+/// cell nets a removal against an addition beside it (a car gone from one bay, another parked in the
+/// next, both in a cell) and the removed and added volumes both lose their common part. Blocks of a
+/// few points keep them apart; fewer points per block would let the noise's positive parts add up
+/// (every block's volume is the positive part of its mean change). Samples either date left unseen
+/// (NaN in both) count in no block.
+std::vector<Block> subCellBlocks(const std::vector<double>& reference, const std::vector<double>& target, int m,
+                                 std::size_t points, int min_points) {
+  const int q = std::clamp(static_cast<int>(std::floor(std::sqrt(static_cast<double>(points) / min_points))), 1,
+                           std::min(8, m));
+  std::vector<double> sum(static_cast<std::size_t>(q) * q, 0.0);
+  std::vector<int> count(sum.size(), 0);
+  for (int b = 0; b < m; ++b)
+    for (int a = 0; a < m; ++a) {
+      const std::size_t k = static_cast<std::size_t>(b) * m + a;
+      if (std::isnan(reference[k]) || std::isnan(target[k])) continue;
+      const std::size_t block = static_cast<std::size_t>(b * q / m) * q + a * q / m;
+      sum[block] += target[k] - reference[k];
+      ++count[block];
+    }
+  int seen = 0;
+  for (const int n : count) seen += n;
+  std::vector<Block> blocks;
+  for (std::size_t i = 0; i < sum.size(); ++i)
+    if (count[i] > 0) blocks.push_back({static_cast<double>(count[i]) / seen, sum[i] / count[i]});
+  return blocks;
+}
+
+/// How much more (\p more) or less (\p less) removed and added height (over the cell, m) the samples one
+/// date did not see could hold: such a sample's height is its nearest point's, the far side of a hole,
+/// but could be any on the hole's rim (DateSurface::Height::rim_lo, rim_hi). Not noise: a hole's rim
+/// is the ground one side and a roof the other, and the data cannot say where the edge ran inside it.
+void unseenRanges(const detail::DateSurface::Height& reference, const detail::DateSurface::Height& target, double more[2],
+                  double less[2]) {
+  if (reference.rim_lo.empty() && target.rim_lo.empty()) return;
+  const auto range = [](const detail::DateSurface::Height& h, std::size_t k) {
+    if (h.rim_lo.empty() || std::isnan(h.rim_lo[k])) return std::pair<double, double>{h.z[k], h.z[k]};
+    return std::pair<double, double>{h.rim_lo[k], h.rim_hi[k]};
+  };
+  const double per_sample = 1.0 / static_cast<double>(reference.z.size());
+  for (std::size_t k = 0; k < reference.z.size(); ++k) {
+    const double r = reference.z[k], t = target.z[k];
+    if (std::isnan(r) || std::isnan(t)) continue;
+    const auto [r_lo, r_hi] = range(reference, k);
+    const auto [t_lo, t_hi] = range(target, k);
+    if (r_lo == r_hi && t_lo == t_hi) continue;
+    const double removed = std::max(0.0, r - t), added = std::max(0.0, t - r);
+    more[0] += per_sample * (std::max(0.0, r_hi - t_lo) - removed);
+    less[0] += per_sample * (removed - std::max(0.0, r_lo - t_hi));
+    more[1] += per_sample * (std::max(0.0, t_hi - r_lo) - added);
+    less[1] += per_sample * (added - std::max(0.0, t_lo - r_hi));
+  }
+}
+
 /// What a cell's two heights' independent errors are measured from (see Measured::spread).
 struct HeightErrors {
   double spread[2];
   std::size_t points[2];
   bool filled[2];
   double lower_by[2];  // how much lower the date's second surface under its top would put it (<= 0)
+  std::vector<Block> blocks;  // the cell's parts (subCellBlocks), never empty
+  double unseen_more[2], unseen_less[2];  // unseenRanges
 };
 
 /// A cell of side s and n points that a step of height h crosses halfway spreads by h / 2 beyond the
@@ -122,7 +185,7 @@ constexpr double kEdgePlacement = 0.57735026918962576;
 
 /// Each cell's height_change_sigma and the volumes' intervals from the cells' \p errors (parallel to
 /// summary.cells) and summary.registration_sigma_m: the model in the header.
-void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, VolumeFromChangedVoxels::Summary& summary) {
+void setIntervals(std::vector<HeightErrors>& errors, double point_noise, VolumeFromChangedVoxels::Summary& summary) {
   // Each date's noise, a floor under every cell's spread (a cell of one or two points shows none): the
   // detector's measure when given, else the median spread over the cells it measured from 3 points or more.
   double noise2[2] = {point_noise * point_noise, point_noise * point_noise};
@@ -143,12 +206,13 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
   double random2[2] = {0.0, 0.0}, above[2] = {0.0, 0.0}, area_counted[2] = {0.0, 0.0}, by_chance = 0.0;
   double below[2] = {0.0, 0.0}, beyond[2] = {0.0, 0.0};  // the two-surface columns' other choices
   double edges[2] = {0.0, 0.0};  // the footprint edges' placement, summed whole
+  double unseen_more[2] = {0.0, 0.0}, unseen_less[2] = {0.0, 0.0};  // the holes' rims, summed whole
   summary.cells_two_surface = 0;
   std::vector<double> lods;
   lods.reserve(errors.size());
   summary.cells_below_detection = 0;
   for (std::size_t c = 0; c < errors.size(); ++c) {
-    const HeightErrors& e = errors[c];
+    HeightErrors& e = errors[c];
     // A measured height's error is the noise over its points, independent from cell to cell, and, where
     // the surface spreads beyond the noise (a footprint edge crosses the cell), where the edge lies:
     // anywhere between the last points either side, by rules that place every edge of a footprint
@@ -172,7 +236,25 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     lods.push_back(lod);
     const double dh = cell.height_change;
     summary.cells_below_detection += std::abs(dh) < lod ? 1 : 0;
-    by_chance += area * cell.height_change_sigma * chance_beyond;
+    // The cell's volumes are its blocks' where a block lost and another gained far beyond their noise
+    // (a block of a share w of the cell's points: sigma over sqrt(w); 4 sigmas, so that of the many
+    // cells of a large change few split by chance); elsewhere the cell's net change, whose noise is the
+    // cell's, not the larger positive parts of its blocks' noise.
+    constexpr double kMixedSigmas = 4.0;
+    const auto beyondNoise = [&](const Block& b, double sign) {
+      return sign * b.height_change > kMixedSigmas * std::sqrt(independent / b.weight);
+    };
+    const bool mixed = std::any_of(e.blocks.begin(), e.blocks.end(), [&](const Block& b) { return beyondNoise(b, -1.0); }) &&
+                       std::any_of(e.blocks.begin(), e.blocks.end(), [&](const Block& b) { return beyondNoise(b, 1.0); });
+    if (!mixed) e.blocks = {Block{1.0, dh}};
+    for (const Block& b : e.blocks) {
+      cell.removed_height += b.weight * std::max(0.0, -b.height_change);
+      cell.added_height += b.weight * std::max(0.0, b.height_change);
+    }
+    summary.removed_m3 += area * cell.removed_height;
+    summary.added_m3 += area * cell.added_height;
+    // A block of a share w of the cell's points has its change's sigma over sqrt(w).
+    for (const Block& b : e.blocks) by_chance += area * std::sqrt(b.weight) * cell.height_change_sigma * chance_beyond;
     // A column where a date holds two surfaces (a canopy over ground it saw) is measured from its top;
     // the volume from either date's lower surface is as likely (the space between was seen empty, and
     // what counts as solid there is the user's call): the interval spans every choice.
@@ -188,12 +270,21 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
       const double part[2] = {std::max(0.0, -dh), std::max(0.0, dh)};
       for (int k = 0; k < 2; ++k) below[k] += area * (part[k] - least[k]), beyond[k] += area * (most[k] - part[k]);
     }
-    if (dh == 0.0) continue;  // in neither volume
-    const int k = dh < 0.0 ? 0 : 1;  // removed, added
-    random2[k] += area * area * independent;
-    edges[k] += area * edge;
-    area_counted[k] += area;
-    if (std::abs(dh) > lod) above[k] += area * std::abs(dh);
+    // Each volume takes the share of the cell its blocks of that sign cover: a mean over a share w of
+    // the points has w times the area and 1 / w times the variance.
+    double share[2] = {0.0, 0.0};
+    for (const Block& b : e.blocks) {
+      if (b.height_change == 0.0) continue;  // in neither volume
+      const int k = b.height_change < 0.0 ? 0 : 1;  // removed, added
+      share[k] += b.weight;
+      if (std::abs(b.height_change) > lod / std::sqrt(b.weight)) above[k] += area * b.weight * std::abs(b.height_change);
+    }
+    for (int k = 0; k < 2; ++k) {
+      unseen_more[k] += area * e.unseen_more[k], unseen_less[k] += area * e.unseen_less[k];
+      random2[k] += area * area * share[k] * independent;
+      edges[k] += area * share[k] * edge;
+      area_counted[k] += area * share[k];
+    }
   }
   summary.median_level_of_detection_m = lods.empty() ? 0.0 : detail::median(std::move(lods));
   VolumeInterval* intervals[2] = {&summary.removed_interval, &summary.added_interval};
@@ -206,6 +297,8 @@ void setIntervals(const std::vector<HeightErrors>& errors, double point_noise, V
     intervals[k]->edge_sigma_m3 = edges[k];
     intervals[k]->two_surface_below_m3 = below[k];
     intervals[k]->two_surface_above_m3 = beyond[k];
+    intervals[k]->unseen_below_m3 = unseen_less[k];
+    intervals[k]->unseen_above_m3 = unseen_more[k];
   }
   // Said when it matters: when a choice of surface moves a volume by more than its noise does.
   const auto material = [&](int k) {
@@ -342,12 +435,16 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       for (int dx = -1; dx <= 1; ++dx) measured_cells.emplace_back(ij.second + dx, ij.first + dy);
   std::sort(measured_cells.begin(), measured_cells.end());
   measured_cells.erase(std::unique(measured_cells.begin(), measured_cells.end()), measured_cells.end());
+  std::vector<std::pair<int, int>> extent_cells;  // (ix, iy)
+  extent_cells.reserve(extents.size());
+  for (const auto& cell : extents) extent_cells.emplace_back(cell.first.second, cell.first.first);
   reportProgress(options_.progress, "volume: surfaces", 0.1);
   // The two dates' surfaces share nothing: the target's is built beside the reference's (their serial
   // parts, gathering and sorting, would otherwise leave a core idle), unless one thread is asked for.
   const auto surfaceOf = [&](const PointCloud& cloud) {
     detail::DateSurface surface(cloud, lattice, gather_top, options_, leaf);
     surface.classifyCells(measured_cells);
+    surface.setSpacingFrom(extent_cells);
     return surface;
   };
   std::future<detail::DateSurface> target_surface;
@@ -371,6 +468,9 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     // points it comes from, or, for a filled hole, the spread of its ring about the filled height.
     double spread[2] = {0.0, 0.0};
     double lower_by[2] = {0.0, 0.0};  // the date's lower surface under its top (DateSurface::Height::lowerBy)
+    std::vector<Block> blocks;  // the cell's parts the volumes sum (subCellBlocks); empty: the cell whole
+    double unseen_more[2] = {0.0, 0.0}, unseen_less[2] = {0.0, 0.0};  // unseenRanges, removed and added
+    double fill_range[2][2] = {{0.0, 0.0}, {0.0, 0.0}};  // a filled date's lowest and highest ring cell
   };
   const std::vector<std::pair<std::pair<int, int>, Extent>> ordered(extents.begin(), extents.end());
   std::vector<Measured> measured(ordered.size());
@@ -397,6 +497,11 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           if (std::isnan(r)) r = t;
           else if (std::isnan(t)) t = r;
         }
+      if (heights[0].found == detail::DateSurface::Found::Surface && heights[1].found == detail::DateSurface::Found::Surface) {
+        unseenRanges(heights[0], heights[1], m.unseen_more, m.unseen_less);
+        m.blocks = subCellBlocks(heights[0].z, heights[1].z, m.samples,
+                                 std::min(heights[0].top_points, heights[1].top_points), options_.min_points_per_cell);
+      }
       const auto height = heightsOf(m);
       for (int d = 0; d < 2; ++d) {
         m.seen[d] = heights[d].seen();
@@ -460,6 +565,7 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           const detail::DateSurface& date = *dates[d];
           const detail::WallCrossing walls = date.wallsAround(ix, iy, ring, lo, hi, 0.25 * s);
           double sum = 0.0, sum2 = 0.0;  // of the ring cells' means, and of their second moments
+          double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;  // of the means
           int n = 0;
           for (int dy = -ring; dy <= ring; ++dy)
             for (int dx = -ring; dx <= ring; ++dx) {
@@ -467,11 +573,12 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
               if (walls.crosses(cx, cy, cx + dx * s, cy + dy * s)) continue;
               const detail::DateSurface::Height around = date.measure(ix + dx, iy + dy, lo, hi, m.samples);
               const double z = around.mean();
-              if (!std::isnan(z)) sum += z, sum2 += around.variance() + z * z, ++n;
+              if (!std::isnan(z))
+                sum += z, sum2 += around.variance() + z * z, ++n, lowest = std::min(lowest, z), highest = std::max(highest, z);
             }
           if (n > 0) {
             const double z = sum / n;
-            *heightsOf(m)[d] = z, m.filled[d] = true;
+            *heightsOf(m)[d] = z, m.filled[d] = true, m.fill_range[d][0] = lowest, m.fill_range[d][1] = highest;
             m.spread[d] = std::max(0.0, sum2 / n - z * z);  // the ring's surface about the filled height
           }
         }
@@ -504,20 +611,30 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
     Cell& cell = m.cell;
     cell.height_change = cell.target_height - cell.reference_height;
     summary.cells_filled += (cell.reference_filled || cell.target_filled) ? 1 : 0;
+    // A date filled from its ring has one height over the cell: the cell is one block. It did not see the
+    // cell: its height could be any of its ring cells' (the roof or the ground beside a hole over a
+    // car), and the volumes as much more or less (whole, as the holes' rims).
+    if (m.blocks.empty() || cell.reference_filled || cell.target_filled) m.blocks = {Block{1.0, cell.height_change}};
+    if (cell.reference_filled || cell.target_filled) {
+      const auto range = [&](int d, double h) {
+        return m.filled[d] ? std::pair<double, double>{m.fill_range[d][0], m.fill_range[d][1]} : std::pair<double, double>{h, h};
+      };
+      const auto [r_lo, r_hi] = range(0, cell.reference_height);
+      const auto [t_lo, t_hi] = range(1, cell.target_height);
+      const double removed = std::max(0.0, -cell.height_change), added = std::max(0.0, cell.height_change);
+      m.unseen_more[0] += std::max(0.0, std::max(0.0, r_hi - t_lo) - removed);
+      m.unseen_less[0] += std::max(0.0, removed - std::max(0.0, r_lo - t_hi));
+      m.unseen_more[1] += std::max(0.0, std::max(0.0, t_hi - r_lo) - added);
+      m.unseen_less[1] += std::max(0.0, added - std::max(0.0, t_lo - r_hi));
+    }
     summary.cells.push_back(cell);
     errors.push_back({{m.spread[0], m.spread[1]}, {m.used[0], m.used[1]}, {m.filled[0], m.filled[1]},
-                      {m.lower_by[0], m.lower_by[1]}});
+                      {m.lower_by[0], m.lower_by[1]}, std::move(m.blocks), {m.unseen_more[0], m.unseen_more[1]},
+                      {m.unseen_less[0], m.unseen_less[1]}});
     min_ix = std::min(min_ix, cell.ix), max_ix = std::max(max_ix, cell.ix);
     min_iy = std::min(min_iy, cell.iy), max_iy = std::max(max_iy, cell.iy);
   }
 
-  const double area = summary.grid_size * summary.grid_size;
-  for (auto& c : summary.cells) {
-    if (c.height_change < 0)
-      summary.removed_m3 -= area * c.height_change;
-    else
-      summary.added_m3 += area * c.height_change;
-  }
   setIntervals(errors, measured_.point_noise_m, summary);
   if (!summary.cells.empty()) {
     for (auto& c : summary.cells) c.ix -= min_ix, c.iy -= min_iy;
