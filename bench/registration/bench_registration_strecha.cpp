@@ -6,7 +6,7 @@
 //
 //   bench_registration_strecha SHARED/data/strecha/SET [--work DIR] [--split even-odd|halves]
 //       [--max-image-size N] [--focal-error F] [--prior-sigma M] [--seed N] [--threads N]
-//       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial]
+//       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed]
 //       [--principal-point truth|centre] [--share-calibration] [--reuse-ours]
 //       [--object none|box|wall] [--object-coverage F] [--object-depth F]
 //
@@ -18,13 +18,15 @@
 //
 // The joint strategy (both dates in one adjustment, as COLMAP's mapper has them) tells how much of a
 // difference to COLMAP comes from holding date 1 fixed at its own error. --calibration is how k1 k2, the
-// principal point and p1 p2 are treated: each group tested for significance (test, the default rule), p1 p2
-// held (test-pp), principal point and p1 p2 held at the given point and zero (centre), all refined (free), or
-// k1 k2 held at zero and the rest tested (no-radial; the Strecha images are published undistorted).
+// principal point and p1 p2 are treated: the library's default (test: the principal point held at the given
+// point, k1 k2 and p1 p2 each tested for significance), the principal point refined and tested as well
+// (refine-pp, the default before), p1 p2 held (test-pp), principal point and p1 p2 held at the given point
+// and zero (centre), all refined (free), k1 k2 held at zero and the rest tested (no-radial; the Strecha
+// images are published undistorted), or every intrinsic held at its start (fixed: with --focal-error 0,
+// the true camera bar its 0.17% fx / fy difference, to part the calibration's error from the poses').
 // --principal-point is what both programs are told of the principal point: K's (truth, the default: a
-// calibrated camera) or the image centre (centre: a focal length alone, as EXIF gives it); COLMAP holds it
-// (its default), ours starts from it and keeps a shift the block determines ("centre" under --calibration
-// then holds it at the given point). --share-calibration adjusts date 2 with date 1's calibration held
+// calibrated camera) or the image centre (centre: a focal length alone, as EXIF gives it); both hold it
+// (COLMAP's default and ours). --share-calibration adjusts date 2 with date 1's calibration held
 // (Options::share_calibration).
 // --reuse-ours evaluates the model an earlier run wrote to WORKDIR. --object paints a textured box (or wall)
 // into the date-2 images through the true cameras, in front of the scene (tests/support/strecha): a new
@@ -322,7 +324,7 @@ int main(int argc, char** argv) {
   if (!parseArgs(argc, argv, &a)) {
     std::cerr << "usage: bench_registration_strecha STRECHA_SET [--work DIR] [--split even-odd|halves] [--max-image-size N] "
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
-                 "[--strategy progressive|joint] [--calibration test|test-pp|centre|free|no-radial] [--principal-point truth|centre] "
+                 "[--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed] [--principal-point truth|centre] "
                  "[--share-calibration] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
     return 2;
   }
@@ -374,14 +376,20 @@ int main(int argc, char** argv) {
   if (a.strategy == "joint") opt.strategy = RegistrationStrategy::JointAdjustment;
   if (a.calibration == "centre") {
     opt.reconstruction.bundle.refine_principal_point = opt.reconstruction.bundle.refine_tangential = false;
+  } else if (a.calibration == "fixed") {
+    auto& b = opt.reconstruction.bundle;
+    b.refine_focal = b.refine_principal_point = b.refine_radial = b.refine_tangential = false;
+  } else if (a.calibration == "refine-pp") {
+    opt.reconstruction.bundle.refine_principal_point = true;
   } else if (a.calibration == "test-pp") {
     opt.reconstruction.bundle.refine_tangential = false;
   } else if (a.calibration == "free") {
+    opt.reconstruction.bundle.refine_principal_point = true;
     opt.reconstruction.bundle.calibration_significance = 0.0;
   } else if (a.calibration == "no-radial") {
     opt.reconstruction.bundle.refine_radial = false;
   } else if (a.calibration != "test") {
-    std::cerr << "the calibration rule must be test, test-pp, centre, free or no-radial\n";
+    std::cerr << "the calibration rule must be test, refine-pp, test-pp, centre, free, no-radial or fixed\n";
     return 2;
   }
   reg.setOptions(opt);

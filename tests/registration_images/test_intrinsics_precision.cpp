@@ -72,6 +72,7 @@ SimulatedBlock simulate(const Eigen::Vector2d& principal_offset_px, unsigned see
 BundleAdjustmentOptions selfCalibration() {
   BundleAdjustmentOptions o;
   o.refine_intrinsics = true;
+  o.refine_principal_point = true;  // this convergent ring determines it: the significance rule decides
   return o;
 }
 

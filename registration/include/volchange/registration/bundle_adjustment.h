@@ -25,7 +25,13 @@ struct BundleAdjustmentOptions {
   /// from the poses), on for the final adjustments.
   bool refine_intrinsics = false;
   bool refine_focal = true;
-  bool refine_principal_point = true;
+  /// Off (COLMAP's default too): the principal point stays where it was given (a calibration's, else the
+  /// image centre). Few images along one line cannot tell it from a common tilt of every pose, and the
+  /// significance test below, on real images, keeps a shift of 3 of its sigmas that is not there (Strecha
+  /// fountain-P11 even/odd, 6 images: 9 px in y, every date-1 camera tilted 0.16 deg; held: 0.05 deg,
+  /// date-2 median centre error 5.4 -> 3.6 mm with date 1 on the truth by centres and orientations).
+  /// On when a convergent block determines an offset the calibration does not give (then tested).
+  bool refine_principal_point = false;
   bool refine_radial = true;      ///< k1 k2
   bool refine_k3 = false;         ///< k3 only for wide-angle lenses: it overfits on others
   bool refine_tangential = true;  ///< p1 p2
