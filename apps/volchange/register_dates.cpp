@@ -121,7 +121,7 @@ void addRegistrationOptions(po::options_description& options) {
       "focal-px", po::value<double>(), "initial focal length in pixels of the original images (overrides EXIF)")(
       "principal-point", po::value<std::string>(),
       "X,Y: the principal point in pixels of the original images, from a calibration (default: the image centre); "
-      "self-calibration holds it unless the block determines a shift")(
+      "self-calibration holds it there (a few images cannot tell it from a tilt of every pose)")(
       "strategy", po::value<std::string>()->default_value("progressive"),
       "progressive (the method), joint (one BA over all dates) or independent-gps (each date on its own GPS)")(
       "gps-sigma", po::value<double>()->default_value(5.0),

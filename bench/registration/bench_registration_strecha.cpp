@@ -7,7 +7,7 @@
 //   bench_registration_strecha SHARED/data/strecha/SET [--work DIR] [--split even-odd|halves]
 //       [--max-image-size N] [--focal-error F] [--prior-sigma M] [--seed N] [--threads N]
 //       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed]
-//       [--principal-point truth|centre] [--share-calibration] [--reuse-ours]
+//       [--principal-point truth|centre] [--calibration-sharing auto|shared|per-date] [--reuse-ours]
 //       [--object none|box|wall] [--object-coverage F] [--object-depth F]
 //
 // --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
@@ -26,8 +26,9 @@
 // the true camera bar its 0.17% fx / fy difference, to part the calibration's error from the poses').
 // --principal-point is what both programs are told of the principal point: K's (truth, the default: a
 // calibrated camera) or the image centre (centre: a focal length alone, as EXIF gives it); both hold it
-// (COLMAP's default and ours). --share-calibration adjusts date 2 with date 1's calibration held
-// (Options::share_calibration).
+// (COLMAP's default and ours). --calibration-sharing is Options::calibration_sharing: date 2 adjusted with
+// date 1's calibration unless its own is clearly better (auto, the default), always (shared), or each date
+// self-calibrated (per-date).
 // --reuse-ours evaluates the model an earlier run wrote to WORKDIR. --object paints a textured box (or wall)
 // into the date-2 images through the true cameras, in front of the scene (tests/support/strecha): a new
 // structure of date 2, covering about --object-coverage of each image (default 0.25), at --object-depth of
@@ -223,7 +224,8 @@ struct Args {
               principal_point = "truth";
   int max_size = 0, seed = 7, threads = 2;
   double focal_error = 0.025, prior_sigma = 0.3, object_coverage = 0.25, object_depth = 0.5;
-  bool reuse_ours = false, share_calibration = false;
+  std::string calibration_sharing = "auto";
+  bool reuse_ours = false;
 };
 
 bool parseArgs(int argc, char** argv, Args* a) {
@@ -231,8 +233,8 @@ bool parseArgs(int argc, char** argv, Args* a) {
   a->set = argv[1];
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
-    if (k == "--reuse-ours" || k == "--share-calibration") {
-      (k == "--reuse-ours" ? a->reuse_ours : a->share_calibration) = true;
+    if (k == "--reuse-ours") {
+      a->reuse_ours = true;
       continue;
     }
     if (i + 1 >= argc) return false;
@@ -247,6 +249,7 @@ bool parseArgs(int argc, char** argv, Args* a) {
     else if (k == "--colmap") a->colmap = v;
     else if (k == "--strategy") a->strategy = v;
     else if (k == "--calibration") a->calibration = v;
+    else if (k == "--calibration-sharing") a->calibration_sharing = v;
     else if (k == "--object") a->object = v;
     else if (k == "--principal-point") a->principal_point = v;
     else if (k == "--object-coverage") a->object_coverage = std::atof(v.c_str());
@@ -257,7 +260,8 @@ bool parseArgs(int argc, char** argv, Args* a) {
          (a->colmap == "run" || a->colmap == "skip" || a->colmap == "reuse") &&
          (a->strategy == "progressive" || a->strategy == "joint") &&
          (a->object == "none" || a->object == "box" || a->object == "wall") &&
-         (a->principal_point == "truth" || a->principal_point == "centre");
+         (a->principal_point == "truth" || a->principal_point == "centre") &&
+         (a->calibration_sharing == "auto" || a->calibration_sharing == "shared" || a->calibration_sharing == "per-date");
 }
 
 void writeList(const std::string& path, const std::vector<std::string>& names) {
@@ -325,7 +329,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: bench_registration_strecha STRECHA_SET [--work DIR] [--split even-odd|halves] [--max-image-size N] "
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
                  "[--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed] [--principal-point truth|centre] "
-                 "[--share-calibration] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
+                 "[--calibration-sharing auto|shared|per-date] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
     return 2;
   }
   const StrechaSet truth = volchange::strecha::readStrechaSet(a.set);
@@ -372,7 +376,9 @@ int main(int argc, char** argv) {
     opt.full_size_pixels = 0.0;  // ours and COLMAP compared at the one working size
   }
   opt.num_threads = a.threads;
-  opt.share_calibration = a.share_calibration;
+  opt.calibration_sharing = a.calibration_sharing == "shared"     ? CalibrationSharing::Shared
+                            : a.calibration_sharing == "per-date" ? CalibrationSharing::PerDate
+                                                                  : CalibrationSharing::Auto;
   if (a.strategy == "joint") opt.strategy = RegistrationStrategy::JointAdjustment;
   if (a.calibration == "centre") {
     opt.reconstruction.bundle.refine_principal_point = opt.reconstruction.bundle.refine_tangential = false;
@@ -395,7 +401,7 @@ int main(int argc, char** argv) {
   reg.setOptions(opt);
   // Ours is kept as COLMAP text so that a change of the evaluation does not need the run again.
   const std::string ours_txt =
-      a.work + "/volchange-" + a.strategy + "-" + a.calibration + (a.share_calibration ? "-shared" : "");
+      a.work + "/volchange-" + a.strategy + "-" + a.calibration + (a.calibration_sharing == "auto" ? "" : "-" + a.calibration_sharing);
   const bool reuse_ours = a.reuse_ours && fs::exists(ours_txt + "/date2/images.txt");
   std::map<std::string, CameraPose> ours;
   std::map<std::string, double> ours_focal;  // per image, original pixels

@@ -77,6 +77,10 @@ bool ProgressiveImplicitRegistration::Options::IsValid(std::string* error) const
     *error = "default_focal_factor must be positive and num_threads at least 1";
     return false;
   }
+  if (!(shared_calibration_tolerance >= 0.0)) {
+    *error = "shared_calibration_tolerance must not be negative";
+    return false;
+  }
   if (!(full_size_pixels >= 0.0)) {
     *error = "full_size_pixels must not be negative";
     return false;
@@ -283,7 +287,76 @@ void finishSummary(const ImageBlock& block, int date, const ReconstructionSummar
   summary->cross_date_tie_points = static_cast<int>(summary->cross_date_points.size());
 }
 
+// The previous date's camera (index below \p camera_offset) that \p camera may be: the same image size
+// and a focal length within 5%; -1 when none.
+int previousCamera(const ImageBlock& block, int camera, int camera_offset) {
+  const CameraIntrinsics& mine = block.cameras[camera].intrinsics;
+  for (int c = 0; c < camera_offset; ++c) {
+    const CameraIntrinsics& theirs = block.cameras[c].intrinsics;
+    if (theirs.width == mine.width && theirs.height == mine.height && std::abs(mine.focal() / theirs.focal() - 1.0) < 0.05)
+      return c;
+  }
+  return -1;
+}
+
+// Reprojection RMSE of the observations in images not held fixed (the new date's), working pixels.
+double freeImagesRmse(const ImageBlock& block) {
+  double sum = 0.0;
+  long n = 0;
+  for (const auto& p : block.points) {
+    if (!p.triangulated) continue;
+    for (const auto& o : p.observations) {
+      const BlockImage& im = block.images[o.image];
+      if (!im.registered || im.fixed) continue;
+      const double e = block.reprojectionError(o, p.position);
+      sum += e * e;
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
 }  // namespace
+
+std::string ProgressiveImplicitRegistration::adoptPreviousCalibration(ImageBlock& block, int camera_offset,
+                                                                      ReconstructionSummary* rec) const {
+  std::vector<int> camera_of;
+  std::vector<CameraPose> poses;
+  for (const auto& im : block.images) {
+    camera_of.push_back(im.camera);
+    poses.push_back(im.pose);
+  }
+  const std::vector<TiePoint> points = block.points;
+  const double own = freeImagesRmse(block);
+  int moved = 0;
+  for (auto& im : block.images) {
+    if (im.fixed || !im.registered) continue;
+    const int c = previousCamera(block, im.camera, camera_offset);
+    if (c < 0) continue;
+    im.camera = c;
+    ++moved;
+  }
+  if (moved == 0) return "calibration: no camera of the previous date matches this date's (image size, focal length)";
+  BundleAdjustmentOptions ba = options_.reconstruction.bundle;
+  ba.refine_intrinsics = false;
+  const BundleAdjustmentSummary adjusted = adjustBundle(block, ba);
+  const double shared = freeImagesRmse(block);
+  std::ostringstream s;
+  s << "calibration: reprojection RMSE " << own << " px with this date's own, " << shared
+    << " px with the previous date's";
+  if (!adjusted.failed && shared <= own * (1.0 + options_.shared_calibration_tolerance)) {
+    refineBlock(block, options_.reconstruction, rec);
+    s << ": the previous date's kept (the same camera)";
+    return s.str();
+  }
+  for (std::size_t i = 0; i < block.images.size(); ++i) {
+    block.images[i].camera = camera_of[i];
+    block.images[i].pose = poses[i];
+  }
+  block.points = points;
+  s << ": this date's own kept (over " << 100.0 * options_.shared_calibration_tolerance << "% more)";
+  return s.str();
+}
 
 void ProgressiveImplicitRegistration::registerAlone(ImageBlock& block, DateSummary* summary) const {
   std::vector<int> all(block.images.size());
@@ -326,20 +399,11 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
     block.images.push_back(std::move(im));
     block.images.back().camera += camera_offset;
   }
-  if (options_.share_calibration) {
+  if (options_.calibration_sharing == CalibrationSharing::Shared)
     for (int i : new_images) {
-      BlockImage& im = block.images[i];
-      const CameraIntrinsics& mine = block.cameras[im.camera].intrinsics;
-      for (int c = 0; c < camera_offset; ++c) {
-        const CameraIntrinsics& theirs = block.cameras[c].intrinsics;
-        if (theirs.width == mine.width && theirs.height == mine.height &&
-            std::abs(mine.focal() / theirs.focal() - 1.0) < 0.05) {
-          im.camera = c;
-          break;
-        }
-      }
+      const int c = previousCamera(block, block.images[i].camera, camera_offset);
+      if (c >= 0) block.images[i].camera = c;
     }
-  }
   std::vector<Eigen::Vector3d> old_centres;
   for (int i : old_images) old_centres.push_back(block.images[i].pose.centre());
   const auto new_centres = priorCentres(block, new_images);
@@ -398,6 +462,8 @@ void ProgressiveImplicitRegistration::registerAgainstFixed(ImageBlock& fresh, Da
       refineBlock(block, options_.reconstruction, &rec);
     }
   }
+  if (options_.calibration_sharing == CalibrationSharing::Auto)
+    summary->checks.messages.push_back(adoptPreviousCalibration(block, camera_offset, &rec));
   summary->consensus = crossDateConsensus(block, tracks, options_.reconstruction.triangulation);
   if (!summary->consensus.follows_stable_set)
     for (auto& im : block.images)

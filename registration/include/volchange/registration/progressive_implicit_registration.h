@@ -41,6 +41,10 @@ enum class RegistrationStrategy {
 
 const char* strategyName(RegistrationStrategy strategy);
 
+/// Whether a new date's images are adjusted with the previous date's calibration
+/// (ProgressiveImplicitRegistration::Options::calibration_sharing).
+enum class CalibrationSharing { PerDate, Shared, Auto };
+
 /// One image of a new date.
 struct ImageInput {
   std::string path;
@@ -50,8 +54,8 @@ struct ImageInput {
   /// Options::default_focal_factor when unset.
   std::optional<double> focal_px;
   /// Principal point in pixels of the original image (OpenCV's convention: (0, 0) the centre of the
-  /// top-left pixel), from a calibration; the image centre when unset. Self-calibration starts from it,
-  /// and holds it there unless the block determines a significant shift.
+  /// top-left pixel), from a calibration; the image centre when unset. Self-calibration holds it there
+  /// (BundleAdjustmentOptions::refine_principal_point).
   std::optional<Eigen::Vector2d> principal_point_px;
 };
 
@@ -116,13 +120,22 @@ class ProgressiveImplicitRegistration {
     /// Initial focal length as a multiple of the long side when neither EXIF nor the user gives one
     /// (1.2: a 45-degree lens, typical of UAV cameras); self-calibration refines it.
     double default_focal_factor = 1.2;
-    /// Progressive strategy: a camera of the new date with the previous date's image size and a focal
-    /// prior within 5% of that date's calibrated focal length is taken to be the same camera, and the new
-    /// images are adjusted with the previous date's calibration, held. A camera calibrated on each date
-    /// alone lets the focal length trade off against the distance to the scene on each side (Strecha
-    /// fountain-P11 halves: the dates' focal lengths 0.11% apart); holding it is wrong for a camera
-    /// whose lens changed between the surveys (refocused, a zoom moved). Off: each date self-calibrates.
-    bool share_calibration = false;
+    /// Progressive strategy: which calibration the new date's images are adjusted with. A camera of the
+    /// new date with the previous date's image size and a focal prior within 5% of that date's
+    /// calibrated focal length may be the same camera. Shared: the new images take the previous date's
+    /// calibration, held. PerDate: each date self-calibrates. Auto (the default): the date self-calibrates,
+    /// then is adjusted again with the previous date's calibration, which it keeps unless its own
+    /// calibration explains the new images clearly better (reprojection RMSE lower by more than
+    /// shared_calibration_tolerance). A date calibrated alone, with date i held fixed, lets its focal
+    /// length and distortion trade off against its poses (Strecha entry-P10 halves: date-2 median centre
+    /// error 89.5 mm per date, 67.5 mm shared, 61.1 mm with the true intrinsics); a lens that changed
+    /// between the surveys (refocused, a zoom moved: the generated survey's 3% focal and k1 steps) shows in
+    /// the residuals and keeps its own.
+    CalibrationSharing calibration_sharing = CalibrationSharing::Auto;
+    /// Auto: the relative increase of the new date's reprojection RMSE that the previous date's
+    /// calibration may cost. A camera model that is right for both dates costs a few parameters' worth
+    /// (under 1% on the Strecha sets); a changed lens costs the part of its change the poses cannot absorb.
+    double shared_calibration_tolerance = 0.05;
     /// Threads for feature extraction and matching (the results do not depend on it).
     int num_threads = 2;
     ProgressCallback progress;
@@ -156,6 +169,9 @@ class ProgressiveImplicitRegistration {
   void matchPairs(ImageBlock& block, const std::vector<std::pair<int, int>>& pairs, DateSummary* summary) const;
   void registerAlone(ImageBlock& block, DateSummary* summary) const;
   void registerAgainstFixed(ImageBlock& block, DateSummary* summary) const;
+  /// CalibrationSharing::Auto: the new date's images (not fixed) adjusted with the matching camera of
+  /// the previous date, kept or put back by their RMSE; returns what was decided.
+  std::string adoptPreviousCalibration(ImageBlock& block, int camera_offset, ReconstructionSummary* rec) const;
   void registerJointly(ImageBlock& block, DateSummary* summary);
 
   Options options_;
