@@ -134,7 +134,8 @@ class ProgressiveImplicitRegistration {
     CalibrationSharing calibration_sharing = CalibrationSharing::Auto;
     /// Auto: the relative increase of the new date's reprojection RMSE that the previous date's
     /// calibration may cost. A camera model that is right for both dates costs a few parameters' worth
-    /// (under 1% on the Strecha sets); a changed lens costs the part of its change the poses cannot absorb.
+    /// (0.01-0.1% on the Strecha sets, both splits); a changed lens costs the part of its change the poses
+    /// cannot absorb (the generated survey's 3% focal and k1 steps: 0.29 -> 0.56 px, +94%).
     double shared_calibration_tolerance = 0.05;
     /// Threads for feature extraction and matching (the results do not depend on it).
     int num_threads = 2;
