@@ -331,7 +331,8 @@ bool PointVerdict::roofAbove(CoverAbove& cover) const {
 // 318 swayed crown points flagged: a crown's points within half a metre are a patch of one plane),
 // earthworks P 0.9887 -> 0.9858 and yard outliers flagged 0.117 -> 0.162. Two surface distances first
 // and the voxel only where those hold none of the other date: yard 4-6 F1 0.729, but the demolition
-// series P 0.9898 (121 crown points) and the yard control 0.00068 -> 0.00096.
+// series P 0.9898 (121 crown points) and the yard control 0.00068 -> 0.00096. Keeping the voxel and asking
+// the other date's nearest point to be scattered too: yard 4-6 F1 0.754, the demolition series P 0.9838.
 bool PointVerdict::movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const {
   if (!mine.get().scattered()) return false;
   const auto around = other_.surfaceNear(p, s_.leaf);
