@@ -326,13 +326,13 @@ bool PointVerdict::roofAbove(CoverAbove& cover) const {
 // other date goes on beyond p (the far rim). A removed solid's nearest remains are a wall, the ground
 // or a corner on one side of it only.
 // The voxel is the reach because a crown sways by metres whatever the spacing. Measured against a reach
-// of two surface distances (bench_families and detection_breakdown, worst seed): yard F1 0.644 -> 0.687
-// (seeds 1-3) and 0.714 -> 0.748 (4-6), but the demolition series' precision 0.9961 -> 0.9797 (seed 1,
-// 318 swayed crown points flagged: a crown's points within half a metre are a patch of one plane),
-// earthworks P 0.9887 -> 0.9858 and yard outliers flagged 0.117 -> 0.162. Two surface distances first
-// and the voxel only where those hold none of the other date: yard 4-6 F1 0.729, but the demolition
-// series P 0.9898 (121 crown points) and the yard control 0.00068 -> 0.00096. Keeping the voxel and asking
-// the other date's nearest point to be scattered too: yard 4-6 F1 0.754, the demolition series P 0.9838.
+// of two surface distances (bench_families, worst seed; detection_breakdown, the demolition series' worst
+// pair of seeds 1-3, today P 0.9879, F1 0.9741): yard F1 0.644 -> 0.687 (seeds 1-3), 0.714 -> 0.748
+// (4-6), but demolition P 0.9797, F1 0.9701 (seed 1: 318 swayed crown points flagged, a crown's points
+// within half a metre being a patch of one plane), earthworks P 0.9887 -> 0.9858, yard outliers flagged
+// 0.117 -> 0.162. Two surface distances first and the voxel only where those hold none of the other
+// date: yard 4-6 F1 0.729, demolition F1 0.9713 (121 crown points), yard control 0.00068 -> 0.00096.
+// The voxel with the other date's nearest point scattered too: yard 4-6 F1 0.754, demolition P 0.9838.
 bool PointVerdict::movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const {
   if (!mine.get().scattered()) return false;
   const auto around = other_.surfaceNear(p, s_.leaf);
