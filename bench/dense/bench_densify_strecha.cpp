@@ -10,7 +10,8 @@
 //     wall, both turned upright (the set's frame has no vertical axis; survey clouds do): the fraction of the
 //     wall's points flagged as change (found as added), and of the even points the wall hides from the odd
 //     images (framed by 3 of them, seen past the wall by fewer), the fraction flagged (must stay at the rate
-//     of the rest: the surfaces it hides are missing data, not removal).
+//     of the rest: the surfaces it hides are missing data, not removal); and the even against the odd cloud
+//     without the wall, where nothing changed: the fraction of each flagged.
 //
 //   bench_densify_strecha SHARED/data/strecha/SET [--work DIR] [--max-image-size N] [--threads N]
 //       [--coverage F] [--depth-fraction F] [--seed N]
@@ -92,6 +93,9 @@ int main(int argc, char** argv) {
                 "the other even points %.2f%% of %zu\n",
                 rate(r.on_wall_changed, r.on_wall), r.on_wall, rate(r.hidden_changed, r.hidden), r.hidden,
                 rate(r.other_changed, r.other), r.other);
+    std::printf("no change: between the halves (no wall) flagged %.2f%% of %zu even, %.2f%% of %zu odd points\n",
+                rate(r.halves_even_changed, r.halves_even), r.halves_even, rate(r.halves_odd_changed, r.halves_odd),
+                r.halves_odd);
     std::printf("TABLE %s | %d px | halves C2C %.3f / %.3f GSD | wall plane %.3f GSD, covered %.1f%% | wall found "
                 "%.1f%%, hidden flagged %.2f%% (rest %.2f%%) | %.0f s, load %.1f\n",
                 r.set.c_str(), a.max_image_size, r.even_to_odd_m / r.gsd, r.odd_to_even_m / r.gsd,

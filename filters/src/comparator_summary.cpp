@@ -38,6 +38,8 @@ std::string HierarchicalOctreeComparator::Summary::FullReport() const {
                 d.nodes_examined, d.nodes_changed, d.seconds);
   s << format("  components kept %zu, dropped %zu; points kept unchanged for lack of free-space evidence %zu\n",
               components_kept, components_dropped, points_without_free_space_evidence);
+  if (!reference_sight.empty())
+    s << "  free-space evidence along: reference " << reference_sight << "; target " << target_sight << "\n";
   if (own_plane_median > 0.0)
     s << format("  plane spread: cross-date median %.4f m, own noise %.4f m, used %.4f m\n", cross_plane_median,
                 own_plane_median, stable_plane_median);

@@ -4,6 +4,7 @@
 #include <volchange/common/error.h>
 #include <volchange/filters/change_octree.h>
 
+#include "line_of_sight.h"
 #include "median.h"
 #include "morton_code.h"
 #include <volchange/common/parallel_for.h>
@@ -568,6 +569,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   struct DateView {
     const std::vector<KeyedIndex>* sorted;
     const std::vector<Eigen::Vector3f>* points;
+    const std::vector<Eigen::Vector3f>* sight;  // empty: the vertical
     detail::PointVerdict verdict;
     std::vector<std::uint8_t>* changed;
   };
@@ -580,6 +582,19 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   scales.evidence_points = kEvidencePoints;
   scales.displacement_reach = static_cast<float>(opt.displacement_reach);
   scales.disabled = opt.disabled_rules;
+  // The line of sight (Options::line_of_sight): what hides a point lies anywhere up to its sensor, within
+  // the scene.
+  scales.sight_reach = static_cast<float>(cube_size);
+  detail::SightFromNormals ref_sight, tgt_sight;
+  if (opt.line_of_sight != Options::LineOfSight::Vertical) {
+    const bool force = opt.line_of_sight == Options::LineOfSight::Normals;
+    ref_sight = detail::sightFromNormals(*reference_, r, force);
+    tgt_sight = detail::sightFromNormals(*target_, r, force);
+  }
+  summary.reference_sight = ref_sight.sight.empty() ? "vertical" : "normals";
+  summary.target_sight = tgt_sight.sight.empty() ? "vertical" : "normals";
+  if (!ref_sight.why.empty()) summary.reference_sight += " (" + ref_sight.why + ")";
+  if (!tgt_sight.why.empty()) summary.target_sight += " (" + tgt_sight.why + ")";
   {
     // The median count of a point's own neighbours within two surface distances, over a sample of each
     // date: what a surface holds at this spacing and radius.
@@ -595,8 +610,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     }
     scales.isolated_below = static_cast<std::size_t>(kIsolatedFraction * detail::median(std::move(counts)));
   }
-  const DateView dates[2] = {{&ref_sorted, &ref_pts, {*ref_columns, *tgt_columns, scales}, &reference_changed_},
-                             {&tgt_sorted, &tgt_pts, {*tgt_columns, *ref_columns, scales}, &target_changed_}};
+  const DateView dates[2] = {
+      {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, scales}, &reference_changed_},
+      {&tgt_sorted, &tgt_pts, &tgt_sight.sight, {*tgt_columns, *ref_columns, scales}, &target_changed_}};
   parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) {
       for (const DateView& date : dates) {
@@ -604,7 +620,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         for (std::size_t j = pb; j < pe; ++j) {
           const std::uint32_t idx = (*date.sorted)[j].index;
           const Eigen::Vector3f& p = (*date.points)[idx];
-          const auto result = date.verdict.judge(p);
+          const auto result = date.verdict.judge(p, date.sight->empty() ? nullptr : &(*date.sight)[idx]);
           if (result.verdict == detail::Verdict::NoEvidence) ++without_evidence[c];
           if (result.changed) (*date.changed)[idx] = 1;
         }

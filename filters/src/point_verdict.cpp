@@ -12,6 +12,13 @@ constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper tha
 // members of p's own cluster in the shell are a few of its tens of points, while at the foot of a wall
 // or by an edge the other face is a third to a half of them (see outlier()).
 constexpr double kTrimmedShare = 0.9;
+// The cone in front of a point along its line of sight (see alongSight): its probes' radius over their
+// distance (a half-angle of 24 degrees). Strecha change cases (fountain-P11, Herz-Jesus-P25 at 512 px):
+// 0.5 flags 3.5% of the facade a new wall hides (fountain), 0.7 none; 1.0 finds 1.3% less of the wall
+// (Herz-Jesus). Wider = fewer removals found, never more.
+constexpr float kSightCone = 0.7f;
+// A surface the cone meets crosses the line of sight when its normal is within 60 degrees of it.
+constexpr float kAcrossSight = 0.5f;
 }  // namespace
 
 class PointVerdict::OwnSurface {
@@ -57,10 +64,12 @@ PointVerdict::PointVerdict(const PointColumns& own, const PointColumns& other, c
       hole_steps_(static_cast<int>(std::ceil(scales.max_hole_size / scales.surface_distance))),
       hole_columns_(static_cast<int>(std::ceil(scales.max_hole_size / scales.column_size))) {}
 
-PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
+PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::Vector3f* sight) const {
   const float r = s_.surface_distance;
   OwnSurface mine(own_, p, 2 * r);
   CoverAbove cover(other_, p, r);
+  // Along a line of sight, a wall of the other date that hid p hides it: p is covered there, not gone.
+  const auto wallHid = [&] { return !sight && hiddenBehindWall(p, mine, cover); };
   const auto verdict = [&] {
     // A counterpart closer than the plane distance: p is on the other date's surface (and the plane
     // fits below, the costly part, are skipped for most stable points).
@@ -86,12 +95,12 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
         return wide.planar && std::abs(wide.distance) <= s_.plane_distance ? Verdict::Unchanged : Verdict::Changed;
       }
       if (near.points >= PointColumns::kMinPlanePoints)  // the cheapest test first
-        return wallMayHide(p) && !other_.hasPointWithin(p, 0.5f * r) && hiddenBehindWall(p, mine, cover)
+        return wallMayHide(p) && !other_.hasPointWithin(p, 0.5f * r) && wallHid()
                    ? Verdict::Changed
                    : Verdict::Unchanged;
       if (near.points > 0) {
         if (other_.hasPointWithin(p, 0.5f * r)) return Verdict::Unchanged;
-        if (wallMayHide(p) && hiddenBehindWall(p, mine, cover)) return Verdict::Changed;
+        if (wallMayHide(p) && wallHid()) return Verdict::Changed;
         if (levelInColumn(p, s_.plane_distance)) return Verdict::Unchanged;
         const auto wide = other_.surfaceNear(p, 2 * r);
         return !off(PointRule::PlaneOffset) && wide.planar && std::abs(wide.distance) > s_.plane_distance
@@ -103,6 +112,7 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p) const {
     // distance (a slab revealed beside the old facade, the ground beside a new container).
     const auto wide = other_.surfaceNear(p, 2 * r);
     if (!off(PointRule::PlaneOffset) && wide.planar && std::abs(wide.distance) > s_.plane_distance) return Verdict::Changed;
+    if (sight) return alongSight(p, *sight) == Sight::SeenThrough ? Verdict::Changed : Verdict::NoEvidence;
     return surfaceMoved(p, mine, cover) || displacedAlongNormal(p, mine) ? Verdict::Changed : Verdict::NoEvidence;
   }();
   if (verdict != Verdict::Changed) return {verdict, false};
@@ -167,6 +177,46 @@ bool PointVerdict::displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mi
     }
   }
   return false;
+}
+
+// The free-space evidence along p's line of sight \p sight (toward the sensor that saw p), where the
+// vertical is not it (a street-level or oblique image set): the other date holds a surface behind p
+// (farther along the line of sight) and nothing in front of p: its sensor saw through p's place (a wall
+// built in front of a facade, found on the wall). Anything of the other date in front of p hid p from it
+// (the facade behind that wall, seen from the other date): missing data, not removal. Whether p's own
+// date saw that surface behind p too says nothing: its views passed beside p, as the other date's views
+// of the facade around a new wall do (asking it lost half of the wall in the Strecha cases). The walk
+// behind p probes 0.9 surface distances every 1.5, so that no surface across the line is stepped over,
+// from a surface distance off p (the other date's own surface at p was looked for before).
+PointVerdict::Sight PointVerdict::alongSight(const Eigen::Vector3f& p, const Eigen::Vector3f& sight) const {
+  if (s_.sight_reach <= 0.0f) return Sight::Nothing;
+  const float r = s_.surface_distance;
+  constexpr int kMaxSteps = 2048;  // a long walk takes longer steps, its probes widened alike
+  const int steps = std::min(kMaxSteps, std::max(1, static_cast<int>(std::ceil(s_.sight_reach / (1.5f * r)))));
+  const float step = std::max(1.5f * r, s_.sight_reach / static_cast<float>(steps));
+  const float probe = 0.6f * step;
+  // The cone about the line of sight in front of p: p's normal is not its ray. A surface the cone meets
+  // hides p when it crosses the line of sight (the wall built in front of a facade), not when it runs
+  // along it (the ground in front of a wall's foot, under a level line of sight).
+  for (float d = 2.0f * r; d < s_.sight_reach;) {
+    const float radius = std::max(0.9f * r, kSightCone * d);
+    const auto met = other_.nearestPoint(p + sight * (d + radius), radius);
+    if (met.found) {
+      const auto surface = other_.surfaceNear(met.point, 2 * r);
+      if (!surface.planar || std::abs(surface.normal.dot(sight)) >= kAcrossSight) return Sight::Covered;
+    }
+    d += 2.0f * radius;
+  }
+  const Eigen::Vector3f back = -sight;
+  const Eigen::Vector3f start = p + back * r;
+  if (!other_.hasPointNearSteps(start, back, step, steps, probe)) return Sight::Nothing;
+  for (int i = 1; i <= steps; ++i) {
+    const Eigen::Vector3f q = start + back * (step * static_cast<float>(i));
+    if (!other_.hasPointWithin(q, probe)) continue;
+    // A surface, not a few stray points.
+    return other_.surfaceNear(q, 2 * r).points >= PointColumns::kMinPlanePoints ? Sight::SeenThrough : Sight::Nothing;
+  }
+  return Sight::Nothing;
 }
 
 // The other date's surface moved away from p (rather than missing there): see the header.

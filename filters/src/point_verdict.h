@@ -25,6 +25,9 @@ struct PointStepScales {
   std::size_t isolated_below = 0;
   /// How far along a point's normal the other date's displaced surface is looked for, m; 0 = not.
   float displacement_reach = 0.0f;
+  /// How far along a point's line of sight (see PointVerdict::judge) the other date's surfaces are
+  /// looked for, in front of the point and behind it, m; 0 = not.
+  float sight_reach = 0.0f;
   /// PointRule bits switched off (ablation studies).
   unsigned disabled = 0;
 };
@@ -44,7 +47,9 @@ class PointVerdict {
     Verdict verdict = Verdict::Unchanged;
     bool changed = false;  ///< Changed and not moving clutter
   };
-  Result judge(const Eigen::Vector3f& p) const;
+  /// With \p sight (unit, from p toward the sensor that saw it), the free-space evidence is looked for
+  /// along it rather than along the vertical (see alongSight).
+  Result judge(const Eigen::Vector3f& p, const Eigen::Vector3f* sight = nullptr) const;
 
  private:
   /// p's own neighbourhood over two surface distances, fitted on first use.
@@ -65,6 +70,8 @@ class PointVerdict {
   bool outlier(const Eigen::Vector3f& p) const;
   bool off(PointRule rule) const { return (s_.disabled & static_cast<unsigned>(rule)) != 0; }
   bool displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mine) const;
+  enum class Sight { Nothing, Covered, SeenThrough };
+  Sight alongSight(const Eigen::Vector3f& p, const Eigen::Vector3f& sight) const;
 
   const PointColumns& own_;
   const PointColumns& other_;

@@ -222,6 +222,14 @@ StrechaDenseReport measureStrechaSet(const std::string& set_dir, const std::stri
     r.gsd = 0.5 * (even.summary.median_gsd + odd.summary.median_gsd);
     r.even_to_odd_m = median(nearestDistances(even.points, odd.points));
     r.odd_to_even_m = median(nearestDistances(odd.points, even.points));
+    // Nothing changed between the halves: what the comparator flags there is false change.
+    PairChangeOptions halves_options;
+    halves_options.detection.threads = halves_options.volume.threads = options.threads;
+    const Eigen::Matrix3d up = uprightRotation(camerasOf(set, set.imageNames()));
+    const PairChange same = comparePair(rotated(even.cloud, up), rotated(odd.cloud, up), halves_options);
+    for (auto c : same.reference_changed) r.halves_even_changed += c;
+    for (auto c : same.target_changed) r.halves_odd_changed += c;
+    r.halves_even = even.points.size(), r.halves_odd = odd.points.size();
   }
 
   // 2. The wall painted into the odd images.

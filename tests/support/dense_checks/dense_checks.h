@@ -93,6 +93,9 @@ struct StrechaDenseReport {
   /// points on the wall and those flagged changed; the even points the wall hides from the odd images
   /// (hiddenByObject, 3 views), and the other even points, with those flagged changed.
   std::size_t on_wall = 0, on_wall_changed = 0, hidden = 0, hidden_changed = 0, other = 0, other_changed = 0;
+  /// comparePair(even, odd) without the wall (when the halves are run), the same way: the points of each
+  /// half, and those flagged changed (false change: nothing changed).
+  std::size_t halves_even = 0, halves_even_changed = 0, halves_odd = 0, halves_odd_changed = 0;
   std::string detection_report, volume_report;
   double seconds = 0.0;
 };

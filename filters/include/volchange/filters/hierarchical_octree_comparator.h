@@ -176,6 +176,15 @@ class HierarchicalOctreeComparator {
     /// PointRule bits switched off: for ablation studies only (bench_families --ablation); 0 = every
     /// rule on. The hole test, the displacement test and the component filter have their own options.
     unsigned disabled_rules = 0;
+    /// Along what the free-space evidence of the point step looks ("did the other date see through where
+    /// this point is"). Automatic: along each point's normal where a date's cloud carries normals
+    /// oriented toward its sensor (volchange densify writes each point's normal facing the camera that
+    /// matched it; kOrientedShare of neighbouring normals point to one side), else the vertical, the line
+    /// of sight of nadir surveys (airborne LiDAR, clouds without normals). Along the line of sight, what
+    /// the other date holds in front of p hid p (not removal); its surface behind p, where p's own date
+    /// saw none, is the other date seeing through p's place. Vertical or Normals force one.
+    enum class LineOfSight { Automatic, Vertical, Normals };
+    LineOfSight line_of_sight = LineOfSight::Automatic;
     /// Worker threads, 0 = hardware concurrency. Results are identical whatever the number.
     int threads = 0;
     ProgressCallback progress;
@@ -235,6 +244,9 @@ class HierarchicalOctreeComparator {
     /// Points without a counterpart in the other date that were kept unchanged for lack of evidence
     /// that the other date saw the space free (holes, occlusions).
     std::size_t points_without_free_space_evidence = 0;
+    /// What the free-space evidence looked along for the reference and the target points (Options::
+    /// line_of_sight): "vertical" or "normals", with the reason.
+    std::string reference_sight, target_sight;
     std::vector<DepthSummary> depths;
     double seconds = 0.0;
 

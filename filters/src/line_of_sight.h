@@ -1,0 +1,38 @@
+#pragma once
+// Each point's direction toward the sensor that saw it, where a cloud says so: the free-space evidence of
+// the point step ("did the other date see through where this point is") looks along it instead of the
+// vertical, which is the line of sight of nadir surveys only (a street-level or oblique image set sees a
+// facade, and what hides it, from the side).
+
+#include <volchange/common/point_cloud.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace volchange::detail {
+
+/// What a cloud's normals (nx ny nz, or normal_x ...) say of its sensor.
+struct SightFromNormals {
+  std::vector<Eigen::Vector3f> sight;  ///< unit, one per point; empty when the normals are not used
+  std::size_t sampled = 0;             ///< sampled point pairs on one surface (neighbours of a sample)
+  double agreeing = 0.0;               ///< the share of them whose normals point to the same side
+  std::string why;                     ///< one sentence: used, or why not
+};
+
+/// The share of neighbouring points (on one surface, within \p radius) whose normals point to the same
+/// side that makes a cloud's normals oriented toward its sensor: a dense matcher's (volchange densify
+/// writes each point's normal facing the camera that matched it) or a scanner's. Normals fitted without
+/// an orientation point either way of their surface: about half agree. Orientation toward one fixed
+/// viewpoint (PCL's NormalEstimation about the origin) agrees too, and is taken for the sensor's: the
+/// option HierarchicalOctreeComparator::Options::line_of_sight overrides.
+constexpr double kOrientedShare = 0.9;
+
+/// The normals of \p cloud as directions toward its sensor when they are oriented (kOrientedShare of a
+/// sample of neighbour pairs within \p radius agree in sign), or when \p force; none when the cloud has
+/// no normals, or a normal is not finite and non-zero (sight then stays empty and why says so).
+SightFromNormals sightFromNormals(const PointCloud& cloud, float radius, bool force);
+
+}  // namespace volchange::detail
