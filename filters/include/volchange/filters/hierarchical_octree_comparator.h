@@ -67,6 +67,10 @@
 ///    bracketed by the wall on its left and right, a hole in the ground under a tree by the ground around
 ///    it; a demolished storey is not); and, B above, B's surface over p is not a wall going on up from p while p itself
 ///    lies on a wall (a hole at the foot of a facade, behind a tree).
+/// The column is the line of sight of nadir surveys only. Where a date's cloud carries normals oriented
+/// toward its sensor (Options::line_of_sight), its points are judged along their normals instead: the
+/// other date's surface behind p, with nothing of it crossing a 24-degree cone in front of p, is evidence
+/// (it saw through p's place); anything crossing that cone hid p: missing data, never removal.
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
