@@ -30,7 +30,7 @@ SightFromNormals sightFromNormals(const PointCloud& cloud, float radius, bool fo
   const ScalarField* ny = firstOf(cloud, {"ny", "normal_y"});
   const ScalarField* nz = firstOf(cloud, {"nz", "normal_z"});
   if (!nx || !ny || !nz) {
-    out.why = "no normals: the vertical";
+    out.why = "no normals";
     return out;
   }
   std::vector<Eigen::Vector3f> sight(cloud.size());
@@ -39,7 +39,7 @@ SightFromNormals sightFromNormals(const PointCloud& cloud, float radius, bool fo
                             static_cast<float>(nz->values[i]));
     const float length = n.norm();
     if (!std::isfinite(length) || length < 1e-6f) {
-      out.why = "a normal is zero or not finite: the vertical";
+      out.why = "a normal is zero or not finite";
       return out;
     }
     sight[i] = n / length;
@@ -66,12 +66,12 @@ SightFromNormals sightFromNormals(const PointCloud& cloud, float radius, bool fo
   char line[200];
   if (!force && (out.sampled < 100 || out.agreeing < kOrientedShare)) {
     std::snprintf(line, sizeof line,
-                  "normals not oriented (%.0f%% of %zu neighbour pairs on one side, %.0f%% needed): the vertical",
+                  "normals not oriented: %.0f%% of %zu neighbour pairs on one side, %.0f%% needed",
                   100.0 * out.agreeing, out.sampled, 100.0 * kOrientedShare);
     out.why = line;
     return out;
   }
-  std::snprintf(line, sizeof line, "the normals (%.0f%% of %zu neighbour pairs on one side%s)", 100.0 * out.agreeing,
+  std::snprintf(line, sizeof line, "%.0f%% of %zu neighbour pairs on one side%s", 100.0 * out.agreeing,
                 out.sampled, force ? ", as asked" : "");
   out.why = line;
   out.sight = std::move(sight);

@@ -19,7 +19,7 @@ struct SightFromNormals {
   std::vector<Eigen::Vector3f> sight;  ///< unit, one per point; empty when the normals are not used
   std::size_t sampled = 0;             ///< sampled point pairs on one surface (neighbours of a sample)
   double agreeing = 0.0;               ///< the share of them whose normals point to the same side
-  std::string why;                     ///< one sentence: used, or why not
+  std::string why;                     ///< what the normals showed, or why they are not used
 };
 
 /// The share of neighbouring points (on one surface, within \p radius) whose normals point to the same

@@ -70,6 +70,15 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
   CoverAbove cover(other_, p, r);
   // Along a line of sight, a wall of the other date that hid p hides it: p is covered there, not gone.
   const auto wallHid = [&] { return !sight && hiddenBehindWall(p, mine, cover); };
+  // p stands off a plane of the other date by more than the plane distance; along a line of sight, on
+  // the sensor's side of it only: behind it, that plane hid p (the Strecha facade behind a new wall, by
+  // the facade's parts both dates saw: 2.35% of it flagged, none on its sensor's side only).
+  const auto sensorSide = [&](const PointColumns::LocalSurface& plane) {
+    return !sight || plane.distance * plane.normal.dot(*sight) > 0.0f;
+  };
+  const auto standsOff = [&](const PointColumns::LocalSurface& plane) {
+    return !off(PointRule::PlaneOffset) && plane.planar && std::abs(plane.distance) > s_.plane_distance && sensorSide(plane);
+  };
   const auto verdict = [&] {
     // A counterpart closer than the plane distance: p is on the other date's surface (and the plane
     // fits below, the costly part, are skipped for most stable points).
@@ -92,6 +101,7 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
         if (std::abs(near.distance) <= s_.plane_distance) return Verdict::Unchanged;
         const auto wide = other_.surfaceNear(p, 2 * r);
         if (off(PointRule::PlaneOffset)) return Verdict::Unchanged;
+        if (!sensorSide(near)) return Verdict::NoEvidence;
         return wide.planar && std::abs(wide.distance) <= s_.plane_distance ? Verdict::Unchanged : Verdict::Changed;
       }
       if (near.points >= PointColumns::kMinPlanePoints)  // the cheapest test first
@@ -103,15 +113,13 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
         if (wallMayHide(p) && wallHid()) return Verdict::Changed;
         if (levelInColumn(p, s_.plane_distance)) return Verdict::Unchanged;
         const auto wide = other_.surfaceNear(p, 2 * r);
-        return !off(PointRule::PlaneOffset) && wide.planar && std::abs(wide.distance) > s_.plane_distance
-                   ? Verdict::Changed
-                   : Verdict::Unchanged;
+        return standsOff(wide) ? Verdict::Changed : Verdict::Unchanged;
       }
     }
     // The same a little farther out: a plane of the other date that p stands off by more than the plane
     // distance (a slab revealed beside the old facade, the ground beside a new container).
     const auto wide = other_.surfaceNear(p, 2 * r);
-    if (!off(PointRule::PlaneOffset) && wide.planar && std::abs(wide.distance) > s_.plane_distance) return Verdict::Changed;
+    if (standsOff(wide)) return Verdict::Changed;
     if (sight) return alongSight(p, *sight) == Sight::SeenThrough ? Verdict::Changed : Verdict::NoEvidence;
     return surfaceMoved(p, mine, cover) || displacedAlongNormal(p, mine) ? Verdict::Changed : Verdict::NoEvidence;
   }();

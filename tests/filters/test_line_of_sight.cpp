@@ -92,11 +92,38 @@ TEST(LineOfSight, AWallBuiltInFrontOfAFacadeIsChangeAndWhatItHidesIsNot) {
     const double covered = flagged(comparator.referenceChanged(), before, 2);
     const double rest = flagged(comparator.referenceChanged(), before, 0);
     std::cout << "wall flagged " << wall << ", hidden " << covered << ", rest " << rest << "\n";
-    if (sight == Sight::Automatic) {  // measured: 0.976, 0.0014, 0.0001
+    if (sight == Sight::Automatic) {  // measured: 0.963, 0, 0
       EXPECT_EQ(summary.reference_sight.rfind("normals", 0), 0u) << summary.reference_sight;
       EXPECT_GE(wall, 0.9);
       EXPECT_LE(covered, 0.005);
       EXPECT_LE(rest, 0.005);
     }  // the vertical, for the record: 0.981, 0.013, 0.0002 (on Strecha's images the hidden facade's 59%)
   }
+}
+
+TEST(LineOfSight, AWallRemovedFromBeforeAFacadeIsChangeAndWhatItRevealsIsNot) {
+  // The same dates the other way: the wall is gone, the facade and ground it hid are seen again.
+  const LabelledCloud before = street(33, true), after = street(34, false);
+  HierarchicalOctreeComparator comparator;
+  test::compare(comparator, before.cloud, after.cloud);
+  const double wall = flagged(comparator.referenceChanged(), before, 1);
+  const double revealed = flagged(comparator.targetChanged(), after, 2);
+  const double rest = flagged(comparator.targetChanged(), after, 0);
+  std::cout << "wall flagged " << wall << ", revealed " << revealed << ", rest " << rest << "\n";
+  EXPECT_GE(wall, 0.9);  // measured: 0.953, 0.003, 0
+  EXPECT_LE(revealed, 0.005);
+  EXPECT_LE(rest, 0.005);
+}
+
+TEST(LineOfSight, NormalsNotOrientedLeaveTheVertical) {
+  // Normals of either sign (fitted without a viewpoint) say nothing of the sensor.
+  LabelledCloud before = street(35, false);
+  const LabelledCloud after = street(36, true);
+  ScalarField* ny = before.cloud.field("ny");
+  ScalarField* nz = before.cloud.field("nz");
+  for (std::size_t i = 0; i < before.cloud.size(); i += 2) ny->values[i] = -ny->values[i], nz->values[i] = -nz->values[i];
+  HierarchicalOctreeComparator comparator;
+  const auto summary = test::compare(comparator, before.cloud, after.cloud);
+  EXPECT_EQ(summary.reference_sight.rfind("vertical", 0), 0u) << summary.reference_sight;
+  EXPECT_EQ(summary.target_sight.rfind("normals", 0), 0u) << summary.target_sight;
 }
