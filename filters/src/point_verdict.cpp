@@ -13,10 +13,15 @@ constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper tha
 // or by an edge the other face is a third to a half of them (see outlier()).
 constexpr double kTrimmedShare = 0.9;
 // The cone in front of a point along its line of sight (see alongSight): its probes' radius over their
-// distance (a half-angle of 24 degrees). Strecha change cases (fountain-P11, Herz-Jesus-P25 at 512 px):
+// distance (a half-angle of 24 degrees), up to kSightConeLeaves. Strecha change cases (fountain-P11, Herz-Jesus-P25 at 512 px):
 // 0.5 flags 3.5% of the facade a new wall hides (fountain), 0.7 none; 1.0 finds 1.3% less of the wall
 // (Herz-Jesus). Wider = fewer removals found, never more.
 constexpr float kSightCone = 0.7f;
+// The cone's probes widen up to this many finest voxels, and the walk goes on as a cylinder: a probe
+// visits the columns its sphere spans, and a cone over the scene made Herz-Jesus-P25's comparison 6.5
+// times slower. 8 leaves changes no number of the Strecha cases above; 4 flags 7.4% of fountain-P11's
+// hidden facade, 2 16.7%.
+constexpr float kSightConeLeaves = 8.0f;
 // A surface the cone meets crosses the line of sight when its normal is within 60 degrees of it.
 constexpr float kAcrossSight = 0.5f;
 }  // namespace
@@ -207,7 +212,7 @@ PointVerdict::Sight PointVerdict::alongSight(const Eigen::Vector3f& p, const Eig
   // hides p when it crosses the line of sight (the wall built in front of a facade), not when it runs
   // along it (the ground in front of a wall's foot, under a level line of sight).
   for (float d = 2.0f * r; d < s_.sight_reach;) {
-    const float radius = std::max(0.9f * r, kSightCone * d);
+    const float radius = std::max(0.9f * r, std::min(kSightCone * d, kSightConeLeaves * s_.leaf));
     const auto met = other_.nearestPoint(p + sight * (d + radius), radius);
     if (met.found) {
       const auto surface = other_.surfaceNear(met.point, 2 * r);
