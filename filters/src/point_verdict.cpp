@@ -69,8 +69,13 @@ PointVerdict::PointVerdict(const PointColumns& own, const PointColumns& other, c
       hole_steps_(static_cast<int>(std::ceil(scales.max_hole_size / scales.surface_distance))),
       hole_columns_(static_cast<int>(std::ceil(scales.max_hole_size / scales.column_size))) {}
 
-PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::Vector3f* sight) const {
+PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::Vector3f* seen_from) const {
   const float r = s_.surface_distance;
+  // A surface facing up is seen from above, where the vertical is its line of sight and the column's
+  // rules hold (a nadir survey's roofs and ground, whose revealed ground the volumes measure: volchange
+  // run's rendered survey lost half its removed volume with every point along its normal). A wall or
+  // an underside is seen from the side or below: along its line of sight.
+  const Eigen::Vector3f* sight = seen_from && seen_from->z() < kVertical ? seen_from : nullptr;
   OwnSurface mine(own_, p, 2 * r);
   CoverAbove cover(other_, p, r);
   // Along a line of sight, a wall of the other date that hid p hides it: p is covered there, not gone.
@@ -125,7 +130,13 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
     // distance (a slab revealed beside the old facade, the ground beside a new container).
     const auto wide = other_.surfaceNear(p, 2 * r);
     if (standsOff(wide)) return Verdict::Changed;
-    if (sight) return alongSight(p, *sight) == Sight::SeenThrough ? Verdict::Changed : Verdict::NoEvidence;
+    // Along a line of sight: the other date's anything in front of p hid it, its surface behind p saw
+    // through; with neither, the column says what it can (a removed wall over the ground left).
+    if (sight) switch (alongSight(p, *sight)) {
+        case Sight::Covered: return Verdict::NoEvidence;
+        case Sight::SeenThrough: return Verdict::Changed;
+        case Sight::Nothing: break;
+      }
     return surfaceMoved(p, mine, cover) || displacedAlongNormal(p, mine) ? Verdict::Changed : Verdict::NoEvidence;
   }();
   if (verdict != Verdict::Changed) return {verdict, false};

@@ -47,9 +47,9 @@ class PointVerdict {
     Verdict verdict = Verdict::Unchanged;
     bool changed = false;  ///< Changed and not moving clutter
   };
-  /// With \p sight (unit, from p toward the sensor that saw it), the free-space evidence is looked for
-  /// along it rather than along the vertical (see alongSight).
-  Result judge(const Eigen::Vector3f& p, const Eigen::Vector3f* sight = nullptr) const;
+  /// With \p seen_from (unit, from p toward the sensor that saw it) pointing sideways or down, the
+  /// free-space evidence is looked for along it first (see alongSight), then in the column.
+  Result judge(const Eigen::Vector3f& p, const Eigen::Vector3f* seen_from = nullptr) const;
 
  private:
   /// p's own neighbourhood over two surface distances, fitted on first use.

@@ -75,6 +75,14 @@ double flagged(const std::vector<std::uint8_t>& changed, const LabelledCloud& c,
   return test::flaggedFraction(changed, c.label, [=](std::uint8_t l) { return l == label; });
 }
 
+/// The same over the points of \p label on the facade (y > 9.5) or off it.
+double flaggedOn(const std::vector<std::uint8_t>& changed, const LabelledCloud& c, std::uint8_t label, bool facade) {
+  std::size_t n = 0, k = 0;
+  for (std::size_t i = 0; i < c.label.size(); ++i)
+    if (c.label[i] == label && (c.cloud.points[i].y() > 9.5f) == facade) ++n, k += changed[i];
+  return n ? static_cast<double>(k) / static_cast<double>(n) : 0.0;
+}
+
 }  // namespace
 
 TEST(LineOfSight, AWallBuiltInFrontOfAFacadeIsChangeAndWhatItHidesIsNot) {
@@ -92,10 +100,13 @@ TEST(LineOfSight, AWallBuiltInFrontOfAFacadeIsChangeAndWhatItHidesIsNot) {
     const double covered = flagged(comparator.referenceChanged(), before, 2);
     const double rest = flagged(comparator.referenceChanged(), before, 0);
     std::cout << "wall flagged " << wall << ", hidden " << covered << ", rest " << rest << "\n";
-    if (sight == Sight::Automatic) {  // measured: 0.963, 0, 0
+    if (sight == Sight::Automatic) {  // measured: 0.968, 0.013, 0.0002
       EXPECT_EQ(summary.reference_sight.rfind("normals", 0), 0u) << summary.reference_sight;
       EXPECT_GE(wall, 0.9);
-      EXPECT_LE(covered, 0.005);
+      // The hidden ground faces up and keeps the column's rules (the revealed ground of nadir surveys):
+      // what is flagged of the hidden surfaces is ground by the wall's foot, none of the facade.
+      EXPECT_LE(covered, 0.02);
+      EXPECT_LE(flaggedOn(comparator.referenceChanged(), before, 2, /*facade=*/true), 0.0);
       EXPECT_LE(rest, 0.005);
     }  // the vertical, for the record: 0.981, 0.013, 0.0002 (on Strecha's images the hidden facade's 59%)
   }
@@ -110,8 +121,9 @@ TEST(LineOfSight, AWallRemovedFromBeforeAFacadeIsChangeAndWhatItRevealsIsNot) {
   const double revealed = flagged(comparator.targetChanged(), after, 2);
   const double rest = flagged(comparator.targetChanged(), after, 0);
   std::cout << "wall flagged " << wall << ", revealed " << revealed << ", rest " << rest << "\n";
-  EXPECT_GE(wall, 0.9);  // measured: 0.953, 0.003, 0
-  EXPECT_LE(revealed, 0.005);
+  EXPECT_GE(wall, 0.9);  // measured: 0.964, 0.009, 0.0002
+  EXPECT_LE(revealed, 0.02);  // the revealed ground, as above; none of the facade
+  EXPECT_LE(flaggedOn(comparator.targetChanged(), after, 2, /*facade=*/true), 0.0);
   EXPECT_LE(rest, 0.005);
 }
 
