@@ -13,9 +13,9 @@ constexpr float kVertical = 0.5f;  // |normal z| under this: a wall (steeper tha
 // or by an edge the other face is a third to a half of them (see outlier()).
 constexpr double kTrimmedShare = 0.9;
 // The cone in front of a point along its line of sight (see alongSight): its probes' radius over their
-// distance (a half-angle of 24 degrees), up to kSightConeLeaves. Strecha change cases (fountain-P11, Herz-Jesus-P25 at 512 px):
-// 0.5 flags 3.5% of the facade a new wall hides (fountain), 0.7 none; 1.0 finds 1.3% less of the wall
-// (Herz-Jesus). Wider = fewer removals found, never more.
+// distance (a half-angle of 24 degrees), up to kSightConeLeaves. Strecha change cases at 512 px, every
+// point along its normal: 0.5 flags 3.5% of the facade a new wall hides (fountain-P11), 0.7 none; 1.0
+// finds 1.3% less of the wall (Herz-Jesus-P25). Wider = fewer removals found, never more.
 constexpr float kSightCone = 0.7f;
 // The cone's probes widen up to this many finest voxels, and the walk goes on as a cylinder: a probe
 // visits the columns its sphere spans, and a cone over the scene made Herz-Jesus-P25's comparison 6.5

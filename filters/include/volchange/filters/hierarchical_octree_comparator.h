@@ -68,9 +68,11 @@
 ///    it; a demolished storey is not); and, B above, B's surface over p is not a wall going on up from p while p itself
 ///    lies on a wall (a hole at the foot of a facade, behind a tree).
 /// The column is the line of sight of nadir surveys only. Where a date's cloud carries normals oriented
-/// toward its sensor (Options::line_of_sight), its points are judged along their normals instead: the
-/// other date's surface behind p, with nothing of it crossing a 24-degree cone in front of p, is evidence
-/// (it saw through p's place); anything crossing that cone hid p: missing data, never removal.
+/// toward its sensor (Options::line_of_sight), its points that do not face up (walls, undersides: seen
+/// from the side) are judged along their normals first: the other date's surface behind p, with nothing
+/// of it crossing a 24-degree cone in front of p, is evidence (it saw through p's place); anything
+/// crossing that cone hid p: missing data, never removal; with neither, the column's rules. Points facing
+/// up (roofs, ground) keep the column's rules, whose revealed ground the volumes measure.
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
@@ -181,8 +183,8 @@ class HierarchicalOctreeComparator {
     /// rule on. The hole test, the displacement test and the component filter have their own options.
     unsigned disabled_rules = 0;
     /// Along what the free-space evidence of the point step looks ("did the other date see through where
-    /// this point is"). Automatic: along each point's normal where a date's cloud carries normals
-    /// oriented toward its sensor (volchange densify writes each point's normal facing the camera that
+    /// this point is"). Automatic: along the normal of each point not facing up (walls, undersides)
+    /// where a date's cloud carries normals oriented toward its sensor (volchange densify writes each point's normal facing the camera that
     /// matched it; kOrientedShare of neighbouring normals point to one side), else the vertical, the line
     /// of sight of nadir surveys (airborne LiDAR, clouds without normals). Along the line of sight, what
     /// the other date holds in front of p hid p (not removal); its surface behind p, where p's own date
