@@ -28,6 +28,8 @@ constexpr double kMadToSigma = 1.4826;
 /// squared; at four voxels a plane's tilt noise is ~16 times smaller, so a flat site scores orders of
 /// magnitude under the threshold while walls and roofs, larger than a patch, keep their hold.
 constexpr double kConstraintVoxels = 4.0;
+/// Neighbours per wide plane: smooth normals for the constraint check, whatever the fit's own planes use.
+constexpr int kConstraintNeighbours = 12;
 /// Summary::agreement counts residuals under this many reference voxels (Tukey-weighted): several
 /// noise levels, far under the shift between look-alike structures.
 constexpr double kAgreementVoxels = 1.0;
@@ -186,7 +188,7 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   parallelForEach(ref->wide_anchors.size(), 512, 0, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
-    ref->wide_search->nearestK(ref->wide_anchors[i], options_.plane_neighbours, idx, sq);
+    ref->wide_search->nearestK(ref->wide_anchors[i], kConstraintNeighbours, idx, sq);
     const detail::LocalPlane plane = detail::fitPlane(ref->wide_anchors, idx);
     ref->wide_normals[i] = plane.normal.cast<float>();
     ref->wide_planar[i] = plane.valid && plane.variation <= options_.max_surface_variation;

@@ -48,8 +48,15 @@ class RobustPointToPlaneIcp {
     /// sqrt(count): 40k samples at 2 cm noise pin the translation to ~0.1 mm, far under what the surfaces
     /// themselves allow.
     std::size_t target_points = 40000;
-    /// Neighbours per reference plane.
-    int plane_neighbours = 12;
+    /// Voxel centroids per plane (of either date). A plane spans about sqrt(plane_neighbours) voxels;
+    /// on faces narrower than that (a column, a slab's edge, a car's side, a window's reveal) it straddles
+    /// the edge and its offset and normal are pulled off the face, the same way in both dates, so the
+    /// misfit turns the yaw that those small faces hold. Fewer neighbours follow smaller faces at more
+    /// plane noise, which the residual weights (plane_uncertainty_weights) already count. Fitted from the
+    /// truth on the true stable space of the generated repetitive sites (tuning seeds 2001-2016), the yaw
+    /// error's RMS was 0.0061 deg with 12 neighbours (max 0.013), 0.0036 with 8, 0.0028 with 6 (max
+    /// 0.0046), 0.0018 with 5, 0.0023 with 4; the translation's 2.7, 1.9, 1.5, 1.2, 1.3 mm.
+    int plane_neighbours = 6;
     /// Each sample is matched to the nearest of its this many nearest planes whose normal agrees with the
     /// sample's own surface (min_normal_agreement), from its own date's planes; 1 takes the nearest plane
     /// whatever its orientation. Near an edge or a low step (a slab's 0.3 m side under a 0.4 m voxel) the
