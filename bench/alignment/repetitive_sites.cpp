@@ -33,30 +33,13 @@ Eigen::Matrix<double, 6, 1> motionErrors(const reg::SimilarityTransform& got, co
 
 /// --detail: the fine fit started from the truth on the truly stable space (within two spacings of no
 /// truly changed point): what is left is the formulation's and the surfaces' own error, no mask's.
-void fitOnTrueMask(const test::RepetitivePair& pair) {
+/// \p neighbours: the planes' (0: the default), for the ablation.
+void fitOnTrueMask(const test::RepetitivePair& pair, int neighbours) {
   const Eigen::Vector3d o = pair.reference.shift;
   const reg::SimilarityTransform local = pair.truth.rebased(o, o);
-  const double cell = 0.7;
-  std::vector<Eigen::Vector3f> changed;
-  for (std::size_t i = 0; i < pair.reference.size(); ++i)
-    if (pair.reference_changed[i]) changed.push_back(pair.reference.points[i]);
-  for (std::size_t i = 0; i < pair.target.size(); ++i)
-    if (pair.target_changed[i]) changed.push_back(local(pair.target.points[i].cast<double>()).cast<float>());
-  std::vector<std::int64_t> keys;
-  auto key = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3i q = (p / cell).array().floor().cast<int>();
-    return (std::int64_t(q.x() + 100000) << 40) | (std::int64_t(q.y() + 100000) << 20) | std::int64_t(q.z() + 100000);
-  };
-  for (const auto& p : changed) keys.push_back(key(p.cast<double>()));
-  std::sort(keys.begin(), keys.end());
-  auto near = [&](const Eigen::Vector3d& p) {
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz)
-          if (std::binary_search(keys.begin(), keys.end(), key(p + cell * Eigen::Vector3d(dx, dy, dz)))) return true;
-    return false;
-  };
+  const auto near = test::trulyChangedSpace(pair);
   reg::RobustPointToPlaneIcp fine;
+  if (neighbours > 0) fine.options().plane_neighbours = neighbours;
   reg::RobustPointToPlaneIcp::Result r;
   try {
     fine.setReference(pair.reference.points);
@@ -85,6 +68,7 @@ int runRepetitiveSites(int argc, char** argv) {
   const bool detail = argc > 4 && std::string(argv[4]) == "--detail";
   // --truth: only that fit from the truth (what the formulation itself leaves, no search, no mask).
   const bool truth_only = argc > 4 && std::string(argv[4]) == "--truth";
+  const int neighbours = truth_only && argc > 5 ? std::atoi(argv[5]) : 0;
   reg::AlignmentOptions options;
   if (single) options.searches = 1, options.hypotheses = 1, options.check_precision = false;
   int accepted = 0, refused = 0, within_2cm = 0, off_5cm = 0, covered = 0;
@@ -97,7 +81,7 @@ int runRepetitiveSites(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", pair.layout.c_str());
     if (truth_only) {
       std::printf("| %d |\n", seed);
-      fitOnTrueMask(pair);
+      fitOnTrueMask(pair, neighbours);
       continue;
     }
     try {
@@ -130,7 +114,7 @@ int runRepetitiveSites(int argc, char** argv) {
                     1e3 * r.standard_deviation(4), 1e3 * r.standard_deviation(5), r.precision_inflation(0),
                     r.precision_inflation(1), r.precision_inflation(2), r.precision_inflation(3), r.precision_inflation(4),
                     r.precision_inflation(5), r.rounds);
-        fitOnTrueMask(pair);
+        fitOnTrueMask(pair, neighbours);
       }
     } catch (const reg::AmbiguousAlignment& e) {
       ++refused;

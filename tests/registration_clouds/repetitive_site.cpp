@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -356,6 +357,28 @@ RepetitivePair makeRepetitivePair(const RepetitiveSiteOptions& o) {
   s << "; displaced " << offset.transpose() << " m, " << angles.transpose() << " deg";
   pair.layout = s.str();
   return pair;
+}
+
+std::function<bool(const Eigen::Vector3d&)> trulyChangedSpace(const RepetitivePair& pair, double cell) {
+  const Eigen::Vector3d o = pair.reference.shift;
+  const registration::SimilarityTransform local = pair.truth.rebased(pair.target.shift, o);
+  auto key = [cell](const Eigen::Vector3d& p) {
+    const Eigen::Vector3i q = (p / cell).array().floor().cast<int>();
+    return (std::int64_t(q.x() + 100000) << 40) | (std::int64_t(q.y() + 100000) << 20) | std::int64_t(q.z() + 100000);
+  };
+  auto keys = std::make_shared<std::vector<std::int64_t>>();
+  for (std::size_t i = 0; i < pair.reference.size(); ++i)
+    if (pair.reference_changed[i]) keys->push_back(key(pair.reference.points[i].cast<double>()));
+  for (std::size_t i = 0; i < pair.target.size(); ++i)
+    if (pair.target_changed[i]) keys->push_back(key(local(pair.target.points[i].cast<double>())));
+  std::sort(keys->begin(), keys->end());
+  return [keys, key, cell](const Eigen::Vector3d& p) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          if (std::binary_search(keys->begin(), keys->end(), key(p + cell * Eigen::Vector3d(dx, dy, dz)))) return true;
+    return false;
+  };
 }
 
 }  // namespace volchange::test

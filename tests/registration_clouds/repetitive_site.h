@@ -8,6 +8,7 @@
 
 #include "synthetic_site.h"  // PointCloud, SimilarityTransform, displacement()
 
+#include <functional>
 #include <string>
 
 namespace volchange::test {
@@ -40,5 +41,10 @@ struct RepetitivePair {
 
 /// Deterministic in options.seed.
 RepetitivePair makeRepetitivePair(const RepetitiveSiteOptions& options);
+
+/// The truly stable space of \p pair: true for a position (the reference's local frame, that is global
+/// minus pair.reference.shift) within about two cells of \p cell m of a truly changed point of either
+/// date (the target's carried by the truth). What a perfect change detector would leave out.
+std::function<bool(const Eigen::Vector3d&)> trulyChangedSpace(const RepetitivePair& pair, double cell = 0.7);
 
 }  // namespace volchange::test

@@ -5,12 +5,14 @@
 
 #include <volchange/common/error.h>
 #include <volchange/registration/change_robust_alignment.h>
+#include <volchange/registration/robust_point_to_plane_icp.h>
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <iterator>
 
 namespace reg = volchange::registration;
 using volchange::test::makeRepetitivePair;
@@ -70,6 +72,29 @@ TEST(RepetitiveSiteAlignment, AlignedWithinTwoCentimetresOrRefusedNamingTheTruth
           << p.layout << "\n" << e.what();
     }
   }
+}
+
+// What the fine fit's formulation itself leaves, without search or change detector: started from the
+// truth on the truly stable space, the yaw that small faces (columns, slab edges, car sides) hold stays
+// well within the 0.01 deg. Planes over 12 voxel centroids, fitted across those faces' edges,
+// left 0.0030-0.0083 deg here (mean 0.0056); over 6, 0.0011-0.0052 (mean 0.0025).
+TEST(RepetitiveSiteFineFit, FromTheTruthOnTheTrulyStableSpaceWellWithinTheBar) {
+  double sum = 0.0;
+  const std::uint32_t seeds[] = {101u, 102u, 103u, 104u};
+  for (std::uint32_t seed : seeds) {
+    RepetitiveSiteOptions o;
+    o.seed = seed;
+    const RepetitivePair p = makeRepetitivePair(o);
+    const reg::SimilarityTransform truth = p.truth.rebased(p.target.shift, p.reference.shift);
+    reg::RobustPointToPlaneIcp fine;
+    fine.setReference(p.reference.points);
+    const auto r = fine.align(p.target.points, truth, volchange::test::trulyChangedSpace(p));
+    const auto e = volchange::test::compare(r.transform, truth, r.summary.covariance_centre);
+    EXPECT_LT(e.rotation_degrees, 0.0065) << p.layout << "\n" << r.summary.FullReport();
+    EXPECT_LT(e.translation, 0.01) << p.layout << "\n" << r.summary.FullReport();
+    sum += e.rotation_degrees;
+  }
+  EXPECT_LT(sum / std::size(seeds), 0.004);
 }
 
 // A known transform (here the truth, 0.6 m and 0.3 degrees off) is searched from: without the global
