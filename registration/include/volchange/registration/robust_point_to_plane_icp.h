@@ -52,11 +52,14 @@ class RobustPointToPlaneIcp {
     /// on faces narrower than that (a column, a slab's edge, a car's side, a window's reveal) it straddles
     /// the edge and its offset and normal are pulled off the face, the same way in both dates, so the
     /// misfit turns the yaw that those small faces hold. Fewer neighbours follow smaller faces at more
-    /// plane noise, which the residual weights (plane_uncertainty_weights) already count. Fitted from the
-    /// truth on the true stable space of the generated repetitive sites (tuning seeds 2001-2016), the yaw
-    /// error's RMS was 0.0061 deg with 12 neighbours (max 0.013), 0.0036 with 8, 0.0028 with 6 (max
-    /// 0.0046), 0.0018 with 5, 0.0023 with 4; the translation's 2.7, 1.9, 1.5, 1.2, 1.3 mm.
-    int plane_neighbours = 6;
+    /// plane noise. Fitted from the truth on the true stable space of the generated repetitive sites
+    /// (tuning seeds 2001-2016, bench_alignment --repetitive 16 2001 --truth N), the yaw error's RMS was
+    /// 0.0061 deg with 12 neighbours (max 0.013), 0.0036 with 8, 0.0028 with 6 (max 0.0046), 0.0018 with
+    /// 5; in the whole alignment 6 brought the held-out sites that 12 left 0.010-0.0145 deg off to
+    /// 0.0011-0.0080. Yet 6 breaks the demolition series' crops (5 m around both buildings: 0.0189 deg
+    /// instead of 0.0081; the slab-edge crop refused as ambiguous, not as degenerate), so 12 stays the
+    /// default until the size follows the data.
+    int plane_neighbours = 12;
     /// Each sample is matched to the nearest of its this many nearest planes whose normal agrees with the
     /// sample's own surface (min_normal_agreement), from its own date's planes; 1 takes the nearest plane
     /// whatever its orientation. Near an edge or a low step (a slab's 0.3 m side under a 0.4 m voxel) the
