@@ -13,7 +13,12 @@
 //     of the rest: the surfaces it hides are missing data, not removal).
 //
 //   bench_densify_strecha SHARED/data/strecha/SET [--work DIR] [--max-image-size N] [--threads N]
-//       [--coverage F] [--depth-fraction F] [--seed N]
+//       [--coverage F] [--depth-fraction F] [--seed N] [--wall-only]
+//       [--ncc-window-radius N] [--ncc-window-step N] [--iterations N] [--min-views N]
+//       [--max-reprojection-error PX]
+//
+// --wall-only densifies only the odd images with the wall (check 2): the short loop for tuning the matcher.
+// The last five override the matcher's defaults (DensifyOptions) for an ablation.
 //
 // The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
 // options only fuses and measures (dense_checks::measureStrechaSet, which the test also runs). The last line, "TABLE", is one row of the table.
@@ -36,6 +41,8 @@ struct Args {
   int threads = 2;
   double coverage = 0.2, depth_fraction = 0.5;
   unsigned seed = 1;
+  bool wall_only = false;
+  dense::DensifyOptions densify;
 };
 
 Args parseArgs(int argc, char** argv) {
@@ -52,6 +59,12 @@ Args parseArgs(int argc, char** argv) {
     else if (k == "--coverage") a.coverage = std::stod(value());
     else if (k == "--depth-fraction") a.depth_fraction = std::stod(value());
     else if (k == "--seed") a.seed = static_cast<unsigned>(std::stoul(value()));
+    else if (k == "--wall-only") a.wall_only = true;
+    else if (k == "--ncc-window-radius") a.densify.ncc_window_radius = std::stoi(value());
+    else if (k == "--ncc-window-step") a.densify.ncc_window_step = std::stoi(value());
+    else if (k == "--iterations") a.densify.patch_match_iterations = std::stoi(value());
+    else if (k == "--min-views") a.densify.min_views = std::stoi(value());
+    else if (k == "--max-reprojection-error") a.densify.max_reprojection_error_px = std::stod(value());
     else if (!k.empty() && k[0] == '-') throw std::invalid_argument("unknown option " + k);
     else a.set_dir = k;
   }
@@ -73,6 +86,8 @@ int main(int argc, char** argv) {
     o.coverage = a.coverage;
     o.depth_fraction = a.depth_fraction;
     o.seed = a.seed;
+    o.halves = o.change = !a.wall_only;
+    o.densify = a.densify;
     const double load_before = dense_checks::loadAverage();
     const dense_checks::StrechaDenseReport r = dense_checks::measureStrechaSet(a.set_dir, a.work, o);
     std::printf("%s: %zu even + %zu odd images, max image size %d, %d threads, load %.1f\n", r.set.c_str(),

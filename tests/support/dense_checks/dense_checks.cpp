@@ -175,12 +175,12 @@ struct Dense {
 
 Dense densifyImages(const strecha::StrechaSet& set, const std::vector<std::string>& images, const std::string& image_dir,
                     const std::string& out, const StrechaDenseOptions& options, std::vector<std::string>* reports) {
-  dense::DensifyOptions o;
+  dense::DensifyOptions o = options.densify;
   o.max_image_size = options.max_image_size;
   o.threads = options.threads;
   Dense d;
   d.summary = dense::densify(trueBlock(set, images, image_dir), Eigen::Vector3d::Zero(), out, o);
-  reports->push_back(out + ": " + d.summary.BriefReport());
+  reports->push_back(out + ": " + d.summary.FullReport());
   ReadOptions unshifted;  // a Strecha frame is metres about its origin
   unshifted.shift = ShiftPolicy::none();
   d.cloud = readCloud(out, unshifted);
@@ -216,7 +216,9 @@ StrechaDenseReport measureStrechaSet(const std::string& set_dir, const std::stri
   r.odd_images = halves[1].size();
 
   // 1. The two halves.
-  const Dense even = densifyImages(set, halves[0], "", work + "/even/dense.ply", options, &r.densify_reports);
+  Dense even;
+  if (options.halves || options.change)
+    even = densifyImages(set, halves[0], "", work + "/even/dense.ply", options, &r.densify_reports);
   if (options.halves) {
     const Dense odd = densifyImages(set, halves[1], "", work + "/odd/dense.ply", options, &r.densify_reports);
     r.gsd = 0.5 * (even.summary.median_gsd + odd.summary.median_gsd);
@@ -241,6 +243,10 @@ StrechaDenseReport measureStrechaSet(const std::string& set_dir, const std::stri
   r.wall = checkFace(with_wall.points, face, band, r.wall_gsd, 2.0 * r.wall_gsd, odd_cameras, 3);
 
   // 3. The change between the even cloud and the odd one with the wall.
+  if (!options.change) {
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return r;
+  }
   PairChangeOptions change_options;
   change_options.detection.threads = change_options.volume.threads = options.threads;
   const Eigen::Matrix3d up = uprightRotation(camerasOf(set, set.imageNames()));

@@ -12,6 +12,7 @@
 
 #include <strecha/strecha_set.h>
 
+#include <volchange/dense/densify.h>
 #include <volchange/registration/image_block.h>
 
 #include <Eigen/Core>
@@ -75,6 +76,9 @@ struct StrechaDenseOptions {
   double depth_fraction = 0.5;  ///< of the way from the cameras to the scene, where the wall stands
   unsigned seed = 1;            ///< the wall's texture
   bool halves = true;           ///< densify the odd images without the wall too, and compare the halves
+  bool change = true;           ///< densify the even images and run the change check (false: only the wall)
+  /// The matcher's other options (its max_image_size and threads are the two above).
+  dense::DensifyOptions densify;
 };
 
 struct StrechaDenseReport {
