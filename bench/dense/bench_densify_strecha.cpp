@@ -15,10 +15,10 @@
 //   bench_densify_strecha SHARED/data/strecha/SET [--work DIR] [--max-image-size N] [--threads N]
 //       [--coverage F] [--depth-fraction F] [--seed N] [--wall-only]
 //       [--ncc-window-radius N] [--ncc-window-step N] [--iterations N] [--min-views N]
-//       [--max-reprojection-error PX]
+//       [--max-reprojection-error PX] [--max-window-scale N] [--max-self-similarity F]
 //
 // --wall-only densifies only the odd images with the wall (check 2): the short loop for tuning the matcher.
-// The last five override the matcher's defaults (DensifyOptions) for an ablation.
+// The last seven override the matcher's defaults (DensifyOptions) for an ablation.
 //
 // The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
 // options only fuses and measures (dense_checks::measureStrechaSet, which the test also runs). The last line, "TABLE", is one row of the table.
@@ -63,6 +63,8 @@ Args parseArgs(int argc, char** argv) {
     else if (k == "--ncc-window-radius") a.densify.ncc_window_radius = std::stoi(value());
     else if (k == "--ncc-window-step") a.densify.ncc_window_step = std::stoi(value());
     else if (k == "--iterations") a.densify.patch_match_iterations = std::stoi(value());
+    else if (k == "--max-window-scale") a.densify.ncc_max_window_scale = std::stoi(value());
+    else if (k == "--max-self-similarity") a.densify.ncc_max_self_similarity = std::stod(value());
     else if (k == "--min-views") a.densify.min_views = std::stoi(value());
     else if (k == "--max-reprojection-error") a.densify.max_reprojection_error_px = std::stod(value());
     else if (!k.empty() && k[0] == '-') throw std::invalid_argument("unknown option " + k);

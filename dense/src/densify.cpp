@@ -47,8 +47,9 @@ std::string describeView(const DenseView& v) {
 
 std::string describePatchMatch(const DensifyOptions& o) {
   std::ostringstream s;
-  s << "volchange depth map 1: " << o.max_image_size << " " << o.num_source_views << " " << o.best_k_views << " "
-    << o.patch_match_iterations << " " << o.ncc_window_radius << " " << o.ncc_window_step << " " << number(o.ncc_sigma_color)
+  s << "volchange depth map 2: " << o.max_image_size << " " << o.num_source_views << " " << o.best_k_views << " "
+    << o.patch_match_iterations << " " << o.ncc_window_radius << " " << o.ncc_window_step << " "
+    << o.ncc_max_window_scale << " " << number(o.ncc_max_self_similarity) << " " << number(o.ncc_sigma_color)
     << " " << number(o.ncc_sigma_spatial) << " " << number(o.max_photometric_cost) << " "
     << number(o.min_triangulation_angle_deg) << " " << o.seed;
   return s.str();
@@ -115,6 +116,10 @@ bool DensifyOptions::IsValid(std::string* error) const {
   if (ncc_window_radius < 1 || ncc_window_radius > 15) return fail("ncc_window_radius must be in 1..15, got " + std::to_string(ncc_window_radius));
   if (ncc_window_step < 1 || ncc_window_step > ncc_window_radius)
     return fail("ncc_window_step must be in 1..ncc_window_radius, got " + std::to_string(ncc_window_step));
+  if (ncc_max_window_scale < 1 || ncc_max_window_scale > 8 || (ncc_max_window_scale & (ncc_max_window_scale - 1)) != 0)
+    return fail("ncc_max_window_scale must be 1, 2, 4 or 8, got " + std::to_string(ncc_max_window_scale));
+  if (!(ncc_max_self_similarity > 0.0 && ncc_max_self_similarity <= 1.0))
+    return fail("ncc_max_self_similarity must be in (0, 1], got " + number(ncc_max_self_similarity, 6));
   if (!(ncc_sigma_color > 0.0)) return fail("ncc_sigma_color must be > 0, got " + number(ncc_sigma_color, 6));
   if (!(ncc_sigma_spatial > 0.0)) return fail("ncc_sigma_spatial must be > 0, got " + number(ncc_sigma_spatial, 6));
   if (!(max_photometric_cost > 0.0 && max_photometric_cost <= 2.0))

@@ -46,9 +46,9 @@ struct Source {
 // The reference window of one pixel: sample offsets, bilateral weights and intensities, with the
 // weighted mean and variance of the intensities.
 struct Window {
-  std::vector<int> dx, dy;
   std::vector<float> w, r;
   float sum_w = 0, mean_r = 0, var_r = 0;
+  int scale = 1;  ///< the offsets' multiplier at this pixel (textureScales)
 };
 
 // Views whose warped window leaves the image (or falls behind the camera) cost 1, an uncorrelated
@@ -90,6 +90,7 @@ class Matcher {
     cx_ = static_cast<float>(ref.cx);
     cy_ = static_cast<float>(ref.cy);
     map_.resize(ref.width, ref.height);
+    scale_ = textureScales();
   }
 
   DepthMap run(const std::function<void(double)>& step) {
@@ -124,6 +125,62 @@ class Matcher {
                 });
   }
 
+  // The window's scale per pixel: the smallest power of two (up to ncc_max_window_scale) at which the
+  // reference window, its offsets multiplied by it, no longer looks like itself shifted by one sample
+  // step (the mean of its NCC with the window one step to the right and one step down is under
+  // ncc_max_self_similarity). Where the texture is coarse against the pixel (a smooth wall at full
+  // resolution, or any weakly textured surface) the plain window sees a ramp, whose NCC is the same at
+  // every shift along it, and matches nothing reliably; the widened window keeps the same samples, so the
+  // cost per pixel does not change. Where the texture is fine the base window stays and keeps edges sharp.
+  std::vector<std::uint8_t> textureScales() const {
+    std::vector<std::uint8_t> scales(static_cast<std::size_t>(ref_.width) * ref_.height, 1);
+    if (o_.ncc_max_window_scale <= 1) return scales;
+    const int r = o_.ncc_window_radius, step = o_.ncc_window_step;
+    const std::size_t n = offsets_dx_.size();
+    parallelFor(static_cast<std::size_t>(ref_.height), 8, o_.threads, [&](std::size_t begin, std::size_t end) {
+      std::vector<float> a(n), b(n), c(n);
+      for (std::size_t row = begin; row < end; ++row) {
+        const int y = static_cast<int>(row);
+        for (int x = 0; x < ref_.width; ++x) {
+          int chosen = 1;
+          for (int m = 1; m <= o_.ncc_max_window_scale; m *= 2) {
+            // The window and its shifted copies must stay in the image.
+            const int reach = m * (r + step);
+            if (x - m * r < 0 || y - m * r < 0 || x + reach >= ref_.width || y + reach >= ref_.height) break;
+            chosen = m;
+            for (std::size_t k = 0; k < n; ++k) {
+              const int px = x + m * offsets_dx_[k], py = y + m * offsets_dy_[k];
+              a[k] = grey_.ptr<float>(py)[px];
+              b[k] = grey_.ptr<float>(py)[px + m * step];
+              c[k] = grey_.ptr<float>(py + m * step)[px];
+            }
+            if (0.5f * (plainNcc(a, b) + plainNcc(a, c)) < static_cast<float>(o_.ncc_max_self_similarity)) break;
+          }
+          scales[static_cast<std::size_t>(y) * ref_.width + x] = static_cast<std::uint8_t>(chosen);
+        }
+      }
+    });
+    return scales;
+  }
+
+  // The NCC of two sample vectors with spatial weights; 1 (alike) when either is flat.
+  float plainNcc(const std::vector<float>& a, const std::vector<float>& b) const {
+    float sw = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const float w = spatial_[k];
+      sw += w;
+      sa += w * a[k];
+      sb += w * b[k];
+      saa += w * a[k] * a[k];
+      sbb += w * b[k] * b[k];
+      sab += w * a[k] * b[k];
+    }
+    const float ma = sa / sw, mb = sb / sw;
+    const float va = saa / sw - ma * ma, vb = sbb / sw - mb * mb;
+    if (va < kMinVariance || vb < kMinVariance) return 1.0f;
+    return (sab / sw - ma * mb) / std::sqrt(va * vb);
+  }
+
   std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * ref_.width + x; }
   Vec3 ray(int x, int y) const { return {(x - cx_) / f_, (y - cy_) / f_, 1.0f}; }
 
@@ -132,9 +189,10 @@ class Matcher {
     const std::size_t n = offsets_dx_.size();
     w.w.resize(n);
     w.r.resize(n);
+    w.scale = scale_[index(x, y)];
     float sw = 0, swr = 0, swrr = 0;
     for (std::size_t s = 0; s < n; ++s) {
-      const float v = grey_.ptr<float>(y + offsets_dy_[s])[x + offsets_dx_[s]];
+      const float v = grey_.ptr<float>(y + w.scale * offsets_dy_[s])[x + w.scale * offsets_dx_[s]];
       const int diff = std::min(255, static_cast<int>(std::abs(v - centre) + 0.5f));
       const float wt = spatial_[s] * colour_lut_[diff];
       w.w[s] = wt;
@@ -176,7 +234,7 @@ class Matcher {
     // The window's corners: when all four are in front of the source and inside it, so is every sample
     // (with a positive depth over the window, the homography keeps the window's image convex).
     const float max_x = static_cast<float>(s.width - 1), max_y = static_cast<float>(s.height - 1);
-    const float r = static_cast<float>(o_.ncc_window_radius);
+    const float r = static_cast<float>(w.scale * o_.ncc_window_radius);
     for (const float cxs : {-r, r})
       for (const float cys : {-r, r}) {
         const float hz = base[2] + cxs * c0[2] + cys * c1[2];
@@ -190,7 +248,7 @@ class Matcher {
     const float* img = s.grey->ptr<float>(0);
     float sws = 0, swss = 0, swrs = 0;
     for (std::size_t k = 0; k < n_samples; ++k) {
-      const float fx = static_cast<float>(offsets_dx_[k]), fy = static_cast<float>(offsets_dy_[k]);
+      const float fx = static_cast<float>(w.scale * offsets_dx_[k]), fy = static_cast<float>(w.scale * offsets_dy_[k]);
       const float inv_z = 1.0f / (base[2] + fx * c0[2] + fy * c1[2]);
       const float u = (base[0] + fx * c0[0] + fy * c1[0]) * inv_z;
       const float v = (base[1] + fx * c0[1] + fy * c1[1]) * inv_z;
@@ -327,6 +385,7 @@ class Matcher {
   std::array<float, 256> colour_lut_{};
   float f_ = 1, cx_ = 0, cy_ = 0;
   DepthMap map_;
+  std::vector<std::uint8_t> scale_;  ///< textureScales
 };
 
 }  // namespace

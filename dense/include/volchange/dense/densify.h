@@ -54,6 +54,16 @@ struct DensifyOptions {
   /// 5 x 5 sampling of a 9 x 9 window. A larger window matches weaker texture but rounds off edges.
   int ncc_window_radius = 4;
   int ncc_window_step = 2;
+  /// Where the texture is coarse against the pixel (a weakly textured surface, or any surface at a fine
+  /// GSD), the window at radius and step above sees a smooth ramp, whose NCC hardly changes along it, and
+  /// matches nothing reliably. Per pixel, the window's radius, step and spatial sigma are then doubled,
+  /// up to this many times (a power of two; 1: never), until the reference window differs enough from
+  /// itself shifted by one step: the mean of its NCC with the window one step right and one step down is
+  /// under ncc_max_self_similarity. The number of samples, hence the time, does not change; a widened
+  /// window rounds off depth edges in smooth areas, where the fixed one would leave a hole or noise.
+  int ncc_max_window_scale = 4;
+  /// Lower widens fewer windows (sharper edges, holes in weak texture); higher widens more.
+  double ncc_max_self_similarity = 0.8;
   /// Bilateral weights of the window: intensity difference (grey levels, 0..255) and distance (pixels)
   /// at which a sample's weight falls to exp(-1/2). Smaller colour sigma keeps depth edges sharp on
   /// textured edges, at the price of noisier costs.
