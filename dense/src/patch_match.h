@@ -2,7 +2,8 @@
 // Multi-view PatchMatch stereo for one reference image: a depth and a normal per pixel, the plane whose
 // warped window best matches the source views. Random planes within the depth range, red/black
 // propagation of the neighbours' planes, random refinement at shrinking scales; the cost of a plane is
-// 1 - the bilateral-weighted NCC of the window in a source view, averaged over the best k sources.
+// 1 - the bilateral-weighted NCC of the window in a source view, averaged over the best k sources; the
+// window's step grows per pixel where the texture is coarse (DensifyOptions::ncc_max_window_scale).
 
 #include "dense_view.h"
 #include "depth_map.h"

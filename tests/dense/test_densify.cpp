@@ -172,6 +172,14 @@ TEST(Densify, BadModelNamesFileAndLine) {
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_NE(error.find("best_k_views"), std::string::npos);
   EXPECT_THROW(dense::densify(m.sparse, m.images, out.file("dense.ply"), bad), Error);
+  bad = dense::DensifyOptions();
+  bad.ncc_max_window_scale = 3;  // the window's scale doubles: a power of two
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("ncc_max_window_scale"), std::string::npos);
+  bad = dense::DensifyOptions();
+  bad.ncc_max_self_similarity = 0.0;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("ncc_max_self_similarity"), std::string::npos);
 }
 
 TEST(Densify, CommandLine) {

@@ -4,7 +4,8 @@
 ///
 /// For every image a depth and normal map by multi-view PatchMatch stereo (random planes within the
 /// image's depth range, red/black propagation, random refinement; the cost is the bilateral-weighted NCC
-/// of a plane-warped window, averaged over the best of the source views), source views chosen from the
+/// of a plane-warped window, widened per pixel where the texture is coarse against the pixel, averaged
+/// over the best of the source views), source views chosen from the
 /// geometry (triangulation angle and overlap of the tie points, or of the view frusta when the model has
 /// none), a geometric check of every depth against the source views' depth maps (forward-backward
 /// reprojection and depth agreement), and the fusion of the consistent depths into points with colour,
