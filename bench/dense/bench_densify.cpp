@@ -62,7 +62,7 @@ std::string get(const std::map<std::string, std::string>& a, const std::string& 
 ImageBlock blockOf(const std::vector<SyntheticCamera>& cameras, const std::vector<std::string>& names) {
   ImageBlock block;
   for (std::size_t i = 0; i < cameras.size(); ++i) {
-    block.cameras.push_back({cameras[i].intrinsics, 0, false});
+    block.cameras.push_back({cameras[i].intrinsics, 0, false, std::nullopt});
     BlockImage im;
     im.name = names[i];
     im.camera = static_cast<int>(i);

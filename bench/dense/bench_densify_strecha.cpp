@@ -13,11 +13,12 @@
 //     of the rest: the surfaces it hides are missing data, not removal).
 //
 //   bench_densify_strecha SHARED/data/strecha/SET [--work DIR] [--max-image-size N] [--threads N]
-//       [--coverage F] [--depth-fraction F] [--seed N] [--wall-only]
+//       [--coverage F] [--depth-fraction F] [--seed N] [--wall-only | --halves-only]
 //       [--ncc-window-radius N] [--ncc-window-step N] [--iterations N] [--min-views N]
 //       [--max-reprojection-error PX] [--max-window-scale N] [--max-self-similarity F]
 //
-// --wall-only densifies only the odd images with the wall (check 2): the short loop for tuning the matcher.
+// --wall-only densifies only the odd images with the wall (check 2): the short loop for tuning the matcher;
+// --halves-only runs check 1 alone.
 // The last seven override the matcher's defaults (DensifyOptions) for an ablation.
 //
 // The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
@@ -41,7 +42,7 @@ struct Args {
   int threads = 2;
   double coverage = 0.2, depth_fraction = 0.5;
   unsigned seed = 1;
-  bool wall_only = false;
+  bool wall_only = false, halves_only = false;
   dense::DensifyOptions densify;
 };
 
@@ -60,6 +61,7 @@ Args parseArgs(int argc, char** argv) {
     else if (k == "--depth-fraction") a.depth_fraction = std::stod(value());
     else if (k == "--seed") a.seed = static_cast<unsigned>(std::stoul(value()));
     else if (k == "--wall-only") a.wall_only = true;
+    else if (k == "--halves-only") a.halves_only = true;
     else if (k == "--ncc-window-radius") a.densify.ncc_window_radius = std::stoi(value());
     else if (k == "--ncc-window-step") a.densify.ncc_window_step = std::stoi(value());
     else if (k == "--iterations") a.densify.patch_match_iterations = std::stoi(value());
@@ -88,7 +90,10 @@ int main(int argc, char** argv) {
     o.coverage = a.coverage;
     o.depth_fraction = a.depth_fraction;
     o.seed = a.seed;
-    o.halves = o.change = !a.wall_only;
+    if (a.wall_only && a.halves_only) throw std::invalid_argument("--wall-only and --halves-only exclude each other");
+    o.halves = !a.wall_only;
+    o.change = !a.wall_only && !a.halves_only;
+    o.wall = !a.halves_only;
     o.densify = a.densify;
     const double load_before = dense_checks::loadAverage();
     const dense_checks::StrechaDenseReport r = dense_checks::measureStrechaSet(a.set_dir, a.work, o);

@@ -18,7 +18,7 @@ RenderedModel renderModel(const std::string& root, const registration::Synthetic
   m.images = survey.dates[0].folder;
   ImageBlock block;
   for (std::size_t i = 0; i < m.cameras.size(); ++i) {
-    block.cameras.push_back({m.cameras[i].intrinsics, 0, false});
+    block.cameras.push_back({m.cameras[i].intrinsics, 0, false, std::nullopt});
     BlockImage im;
     im.name = survey.dates[0].input.images[i].name;
     im.camera = static_cast<int>(i);

@@ -227,6 +227,10 @@ StrechaDenseReport measureStrechaSet(const std::string& set_dir, const std::stri
   }
 
   // 2. The wall painted into the odd images.
+  if (!options.wall) {
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return r;
+  }
   const strecha::PlanarObject wall =
       strecha::wallInFrontOfScene(set, halves[1], options.coverage, options.depth_fraction, options.seed);
   const strecha::PlanarFace& face = wall.faces.front();

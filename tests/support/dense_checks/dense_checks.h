@@ -77,6 +77,7 @@ struct StrechaDenseOptions {
   unsigned seed = 1;            ///< the wall's texture
   bool halves = true;           ///< densify the odd images without the wall too, and compare the halves
   bool change = true;           ///< densify the even images and run the change check (false: only the wall)
+  bool wall = true;             ///< paint the wall and check it (false: the halves alone; no change check)
   /// The matcher's other options (its max_image_size and threads are the two above).
   dense::DensifyOptions densify;
 };
