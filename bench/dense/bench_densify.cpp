@@ -16,7 +16,8 @@
 // resampling): 0.050 / 0.049 GSD median, 91.6% / 93.2% within 2 GSD, 226 s CPU for both, 346 MB peak;
 // --width 320 --seeds 3 --poses-only: 0.048 GSD, 94.9%. strecha Herz-Jesus-P25 --first 15 --threads 2
 // (1600 x 1067): 15 images used, 6.6 M points, 871 s user + 6 s system CPU (56:53 wall at 25% of the
-// cores), peak RSS 1.45 GB.
+// cores), peak RSS 1.45 GB. With the per-pixel window scale (ncc_max_window_scale 4): rendered --width 640
+// --seeds 1,2: 0.045 / 0.044 GSD median, 92.5% / 93.7% within 2 GSD, 239 s CPU for both, 345 MB peak.
 
 #include <volchange/common/cloud_io.h>
 #include <volchange/dense/densify.h>

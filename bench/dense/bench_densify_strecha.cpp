@@ -21,6 +21,12 @@
 // --halves-only runs check 1 alone.
 // The last seven override the matcher's defaults (DensifyOptions) for an ablation.
 //
+// Measured 2026-12-25 (machine shared, load 12-29 on 2 cores, nice), fountain-P11 --wall-only: the painted wall
+// (value noise whose finest cell is ~8 px at 1600 px: a ramp in a 9 x 9 window) at 1200 px covered 76.4% within
+// 2 GSD with the fixed window (77.3% with a 2 px reprojection check: not the cause), 96.5% with the per-pixel
+// window scale (DensifyOptions::ncc_max_window_scale 4), 0.50 GSD from its plane, 134 / 138 s CPU; at the
+// default 1600 px 94.4% covered (72.9% before), 0.666 GSD from its plane, 265 s CPU, 0.50 GB peak.
+//
 // The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
 // options only fuses and measures (dense_checks::measureStrechaSet, which the test also runs). The last line, "TABLE", is one row of the table.
 
