@@ -26,6 +26,7 @@
 // 2 GSD with the fixed window (77.3% with a 2 px reprojection check: not the cause), 96.5% with the per-pixel
 // window scale (DensifyOptions::ncc_max_window_scale 4), 0.50 GSD from its plane, 134 / 138 s CPU; at the
 // default 1600 px 94.4% covered (72.9% before), 0.666 GSD from its plane, 265 s CPU, 0.50 GB peak.
+// --halves-only at 512 px: fountain-P11 0.490 / 0.448 GSD (55 s CPU), Herz-Jesus-P25 0.466 / 0.440 GSD (130 s CPU).
 //
 // The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
 // options only fuses and measures (dense_checks::measureStrechaSet, which the test also runs). The last line, "TABLE", is one row of the table.
