@@ -14,7 +14,20 @@
 //     without the wall, where nothing changed: the fraction of each flagged.
 //
 //   bench_densify_strecha SHARED/data/strecha/SET [--work DIR] [--max-image-size N] [--threads N]
-//       [--coverage F] [--depth-fraction F] [--seed N]
+//       [--coverage F] [--depth-fraction F] [--seed N] [--wall-only | --halves-only]
+//       [--ncc-window-radius N] [--ncc-window-step N] [--iterations N] [--min-views N]
+//       [--max-reprojection-error PX] [--max-window-scale N] [--max-self-similarity F]
+//
+// --wall-only densifies only the odd images with the wall (check 2): the short loop for tuning the matcher;
+// --halves-only runs check 1 alone.
+// The last seven override the matcher's defaults (DensifyOptions) for an ablation.
+//
+// Measured 2026-12-25 (machine shared, load 12-29 on 2 cores, nice), fountain-P11 --wall-only: the painted wall
+// (value noise whose finest cell is ~8 px at 1600 px: a ramp in a 9 x 9 window) at 1200 px covered 76.4% within
+// 2 GSD with the fixed window (77.3% with a 2 px reprojection check: not the cause), 96.5% with the per-pixel
+// window scale (DensifyOptions::ncc_max_window_scale 4), 0.50 GSD from its plane, 134 / 138 s CPU; at the
+// default 1600 px 94.4% covered (72.9% before), 0.666 GSD from its plane, 265 s CPU, 0.50 GB peak.
+// --halves-only at 512 px: fountain-P11 0.490 / 0.448 GSD (55 s CPU), Herz-Jesus-P25 0.466 / 0.440 GSD (130 s CPU).
 //
 // The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
 // options only fuses and measures (dense_checks::measureStrechaSet, which the test also runs). The last line, "TABLE", is one row of the table.
@@ -37,6 +50,8 @@ struct Args {
   int threads = 2;
   double coverage = 0.2, depth_fraction = 0.5;
   unsigned seed = 1;
+  bool wall_only = false, halves_only = false;
+  dense::DensifyOptions densify;
 };
 
 Args parseArgs(int argc, char** argv) {
@@ -53,6 +68,15 @@ Args parseArgs(int argc, char** argv) {
     else if (k == "--coverage") a.coverage = std::stod(value());
     else if (k == "--depth-fraction") a.depth_fraction = std::stod(value());
     else if (k == "--seed") a.seed = static_cast<unsigned>(std::stoul(value()));
+    else if (k == "--wall-only") a.wall_only = true;
+    else if (k == "--halves-only") a.halves_only = true;
+    else if (k == "--ncc-window-radius") a.densify.ncc_window_radius = std::stoi(value());
+    else if (k == "--ncc-window-step") a.densify.ncc_window_step = std::stoi(value());
+    else if (k == "--iterations") a.densify.patch_match_iterations = std::stoi(value());
+    else if (k == "--max-window-scale") a.densify.ncc_max_window_scale = std::stoi(value());
+    else if (k == "--max-self-similarity") a.densify.ncc_max_self_similarity = std::stod(value());
+    else if (k == "--min-views") a.densify.min_views = std::stoi(value());
+    else if (k == "--max-reprojection-error") a.densify.max_reprojection_error_px = std::stod(value());
     else if (!k.empty() && k[0] == '-') throw std::invalid_argument("unknown option " + k);
     else a.set_dir = k;
   }
@@ -74,6 +98,11 @@ int main(int argc, char** argv) {
     o.coverage = a.coverage;
     o.depth_fraction = a.depth_fraction;
     o.seed = a.seed;
+    if (a.wall_only && a.halves_only) throw std::invalid_argument("--wall-only and --halves-only exclude each other");
+    o.halves = !a.wall_only;
+    o.change = !a.wall_only && !a.halves_only;
+    o.wall = !a.halves_only;
+    o.densify = a.densify;
     const double load_before = dense_checks::loadAverage();
     const dense_checks::StrechaDenseReport r = dense_checks::measureStrechaSet(a.set_dir, a.work, o);
     std::printf("%s: %zu even + %zu odd images, max image size %d, %d threads, load %.1f\n", r.set.c_str(),
