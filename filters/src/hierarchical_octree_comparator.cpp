@@ -216,6 +216,8 @@ bool HierarchicalOctreeComparator::Options::IsValid(std::string* error) const {
                 std::to_string(subvoxels) + " sub-voxels (got " + std::to_string(depth) + ")");
   if (coarse_depth < 0 || coarse_depth > max_depth)
     return fail("coarse_depth must be 0 (automatic) or 1.." + std::to_string(max_depth) + " (got " + std::to_string(coarse_depth) + ")");
+  if (!(max_coarse_subvoxel >= 0.0))
+    return fail("max_coarse_subvoxel must be >= 0 m (0 = automatic, infinity = two levels whatever the leaf)");
   if (!(leaf_size >= 0.0) || !std::isfinite(leaf_size)) return fail("leaf_size must be >= 0 (0 = from depth)");
   if (!(threshold >= 0.0) || !std::isfinite(threshold)) return fail("threshold must be >= 0 (0 = automatic)");
   if (!(surface_distance >= 0.0) || !std::isfinite(surface_distance))
@@ -326,9 +328,10 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   }
   const int finest = depth + levels;  // the tree's leaf depth
   const double leaf = cube_size / std::ldexp(1.0, depth);
-  // The automatic coarse depth: its sub-voxels, 2^(coarse_levels - levels) leaves, at most kAutoCoarseSubvoxel.
+  // The automatic coarse depth: its sub-voxels, 2^(coarse_levels - levels) leaves, at most max_coarse_subvoxel.
   int coarse_levels = kAutoCoarseLevels;
-  while (coarse_levels > 1 && leaf * std::ldexp(1.0, coarse_levels - levels) > kAutoCoarseSubvoxel) --coarse_levels;
+  const double widest = opt.max_coarse_subvoxel > 0.0 ? opt.max_coarse_subvoxel : kAutoCoarseSubvoxel;
+  while (coarse_levels > 1 && leaf * std::ldexp(1.0, coarse_levels - levels) > widest) --coarse_levels;
   const int coarse = opt.coarse_depth > 0 ? std::min(opt.coarse_depth, depth) : std::max(1, depth - coarse_levels);
   summary.depth = depth;
   summary.coarse_depth = coarse;

@@ -2,6 +2,8 @@
 
 #include <volchange/filters/hierarchical_octree_comparator.h>
 
+#include <limits>
+
 namespace volchange::registration::detail {
 
 bool ChangedSpace::contains(const Eigen::Vector3d& p) const {
@@ -19,6 +21,10 @@ ChangedSpace ChangedSpace::detect(const std::vector<Eigen::Vector3f>& reference,
   HierarchicalOctreeComparator comparator;
   HierarchicalOctreeComparator::Options options;
   options.leaf_size = cell;
+  // Two coarse levels whatever the cell: the mask seeks the large changes the fit must leave out, and
+  // one level at these coarse cells flags more of the stable space (the demolition series' first-to-last
+  // crop, 5 m around both buildings, then no longer settles).
+  options.max_coarse_subvoxel = std::numeric_limits<double>::infinity();
   options.progress = progress;
   comparator.setOptions(options);
   comparator.setReferenceCloud(ref);

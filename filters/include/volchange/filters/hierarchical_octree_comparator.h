@@ -121,6 +121,10 @@ class HierarchicalOctreeComparator {
     /// 0.63 m: +27% changed finest voxels, +5% CPU, the same changed points; there two levels are kept).
     /// The paper's 7 (with depth 11) is had by setting both.
     int coarse_depth = 0;
+    /// Widest sub-voxel the automatic coarse depth allows, m; 0 = kAutoCoarseSubvoxel (1.5 m), infinity =
+    /// always kAutoCoarseLevels above the finest. A caller that seeks only large changes at coarse leaves
+    /// (the cloud alignment's change mask) keeps the two levels its fits were measured with.
+    double max_coarse_subvoxel = 0.0;
     /// Finest depth (root = bounding cube = 0, at most 15 minus the sub-voxel levels). 0 = automatic:
     /// the largest depth at which the occupied sub-voxels of each date hold a median of at least
     /// kAutoDepthMedianPoints points, so that a sub-voxel emptied by change differs from its Poisson
