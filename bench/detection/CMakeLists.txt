@@ -22,4 +22,10 @@ if(TARGET volchange_scene AND TARGET volchange_filters)
   add_executable(bench_families bench_families.cpp)
   target_link_libraries(bench_families PRIVATE volchange_bench_anchors volchange::scene Boost::program_options)
   volchange_warnings(bench_families)
+
+  # false_positive_breakdown: the detector's false positives on a family's change pair and control, by
+  # point class, own-date neighbours (in spacings) and the stage that would drop them.
+  add_executable(false_positive_breakdown false_positive_breakdown.cpp)
+  target_link_libraries(false_positive_breakdown PRIVATE volchange::filters volchange::scene Boost::program_options)
+  volchange_warnings(false_positive_breakdown)
 endif()

@@ -261,7 +261,7 @@ bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine, Cove
   if (counts.level != 0) return above && !below && hiddenBehindWall(p, mine, cover);
   // A roof of the other date over p hid it (a new container or heap over the ground, the old roof
   // over a revealed slab), or a wall did: evidence however narrow the roof, so no bracket test.
-  if (!below && (roofAbove(cover) || (above && hiddenBehindWall(p, mine, cover)))) return true;
+  if (!below && (roofAbove(p, cover) || (above && hiddenBehindWall(p, mine, cover)))) return true;
   if (above == below) return false;
   // The wall test first: a few fits where the hole test makes up to four walks of hasPointWithin.
   if (above && wallGoesOnAbove(cover, mine.get())) return false;
@@ -376,13 +376,25 @@ bool PointVerdict::wallGoesOnAbove(CoverAbove& cover, const PointColumns::LocalS
   return wallOver(1) || wallOver(2);
 }
 
+// Whether p's own date lacks the other date's cover \p c over p (found within \p radii surface
+// distances): a point of it within that radius of the cover's plane at p's foot on it says the cover was
+// there when p was seen.
+bool PointVerdict::newOver(const Eigen::Vector3f& p, const PointColumns::LocalSurface& c, int radii) const {
+  return !own_.hasPointWithin(p - c.normal * c.distance, static_cast<float>(radii) * s_.surface_distance);
+}
+
 // Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
 // Over one when two reach the other date's wall beside p (the floor by a removed box's wall, whose
 // lowest points over p are the wall's, not the roof's).
-bool PointVerdict::roofAbove(CoverAbove& cover) const {
+// The roof hid p only if it is new over p: where p's own date holds that roof too (a point within the
+// cylinder's radius of the roof's plane over p), p was seen with the roof there, so the vertical is not
+// p's line of sight (an underside, the ground under a canopy) and the other date's missing p is a hole
+// in it (the facade family's controls: 0.13% of their points, all on the building's underside, the
+// other date's roof 9 m over them).
+bool PointVerdict::roofAbove(const Eigen::Vector3f& p, CoverAbove& cover) const {
   const auto roof = [&](int radii) {
     const auto& c = cover.within(radii);
-    return c.planar && std::abs(c.normal.z()) >= kVertical;
+    return c.planar && std::abs(c.normal.z()) >= kVertical && newOver(p, c, radii);
   };
   return roof(1) || roof(2);  // the narrower fit first: the cheaper
 }

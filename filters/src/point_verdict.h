@@ -65,7 +65,8 @@ class PointVerdict {
   bool bracketedAlongPlane(const PointColumns::LocalSurface& mine, const Eigen::Vector3f& p) const;
   bool bracketedAtHeight(const Eigen::Vector3f& p) const;
   bool wallGoesOnAbove(CoverAbove& cover, const PointColumns::LocalSurface& mine) const;
-  bool roofAbove(CoverAbove& cover) const;
+  bool roofAbove(const Eigen::Vector3f& p, CoverAbove& cover) const;
+  bool newOver(const Eigen::Vector3f& p, const PointColumns::LocalSurface& c, int radii) const;
   bool movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const;
   bool outlier(const Eigen::Vector3f& p) const;
   bool off(PointRule rule) const { return (s_.disabled & static_cast<unsigned>(rule)) != 0; }

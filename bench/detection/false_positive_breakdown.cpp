@@ -1,0 +1,167 @@
+// false_positive_breakdown: where the detector's false positives come from on a family of family_scene.h
+// (its change pair and its no-change control), for a chosen seed. Each false positive is described by
+// what the data says around it: how many points of its own date lie within 2 and 4 of that date's
+// spacings (an isolated point has none), how far the nearest point of the other date is (in spacings),
+// and which stage would have dropped it (the outlier rule, the component filter), by point class.
+// --list writes each false positive's place to stderr.
+
+#include <volchange/filters/hierarchical_octree_comparator.h>
+#include <volchange/scene/family_scene.h>
+
+#include "command_line.h"
+
+#include <boost/program_options.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <unordered_map>
+#include <vector>
+
+using namespace volchange;
+
+namespace {
+
+/// Points of one date in a hash of cubes, for radius counts.
+class Grid {
+ public:
+  Grid(const std::vector<Eigen::Vector3f>& points, float cell) : points_(points), cell_(cell) {
+    for (std::size_t i = 0; i < points.size(); ++i) cells_[key(points[i])].push_back(static_cast<std::uint32_t>(i));
+  }
+  /// Points within \p radius of \p p (p itself, when it is one of them, counted).
+  std::size_t count(const Eigen::Vector3f& p, float radius) const {
+    std::size_t n = 0;
+    visit(p, radius, [&](std::uint32_t i) { n += (points_[i] - p).norm() <= radius; });
+    return n;
+  }
+  float nearest(const Eigen::Vector3f& p, float radius, bool skip_self) const {
+    float best = radius * 2;
+    visit(p, radius, [&](std::uint32_t i) {
+      const float d = (points_[i] - p).norm();
+      if (!(skip_self && d == 0.0f)) best = std::min(best, d);
+    });
+    return best;
+  }
+
+ private:
+  using Key = std::int64_t;
+  Key pack(std::int64_t x, std::int64_t y, std::int64_t z) const { return (x & 0x1fffff) | ((y & 0x1fffff) << 21) | ((z & 0x1fffff) << 42); }
+  Key key(const Eigen::Vector3f& p) const {
+    return pack(std::int64_t(std::floor(p.x() / cell_)), std::int64_t(std::floor(p.y() / cell_)), std::int64_t(std::floor(p.z() / cell_)));
+  }
+  template <class F>
+  void visit(const Eigen::Vector3f& p, float radius, F f) const {
+    const int reach = static_cast<int>(std::ceil(radius / cell_));
+    const std::int64_t cx = std::int64_t(std::floor(p.x() / cell_)), cy = std::int64_t(std::floor(p.y() / cell_)),
+                       cz = std::int64_t(std::floor(p.z() / cell_));
+    for (int dx = -reach; dx <= reach; ++dx)
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dz = -reach; dz <= reach; ++dz) {
+          const auto it = cells_.find(pack(cx + dx, cy + dy, cz + dz));
+          if (it != cells_.end())
+            for (auto i : it->second) f(i);
+        }
+  }
+  const std::vector<Eigen::Vector3f>& points_;
+  float cell_;
+  std::unordered_map<Key, std::vector<std::uint32_t>> cells_;
+};
+
+float medianSpacing(const Grid& grid, const std::vector<Eigen::Vector3f>& points, float guess) {
+  std::vector<float> d;
+  for (std::size_t i = 0; i < points.size(); i += std::max<std::size_t>(1, points.size() / 2000))
+    d.push_back(grid.nearest(points[i], 4 * guess, true));
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
+struct Run {
+  std::vector<std::uint8_t> flags[2];
+};
+
+Run detect(const scene::Series& pair, HierarchicalOctreeComparator::Options options) {
+  HierarchicalOctreeComparator comparator;
+  comparator.setOptions(options);
+  comparator.setReferenceCloud(pair.dates[0].cloud);
+  comparator.setTargetCloud(pair.dates[1].cloud);
+  comparator.compute();
+  return {{comparator.referenceChanged(), comparator.targetChanged()}};
+}
+
+void describe(const char* what, const scene::Series& pair, const HierarchicalOctreeComparator::Options& options, bool list) {
+  const Run base = detect(pair, options);
+  auto no_components = options;
+  no_components.min_component = 1;
+  no_components.min_component_extent = 0.0;
+  auto no_outlier_rule = options;
+  no_outlier_rule.disabled_rules |= static_cast<unsigned>(HierarchicalOctreeComparator::PointRule::Outliers);
+  const Run loose = detect(pair, no_components), unruled = detect(pair, no_outlier_rule);
+  const auto& truth = pair.intervals[0];
+  const std::vector<std::uint8_t>* t[2] = {&truth.reference_changed, &truth.target_changed};
+  std::vector<Eigen::Vector3f> local[2];
+  for (int d = 0; d < 2; ++d) {
+    const auto& c = pair.dates[std::size_t(d)].cloud;
+    for (std::size_t i = 0; i < c.size(); ++i) local[d].push_back((c.global(i) - pair.dates[0].cloud.shift).cast<float>());
+  }
+  const float guess = static_cast<float>(pair.options.point_spacing);
+  const Grid grids[2] = {Grid(local[0], 2 * guess), Grid(local[1], 2 * guess)};
+  const float spacing[2] = {medianSpacing(grids[0], local[0], guess), medianSpacing(grids[1], local[1], guess)};
+  std::printf("%s: spacing %.3f / %.3f m (reference / target)\n", what, spacing[0], spacing[1]);
+  // Per class: false positives; by own-date points within 2 and 4 spacings (the point itself excluded);
+  // by the other date's nearest point; how many the component filter or the outlier rule drop.
+  constexpr int kClasses = 8;
+  struct Row {
+    std::size_t fp = 0, own2[4] = {}, own4[4] = {}, other[4] = {}, loose_fp = 0, unruled_fp = 0;
+  } rows[kClasses];
+  const auto bucket = [](std::size_t n) { return n == 0 ? 0 : n <= 2 ? 1 : n <= 5 ? 2 : 3; };
+  for (int d = 0; d < 2; ++d) {
+    const auto& cls = pair.dates[std::size_t(d)].point_class;
+    for (std::size_t i = 0; i < cls.size(); ++i) {
+      if ((*t[d])[i]) continue;
+      Row& r = rows[std::min<int>(cls[i], kClasses - 1)];
+      r.loose_fp += loose.flags[d][i];
+      r.unruled_fp += unruled.flags[d][i];
+      if (!base.flags[d][i]) continue;
+      ++r.fp;
+      const Eigen::Vector3f& p = local[d][i];
+      if (list) std::fprintf(stderr, "%s %d %d %.3f %.3f %.3f\n", what, d, int(cls[i]), p.x(), p.y(), p.z());
+      ++r.own2[bucket(grids[d].count(p, 2 * spacing[d]) - 1)];
+      ++r.own4[bucket(grids[d].count(p, 4 * spacing[d]) - 1)];
+      const float o = grids[1 - d].nearest(p, 8 * spacing[d], false) / spacing[d];
+      ++r.other[o < 1 ? 0 : o < 2 ? 1 : o < 4 ? 2 : 3];
+    }
+  }
+  std::printf("  class       false+  own<=2s: 0 / 1-2 / 3-5 / 6+   own<=4s: 0 / 1-2 / 3-5 / 6+   other: <1s / 1-2s / 2-4s / 4s+   "
+              "no components  no outlier rule\n");
+  for (int c = 0; c < kClasses; ++c) {
+    const Row& r = rows[c];
+    if (r.fp + r.loose_fp + r.unruled_fp == 0) continue;
+    std::printf("  %-10s %7zu   %5zu %5zu %5zu %5zu   %5zu %5zu %5zu %5zu   %5zu %5zu %5zu %5zu   %13zu %16zu\n",
+                scene::pointClassName(static_cast<scene::PointClass>(c)), r.fp, r.own2[0], r.own2[1], r.own2[2], r.own2[3],
+                r.own4[0], r.own4[1], r.own4[2], r.own4[3], r.other[0], r.other[1], r.other[2], r.other[3], r.loose_fp, r.unruled_fp);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace po = boost::program_options;
+  po::options_description desc("false_positive_breakdown options");
+  desc.add_options()("help,h", "this help")("family", po::value<std::string>()->default_value("yard"), "scene family")(
+      "seed", po::value<std::uint32_t>()->default_value(1), "scene seed")("threads", po::value<int>()->default_value(0),
+                                                                          "detector threads")(
+      "list", "also each false positive on stderr: pair, date (0 reference), class, x y z in the reference's local frame");
+  po::variables_map vm;
+  if (!bench::parseCommandLine(argc, argv, desc, vm)) return 0;
+  scene::FamilyOptions fo;
+  fo.seed = vm["seed"].as<std::uint32_t>();
+  const scene::Family family = scene::familyFromName(vm["family"].as<std::string>());
+  HierarchicalOctreeComparator::Options options;
+  options.threads = vm["threads"].as<int>();
+  describe("change pair", scene::generateFamilyPair(family, fo), options, vm.count("list") != 0);
+  fo.no_change = true;
+  describe("no-change control", scene::generateFamilyPair(family, fo), options, vm.count("list") != 0);
+  return 0;
+}
