@@ -4,6 +4,7 @@
 #include <volchange/common/error.h>
 #include <volchange/filters/change_octree.h>
 
+#include "floating_points.h"
 #include "line_of_sight.h"
 #include "median.h"
 #include "morton_code.h"
@@ -13,6 +14,7 @@
 #include "radix_sort.h"
 #include "sorted_voxel_codes.h"
 #include "voxel_components.h"
+
 
 
 #include <algorithm>
@@ -601,10 +603,14 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   summary.target_sight = tgt_sight.sight.empty() ? "vertical" : "normals";
   if (!ref_sight.why.empty()) summary.reference_sight += " (" + ref_sight.why + ")";
   if (!tgt_sight.why.empty()) summary.target_sight += " (" + tgt_sight.why + ")";
+  double spacing[2] = {0.0, 0.0};  // each date's point spacing, m
   {
     // The median count of a point's own neighbours within two surface distances, over a sample of each
     // date: what a surface holds at this spacing and radius.
+    // Each date's spacing from its own median: a surface's disc of radius 2r holding n points, spacing
+    // 2r sqrt(pi / n).
     std::vector<double> counts;
+    int d = 0;
     for (const auto& [pts, columns] : {std::pair{&ref_pts, ref_columns.get()}, std::pair{&tgt_pts, tgt_columns.get()}}) {
       const std::size_t samples = std::min<std::size_t>(pts->size(), 2000);
       const std::size_t stride = pts->size() / samples;
@@ -613,6 +619,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       parallelFor(samples, 256, threads, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) counts[first + i] = double(columns->surfaceNear((*pts)[i * stride], 2 * r).points);
       });
+      const double own = detail::median(std::vector<double>(counts.begin() + static_cast<std::ptrdiff_t>(first), counts.end()));
+      spacing[d++] = 2.0 * surface_distance * std::sqrt(EIGEN_PI / std::max(own, 1.0));
     }
     scales.isolated_below = static_cast<std::size_t>(kIsolatedFraction * detail::median(std::move(counts)));
   }
@@ -634,6 +642,13 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     }
   });
   for (auto n : without_evidence) summary.points_without_free_space_evidence += n;
+  // Outliers are never change: a changed point whose own date's points, linked kFloatingLinkSpacings of
+  // that date's spacings apart, make a component spanning less than min_component_extent (a lone point,
+  // a cluster floating off a surface) is neither removed nor added.
+  if (!(opt.disabled_rules & static_cast<unsigned>(PointRule::Outliers)))
+    for (int d = 0; d < 2; ++d)
+      detail::dropFloatingChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kFloatingLinkSpacings * spacing[d]),
+                                  static_cast<float>(opt.min_component_extent));
   reportProgress(opt.progress, "points", 0.7);
 
   // The finest voxels holding changed points, then their connected components.

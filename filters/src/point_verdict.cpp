@@ -377,17 +377,27 @@ bool PointVerdict::wallGoesOnAbove(CoverAbove& cover, const PointColumns::LocalS
 }
 
 // Whether p's own date lacks the other date's cover \p c over p (found within \p radii surface
-// distances): a point of it within that radius of the cover's plane at p's foot on it says the cover was
-// there when p was seen.
+// distances): its own first surface over p, in the same cylinder, the same plane (normals within 25
+// degrees, offsets within the surface distance: fits of a few points tilt, and their offsets are taken
+// at p, metres away) says the cover was there when p was seen. A plane, not a
+// point near the cover: on sparse LiDAR a crown of p's own date a few metres from the cover's foot is
+// no roof (Autzen: one core of agreement with M3C2 lost to the point test).
 bool PointVerdict::newOver(const Eigen::Vector3f& p, const PointColumns::LocalSurface& c, int radii) const {
-  return !own_.hasPointWithin(p - c.normal * c.distance, static_cast<float>(radii) * s_.surface_distance);
+  const float radius = static_cast<float>(radii) * s_.surface_distance;
+  const auto mine = own_.firstSurfaceAbove(p, radius);
+  // Too few points over p for a plane: a point of p's own date by the cover's foot over p says it.
+  if (mine.points < PointColumns::kMinPlanePoints) return !own_.hasPointWithin(p - c.normal * c.distance, radius);
+  if (!mine.planar) return true;
+  const float cosine = mine.normal.dot(c.normal);
+  if (std::abs(cosine) < 0.9f) return true;
+  return std::abs((cosine < 0.0f ? -mine.distance : mine.distance) - c.distance) > s_.surface_distance;
 }
 
 // Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
 // Over one when two reach the other date's wall beside p (the floor by a removed box's wall, whose
 // lowest points over p are the wall's, not the roof's).
-// The roof hid p only if it is new over p: where p's own date holds that roof too (a point within the
-// cylinder's radius of the roof's plane over p), p was seen with the roof there, so the vertical is not
+// The roof hid p only if it is new over p: where p's own date holds that roof too (see newOver), p was
+// seen with the roof there, so the vertical is not
 // p's line of sight (an underside, the ground under a canopy) and the other date's missing p is a hole
 // in it (the facade family's controls: 0.13% of their points, all on the building's underside, the
 // other date's roof 9 m over them).

@@ -41,7 +41,11 @@
 ///     of the facade the other date saw); and outliers are never change: a point with few points of its
 ///     own date within two surface distances (kIsolatedFraction of the median count), or off the plane
 ///     of its own date's shell from half a surface distance to two (a point or a cluster floating over
-///     a surface). PointRule and Options::disabled_rules switch the point-level rules off one by one
+///     a surface), or whose own date's points linked kFloatingLinkSpacings spacings apart make a component
+///     spanning less than Options::min_component_extent (floating apart from every surface: a lone point,
+///     an outlier cluster beside a real change, which the voxel components would keep with it). A roof of
+///     the other date over p is evidence only where it is new over p (p's own date does not hold the same
+///     plane over it). PointRule and Options::disabled_rules switch the point-level rules off one by one
 ///     (bench_families --ablation measures what each adds).
 ///  4. The finest voxels holding changed points are grouped in 26-connected components; components of
 ///     fewer than min_component voxels, or spanning less than min_component_extent metres along every
@@ -227,6 +231,11 @@ class HierarchicalOctreeComparator {
   /// the median such count (measured on both dates) stands alone in free space: an outlier, or one of
   /// a cluster of them, is never change (a surface's edge holds half the median, a corner a quarter).
   static constexpr double kIsolatedFraction = 0.3;
+  /// A changed point whose own date's points, linked when closer than this many of that date's spacings
+  /// (from the median count above: a disc of two surface distances holding n points), make a component
+  /// spanning less than Options::min_component_extent along every axis floats apart from every surface
+  /// (a lone outlier, a cluster of them): it is neither removed nor added, whatever the other date holds.
+  static constexpr double kFloatingLinkSpacings = 3.0;
 
   struct DepthSummary {
     int depth = 0;

@@ -1,0 +1,58 @@
+// The detector's false positives (issue 16): a lone point or a cluster floating apart from its own
+// date's surfaces is neither removed nor added, even beside a real change; a roof the other date holds
+// over a point is evidence only where it is new over it.
+
+#include <volchange/filters/hierarchical_octree_comparator.h>
+
+#include "synthetic_site.h"
+
+#include <gtest/gtest.h>
+
+using namespace volchange;
+using volchange::test::LabelledCloud;
+using volchange::test::SurfaceSampler;
+using volchange::test::compare;
+
+TEST(FalsePositives, AClusterFloatingBesideANewContainerIsNotChange) {
+  // The target gains a 3 x 2.5 x 2.6 m container on open ground, and outliers beside it: a cluster of 12
+  // points (0.3 m across) 1 m over the ground and 1 m off the container's wall, and two lone points. At
+  // the site's automatic leaf they share the container's voxels' neighbourhood, so the voxel components
+  // keep them with it.
+  SurfaceSampler a(31, test::kSiteSpacing, test::kSiteNoise), b(32, test::kSiteSpacing, test::kSiteNoise);
+  LabelledCloud reference, target;
+  test::addSite(a, reference);
+  test::addSite(b, target, [](const Eigen::Vector3d& p) { return p.x() > 28 && p.x() < 31 && p.y() > 28 && p.y() < 30.5; });
+  b.box(target, {28, 28, 0}, {31, 30.5, 2.6}, 1);
+  b.ball(target, {27.0, 29.0, 1.15}, 0.15, 12, 2);
+  b.ball(target, {29.5, 27.0, 1.6}, 0.0, 1, 2);
+  b.ball(target, {32.0, 29.5, 2.0}, 0.0, 1, 2);
+  HierarchicalOctreeComparator comparator;
+  compare(comparator, reference.cloud, target.cloud);
+  EXPECT_GE(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 1; }), 0.8)
+      << "the container is added";
+  EXPECT_EQ(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 2; }), 0.0)
+      << "outliers floating apart from every surface of their date are not change";
+}
+
+TEST(FalsePositives, AHoleUnderACanopyBothDatesHoldIsNotRemoval) {
+  // Both dates hold a 6 x 6 m canopy 3 m over the ground and the ground under it (not a nadir view:
+  // a facade's underside, a shelter seen from the side); the target has a 2.4 m hole in that ground.
+  // The target's canopy over the hole was there when the reference saw the ground: no evidence.
+  const auto canopy = [](SurfaceSampler& s, LabelledCloud& out) {
+    s.rectangle(out, {24, 24, 3}, {6, 0, 0}, {0, 6, 0}, 0);
+  };
+  const auto hole = [](const Eigen::Vector3d& p) { return p.z() < 1 && (p.head<2>() - Eigen::Vector2d(27, 27)).norm() < 1.2; };
+  SurfaceSampler a(33, test::kSiteSpacing, test::kSiteNoise), b(34, test::kSiteSpacing, test::kSiteNoise);
+  LabelledCloud reference, target;
+  test::addSite(a, reference);
+  canopy(a, reference);
+  test::addSite(b, target, hole);
+  canopy(b, target);
+  std::vector<std::uint8_t> in_hole(reference.cloud.size());
+  for (std::size_t i = 0; i < in_hole.size(); ++i) in_hole[i] = hole(reference.cloud.points[i].cast<double>());
+  ASSERT_GT(std::count(in_hole.begin(), in_hole.end(), 1), 150);
+  HierarchicalOctreeComparator comparator;
+  compare(comparator, reference.cloud, target.cloud);
+  EXPECT_LT(test::flaggedFraction(comparator.referenceChanged(), in_hole, [](auto l) { return l == 1; }), 0.02)
+      << "a hole under a roof both dates saw is missing data, not removal";
+}
