@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 namespace volchange::detail {
@@ -14,6 +15,11 @@ std::uint64_t cellKey(const Eigen::Array3i& c) {
   const auto field = [](std::int64_t v) { return static_cast<std::uint64_t>((v + kOffset) & 0x1fffff); };
   return field(c.x()) | (field(c.y()) << 21) | (field(c.z()) << 42);
 }
+Eigen::Array3i cellFromKey(std::uint64_t key) {
+  constexpr std::int64_t kOffset = 1 << 20;
+  const auto field = [&](int shift) { return static_cast<int>(static_cast<std::int64_t>((key >> shift) & 0x1fffff) - kOffset); };
+  return {field(0), field(21), field(42)};
+}
 }  // namespace
 
 std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint8_t>& changed, float link,
@@ -21,9 +27,28 @@ std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std:
   if (!(link > 0.0f) || !(min_extent > 0.0f) || points.empty()) return 0;
   if (std::none_of(changed.begin(), changed.end(), [](std::uint8_t f) { return f != 0; })) return 0;
   const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / link).array().floor().cast<int>()); };
-  // Every point by cell: a sorted order and each cell's range in it.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_cell(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) by_cell[i] = {cellKey(cellOf(points[i])), static_cast<std::uint32_t>(i)};
+  // An exploration stops once it spans min_extent, so every point it looks at lies within min_extent +
+  // link of its seed along each axis, in the blocks of that edge by the seed's: only the points of the
+  // blocks by a changed point's are indexed.
+  const float block = min_extent + link;
+  const auto blockOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / block).array().floor().cast<int>()); };
+  std::vector<std::uint64_t> changed_blocks;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (changed[i]) changed_blocks.push_back(cellKey(blockOf(points[i])));
+  std::sort(changed_blocks.begin(), changed_blocks.end());
+  changed_blocks.erase(std::unique(changed_blocks.begin(), changed_blocks.end()), changed_blocks.end());
+  std::unordered_set<std::uint64_t> near_change;
+  for (const std::uint64_t key : changed_blocks) {
+    const Eigen::Array3i b = cellFromKey(key);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) near_change.insert(cellKey(b + Eigen::Array3i(dx, dy, dz)));
+  }
+  // Those points by cell: a sorted order and each cell's range in it.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_cell;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (near_change.count(cellKey(blockOf(points[i]))))
+      by_cell.emplace_back(cellKey(cellOf(points[i])), static_cast<std::uint32_t>(i));
   std::sort(by_cell.begin(), by_cell.end());
   std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells;
   for (std::size_t b = 0; b < by_cell.size();) {
