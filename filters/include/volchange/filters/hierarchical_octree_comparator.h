@@ -235,6 +235,11 @@ class HierarchicalOctreeComparator {
   /// (from the median count above: a disc of two surface distances holding n points), make a component
   /// spanning less than Options::min_component_extent along every axis floats apart from every surface
   /// (a lone outlier, a cluster of them): it is neither removed nor added, whatever the other date holds.
+  /// Tuning seeds 1-3, worst seed: yard outliers flagged 0.117 -> 0.101. Linking the changed points only
+  /// (one surface distance apart, components under min_component_extent dropped) cut them to 0.04 and
+  /// every control to 0, but lost up to 0.20 of the yard's recall and 0.075 of the facade's (fragments
+  /// of real change, a bricked-up opening's 1.5 m): measured, not kept. Most flagged outlier clusters lie
+  /// within three spacings of a surface, where this rule cannot part them from it.
   static constexpr double kFloatingLinkSpacings = 3.0;
 
   struct DepthSummary {
