@@ -14,7 +14,9 @@
 // its original size) and COLMAP's default (3200 px); otherwise both work at that long side. --focal-error is
 // the focal prior's relative error (+0.025: 2.5% long). The last line, "TABLE", is one row of the issue's
 // table: images registered per date, date-2 median centre error after a similarity fitted on date 1's
-// centres alone, worst date-2 camera over that median, self-calibrated focal errors, seconds.
+// centres alone, worst date-2 camera over that median, self-calibrated focal errors, wall seconds and CPU
+// seconds (user + system: ours in this process, COLMAP's commands as children; each COLMAP command's CPU is
+// printed after it), then the CPU ratio volchange / COLMAP when both ran.
 //
 // The joint strategy (both dates in one adjustment, as COLMAP's mapper has them) tells how much of a
 // difference to COLMAP comes from holding date 1 fixed at its own error. --calibration is how k1 k2, the
@@ -52,6 +54,8 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -213,10 +217,24 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const StrechaSet
   return e;
 }
 
+// User + system CPU seconds of this process (RUSAGE_SELF: ours, every thread) or of its waited-for children
+// (RUSAGE_CHILDREN: COLMAP's commands). The machine is shared: CPU, not wall, compares the two programs.
+double cpuSeconds(int who) {
+  rusage u{};
+  getrusage(who, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
+// Runs one COLMAP command and prints its CPU seconds (user + system), so that each stage's share is seen.
 int run(const std::string& command) {
   std::printf("$ %s\n", command.c_str());
   std::fflush(stdout);
-  return std::system(command.c_str());
+  const double before = cpuSeconds(RUSAGE_CHILDREN);
+  const int status = std::system(command.c_str());
+  std::printf("  cpu %.1f s\n", cpuSeconds(RUSAGE_CHILDREN) - before);
+  std::fflush(stdout);
+  return status;
 }
 
 struct Args {
@@ -311,13 +329,15 @@ bool runColmap(const Args& a, const std::string& image_dir, const std::vector<st
 // One model's row: images per date, date-2 centre errors after the similarity on date 1's centres, focal errors.
 struct Row {
   int registered1 = 0, registered2 = 0;
-  double median_mm = -1.0, worst_mm = -1.0, worst_over_median = -1.0, focal1_pct = 0.0, focal2_pct = 0.0, seconds = 0.0;
+  double median_mm = -1.0, worst_mm = -1.0, worst_over_median = -1.0, focal1_pct = 0.0, focal2_pct = 0.0, seconds = 0.0,
+         cpu_seconds = 0.0;
 };
 
 std::string rowText(const Row& r, std::size_t n1, std::size_t n2) {
-  char b[240];
-  std::snprintf(b, sizeof b, "%2d/%-2zu %2d/%-2zu %8.1f mm %8.1f mm %6.2f %+7.2f%% %+7.2f%% %7.0f s", r.registered1, n1,
-                r.registered2, n2, r.median_mm, r.worst_mm, r.worst_over_median, r.focal1_pct, r.focal2_pct, r.seconds);
+  char b[260];
+  std::snprintf(b, sizeof b, "%2d/%-2zu %2d/%-2zu %8.1f mm %8.1f mm %6.2f %+7.2f%% %+7.2f%% %7.0f s %7.0f cpu s", r.registered1,
+                n1, r.registered2, n2, r.median_mm, r.worst_mm, r.worst_over_median, r.focal1_pct, r.focal2_pct, r.seconds,
+                r.cpu_seconds);
   return b;
 }
 
@@ -420,6 +440,7 @@ int main(int argc, char** argv) {
       keepModel(readColmapText(ours_txt + "/" + date, image_dir, Eigen::Vector3d::Zero()), &ours, &ours_focal);
   } else {
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = cpuSeconds(RUSAGE_SELF);
     try {
       for (int d = 0; d < 2; ++d) {
         DateInput in = volchange::strecha::dateInput(truth, dates[d], d == 0 ? "date1" : "date2", a.prior_sigma, focal_prior,
@@ -432,6 +453,7 @@ int main(int argc, char** argv) {
       std::printf("volchange failed: %s\n", e.what());
     }
     ours_row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ours_row.cpu_seconds = cpuSeconds(RUSAGE_SELF) - cpu_start;
     for (int d = 0; d < reg.dateCount(); ++d) {
       writeColmapText(ours_txt + "/" + reg.dateName(d), reg.date(d), Eigen::Vector3d::Zero());
       keepModel(reg.date(d), &ours, &ours_focal);
@@ -447,10 +469,12 @@ int main(int argc, char** argv) {
     keepModel(readColmapText(txt, image_dir, Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
   } else if (a.colmap != "skip" && std::system("command -v colmap > /dev/null 2>&1") == 0) {
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = cpuSeconds(RUSAGE_CHILDREN);
     const bool ok = runColmap(a, image_dir, date1, date2, focal_prior,
                                   // COLMAP's pixel centres are at +0.5
                                   principal_point + Eigen::Vector2d(0.5, 0.5), txt);
     colmap_row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    colmap_row.cpu_seconds = cpuSeconds(RUSAGE_CHILDREN) - cpu_start;
     if (ok) keepModel(readColmapText(txt, image_dir, Eigen::Vector3d::Zero()), &colmap, &colmap_focal);
     else std::printf("COLMAP failed: see %s/colmap.log\n", a.work.c_str());
   } else if (a.colmap != "skip") {
@@ -525,7 +549,10 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("\nset / split | date 1, date 2 registered, date-2 median and worst centre error, worst / median, focal error date 1, "
-              "date 2, seconds: volchange | COLMAP\n");
+              "date 2, wall seconds, CPU seconds (user + system): volchange | COLMAP\n");
+  if (!reuse_ours && colmap_row.cpu_seconds > 0.0)
+    std::printf("CPU volchange / COLMAP (feature extraction + exhaustive matching + mapper twice): %.0f / %.0f s = %.2f\n",
+                ours_row.cpu_seconds, colmap_row.cpu_seconds, ours_row.cpu_seconds / colmap_row.cpu_seconds);
   std::printf("TABLE %-15s %-8s | %s | %s%s\n", set_name.c_str(), a.split.c_str(), rowText(ours_row, date1.size(), date2.size()).c_str(),
               a.colmap == "skip" ? "not run" : rowText(colmap_row, date1.size(), date2.size()).c_str(),
               failure.empty() ? "" : (" | volchange: " + failure).c_str());
