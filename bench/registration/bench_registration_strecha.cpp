@@ -9,6 +9,7 @@
 //       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed]
 //       [--principal-point truth|centre] [--calibration-sharing auto|shared|per-date] [--reuse-ours]
 //       [--object none|box|wall] [--object-coverage F] [--object-depth F]
+//       [--loss-scale-px F] [--final-max-error-px F] [--function-tolerance F] [--max-features N]
 //
 // --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
 // its original size) and COLMAP's default (3200 px); otherwise both work at that long side. --focal-error is
@@ -43,6 +44,12 @@
 //    cameras to where their optical axes meet).
 // Each date-2 rotation error is split into the rotation all of them share (their chordal mean, with its
 // component about the date-1 line of centres) and the rest; the date-1 cameras' own error is given too.
+// "volchange's date 2 on COLMAP's date 1" parts the gap between the two medians: ours' date 2 carried onto
+// COLMAP's model through date 1 (orientations and centres) and measured through COLMAP's centres-only fit.
+//
+// Ablations of the library's defaults (0 or absent: the default): --loss-scale-px (the bundle
+// adjustments' Huber scale), --final-max-error-px (the final rounds' reprojection filter),
+// --function-tolerance (Ceres's relative cost change to stop at), --max-features (per image).
 
 #include <volchange/registration/colmap_text.h>
 #include <volchange/registration/progressive_implicit_registration.h>
@@ -213,6 +220,43 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const StrechaSet
   return e;
 }
 
+// Ours' date 2 as it would be measured with COLMAP's date 1 under it: ours is carried onto COLMAP's model
+// through date 1 (the rotation from the date-1 orientations, scale and shift from the date-1 centres), then
+// COLMAP's centres-only similarity puts both on the truth. Near COLMAP's own median, the difference is date
+// 1's (its centres against its orientations); far from it, ours' date 2 is placed differently on date 1.
+double medianThroughOtherDate1(const std::map<std::string, CameraPose>& ours, const std::map<std::string, CameraPose>& other,
+                               const StrechaSet& truth, const std::vector<std::string>& date1,
+                               const std::vector<std::string>& date2) {
+  std::vector<std::string> common;
+  for (const auto& n : date1)
+    if (ours.count(n) && other.count(n)) common.push_back(n);
+  if (common.size() < 3) return -1.0;
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();  // world-to-camera: R_ours = R_other * X
+  Eigen::Vector3d mo = Eigen::Vector3d::Zero(), mc = Eigen::Vector3d::Zero();
+  for (const auto& n : common) {
+    sum += other.at(n).rotation().transpose() * ours.at(n).rotation();
+    mo += ours.at(n).centre() / static_cast<double>(common.size());
+    mc += other.at(n).centre() / static_cast<double>(common.size());
+  }
+  const Eigen::Matrix3d X = nearestRotation(sum);
+  double cross = 0.0, spread = 0.0;
+  std::vector<Eigen::Vector3d> from, to;
+  for (const auto& n : common) {
+    const Eigen::Vector3d a = X * (ours.at(n).centre() - mo);
+    cross += a.dot(other.at(n).centre() - mc);
+    spread += a.squaredNorm();
+    from.push_back(other.at(n).centre());
+    to.push_back(truth.camera(n).centre());
+  }
+  const double scale = cross / spread;
+  const Similarity onto_truth = estimateSimilarity(from, to);
+  std::vector<double> errors;
+  for (const auto& n : date2)
+    if (ours.count(n))
+      errors.push_back((onto_truth.apply(scale * X * (ours.at(n).centre() - mo) + mc) - truth.camera(n).centre()).norm());
+  return median(errors);
+}
+
 int run(const std::string& command) {
   std::printf("$ %s\n", command.c_str());
   std::fflush(stdout);
@@ -226,6 +270,9 @@ struct Args {
   double focal_error = 0.025, prior_sigma = 0.3, object_coverage = 0.25, object_depth = 0.5;
   std::string calibration_sharing = "auto";
   bool reuse_ours = false;
+  // 0: the library's default.
+  double loss_scale_px = 0.0, final_max_error_px = 0.0, function_tolerance = -1.0;
+  int max_features = 0;
 };
 
 bool parseArgs(int argc, char** argv, Args* a) {
@@ -254,6 +301,10 @@ bool parseArgs(int argc, char** argv, Args* a) {
     else if (k == "--principal-point") a->principal_point = v;
     else if (k == "--object-coverage") a->object_coverage = std::atof(v.c_str());
     else if (k == "--object-depth") a->object_depth = std::atof(v.c_str());
+    else if (k == "--loss-scale-px") a->loss_scale_px = std::atof(v.c_str());
+    else if (k == "--final-max-error-px") a->final_max_error_px = std::atof(v.c_str());
+    else if (k == "--function-tolerance") a->function_tolerance = std::atof(v.c_str());
+    else if (k == "--max-features") a->max_features = std::atoi(v.c_str());
     else return false;
   }
   return (a->split == "even-odd" || a->split == "halves") &&
@@ -329,7 +380,8 @@ int main(int argc, char** argv) {
     std::cerr << "usage: bench_registration_strecha STRECHA_SET [--work DIR] [--split even-odd|halves] [--max-image-size N] "
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
                  "[--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed] [--principal-point truth|centre] "
-                 "[--calibration-sharing auto|shared|per-date] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
+                 "[--calibration-sharing auto|shared|per-date] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F] "
+                 "[--loss-scale-px F] [--final-max-error-px F] [--function-tolerance F] [--max-features N]\n";
     return 2;
   }
   const StrechaSet truth = volchange::strecha::readStrechaSet(a.set);
@@ -376,6 +428,10 @@ int main(int argc, char** argv) {
     opt.full_size_pixels = 0.0;  // ours and COLMAP compared at the one working size
   }
   opt.num_threads = a.threads;
+  if (a.loss_scale_px > 0.0) opt.reconstruction.bundle.loss_scale_px = a.loss_scale_px;
+  if (a.final_max_error_px > 0.0) opt.reconstruction.final_max_error_px = a.final_max_error_px;
+  if (a.function_tolerance >= 0.0) opt.reconstruction.bundle.function_tolerance = a.function_tolerance;
+  if (a.max_features > 0) opt.features.max_features = a.max_features;
   opt.calibration_sharing = a.calibration_sharing == "shared"     ? CalibrationSharing::Shared
                             : a.calibration_sharing == "per-date" ? CalibrationSharing::PerDate
                                                                   : CalibrationSharing::Auto;
@@ -524,6 +580,10 @@ int main(int argc, char** argv) {
       std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
     }
   }
+  if (!colmap.empty() && !ours.empty())
+    std::printf("\nvolchange's date 2 on COLMAP's date 1 (carried through the date-1 orientations and centres, then COLMAP's "
+                "centres-only fit): date-2 median %.1f mm (volchange %.1f, COLMAP %.1f)\n",
+                1000.0 * medianThroughOtherDate1(ours, colmap, truth, date1, date2), ours_row.median_mm, colmap_row.median_mm);
   std::printf("\nset / split | date 1, date 2 registered, date-2 median and worst centre error, worst / median, focal error date 1, "
               "date 2, seconds: volchange | COLMAP\n");
   std::printf("TABLE %-15s %-8s | %s | %s%s\n", set_name.c_str(), a.split.c_str(), rowText(ours_row, date1.size(), date2.size()).c_str(),

@@ -27,6 +27,10 @@ bool BundleAdjustmentOptions::IsValid(std::string* error) const {
     *error = "calibration_significance must be in [0, 1)";
     return false;
   }
+  if (!(function_tolerance >= 0.0)) {
+    *error = "function_tolerance must not be negative";
+    return false;
+  }
   if (max_iterations < 1 || num_threads < 1) {
     *error = "max_iterations and num_threads must be at least 1";
     return false;
@@ -142,7 +146,7 @@ ceres::Solver::Summary solve(ImageBlock& block, const BundleAdjustmentOptions& o
   solver.linear_solver_type = ceres::SPARSE_SCHUR;
   solver.max_num_iterations = options.max_iterations;
   solver.num_threads = options.num_threads;
-  solver.function_tolerance = 1e-6;
+  solver.function_tolerance = options.function_tolerance;
   solver.parameter_tolerance = 1e-9;
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;

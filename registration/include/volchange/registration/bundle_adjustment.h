@@ -45,6 +45,9 @@ struct BundleAdjustmentOptions {
   /// every estimate. One extra adjustment when a test fails.
   double calibration_significance = 0.01;
   int max_iterations = 100;
+  /// Ceres stops when an iteration lowers the cost by less than this fraction of it. Smaller follows
+  /// the weakly determined directions of a block further (more iterations).
+  double function_tolerance = 1e-6;
   /// Ceres threads. More is faster on large blocks, but the Schur complement is summed in an order that
   /// depends on the threads, so results are bit-identical only at 1.
   int num_threads = 1;
