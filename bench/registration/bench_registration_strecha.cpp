@@ -46,6 +46,8 @@
 // component about the date-1 line of centres) and the rest; the date-1 cameras' own error is given too.
 // "volchange's date 2 on COLMAP's date 1" parts the gap between the two medians: ours' date 2 carried onto
 // COLMAP's model through date 1 (orientations and centres) and measured through COLMAP's centres-only fit.
+// "resolution of the centres-only fit" is how far date 1's own scatter about the truth moves the date-2
+// cameras through the fitted similarity, at 1 sigma (protocolResolution).
 //
 // Ablations of the library's defaults (0 or absent: the default): --loss-scale-px (the bundle
 // adjustments' Huber scale), --final-max-error-px (the final rounds' reprojection filter),
@@ -255,6 +257,58 @@ double medianThroughOtherDate1(const std::map<std::string, CameraPose>& ours, co
     if (ours.count(n))
       errors.push_back((onto_truth.apply(scale * X * (ours.at(n).centre() - mo) + mc) - truth.camera(n).centre()).norm());
   return median(errors);
+}
+
+// The resolution of the centres-only protocol for one model: its date-1 centres' residuals about the
+// truth after the fit, taken as isotropic noise (sigma per coordinate over 3n - 7 degrees of freedom),
+// propagated through the fitted similarity (linearised: shift, small rotation, scale about the date-1
+// centroid) to the true date-2 centres; the median of their 1-sigma displacements is how far the date-2
+// median can move from date 1's scatter alone. The scatter on the Strecha sets is mostly shared by
+// volchange and COLMAP (the truth's own or the images'), so two medians closer than this do not tell the
+// programs apart.
+struct ProtocolResolution {
+  double sigma_m = -1.0, date2_sigma_m = -1.0;
+};
+
+ProtocolResolution protocolResolution(const std::map<std::string, CameraPose>& poses, const StrechaSet& truth,
+                                      const std::vector<std::string>& date1, const std::vector<std::string>& date2) {
+  std::vector<Eigen::Vector3d> from, to;
+  for (const auto& n : date1)
+    if (poses.count(n)) {
+      from.push_back(poses.at(n).centre());
+      to.push_back(truth.camera(n).centre());
+    }
+  ProtocolResolution r;
+  const int n = static_cast<int>(from.size());
+  if (3 * n <= 7) return r;
+  const Similarity s = estimateSimilarity(from, to);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& t : to) mean += t / static_cast<double>(n);
+  // d(x) = shift + omega x (x - mean) + scale_change (x - mean)
+  auto jacobian = [&](const Eigen::Vector3d& x) {
+    Eigen::Matrix<double, 3, 7> J;
+    const Eigen::Vector3d d = x - mean;
+    J.block<3, 3>(0, 0).setIdentity();
+    J.block<3, 3>(0, 3) << 0, d.z(), -d.y(), -d.z(), 0, d.x(), d.y(), -d.x(), 0;
+    J.col(6) = d;
+    return J;
+  };
+  Eigen::Matrix<double, 7, 7> normal = Eigen::Matrix<double, 7, 7>::Zero();
+  double sq = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const auto J = jacobian(to[i]);
+    normal += J.transpose() * J;
+    sq += (s.apply(from[i]) - to[i]).squaredNorm();
+  }
+  r.sigma_m = std::sqrt(sq / (3.0 * n - 7.0));
+  const Eigen::Matrix<double, 7, 7> cov = r.sigma_m * r.sigma_m * normal.inverse();
+  std::vector<double> shift;
+  for (const auto& m : date2) {
+    const auto J = jacobian(truth.camera(m).centre());
+    shift.push_back(std::sqrt((J * cov * J.transpose()).trace()));
+  }
+  r.date2_sigma_m = median(shift);
+  return r;
 }
 
 int run(const std::string& command) {
@@ -584,6 +638,13 @@ int main(int argc, char** argv) {
     std::printf("\nvolchange's date 2 on COLMAP's date 1 (carried through the date-1 orientations and centres, then COLMAP's "
                 "centres-only fit): date-2 median %.1f mm (volchange %.1f, COLMAP %.1f)\n",
                 1000.0 * medianThroughOtherDate1(ours, colmap, truth, date1, date2), ours_row.median_mm, colmap_row.median_mm);
+  for (const auto& [label, poses] : {std::make_pair("volchange", &ours), std::make_pair("COLMAP", &colmap)}) {
+    const ProtocolResolution r = protocolResolution(*poses, truth, date1, date2);
+    if (r.sigma_m >= 0.0)
+      std::printf("resolution of the centres-only fit, %s: date-1 centres scatter %.2f mm per coordinate about the truth "
+                  "-> date-2 cameras moved %.1f mm (median, 1 sigma)\n",
+                  label, 1000.0 * r.sigma_m, 1000.0 * r.date2_sigma_m);
+  }
   std::printf("\nset / split | date 1, date 2 registered, date-2 median and worst centre error, worst / median, focal error date 1, "
               "date 2, seconds: volchange | COLMAP\n");
   std::printf("TABLE %-15s %-8s | %s | %s%s\n", set_name.c_str(), a.split.c_str(), rowText(ours_row, date1.size(), date2.size()).c_str(),
