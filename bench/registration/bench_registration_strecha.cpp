@@ -9,6 +9,7 @@
 //       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed]
 //       [--principal-point truth|centre] [--calibration-sharing auto|shared|per-date] [--reuse-ours]
 //       [--object none|box|wall] [--object-coverage F] [--object-depth F]
+//       [--loss-scale-px F] [--final-max-error-px F] [--function-tolerance F] [--max-features N]
 //
 // --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
 // its original size) and COLMAP's default (3200 px); otherwise both work at that long side. --focal-error is
@@ -45,6 +46,14 @@
 //    cameras to where their optical axes meet).
 // Each date-2 rotation error is split into the rotation all of them share (their chordal mean, with its
 // component about the date-1 line of centres) and the rest; the date-1 cameras' own error is given too.
+// "volchange's date 2 on COLMAP's date 1" parts the gap between the two medians: ours' date 2 carried onto
+// COLMAP's model through date 1 (orientations and centres) and measured through COLMAP's centres-only fit.
+// "resolution of the centres-only fit" is how far date 1's own scatter about the truth moves the date-2
+// cameras through the fitted similarity, at 1 sigma (protocolResolution).
+//
+// Ablations of the library's defaults (0 or absent: the default): --loss-scale-px (the bundle
+// adjustments' Huber scale), --final-max-error-px (the final rounds' reprojection filter),
+// --function-tolerance (Ceres's relative cost change to stop at), --max-features (per image).
 
 #include <volchange/registration/colmap_text.h>
 #include <volchange/registration/progressive_implicit_registration.h>
@@ -217,6 +226,96 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const StrechaSet
   return e;
 }
 
+// Ours' date 2 as it would be measured with COLMAP's date 1 under it: ours is carried onto COLMAP's model
+// through date 1 (the rotation from the date-1 orientations, scale and shift from the date-1 centres), then
+// COLMAP's centres-only similarity puts both on the truth. Near COLMAP's own median, the difference is date
+// 1's (its centres against its orientations); far from it, ours' date 2 is placed differently on date 1.
+double medianThroughOtherDate1(const std::map<std::string, CameraPose>& ours, const std::map<std::string, CameraPose>& other,
+                               const StrechaSet& truth, const std::vector<std::string>& date1,
+                               const std::vector<std::string>& date2) {
+  std::vector<std::string> common;
+  for (const auto& n : date1)
+    if (ours.count(n) && other.count(n)) common.push_back(n);
+  if (common.size() < 3) return -1.0;
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();  // world-to-camera: R_ours = R_other * X
+  Eigen::Vector3d mo = Eigen::Vector3d::Zero(), mc = Eigen::Vector3d::Zero();
+  for (const auto& n : common) {
+    sum += other.at(n).rotation().transpose() * ours.at(n).rotation();
+    mo += ours.at(n).centre() / static_cast<double>(common.size());
+    mc += other.at(n).centre() / static_cast<double>(common.size());
+  }
+  const Eigen::Matrix3d X = nearestRotation(sum);
+  double cross = 0.0, spread = 0.0;
+  std::vector<Eigen::Vector3d> from, to;
+  for (const auto& n : common) {
+    const Eigen::Vector3d a = X * (ours.at(n).centre() - mo);
+    cross += a.dot(other.at(n).centre() - mc);
+    spread += a.squaredNorm();
+    from.push_back(other.at(n).centre());
+    to.push_back(truth.camera(n).centre());
+  }
+  const double scale = cross / spread;
+  const Similarity onto_truth = estimateSimilarity(from, to);
+  std::vector<double> errors;
+  for (const auto& n : date2)
+    if (ours.count(n))
+      errors.push_back((onto_truth.apply(scale * X * (ours.at(n).centre() - mo) + mc) - truth.camera(n).centre()).norm());
+  return median(errors);
+}
+
+// The resolution of the centres-only protocol for one model: its date-1 centres' residuals about the
+// truth after the fit, taken as isotropic noise (sigma per coordinate over 3n - 7 degrees of freedom),
+// propagated through the fitted similarity (linearised: shift, small rotation, scale about the date-1
+// centroid) to the true date-2 centres; the median of their 1-sigma displacements is how far the date-2
+// median can move from date 1's scatter alone. The scatter on the Strecha sets is mostly shared by
+// volchange and COLMAP (the truth's own or the images'), so two medians closer than this do not tell the
+// programs apart.
+struct ProtocolResolution {
+  double sigma_m = -1.0, date2_sigma_m = -1.0;
+};
+
+ProtocolResolution protocolResolution(const std::map<std::string, CameraPose>& poses, const StrechaSet& truth,
+                                      const std::vector<std::string>& date1, const std::vector<std::string>& date2) {
+  std::vector<Eigen::Vector3d> from, to;
+  for (const auto& n : date1)
+    if (poses.count(n)) {
+      from.push_back(poses.at(n).centre());
+      to.push_back(truth.camera(n).centre());
+    }
+  ProtocolResolution r;
+  const int n = static_cast<int>(from.size());
+  if (3 * n <= 7) return r;
+  const Similarity s = estimateSimilarity(from, to);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& t : to) mean += t / static_cast<double>(n);
+  // d(x) = shift + omega x (x - mean) + scale_change (x - mean)
+  auto jacobian = [&](const Eigen::Vector3d& x) {
+    Eigen::Matrix<double, 3, 7> J;
+    const Eigen::Vector3d d = x - mean;
+    J.block<3, 3>(0, 0).setIdentity();
+    J.block<3, 3>(0, 3) << 0, d.z(), -d.y(), -d.z(), 0, d.x(), d.y(), -d.x(), 0;
+    J.col(6) = d;
+    return J;
+  };
+  Eigen::Matrix<double, 7, 7> normal = Eigen::Matrix<double, 7, 7>::Zero();
+  double sq = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const auto J = jacobian(to[i]);
+    normal += J.transpose() * J;
+    sq += (s.apply(from[i]) - to[i]).squaredNorm();
+  }
+  r.sigma_m = std::sqrt(sq / (3.0 * n - 7.0));
+  const Eigen::Matrix<double, 7, 7> cov = r.sigma_m * r.sigma_m * normal.inverse();
+  std::vector<double> shift;
+  for (const auto& m : date2) {
+    const auto J = jacobian(truth.camera(m).centre());
+    shift.push_back(std::sqrt((J * cov * J.transpose()).trace()));
+  }
+  r.date2_sigma_m = median(shift);
+  return r;
+}
+
+
 // User + system CPU seconds of this process (RUSAGE_SELF: ours, every thread) or of its waited-for children
 // (RUSAGE_CHILDREN: COLMAP's commands). The machine is shared: CPU, not wall, compares the two programs.
 double cpuSeconds(int who) {
@@ -244,6 +343,9 @@ struct Args {
   double focal_error = 0.025, prior_sigma = 0.3, object_coverage = 0.25, object_depth = 0.5;
   std::string calibration_sharing = "auto";
   bool reuse_ours = false;
+  // 0: the library's default.
+  double loss_scale_px = 0.0, final_max_error_px = 0.0, function_tolerance = -1.0;
+  int max_features = 0;
 };
 
 bool parseArgs(int argc, char** argv, Args* a) {
@@ -272,6 +374,10 @@ bool parseArgs(int argc, char** argv, Args* a) {
     else if (k == "--principal-point") a->principal_point = v;
     else if (k == "--object-coverage") a->object_coverage = std::atof(v.c_str());
     else if (k == "--object-depth") a->object_depth = std::atof(v.c_str());
+    else if (k == "--loss-scale-px") a->loss_scale_px = std::atof(v.c_str());
+    else if (k == "--final-max-error-px") a->final_max_error_px = std::atof(v.c_str());
+    else if (k == "--function-tolerance") a->function_tolerance = std::atof(v.c_str());
+    else if (k == "--max-features") a->max_features = std::atoi(v.c_str());
     else return false;
   }
   return (a->split == "even-odd" || a->split == "halves") &&
@@ -349,7 +455,8 @@ int main(int argc, char** argv) {
     std::cerr << "usage: bench_registration_strecha STRECHA_SET [--work DIR] [--split even-odd|halves] [--max-image-size N] "
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
                  "[--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed] [--principal-point truth|centre] "
-                 "[--calibration-sharing auto|shared|per-date] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F]\n";
+                 "[--calibration-sharing auto|shared|per-date] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F] "
+                 "[--loss-scale-px F] [--final-max-error-px F] [--function-tolerance F] [--max-features N]\n";
     return 2;
   }
   const StrechaSet truth = volchange::strecha::readStrechaSet(a.set);
@@ -396,6 +503,10 @@ int main(int argc, char** argv) {
     opt.full_size_pixels = 0.0;  // ours and COLMAP compared at the one working size
   }
   opt.num_threads = a.threads;
+  if (a.loss_scale_px > 0.0) opt.reconstruction.bundle.loss_scale_px = a.loss_scale_px;
+  if (a.final_max_error_px > 0.0) opt.reconstruction.final_max_error_px = a.final_max_error_px;
+  if (a.function_tolerance >= 0.0) opt.reconstruction.bundle.function_tolerance = a.function_tolerance;
+  if (a.max_features > 0) opt.features.max_features = a.max_features;
   opt.calibration_sharing = a.calibration_sharing == "shared"     ? CalibrationSharing::Shared
                             : a.calibration_sharing == "per-date" ? CalibrationSharing::PerDate
                                                                   : CalibrationSharing::Auto;
@@ -547,6 +658,17 @@ int main(int argc, char** argv) {
       };
       std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
     }
+  }
+  if (!colmap.empty() && !ours.empty())
+    std::printf("\nvolchange's date 2 on COLMAP's date 1 (carried through the date-1 orientations and centres, then COLMAP's "
+                "centres-only fit): date-2 median %.1f mm (volchange %.1f, COLMAP %.1f)\n",
+                1000.0 * medianThroughOtherDate1(ours, colmap, truth, date1, date2), ours_row.median_mm, colmap_row.median_mm);
+  for (const auto& [label, poses] : {std::make_pair("volchange", &ours), std::make_pair("COLMAP", &colmap)}) {
+    const ProtocolResolution r = protocolResolution(*poses, truth, date1, date2);
+    if (r.sigma_m >= 0.0)
+      std::printf("resolution of the centres-only fit, %s: date-1 centres scatter %.2f mm per coordinate about the truth "
+                  "-> date-2 cameras moved %.1f mm (median, 1 sigma)\n",
+                  label, 1000.0 * r.sigma_m, 1000.0 * r.date2_sigma_m);
   }
   std::printf("\nset / split | date 1, date 2 registered, date-2 median and worst centre error, worst / median, focal error date 1, "
               "date 2, wall seconds, CPU seconds (user + system): volchange | COLMAP\n");
