@@ -131,13 +131,20 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
     const auto wide = other_.surfaceNear(p, 2 * r);
     if (standsOff(wide)) return Verdict::Changed;
     // Along a line of sight: the other date's anything in front of p hid it, its surface behind p saw
-    // through; with neither, the column says what it can (a removed wall over the ground left).
+    // through; with neither, a plane of the other date displaced along p's normal still is evidence, and
+    // the column is not: it is the line of sight of views from above only. Seen from the side, the other
+    // date's surface on one side of p in its column (the facade below a hole, the ground) says nothing of
+    // whether its sensors saw p's place: the facade a wall painted into fountain-P11's odd images hides,
+    // 2 m behind it and seen 35-70 degrees off its normal by the views the wall blocks (beyond the cone in
+    // front), in a hole wider than the largest, was 18.3% flagged by the column (the rest 3.9%); without
+    // it 3.9% (the rest 1.1%), the wall found on 97.5% of its points against 98.4%.
     if (sight) switch (alongSight(p, *sight)) {
         case Sight::Covered: return Verdict::NoEvidence;
         case Sight::SeenThrough: return Verdict::Changed;
         case Sight::Nothing: break;
       }
-    return surfaceMoved(p, mine, cover) || displacedAlongNormal(p, mine) ? Verdict::Changed : Verdict::NoEvidence;
+    return (!sight && surfaceMoved(p, mine, cover)) || displacedAlongNormal(p, mine) ? Verdict::Changed
+                                                                                     : Verdict::NoEvidence;
   }();
   if (verdict != Verdict::Changed) return {verdict, false};
   if (!off(PointRule::Outliers) && s_.isolated_below > 0 && outlier(p)) return {verdict, false};

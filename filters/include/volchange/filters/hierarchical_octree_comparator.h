@@ -71,8 +71,10 @@
 /// toward its sensor (Options::line_of_sight), its points that do not face up (walls, undersides: seen
 /// from the side) are judged along their normals first: the other date's surface behind p, with nothing
 /// of it crossing a 24-degree cone in front of p, is evidence (it saw through p's place); anything
-/// crossing that cone hid p: missing data, never removal; with neither, the column's rules. Points facing
-/// up (roofs, ground) keep the column's rules, whose revealed ground the volumes measure.
+/// crossing that cone hid p: missing data, never removal; with neither, only a plane of the other date
+/// displaced along p's normal is evidence, not the column (the line of sight of views from above: seen
+/// from the side, the other date's facade below a hole says nothing of whether its sensors saw p's place).
+/// Points facing up (roofs, ground) keep the column's rules, whose revealed ground the volumes measure.
 
 #include <volchange/common/point_cloud.h>
 #include <volchange/common/progress.h>
