@@ -28,6 +28,13 @@
 // window scale (DensifyOptions::ncc_max_window_scale 4), 0.50 GSD from its plane, 134 / 138 s CPU; at the
 // default 1600 px 94.4% covered (72.9% before), 0.666 GSD from its plane, 265 s CPU, 0.50 GB peak.
 // --halves-only at 512 px: fountain-P11 0.490 / 0.448 GSD (55 s CPU), Herz-Jesus-P25 0.466 / 0.440 GSD (130 s CPU).
+// Herz-Jesus-P25 --wall-only at the default 1600 px (load 18, --threads 2): 0.582 GSD from its plane, 99.9% covered
+// within 2 GSD, 704 s CPU, 1.08 GB peak.
+// The change case, fountain-P11 at 512 px (--threads 1): the even points the wall hides are seen past it by 2 of
+// the 5 odd images (all but 11 of 6568; a point needs 3), by lines of sight 35-70 degrees off their normals
+// (median 49), beyond the line of sight's cone; the column's rules flagged them (18.3%, the rest 3.9%). With no
+// column evidence for points seen from the side: hidden 3.88%, rest 1.06%, wall found 97.5% (98.4% before),
+// no-change halves 0.02 / 0.01% (0.47 / 0.17%); 41 s CPU from the cached depth maps.
 //
 // The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
 // options only fuses and measures (dense_checks::measureStrechaSet, which the test also runs). The last line, "TABLE", is one row of the table.
