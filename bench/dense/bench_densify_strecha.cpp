@@ -35,6 +35,8 @@
 // (median 49), beyond the line of sight's cone; the column's rules flagged them (18.3%, the rest 3.9%). With no
 // column evidence for points seen from the side: hidden 3.88%, rest 1.06%, wall found 97.5% (98.4% before),
 // no-change halves 0.02 / 0.01% (0.47 / 0.17%); 41 s CPU from the cached depth maps.
+// Herz-Jesus-P25 at 512 px, the same before -> after: wall found 96.9% -> 96.9%, hidden 0 of 301 -> 0, rest 1.12%
+// -> 0.23%, no-change halves 0.94 / 0.54% -> 0.27 / 0.24%; 84 s CPU from the cached depth maps.
 //
 // The depth maps are cached in WORK (default /tmp/bench_densify_strecha/SET), so a second run with the same
 // options only fuses and measures (dense_checks::measureStrechaSet, which the test also runs). The last line, "TABLE", is one row of the table.
