@@ -614,7 +614,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         for (std::size_t i = b; i < e; ++i) counts[first + i] = double(columns->surfaceNear((*pts)[i * stride], 2 * r).points);
       });
     }
-    scales.isolated_below = static_cast<std::size_t>(kIsolatedFraction * detail::median(std::move(counts)));
+    const double median_count = detail::median(std::move(counts));
+    scales.surface_points = static_cast<std::size_t>(median_count);
+    scales.isolated_below = static_cast<std::size_t>(kIsolatedFraction * median_count);
   }
   const DateView dates[2] = {
       {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, scales}, &reference_changed_},

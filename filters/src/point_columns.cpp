@@ -341,6 +341,27 @@ float PointColumns::lowestAbove(const Eigen::Vector3f& p, float radius, float z)
   return lowest;
 }
 
+float PointColumns::highestBelow(const Eigen::Vector3f& p, float radius, float z) const {
+  float highest = -std::numeric_limits<float>::infinity();
+  const float r2 = radius * radius;
+  forColumnsAround(p, radius, [&](std::size_t b, std::size_t e) {
+    const Eigen::Vector3f* begin = points_.data() + b;
+    if (begin->z() >= z) return true;
+    for (const Eigen::Vector3f* q = lowerByHeight(begin, points_.data() + e, z); q != begin && (q - 1)->z() > highest;) {
+      --q;
+      if ((*q - p).head<2>().squaredNorm() <= r2) highest = q->z();
+    }
+    return true;
+  });
+  return highest;
+}
+
+PointColumns::LocalSurface PointColumns::firstSurfaceBelow(const Eigen::Vector3f& p, float radius) const {
+  const float highest = highestBelow(p, radius, p.z() - radius);
+  if (!std::isfinite(highest)) return {};
+  return fitSurface(p, radius, highest - 2 * radius, highest, false);
+}
+
 PointColumns::LocalSurface PointColumns::firstSurfaceAbove(const Eigen::Vector3f& p, float radius) const {
   const float lowest = lowestAbove(p, radius, p.z() + radius);
   if (!std::isfinite(lowest)) return {};

@@ -63,6 +63,12 @@ class PointColumns {
   /// The first surface over p: the points in the vertical cylinder of \p radius about p, from the lowest
   /// one higher than p + radius up to 2 radii over it (a roof over p, or a wall going up from p).
   LocalSurface firstSurfaceAbove(const Eigen::Vector3f& p, float radius) const;
+  /// The first surface under p: the points in the vertical cylinder of \p radius about p, from the
+  /// highest one lower than p - radius down to 2 radii under it (the ground under a car's roof).
+  LocalSurface firstSurfaceBelow(const Eigen::Vector3f& p, float radius) const;
+  /// The height of the highest point lower than \p z in the vertical cylinder of \p radius about p
+  /// (minus infinity when there is none).
+  float highestBelow(const Eigen::Vector3f& p, float radius, float z) const;
   /// The height of the lowest point higher than \p z in the vertical cylinder of \p radius about p
   /// (infinity when there is none).
   float lowestAbove(const Eigen::Vector3f& p, float radius, float z) const;

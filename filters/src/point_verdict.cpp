@@ -265,6 +265,11 @@ bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine, Cove
   if (above == below) return false;
   // The wall test first: a few fits where the hole test makes up to four walks of hasPointWithin.
   if (above && wallGoesOnAbove(cover, mine.get())) return false;
+  // The other date's first surface under p a level plane: its nadir view passed through p's place, which
+  // no hole of its surface explains (a hole at a wall's top leaves that wall under p, a hole in a roof
+  // nothing). The walk of the hole test would take the cars parked either side of a car gone from its
+  // bay for the hole's rims (yard seed 1: 3,519 of the moved cars' points lost there).
+  if (!above && levelSurfaceUnder(p)) return true;
   return s_.max_hole_size <= 0.0 || !bracketed(p, mine.get());
 }
 
@@ -376,6 +381,11 @@ bool PointVerdict::wallGoesOnAbove(CoverAbove& cover, const PointColumns::LocalS
   return wallOver(1) || wallOver(2);
 }
 
+bool PointVerdict::levelSurfaceUnder(const Eigen::Vector3f& p) const {
+  const auto under = other_.firstSurfaceBelow(p, s_.surface_distance);
+  return under.planar && std::abs(under.normal.z()) >= kVertical;
+}
+
 // Over the cylinder of two surface distances: a column can be too narrow to hold enough of the roof.
 // Over one when two reach the other date's wall beside p (the floor by a removed box's wall, whose
 // lowest points over p are the wall's, not the roof's).
@@ -422,7 +432,38 @@ bool PointVerdict::movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) con
     const int steps = static_cast<int>(std::ceil(s_.max_hole_size / s_.leaf));
     return other_.hasPointNearSteps(p, (p - rim.point).normalized(), s_.leaf, steps, std::max(s_.leaf, 0.5f * reach));
   }
-  return !(around.planar && std::abs(around.distance) > s_.plane_distance);
+  if (around.planar && std::abs(around.distance) > s_.plane_distance) return false;
+  // A rigid body gone from the ground it stood on (a moved car: its faces and edges make its own
+  // neighbourhood over two surface distances as scattered as a crown's), not a swayed crown: p's own
+  // neighbourhood holds a surface's worth of points (a car's faces; a crown's leaves and an outlier
+  // cluster are sparser) and the other date's first surface under p is level ground, or the other
+  // date's nearest point lies on level ground under p (a crown's is the crown again, or a facade).
+  if (s_.surface_points > 0 && mine.get().points >= s_.surface_points && levelSurfaceUnder(p)) return false;
+  return !bareGroundNearest(p);
+}
+
+// The other date's nearest point to p (within a voxel) lies on a level plane, a surface's worth of points
+// (isolated_below: a swayed crown's few points near p make a plane of five), that p stands above by more
+// than the plane distance. The voxel neighbourhood (around, in movingClutter) holds the cars parked either
+// side as well, which make it no plane.
+// Measured on seeds 1-3 (bench_families, worst seed; the demolition series' worst pair of seeds 1-3 with
+// detection_breakdown, before P 0.9879 / F1 0.9741): the level surface under p in the hole test alone,
+// yard F1 0.644 -> 0.714; with this rule 0.779 (demolition P 0.9878); with the dense own neighbourhood over
+// the level surface under p as well 0.814, small objects' recall 0.496 -> 0.799 (demolition 0.9878 /
+// 0.9743). Not kept: the nearest point's plane in any direction flagged the crown beside A1's facade (the
+// facade nearest: P 0.9874); its plane without the count, a crown's five points (P 0.9874); the level
+// surface under p without the own date's count, outliers and crowns over the ground (yard outliers flagged
+// 0.205, demolition P 0.9943 on seed 1's first pair against 0.9961); p's own neighbourhood over one surface
+// distance not scattered (the finer scale of a car's faces) instead, the demolition series' crowns,
+// sampled as sparse blobs (P 0.9823); the other date's nearest point scattered, as a crown's is, required
+// (P 0.9836).
+bool PointVerdict::bareGroundNearest(const Eigen::Vector3f& p) const {
+  const auto nearest = other_.nearestPoint(p, s_.leaf);
+  if (!nearest.found) return false;
+  const auto ground = other_.surfaceNear(nearest.point, 2 * s_.surface_distance);
+  if (!ground.planar || ground.points < s_.isolated_below || std::abs(ground.normal.z()) < kVertical) return false;
+  const float above = (ground.distance + ground.normal.dot(p - nearest.point)) * (ground.normal.z() < 0.0f ? -1.0f : 1.0f);
+  return above > s_.plane_distance;
 }
 
 }  // namespace volchange::detail

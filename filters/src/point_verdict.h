@@ -23,6 +23,9 @@ struct PointStepScales {
   /// A point with fewer points of its own date than this within two surface distances stands alone in
   /// free space (an outlier, a few of a cluster): never change. 0 = no such test.
   std::size_t isolated_below = 0;
+  /// The median count of a point's own date's points within two surface distances: what a surface holds
+  /// there. 0 = unknown.
+  std::size_t surface_points = 0;
   /// How far along a point's normal the other date's displaced surface is looked for, m; 0 = not.
   float displacement_reach = 0.0f;
   /// How far along a point's line of sight (see PointVerdict::judge) the other date's surfaces are
@@ -67,6 +70,11 @@ class PointVerdict {
   bool wallGoesOnAbove(CoverAbove& cover, const PointColumns::LocalSurface& mine) const;
   bool roofAbove(CoverAbove& cover) const;
   bool movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const;
+  /// Whether the other date's first surface under p (within the surface distance of p's vertical) is a
+  /// level plane: its nadir view passed through p's place.
+  bool levelSurfaceUnder(const Eigen::Vector3f& p) const;
+  /// Whether the other date's nearest point to p lies on level ground that p stands above.
+  bool bareGroundNearest(const Eigen::Vector3f& p) const;
   bool outlier(const Eigen::Vector3f& p) const;
   bool off(PointRule rule) const { return (s_.disabled & static_cast<unsigned>(rule)) != 0; }
   bool displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mine) const;

@@ -64,11 +64,11 @@ Measured detect(scene::Family family, std::uint32_t seed, bool no_change,
 TEST(DetectionOnFamilies, MovedCarsAndContainersAreFoundInTheYard) {
   const Measured m = detect(scene::Family::Yard, 1, false);
   ASSERT_GT(m.small_changed, 5000u);
-  // Measured: 0.496 of the moved objects' points (0.474 with two coarse levels at this 1.88 m leaf, 0.438
-  // before the hole test asked for the own surface's continuity, 0.437 before this issue), precision
-  // 0.974. The issue's target, 0.90, is not met: the point-level rules reject most of the rest
-  // (detection_breakdown --family yard).
-  EXPECT_GE(m.smallRecall(), 0.45);
+  // Measured: 0.797 of the moved objects' points, precision 0.977 (0.496 / 0.974 before the level surface
+  // under a point in the hole test and the dense body over level ground in the moving-clutter rule; 0.474
+  // with two coarse levels at this 1.88 m leaf, 0.437 before this issue). The issue's target, 0.90, is not
+  // met: the point-level rules reject most of the rest (detection_breakdown --family yard).
+  EXPECT_GE(m.smallRecall(), 0.75);
   EXPECT_GE(m.accuracy.precision(), 0.95);
 }
 
