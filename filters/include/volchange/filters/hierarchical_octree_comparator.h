@@ -30,7 +30,10 @@
 ///     that the point stands off by more than Options::plane_distance. A point whose own date fills a
 ///     volume around it rather than a surface (crowns, outlier clusters: PointColumns::kScatter) and that
 ///     has the other date within a finest voxel, unless those points are one plane it stands off (the
-///     ground a removed solid stood on, by its foot and corners), is moving clutter, not change; so is
+///     ground a removed solid stood on, by its foot and corners) or it is a body gone from level ground
+///     (its own neighbourhood holds a surface's count of points and the other date's first surface under
+///     it is level, or the other date's nearest point lies on level ground under it: a moved car, whose
+///     faces and edges look as scattered as a crown), is moving clutter, not change; so is
 ///     one with no point of the other date within a finest voxel that sits in a hole of the other date's
 ///     clutter: the other date's nearest point within half of Options::max_hole_size is scattered too,
 ///     p's own date has a point by it, and the other date goes on beyond p (holes are metres wide
@@ -62,6 +65,8 @@
 ///    degrees) that hid p: evidence, however narrow (a new container over the ground). So is a wall that
 ///    hid p, when p lies on a plane of its own date that B's surface continues beyond the wall but not on
 ///    p's side (the ground a removed box stood on). Otherwise, as below;
+///  - B below p, its first surface under p (the vertical cylinder of the surface distance) level: B's
+///    view passed through p's place (a car gone from between parked ones), evidence. Otherwise;
 ///  - B below p (or above without a roof): B's surface does not go on around p on both sides within
 ///    Options::max_hole_size (along p's own plane when p is on one: a hole at the top of a wall is
 ///    bracketed by the wall on its left and right, a hole in the ground under a tree by the ground around
