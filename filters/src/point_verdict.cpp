@@ -456,7 +456,9 @@ bool PointVerdict::movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) con
 // 0.205, demolition P 0.9943 on seed 1's first pair against 0.9961); p's own neighbourhood over one surface
 // distance not scattered (the finer scale of a car's faces) instead, the demolition series' crowns,
 // sampled as sparse blobs (P 0.9823); the other date's nearest point scattered, as a crown's is, required
-// (P 0.9836).
+// (P 0.9836); the first surface under p over a cylinder of two surface distances as well (one holds
+// about 8 points at the yard's 0.2 m spacing, too few for a plane under some cars' roofs): yard F1 0.821,
+// MovedObjects 0.899 of the cars, but demolition P 0.9874 and yard outliers flagged 0.172 -> 0.184.
 bool PointVerdict::bareGroundNearest(const Eigen::Vector3f& p) const {
   const auto nearest = other_.nearestPoint(p, s_.leaf);
   if (!nearest.found) return false;
