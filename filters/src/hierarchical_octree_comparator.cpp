@@ -622,7 +622,9 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       const double own = detail::median(std::vector<double>(counts.begin() + static_cast<std::ptrdiff_t>(first), counts.end()));
       spacing[d++] = 2.0 * surface_distance * std::sqrt(EIGEN_PI / std::max(own, 1.0));
     }
-    scales.isolated_below = static_cast<std::size_t>(kIsolatedFraction * detail::median(std::move(counts)));
+    const double median_count = detail::median(std::move(counts));
+    scales.surface_points = static_cast<std::size_t>(median_count);
+    scales.isolated_below = static_cast<std::size_t>(kIsolatedFraction * median_count);
   }
   const DateView dates[2] = {
       {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, scales}, &reference_changed_},
