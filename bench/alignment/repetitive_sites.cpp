@@ -33,13 +33,20 @@ Eigen::Matrix<double, 6, 1> motionErrors(const reg::SimilarityTransform& got, co
 
 /// --detail: the fine fit started from the truth on the truly stable space (within two spacings of no
 /// truly changed point): what is left is the formulation's and the surfaces' own error, no mask's.
-/// \p neighbours: the planes' (0: the default), for the ablation.
-void fitOnTrueMask(const test::RepetitivePair& pair, int neighbours) {
+/// \p planes: their largest and smallest count and where they stop (RobustPointToPlaneIcp::Options::
+/// plane_neighbours, min_plane_neighbours, plane_stop_sigmas; 0: the default), for the ablation.
+struct PlaneSupport {
+  int largest = 0, smallest = 0;
+  double stop_sigmas = 0.0;
+};
+void fitOnTrueMask(const test::RepetitivePair& pair, const PlaneSupport& planes) {
   const Eigen::Vector3d o = pair.reference.shift;
   const reg::SimilarityTransform local = pair.truth.rebased(o, o);
   const auto near = test::trulyChangedSpace(pair);
   reg::RobustPointToPlaneIcp fine;
-  if (neighbours > 0) fine.options().plane_neighbours = neighbours;
+  if (planes.largest > 0) fine.options().plane_neighbours = planes.largest;
+  if (planes.smallest > 0) fine.options().min_plane_neighbours = planes.smallest;
+  if (planes.stop_sigmas > 0.0) fine.options().plane_stop_sigmas = planes.stop_sigmas;
   reg::RobustPointToPlaneIcp::Result r;
   try {
     fine.setReference(pair.reference.points);
@@ -68,7 +75,11 @@ int runRepetitiveSites(int argc, char** argv) {
   const bool detail = argc > 4 && std::string(argv[4]) == "--detail";
   // --truth: only that fit from the truth (what the formulation itself leaves, no search, no mask).
   const bool truth_only = argc > 4 && std::string(argv[4]) == "--truth";
-  const int neighbours = truth_only && argc > 5 ? std::atoi(argv[5]) : 0;
+  // --truth MAX [MIN [STOP]]: planes over MAX centroids; with MIN, grown from MIN to MAX.
+  PlaneSupport planes;
+  if (truth_only && argc > 5) planes.largest = planes.smallest = std::atoi(argv[5]);
+  if (truth_only && argc > 6) planes.smallest = std::atoi(argv[6]);
+  if (truth_only && argc > 7) planes.stop_sigmas = std::atof(argv[7]);
   reg::AlignmentOptions options;
   if (single) options.searches = 1, options.hypotheses = 1, options.check_precision = false;
   int accepted = 0, refused = 0, within_2cm = 0, off_5cm = 0, covered = 0;
@@ -81,7 +92,8 @@ int runRepetitiveSites(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", pair.layout.c_str());
     if (truth_only) {
       std::printf("| %d |\n", seed);
-      fitOnTrueMask(pair, neighbours);
+      fitOnTrueMask(pair, planes);
+      std::fflush(stdout);
       continue;
     }
     try {
@@ -114,7 +126,7 @@ int runRepetitiveSites(int argc, char** argv) {
                     1e3 * r.standard_deviation(4), 1e3 * r.standard_deviation(5), r.precision_inflation(0),
                     r.precision_inflation(1), r.precision_inflation(2), r.precision_inflation(3), r.precision_inflation(4),
                     r.precision_inflation(5), r.rounds);
-        fitOnTrueMask(pair, neighbours);
+        fitOnTrueMask(pair, planes);
       }
     } catch (const reg::AmbiguousAlignment& e) {
       ++refused;

@@ -75,10 +75,11 @@ TEST(RepetitiveSiteAlignment, AlignedWithinTwoCentimetresOrRefusedNamingTheTruth
 }
 
 // What the fine fit's formulation itself leaves, without search or change detector: started from the
-// truth on the truly stable space, with planes over 6 voxel centroids the yaw that small faces (columns,
-// slab edges, car sides) hold stays well within the 0.01 deg. Planes over 12 (the default, see
-// RobustPointToPlaneIcp::Options::plane_neighbours), fitted across those faces' edges, left
-// 0.0030-0.0083 deg here (mean 0.0056); over 6, 0.0011-0.0052 (mean 0.0025).
+// truth on the truly stable space, with the default planes (grown from 6 to 12 voxel centroids while they
+// stay flat, see RobustPointToPlaneIcp::Options::plane_neighbours) the yaw that small faces (columns,
+// slab edges, car sides) hold stays well within the 0.01 deg. Planes over a fixed 12, fitted
+// across those faces' edges, left 0.0030-0.0083 deg here (mean 0.0056); over a fixed 6, 0.0011-0.0052
+// (mean 0.0025).
 TEST(RepetitiveSiteFineFit, FromTheTruthOnTheTrulyStableSpaceWellWithinTheBar) {
   double sum = 0.0;
   const std::uint32_t seeds[] = {101u, 102u, 103u, 104u};
@@ -88,7 +89,6 @@ TEST(RepetitiveSiteFineFit, FromTheTruthOnTheTrulyStableSpaceWellWithinTheBar) {
     const RepetitivePair p = makeRepetitivePair(o);
     const reg::SimilarityTransform truth = p.truth.rebased(p.target.shift, p.reference.shift);
     reg::RobustPointToPlaneIcp fine;
-    fine.options().plane_neighbours = 6;
     fine.setReference(p.reference.points);
     const auto r = fine.align(p.target.points, truth, volchange::test::trulyChangedSpace(p));
     const auto e = volchange::test::compare(r.transform, truth, r.summary.covariance_centre);

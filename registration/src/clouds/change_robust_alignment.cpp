@@ -210,6 +210,11 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   RobustPointToPlaneIcp::Options scout_options = fine_options;
   scout_options.target_points = std::min(scout_options.target_points, kScoutSamples);
   scout_options.reference_points = std::min(scout_options.reference_points, kScoutPlanes);
+  // Basins are told apart on planes of the full size everywhere: planes that stop short of an edge
+  // follow small faces, which the final fit wants, but their noise lets a motion turned about a low step
+  // (a slab's edge) explain nearly as much as the right one, and the look-alike test then refuses a
+  // merely degenerate scene as ambiguous.
+  scout_options.min_plane_neighbours = scout_options.plane_neighbours;
   if (scout_options.initial_max_distance <= 0.0 && !searches.empty())
     scout_options.initial_max_distance = 3.0 * searches.front().voxel;
   RobustPointToPlaneIcp scout;

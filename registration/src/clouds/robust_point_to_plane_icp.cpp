@@ -57,7 +57,13 @@ struct PlaneSet {
   }
 };
 
-PlaneSet fitPlaneSet(const std::vector<Eigen::Vector3f>& points, double voxel, int neighbours, double max_variation) {
+/// Planes through each voxel centroid's \p smallest to \p largest nearest centroids: grown one centroid
+/// at a time, closest first, while the next one lies on the plane so far, within \p stop_sigmas of the
+/// cloud's plane noise (the median residual of the smallest planes, most of which lie inside a face)
+/// and the plane's own uncertainty there: a plane stops where the next centroid would carry it over an
+/// edge onto another face. \p smallest equal to \p largest: a fixed count.
+PlaneSet fitPlaneSet(const std::vector<Eigen::Vector3f>& points, double voxel, int smallest, int largest,
+                     double stop_sigmas, double max_variation) {
   PlaneSet set;
   set.voxel = voxel;
   set.anchors = detail::voxelCentroids(points, voxel);
@@ -68,11 +74,36 @@ PlaneSet fitPlaneSet(const std::vector<Eigen::Vector3f>& points, double voxel, i
   set.planar.assign(n, 0);
   set.offset_variance.assign(n, 0.0f);
   set.tilt.assign(n, Eigen::Matrix3f::Zero());
+  smallest = std::min(smallest, largest);
+  // The cloud's plane noise (m^2): the median residual variance (lambda_min / (n - 3), unbiased on a
+  // true plane) of the smallest planes; never under (a thousandth of a voxel)^2, for noise-free data.
+  double noise = HUGE_VAL;
+  if (smallest < largest && n > 0) {
+    std::vector<double> v(n, HUGE_VAL);
+    parallelForEach(n, 512, 0, [&](std::size_t i) {
+      std::vector<int> idx;
+      std::vector<float> sq;
+      set.search->nearestK(set.anchors[i], smallest, idx, sq);
+      const detail::LocalPlane plane = detail::fitPlane(set.anchors, idx);
+      if (plane.valid && plane.count > 3.0) v[i] = plane.misfit * plane.count / (plane.count - 3.0);
+    });
+    std::nth_element(v.begin(), v.begin() + n / 2, v.end());
+    if (std::isfinite(v[n / 2])) noise = std::max(v[n / 2], 1e-6 * voxel * voxel);
+  }
   parallelForEach(n, 512, 0, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
-    set.search->nearestK(set.anchors[i], neighbours, idx, sq);
-    const detail::LocalPlane plane = detail::fitPlane(set.anchors, idx);
+    set.search->nearestK(set.anchors[i], largest, idx, sq);
+    const std::vector<int> all = idx;
+    if (std::isfinite(noise)) idx.resize(std::min<std::size_t>(idx.size(), std::size_t(smallest)));
+    detail::LocalPlane plane = detail::fitPlane(set.anchors, idx);
+    while (idx.size() < all.size() && plane.valid) {
+      const Eigen::Vector3d q = set.anchors[all[idx.size()]].cast<double>();
+      const double d = plane.normal.dot(q - plane.centroid);
+      if (d * d > stop_sigmas * stop_sigmas * (noise + plane.offsetVariance(q))) break;
+      idx.push_back(all[idx.size()]);
+      plane = detail::fitPlane(set.anchors, idx);
+    }
     set.centres[i] = plane.valid ? plane.centroid : set.anchors[i].cast<double>();
     set.normals[i] = plane.normal;
     set.planar[i] = plane.valid && plane.variation <= max_variation;
@@ -156,6 +187,9 @@ bool RobustPointToPlaneIcp::Options::IsValid(std::string* error) const {
   if (reference_points < kMinPlanes) return fail("reference_points must be at least " + std::to_string(kMinPlanes));
   if (target_points < kMinPlanes) return fail("target_points must be at least " + std::to_string(kMinPlanes));
   if (plane_neighbours < 3) return fail("plane_neighbours must be at least 3");
+  if (min_plane_neighbours < 3 || min_plane_neighbours > plane_neighbours)
+    return fail("min_plane_neighbours must be in [3, plane_neighbours]");
+  if (!(plane_stop_sigmas > 0.0)) return fail("plane_stop_sigmas must be positive");
   if (plane_candidates < 1) return fail("plane_candidates must be at least 1");
   if (!(min_normal_agreement >= 0.0 && min_normal_agreement <= 1.0)) return fail("min_normal_agreement must be in [0, 1]");
   if (!(max_surface_variation > 0.0 && max_surface_variation <= 1.0 / 3.0))
@@ -176,7 +210,8 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
     throw Error("fine alignment: the reference has fewer than " + std::to_string(kMinPlanes) + " points");
   auto ref = std::make_unique<Reference>();
   const double spacing = detail::medianSpacing(reference);
-  ref->planes = fitPlaneSet(reference, planeVoxel(reference, spacing, options_.reference_points), options_.plane_neighbours,
+  ref->planes = fitPlaneSet(reference, planeVoxel(reference, spacing, options_.reference_points),
+                            options_.min_plane_neighbours, options_.plane_neighbours, options_.plane_stop_sigmas,
                             options_.max_surface_variation);
   if (std::count(ref->planes.planar.begin(), ref->planes.planar.end(), 1) < std::ptrdiff_t(kMinPlanes))
     throw Error("fine alignment: the reference has almost no smooth surface to measure against");
@@ -217,7 +252,8 @@ std::unique_ptr<RobustPointToPlaneIcp::Target> RobustPointToPlaneIcp::prepareTar
   const double spacing = detail::medianSpacing(target);
   out->samples = samplesOf(target, spacing, options_.target_points);
   if (options_.symmetric || options_.plane_candidates > 1)
-    out->planes = fitPlaneSet(target, planeVoxel(target, spacing, options_.reference_points), options_.plane_neighbours,
+    out->planes = fitPlaneSet(target, planeVoxel(target, spacing, options_.reference_points),
+                              options_.min_plane_neighbours, options_.plane_neighbours, options_.plane_stop_sigmas,
                               options_.max_surface_variation);
   return out;
 }

@@ -48,18 +48,24 @@ class RobustPointToPlaneIcp {
     /// sqrt(count): 40k samples at 2 cm noise pin the translation to ~0.1 mm, far under what the surfaces
     /// themselves allow.
     std::size_t target_points = 40000;
-    /// Voxel centroids per plane (of either date). A plane spans about sqrt(plane_neighbours) voxels;
-    /// on faces narrower than that (a column, a slab's edge, a car's side, a window's reveal) it straddles
-    /// the edge and its offset and normal are pulled off the face, the same way in both dates, so the
-    /// misfit turns the yaw that those small faces hold. Fewer neighbours follow smaller faces at more
-    /// plane noise. Fitted from the truth on the true stable space of the generated repetitive sites
-    /// (tuning seeds 2001-2016, bench_alignment --repetitive 16 2001 --truth N), the yaw error's RMS was
-    /// 0.0061 deg with 12 neighbours (max 0.013), 0.0036 with 8, 0.0028 with 6 (max 0.0046), 0.0018 with
-    /// 5; in the whole alignment 6 brought the held-out sites that 12 left 0.010-0.0145 deg off to
-    /// 0.0011-0.0080. Yet 6 breaks the demolition series' crops (5 m around both buildings: 0.0189 deg
-    /// instead of 0.0081; the slab-edge crop refused as ambiguous, not as degenerate), so 12 stays the
-    /// default until the size follows the data.
+    /// Voxel centroids per plane (of either date), at most: a plane grows from min_plane_neighbours,
+    /// closest first, up to this many while the next centroid lies on it (plane_stop_sigmas). A plane
+    /// spans about sqrt(its count) voxels; on faces narrower than that (a column, a slab's edge, a car's
+    /// side, a window's reveal) a fixed count straddles the edge and its offset and normal are pulled off
+    /// the face, the same way in both dates, so the misfit turns the yaw that those small faces hold;
+    /// fewer centroids follow smaller faces at more plane noise. Fitted from the truth on the true stable
+    /// space of the generated repetitive sites (tuning seeds 2001-2016, bench_alignment --repetitive 16
+    /// 2001 --truth MAX MIN STOP), the yaw error's RMS with a fixed count was 0.0061 deg at 12 (max
+    /// 0.0131), 0.0028 at 6 (max 0.0046). A fixed 6 broke the demolition series' crops (5 m around both
+    /// buildings: 0.0189 deg instead of 0.0081), where large noisy faces want wider planes.
     int plane_neighbours = 12;
+    /// The fewest centroids per plane; equal to plane_neighbours: a fixed count.
+    int min_plane_neighbours = 6;
+    /// A plane takes the next centroid while its distance from the plane stays within this many standard
+    /// deviations of the cloud's plane noise (the median residual of the smallest planes, mostly inside
+    /// a face) and the plane's own uncertainty there. Inside a face, however noisy, planes grow to the
+    /// full count; the first centroid on another face lies voxels off and stops the plane at the edge.
+    double plane_stop_sigmas = 3.0;
     /// Each sample is matched to the nearest of its this many nearest planes whose normal agrees with the
     /// sample's own surface (min_normal_agreement), from its own date's planes; 1 takes the nearest plane
     /// whatever its orientation. Near an edge or a low step (a slab's 0.3 m side under a 0.4 m voxel) the
