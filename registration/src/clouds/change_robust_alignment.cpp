@@ -376,6 +376,19 @@ AlignmentResult ChangeRobustAlignment::compute() const {
         result.converged = true;
         break;
       }
+      // Still moving when the rounds run out: each refit's mask lets the fit slide a little further
+      // along what the stable surfaces barely hold (on the demolition crop where only a slab's edge
+      // fixes the yaw, 0.18 deg off with a reported sd of 0.014), so no round's precision is the answer's.
+      if (round == options_.max_rounds) {
+        const Eigen::Matrix<double, 6, 1>& sd = last.summary.predicted_deviation;
+        std::ostringstream m;
+        m << "align: degenerate scene: the rounds of change detection and refit do not settle (the last of "
+          << options_.max_rounds << " still moved the target by " << 1e3 * motion << " mm, more than "
+          << 1e3 * options_.round_tolerance << " mm); at the residuals' scale the stable surfaces would leave "
+          << "standard deviations of x " << 1e3 * sd(3) << ", y " << 1e3 * sd(4) << ", z " << 1e3 * sd(5)
+          << " mm, roll " << sd(0) << ", pitch " << sd(1) << ", yaw " << sd(2) << " deg";
+        throw Error(m.str());
+      }
     }
   }
 
