@@ -1,17 +1,23 @@
 #pragma once
 // bench_alignment --repetitive [SITES] [FIRST_SEED] [--single | --detail | --truth [MAX [MIN [STOP]]]]:
-// volchange align on generated repetitive sites (tests/registration_clouds/repetitive_site.h), one row per site and the issue-18 summary: accepted
-// within 2 cm / 0.01 deg, accepted off by more than 5 cm, refused (ambiguity named, truth among the named),
-// and the error within 3 reported standard deviations. --single: the ablation, one global search and its
-// best motion taken, no precision check (align before issue 18). --detail: also each motion's error in
-// its reported standard deviations, and the fine fit started from the truth on the true change mask (what
-// the formulation leaves without search or detector); --truth: that fit alone, its planes over a fixed MAX
-// voxel centroids when given, or with MIN grown from MIN to MAX centroids, stopped at STOP sd (the ablation
-// behind RobustPointToPlaneIcp::Options::plane_neighbours, min_plane_neighbours, plane_stop_sigmas).
-// Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27): planes over a fixed 12 centroids (before)
-// 46 accepted, 4 refused, 0 off by more than 5 cm, max 10.6 mm / 0.0145 deg, 35 within 2 cm and 0.01 deg,
-// 44/46 within 3 sd; over a fixed 6: 48 accepted, 2 refused, 0 off, max 5.5 mm / 0.0080 deg, 48 within 2 cm and
-// 0.01 deg, 45/48 within 3 sd (seeds 1010, 1033, 1043 at 3.6-4.6 sd), 31 s CPU a site on average.
+// volchange align on generated repetitive sites (tests/registration_clouds/repetitive_site.h), one row per
+// site and the issue-18 summary: accepted within 2 cm / 0.01 deg, accepted off by more than 5 cm, refused
+// (ambiguity named, truth among the named), and the error within 3 reported standard deviations. --single:
+// the ablation, one global search and its best motion taken, no precision check (align before issue 18).
+// --detail: also each motion's error in its reported standard deviations, and the fine fit started from the
+// truth on the true change mask (what the formulation leaves without search or detector); --truth: that fit
+// alone, its planes over a fixed MAX voxel centroids when given, or with MIN grown from MIN to MAX centroids,
+// stopped at STOP sd (the ablation behind RobustPointToPlaneIcp::Options::plane_neighbours,
+// min_plane_neighbours, plane_stop_sigmas). Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
+// planes over a fixed 12 centroids (before) 46 accepted, 4 refused, 0 off by more than 5 cm, max 10.6 mm /
+// 0.0145 deg, 35 within 2 cm and 0.01 deg, 44/46 within 3 sd; over a fixed 6: 48 accepted, 2 refused, 0 off,
+// max 5.5 mm / 0.0080 deg, 48 within 2 cm and 0.01 deg, 45/48 within 3 sd (seeds 1010, 1033, 1043 at 3.6-4.6
+// sd), 31 s CPU a site on average. Planes grown from 6 to 12 while the next centroid lies within 3 sd (the
+// default now), on the 11 held-out seeds measured so far (1004, 1007, 1014, 1017, 1019, 1026, 1027, 1028,
+// 1033, 1038, 1047: 6 of the 11 that fixed 12 left over 0.01 deg and its 4 refusals; without the round-limit
+// refusal, which came after): 10 accepted, 1 refused (1027, degenerate, as before), max 3.9 mm / 0.0095 deg,
+// all 10 within 2 cm and 0.01 deg, 9/10 within 3 sd (1033 at 5.6 sd); fixed 12 on the same seeds: 7
+// accepted, 4 refused, max 10.6 mm / 0.0145 deg, 2 within 2 cm and 0.01 deg, 7/7 within 3 sd.
 
 namespace volchange::bench {
 int runRepetitiveSites(int argc, char** argv);

@@ -63,7 +63,8 @@ struct AlignmentOptions {
   /// roughness (RobustPointToPlaneIcp::Options::plane_candidates). Larger = the unflagged rim of a change
   /// kept out too, at the cost of the stable surface beside it.
   double change_reach = 0.0;
-  /// Detection-and-refit rounds at most.
+  /// Detection-and-refit rounds at most. A fit still moving by more than round_tolerance after the last is
+  /// refused as not settling (a motion the stable surfaces barely hold).
   int max_rounds = 4;
   /// A round that moves every target point by less than this (m) ends the alternation.
   double round_tolerance = 2.0e-4;
