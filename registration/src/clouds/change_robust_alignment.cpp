@@ -210,6 +210,11 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   RobustPointToPlaneIcp::Options scout_options = fine_options;
   scout_options.target_points = std::min(scout_options.target_points, kScoutSamples);
   scout_options.reference_points = std::min(scout_options.reference_points, kScoutPlanes);
+  // Basins are told apart on planes of the full size everywhere: planes that stop short of an edge
+  // follow small faces, which the final fit wants, but their noise lets a motion turned about a low step
+  // (a slab's edge) explain nearly as much as the right one, and the look-alike test then refuses a
+  // merely degenerate scene as ambiguous.
+  scout_options.min_plane_neighbours = scout_options.plane_neighbours;
   if (scout_options.initial_max_distance <= 0.0 && !searches.empty())
     scout_options.initial_max_distance = 3.0 * searches.front().voxel;
   RobustPointToPlaneIcp scout;
@@ -370,6 +375,19 @@ AlignmentResult ChangeRobustAlignment::compute() const {
       if (motion < options_.round_tolerance) {
         result.converged = true;
         break;
+      }
+      // Still moving when the rounds run out: each refit's mask lets the fit slide a little further
+      // along what the stable surfaces barely hold (on the demolition crop where only a slab's edge
+      // fixes the yaw, 0.18 deg off with a reported sd of 0.014), so no round's precision is the answer's.
+      if (round == options_.max_rounds) {
+        const Eigen::Matrix<double, 6, 1>& sd = last.summary.predicted_deviation;
+        std::ostringstream m;
+        m << "align: degenerate scene: the rounds of change detection and refit do not settle (the last of "
+          << options_.max_rounds << " still moved the target by " << 1e3 * motion << " mm, more than "
+          << 1e3 * options_.round_tolerance << " mm); at the residuals' scale the stable surfaces would leave "
+          << "standard deviations of x " << 1e3 * sd(3) << ", y " << 1e3 * sd(4) << ", z " << 1e3 * sd(5)
+          << " mm, roll " << sd(0) << ", pitch " << sd(1) << ", yaw " << sd(2) << " deg";
+        throw Error(m.str());
       }
     }
   }
