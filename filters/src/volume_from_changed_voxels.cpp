@@ -486,15 +486,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
       m.cell.ix = ix;
       m.cell.iy = iy;
       m.samples = std::max(reference.samplesPerSide(ix, iy, hi), target.samplesPerSide(ix, iy, hi));
-      // A cell's own surfaces count down to its own changed voxels only: below them the space did not
-      // change, so a date's surface there is one the other date holds too, under what it saw above (the
-      // facade control: a roof one date saw, the other's occlusion hole in it over the building's
-      // underside, reached by the extent widened from the neighbours' changed voxels, gave 9 m a cell).
-      // The widened extent serves the holes filled from the rings below.
-      const auto own = footprint.find(ordered[c].first);
-      const double own_lo = own != footprint.end() && !own->second.empty() ? own->second.lo - leaf : lo;
-      detail::DateSurface::Height heights[2] = {reference.measure(ix, iy, own_lo, hi, m.samples),
-                                        target.measure(ix, iy, own_lo, hi, m.samples)};
+      detail::DateSurface::Height heights[2] = {reference.measure(ix, iy, lo, hi, m.samples),
+                                        target.measure(ix, iy, lo, hi, m.samples)};
       // Where one date sees its surface at a sample and the other does not (its surface there lies
       // across a wall from a hole), nothing shows a change at that sample: missing data is not change.
       if (heights[0].found == detail::DateSurface::Found::Surface && heights[1].found == detail::DateSurface::Found::Surface)

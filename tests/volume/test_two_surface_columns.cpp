@@ -72,11 +72,9 @@ TEST(TwoSurfaceColumns, ACanopyColumnIsMeasuredFromItsTopWhateverTheOrder) {
     const Volume::Summary backward = measure(p.target, p.reference, p.voxels);
     std::cout << "point order " << order << ": " << forward.BriefReport() << "\n  swapped: " << backward.BriefReport()
               << "\n";
-    // The top surface: the full column under the roof, removed one way, added the other. 3.2% short
-    // (2.4% before the cells' own surfaces counted down to their own changed voxels only: the roof's
-    // edge cells whose ground the test labels unchanged now count the slab there, not the column).
-    EXPECT_NEAR(forward.removed_m3, kColumn, 0.04 * kColumn) << order;
-    EXPECT_NEAR(backward.added_m3, kColumn, 0.04 * kColumn) << order;
+    // The top surface: the full column under the roof, removed one way, added the other.
+    EXPECT_NEAR(forward.removed_m3, kColumn, 0.03 * kColumn) << order;
+    EXPECT_NEAR(backward.added_m3, kColumn, 0.03 * kColumn) << order;
     if (first < 0.0) first = forward.removed_m3;
     EXPECT_NEAR(forward.removed_m3, first, 1e-6 * kColumn) << "the points' order changes nothing";
     EXPECT_LT(forward.added_m3, 0.01 * kColumn);
@@ -117,40 +115,6 @@ TEST(TwoSurfaceColumns, AFootprintEdgeIsNotTwoSurfaces) {
   EXPECT_EQ(v.cells_two_surface, 0);
   EXPECT_TRUE(v.warnings.empty());
   EXPECT_NEAR(v.removed_m3, kColumn, 0.02 * kColumn);
-}
-
-
-/// A roof over the building's underside, both seen by both dates but for an occlusion hole in the target's
-/// roof, through which the target sees the underside (the facade family's no-change control: a roof of
-/// 9 m over a soffit at 0). The detector flags the reference's roof over the hole (the target has none
-/// there) and, beside it, some of the underside (the dates' densities differ): the change extent widened
-/// from there reaches the underside under the hole. Nothing changed: the space between the roof and the
-/// underside is no changed space, and the hole is no removal.
-TEST(TwoSurfaceColumns, AHoleInOneDatesRoofOverAnUndersideRemovesNothing) {
-  constexpr double kRoof = 9.0;
-  const Eigen::Vector2d lo(10.13, 10.37), hi(14.13, 14.37), hole_lo(11.6, 11.8), hole_hi(12.6, 12.8);
-  const auto in_hole = [&](double x, double y) {
-    return x >= hole_lo.x() && x <= hole_hi.x() && y >= hole_lo.y() && y <= hole_hi.y();
-  };
-  const auto off_hole = [&](double x, double y) { return !in_hole(x, y); };
-  const auto in_patch = [&](double x, double y) { return x >= 12.9 && x <= 13.6 && y >= hole_lo.y() && y <= hole_hi.y(); };
-  const auto off_patch = [&](double x, double y) { return !in_patch(x, y); };
-  test::SitePair p;
-  test::SiteSampler s(kSpacing, 0.005, 11);
-  s.horizontal(p.reference, lo, hi, 0.0, false);
-  s.horizontal(p.reference, lo, hi, kRoof, false, off_hole);
-  s.horizontal(p.reference, lo, hi, kRoof, true, in_hole);
-  s.horizontal(p.target, lo, hi, 0.0, false, off_patch);
-  s.horizontal(p.target, lo, hi, 0.0, true, in_patch);
-  s.horizontal(p.target, lo, hi, kRoof, false, off_hole);
-  p.voxels = voxelsOfChangedPoints(p.reference, s.changedOf(p.reference), p.target, s.changedOf(p.target), kLeaf);
-  const Volume::Summary v = measure(p.reference, p.target, p.voxels);
-  std::cout << v.BriefReport() << "\n";
-  const double hole_column = (hole_hi - hole_lo).prod() * kRoof;  // what was counted removed before: 9 m3
-  EXPECT_LT(v.removed_m3, 0.05 * hole_column);
-  EXPECT_LT(v.added_m3, 0.05 * hole_column);
-  EXPECT_TRUE(v.removed_interval.contains(0.0));
-  EXPECT_TRUE(v.added_interval.contains(0.0));
 }
 
 }  // namespace

@@ -20,11 +20,7 @@
 ///   change that is not the top surface (a wall removed under a roof that stays) is measured, and where
 ///   a date's surface lies below the extent it counts as the extent's bottom, so an unchanged surface
 ///   never adds volume. The extent is widened over the neighbouring cells because where one date has a
-///   hole the detector flags nothing of that date, and the extent would stop short of its surface. A
-///   cell's own surfaces count down to its own changed voxels only (the widened bottom serves the holes
-///   filled from the rings): below them nothing changed, so a date's surface there is one the other date
-///   holds too, under what it saw above (a roof with an occlusion hole in one date over the building's
-///   underside gave 9 m of removal a cell on the facade family's no-change control).
+///   hole the detector flags nothing of that date, and the extent would stop short of its surface.
 /// - Each date's surface in the cell is the area-weighted mean of the clipped surface: the cell is
 ///   sampled on a lattice finer than the voxels, each sample taking the height of the nearest surface
 ///   point (of the cell or its neighbours). Surface points are those not isolated (statistical outlier
