@@ -616,11 +616,23 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       const std::size_t stride = pts->size() / samples;
       const std::size_t first = counts.size();
       counts.resize(first + samples);
-      parallelFor(samples, 256, threads, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) counts[first + i] = double(columns->surfaceNear((*pts)[i * stride], 2 * r).points);
-      });
-      const double own = detail::median(std::vector<double>(counts.begin() + static_cast<std::ptrdiff_t>(first), counts.end()));
-      spacing[d++] = 2.0 * surface_distance * std::sqrt(EIGEN_PI / std::max(own, 1.0));
+      const auto medianCount = [&](float radius, std::vector<double>& into, std::size_t at) {
+        parallelFor(samples, 256, threads, [&](std::size_t b, std::size_t e) {
+          for (std::size_t i = b; i < e; ++i) into[at + i] = double(columns->surfaceNear((*pts)[i * stride], radius).points);
+        });
+        return detail::median(std::vector<double>(into.begin() + static_cast<std::ptrdiff_t>(at), into.begin() + static_cast<std::ptrdiff_t>(at + samples)));
+      };
+      double radius = 2.0 * surface_distance;
+      double own = medianCount(2 * r, counts, first);
+      // A disc too small to hold a plane says nothing of the spacing: dates sampled on one grid have
+      // nearest distances of 0, so their surface distance is its floor and the disc holds p alone
+      // (spacing 1e-4 m on a 0.2 m grid: every point floated apart). Counted again over one leaf.
+      if (own < static_cast<double>(detail::PointColumns::kMinPlanePoints) && leaf > radius) {
+        std::vector<double> wide(samples);
+        radius = leaf;
+        own = medianCount(static_cast<float>(leaf), wide, 0);
+      }
+      spacing[d++] = radius * std::sqrt(EIGEN_PI / std::max(own, 1.0));
     }
     const double median_count = detail::median(std::move(counts));
     scales.surface_points = static_cast<std::size_t>(median_count);
