@@ -16,7 +16,6 @@
 #include "voxel_components.h"
 
 
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -614,23 +613,24 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     for (const auto& [pts, columns] : {std::pair{&ref_pts, ref_columns.get()}, std::pair{&tgt_pts, tgt_columns.get()}}) {
       const std::size_t samples = std::min<std::size_t>(pts->size(), 2000);
       const std::size_t stride = pts->size() / samples;
-      const std::size_t first = counts.size();
-      counts.resize(first + samples);
-      const auto medianCount = [&](float radius, std::vector<double>& into, std::size_t at) {
+      // Each sample's own-date point count within \p radius.
+      const auto countsWithin = [&](float radius) {
+        std::vector<double> n(samples);
         parallelFor(samples, 256, threads, [&](std::size_t b, std::size_t e) {
-          for (std::size_t i = b; i < e; ++i) into[at + i] = double(columns->surfaceNear((*pts)[i * stride], radius).points);
+          for (std::size_t i = b; i < e; ++i) n[i] = double(columns->surfaceNear((*pts)[i * stride], radius).points);
         });
-        return detail::median(std::vector<double>(into.begin() + static_cast<std::ptrdiff_t>(at), into.begin() + static_cast<std::ptrdiff_t>(at + samples)));
+        return n;
       };
-      double radius = 2.0 * surface_distance;
-      double own = medianCount(2 * r, counts, first);
+      const std::vector<double> near = countsWithin(2 * r);
+      counts.insert(counts.end(), near.begin(), near.end());
+      double radius = 2.0 * r;
+      double own = detail::median(near);
       // A disc too small to hold a plane says nothing of the spacing: dates sampled on one grid have
       // nearest distances of 0, so their surface distance is its floor and the disc holds p alone
       // (spacing 1e-4 m on a 0.2 m grid: every point floated apart). Counted again over one leaf.
       if (own < static_cast<double>(detail::PointColumns::kMinPlanePoints) && leaf > radius) {
-        std::vector<double> wide(samples);
         radius = leaf;
-        own = medianCount(static_cast<float>(leaf), wide, 0);
+        own = detail::median(countsWithin(static_cast<float>(leaf)));
       }
       spacing[d++] = radius * std::sqrt(EIGEN_PI / std::max(own, 1.0));
     }
