@@ -239,6 +239,7 @@ int main(int argc, char** argv) {
           {"wall hiding evidence", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::WallHiding); }},
           {"hole test (max_hole_size 0)", [](HierarchicalOctreeComparator::Options& o) { o.max_hole_size = 0.0; }},
           {"displacement along the normal", [](HierarchicalOctreeComparator::Options& o) { o.displacement_reach = 0.0; }},
+          {"displacement along the facing axis", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::FacingDisplacement); }},
           {"moving clutter", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::MovingClutter); }},
           {"outliers never change", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::Outliers); }},
           {"component filter", [](HierarchicalOctreeComparator::Options& o) { o.min_component = 1; }},

@@ -638,9 +638,13 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     scales.surface_points = static_cast<std::size_t>(median_count);
     scales.isolated_below = static_cast<std::size_t>(kIsolatedFraction * median_count);
   }
+  // Each date's facing axis (the displacement walk along it, PointVerdict::displacedAlongFacing).
+  detail::PointStepScales ref_scales = scales, tgt_scales = scales;
+  ref_scales.facing_axis = detail::facingAxis(*ref_columns, ref_pts, 2 * r).axis;
+  tgt_scales.facing_axis = detail::facingAxis(*tgt_columns, tgt_pts, 2 * r).axis;
   const DateView dates[2] = {
-      {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, scales}, &reference_changed_},
-      {&tgt_sorted, &tgt_pts, &tgt_sight.sight, {*tgt_columns, *ref_columns, scales}, &target_changed_}};
+      {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, ref_scales}, &reference_changed_},
+      {&tgt_sorted, &tgt_pts, &tgt_sight.sight, {*tgt_columns, *ref_columns, tgt_scales}, &target_changed_}};
   parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) {
       for (const DateView& date : dates) {

@@ -2,6 +2,8 @@
 
 #include "grid_neighbours.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -75,6 +77,23 @@ SightFromNormals sightFromNormals(const PointCloud& cloud, float radius, bool fo
                 out.sampled, force ? ", as asked" : "");
   out.why = line;
   out.sight = std::move(sight);
+  return out;
+}
+
+FacingAxis facingAxis(const PointColumns& columns, const std::vector<Eigen::Vector3f>& points, float radius) {
+  FacingAxis out;
+  if (points.empty()) return out;
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / kSamples);
+  Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < points.size(); i += stride) {
+    const auto surface = columns.surfaceNear(points[i], radius);
+    if (surface.planar) tensor += (surface.normal.cast<double>() * surface.normal.cast<double>().transpose());
+  }
+  if (tensor.trace() <= 0.0) return out;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(tensor);
+  out.axis = eigen.eigenvectors().col(2).cast<float>();
+  out.share = eigen.eigenvalues()(2) / tensor.trace();
   return out;
 }
 

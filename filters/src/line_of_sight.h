@@ -6,6 +6,8 @@
 
 #include <volchange/common/point_cloud.h>
 
+#include "point_columns.h"
+
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -34,5 +36,16 @@ constexpr double kOrientedShare = 0.9;
 /// sample of neighbour pairs within \p radius agree in sign), or when \p force; none when the cloud has
 /// no normals, or a normal is not finite and non-zero (sight then stays empty and why says so).
 SightFromNormals sightFromNormals(const PointCloud& cloud, float radius, bool force);
+
+/// The axis a survey's surfaces face most, from a sample of \p points: the principal direction of the
+/// normals of their planar neighbourhoods within \p radius (the mean of n n^T, whose sign does not
+/// matter), with the share of that tensor's trace it holds (1: every plane faces it, 1/3: no axis).
+/// A nadir survey's ground and roofs face up; a facade survey's walls face its sensor, and its sensor
+/// looks along that axis (the generated facade family: the survey's horizontal axis, 0.8 of the trace).
+struct FacingAxis {
+  Eigen::Vector3f axis = Eigen::Vector3f::UnitZ();
+  double share = 0.0;
+};
+FacingAxis facingAxis(const PointColumns& columns, const std::vector<Eigen::Vector3f>& points, float radius);
 
 }  // namespace volchange::detail

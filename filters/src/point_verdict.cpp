@@ -143,8 +143,9 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
         case Sight::SeenThrough: return Verdict::Changed;
         case Sight::Nothing: break;
       }
-    return (!sight && surfaceMoved(p, mine, cover)) || displacedAlongNormal(p, mine) ? Verdict::Changed
-                                                                                     : Verdict::NoEvidence;
+    return (!sight && surfaceMoved(p, mine, cover)) || displacedAlongNormal(p, mine) || displacedAlongFacing(p)
+               ? Verdict::Changed
+               : Verdict::NoEvidence;
   }();
   if (verdict != Verdict::Changed) return {verdict, false};
   if (!off(PointRule::Outliers) && s_.isolated_below > 0 && outlier(p)) return {verdict, false};
@@ -188,23 +189,39 @@ bool PointVerdict::outlier(const Eigen::Vector3f& p) const {
 bool PointVerdict::displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mine) const {
   if (s_.displacement_reach <= 0.0f) return false;
   const auto& own = mine.get();
-  if (!own.planar) return false;
+  return own.planar && displacedAlong(p, own.normal);
+}
+
+// The same along the axis p's date's surfaces face most (PointStepScales::facing_axis), where that axis
+// is level: a survey looking at a facade from the front, whose sensor looks along it. A new surface
+// that does not face the sensor (a balcony's floor and sides, a bricked-up opening's rim) is missed by
+// the walk along its own normal, the column (the vertical) is no line of sight there, and the other
+// date's facade behind it along that axis is: facade seeds 1-3 (bench_families, worst seed) F1
+// 0.9347 -> 0.9414 (recall 0.878-0.889 -> 0.890-0.901, precision 0.9933 -> 0.9934). Where the axis is vertical (a nadir survey) the column rules already
+// look along it.
+bool PointVerdict::displacedAlongFacing(const Eigen::Vector3f& p) const {
+  if (s_.displacement_reach <= 0.0f || off(PointRule::FacingDisplacement)) return false;
+  if (s_.facing_axis.squaredNorm() == 0.0f || std::abs(s_.facing_axis.z()) >= kVertical) return false;
+  return displacedAlong(p, s_.facing_axis);
+}
+
+bool PointVerdict::displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis) const {
   const float r = s_.surface_distance;
   // Probes of 0.9 r every 1.5 r leave no gap along the walk: a surface across it is met.
   const int steps = std::min(64, std::max(1, static_cast<int>(std::ceil(s_.displacement_reach / (1.5f * r))) - 1));
   const float step = std::max(1.5f * r, s_.displacement_reach / static_cast<float>(steps + 1));
   const float probe = 0.9f * r;
   for (const float sign : {1.0f, -1.0f}) {
-    const Eigen::Vector3f n = sign * own.normal;
+    const Eigen::Vector3f n = sign * axis;
     const Eigen::Vector3f start = p + n * r;
     if (!other_.hasPointNearSteps(start, n, step, steps, probe)) continue;
     for (int i = 1; i <= steps; ++i) {
       const Eigen::Vector3f q = start + n * (step * static_cast<float>(i));
       if (!other_.hasPointWithin(q, probe)) continue;
       if (own_.hasPointWithin(q, r)) break;  // both dates see this surface: an occluder, not a displaced surface
-      // The displaced surface: a plane about parallel to p's (within 37 degrees), not stray points.
+      // The displaced surface: a plane about across the walk (within 37 degrees), not stray points.
       const auto moved = other_.surfaceNear(q, 2 * r);
-      return moved.points >= PointColumns::kMinPlanePoints && std::abs(moved.normal.dot(own.normal)) > 0.8f;
+      return moved.points >= PointColumns::kMinPlanePoints && std::abs(moved.normal.dot(axis)) > 0.8f;
     }
   }
   return false;

@@ -31,6 +31,8 @@ struct PointStepScales {
   /// How far along a point's line of sight (see PointVerdict::judge) the other date's surfaces are
   /// looked for, in front of the point and behind it, m; 0 = not.
   float sight_reach = 0.0f;
+  /// The axis the judged date's surfaces face most (see facingAxis), sign arbitrary; zero = unknown.
+  Eigen::Vector3f facing_axis = Eigen::Vector3f::Zero();
   /// PointRule bits switched off (ablation studies).
   unsigned disabled = 0;
 };
@@ -79,6 +81,10 @@ class PointVerdict {
   bool outlier(const Eigen::Vector3f& p) const;
   bool off(PointRule rule) const { return (s_.disabled & static_cast<unsigned>(rule)) != 0; }
   bool displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mine) const;
+  bool displacedAlongFacing(const Eigen::Vector3f& p) const;
+  /// Whether the other date's surface lies across \p axis (unit), ahead of p or behind it within the
+  /// displacement reach, where p's own date saw nothing (the first surface met on each side decides).
+  bool displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis) const;
   enum class Sight { Nothing, Covered, SeenThrough };
   Sight alongSight(const Eigen::Vector3f& p, const Eigen::Vector3f& sight) const;
 

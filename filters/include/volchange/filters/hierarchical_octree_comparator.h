@@ -41,7 +41,10 @@
 ///     Two rules of issue 16 on top: when p's column gives no free-space evidence, a plane of the other
 ///     date about parallel to p's own, along p's normal within Options::displacement_reach, where p's
 ///     own date saw nothing, is a displaced surface (a storey, a balcony, a bricked-up opening in front
-///     of the facade the other date saw); and outliers are never change: a point with few points of its
+///     of the facade the other date saw), the same walk along the axis p's date's surfaces face
+///     most where that axis is level (a survey of a facade from the front looks along it: a balcony's
+///     floor and sides, which face across its line of sight, have the other date's facade behind them
+///     there); and outliers are never change: a point with few points of its
 ///     own date within two surface distances (kIsolatedFraction of the median count), or off the plane
 ///     of its own date's shell from half a surface distance to two (a point or a cluster floating over
 ///     a surface), or whose own date's points linked kFloatingLinkSpacings spacings apart make a component
@@ -110,6 +113,7 @@ class HierarchicalOctreeComparator {
     WallHiding = 4,      ///< free-space evidence from a wall of the other date that hid the point
     MovingClutter = 8,   ///< scattered points (crowns, clusters) with the other date around are not change
     Outliers = 16,       ///< points alone or standing off their own date's surface are not change
+    FacingDisplacement = 32,  ///< the displacement test along the level axis the date's surfaces face
   };
 
   struct Options {
