@@ -143,7 +143,7 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
         case Sight::SeenThrough: return Verdict::Changed;
         case Sight::Nothing: break;
       }
-    return (!sight && surfaceMoved(p, mine, cover)) || displacedAlongNormal(p, mine) || displacedAlongFacing(p)
+    return (!sight && surfaceMoved(p, mine, cover)) || displacedAlongNormal(p, mine) || displacedAlongFacing(p, mine)
                ? Verdict::Changed
                : Verdict::NoEvidence;
   }();
@@ -193,19 +193,26 @@ bool PointVerdict::displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mi
 }
 
 // The same along the axis p's date's surfaces face most (PointStepScales::facing_axis), where that axis
-// is level: a survey looking at a facade from the front, whose sensor looks along it. A new surface
-// that does not face the sensor (a balcony's floor and sides, a bricked-up opening's rim) is missed by
-// the walk along its own normal, the column (the vertical) is no line of sight there, and the other
-// date's facade behind it along that axis is: facade seeds 1-3 (bench_families, worst seed) F1
-// 0.9347 -> 0.9414 (recall 0.878-0.889 -> 0.890-0.901, precision 0.9933 -> 0.9934). Where the axis is vertical (a nadir survey) the column rules already
-// look along it.
-bool PointVerdict::displacedAlongFacing(const Eigen::Vector3f& p) const {
+// is level: a survey of a facade from the front, whose sensor looks along it. Where the axis is vertical
+// (a nadir survey) the column rules already look along it. Two kinds of new surface are missed by the
+// walk along p's own normal: p by an edge of its own surface, whose neighbourhood over two surface
+// distances is no plane (a balcony's front by its rim, a window's back by its reveal, a roof by its
+// edge); and a surface along the line of sight (a balcony's floor, top and sides), which ends on the
+// other date's facade, where p's own date sees that facade on one side of p's plane only (see
+// displacedAlong). Facade family, seed 2 (detection_breakdown): building points lost 13,063 -> 12,055
+// with the first kind, 7,833 with both; seeds 1-3 (bench_families, worst seed) F1 0.9347 -> 0.9502,
+// precision 0.9933 -> 0.9935; the other families and the demolition series are unchanged (their axis
+// is the vertical).
+bool PointVerdict::displacedAlongFacing(const Eigen::Vector3f& p, OwnSurface& mine) const {
   if (s_.displacement_reach <= 0.0f || off(PointRule::FacingDisplacement)) return false;
   if (s_.facing_axis.squaredNorm() == 0.0f || std::abs(s_.facing_axis.z()) >= kVertical) return false;
-  return displacedAlong(p, s_.facing_axis);
+  const auto& own = mine.get();
+  // The walk runs along p's plane when the axis lies within 30 degrees of it.
+  const bool along = own.planar && std::abs(own.normal.dot(s_.facing_axis)) < 0.5f;
+  return displacedAlong(p, s_.facing_axis, along ? &own.normal : nullptr);
 }
 
-bool PointVerdict::displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis) const {
+bool PointVerdict::displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis, const Eigen::Vector3f* plane) const {
   const float r = s_.surface_distance;
   // Probes of 0.9 r every 1.5 r leave no gap along the walk: a surface across it is met.
   const int steps = std::min(64, std::max(1, static_cast<int>(std::ceil(s_.displacement_reach / (1.5f * r))) - 1));
@@ -218,7 +225,16 @@ bool PointVerdict::displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3
     for (int i = 1; i <= steps; ++i) {
       const Eigen::Vector3f q = start + n * (step * static_cast<float>(i));
       if (!other_.hasPointWithin(q, probe)) continue;
-      if (own_.hasPointWithin(q, r)) break;  // both dates see this surface: an occluder, not a displaced surface
+      // Both dates see this surface: an occluder, not a displaced surface. Walking along p's own plane
+      // (\p plane, its normal), the own date sees the other date's surface at q only on one side of
+      // that plane where p's surface ends on it (a balcony's floor on the facade, whose other side the
+      // other date saw): an occluder crosses p's plane, seen on both sides. The probes (0.45 r, 0.6 r off
+      // the plane) reach within 0.15 r of it: where the noise reaches that far, p's surface's own points
+      // fill both, and the walk stops as it would without a plane.
+      const bool occluder = plane ? own_.hasPointWithin(q + *plane * (0.6f * r), 0.45f * r) &&
+                                        own_.hasPointWithin(q - *plane * (0.6f * r), 0.45f * r)
+                                  : own_.hasPointWithin(q, r);
+      if (occluder) break;
       // The displaced surface: a plane about across the walk (within 37 degrees), not stray points.
       const auto moved = other_.surfaceNear(q, 2 * r);
       return moved.points >= PointColumns::kMinPlanePoints && std::abs(moved.normal.dot(axis)) > 0.8f;

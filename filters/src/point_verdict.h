@@ -81,10 +81,12 @@ class PointVerdict {
   bool outlier(const Eigen::Vector3f& p) const;
   bool off(PointRule rule) const { return (s_.disabled & static_cast<unsigned>(rule)) != 0; }
   bool displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mine) const;
-  bool displacedAlongFacing(const Eigen::Vector3f& p) const;
+  bool displacedAlongFacing(const Eigen::Vector3f& p, OwnSurface& mine) const;
   /// Whether the other date's surface lies across \p axis (unit), ahead of p or behind it within the
   /// displacement reach, where p's own date saw nothing (the first surface met on each side decides).
-  bool displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis) const;
+  /// With \p plane (p's own plane's normal, the walk running along that plane), where p's own date
+  /// sees it on one side of that plane only.
+  bool displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis, const Eigen::Vector3f* plane = nullptr) const;
   enum class Sight { Nothing, Covered, SeenThrough };
   Sight alongSight(const Eigen::Vector3f& p, const Eigen::Vector3f& sight) const;
 

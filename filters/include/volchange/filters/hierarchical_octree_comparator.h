@@ -42,9 +42,10 @@
 ///     date about parallel to p's own, along p's normal within Options::displacement_reach, where p's
 ///     own date saw nothing, is a displaced surface (a storey, a balcony, a bricked-up opening in front
 ///     of the facade the other date saw), the same walk along the axis p's date's surfaces face
-///     most where that axis is level (a survey of a facade from the front looks along it: a balcony's
-///     floor and sides, which face across its line of sight, have the other date's facade behind them
-///     there); and outliers are never change: a point with few points of its
+///     most where that axis is level (a survey of a facade from the front looks along it), which needs
+///     no plane of p's own (p by an edge: a balcony's rim, a window's reveal) and, running along p's
+///     plane (a balcony's floor and sides), takes the other date's facade it ends on for displaced
+///     where p's own date sees that facade on one side of p's plane only; and outliers are never change: a point with few points of its
 ///     own date within two surface distances (kIsolatedFraction of the median count), or off the plane
 ///     of its own date's shell from half a surface distance to two (a point or a cluster floating over
 ///     a surface), or whose own date's points linked kFloatingLinkSpacings spacings apart make a component
