@@ -200,15 +200,20 @@ bool PointVerdict::displacedAlongNormal(const Eigen::Vector3f& p, OwnSurface& mi
 // edge); and a surface along the line of sight (a balcony's floor, top and sides), which ends on the
 // other date's facade, where p's own date sees that facade on one side of p's plane only (see
 // displacedAlong). Facade family, seed 2 (detection_breakdown): building points lost 13,063 -> 12,055
-// with the first kind, 7,833 with both; seeds 1-3 (bench_families, worst seed) F1 0.9347 -> 0.9502,
-// precision 0.9933 -> 0.9935; the other families and the demolition series are unchanged (their axis
+// with the first kind, 7,833 with both (8,189 with the hole test below); seeds 1-3 (bench_families,
+// worst seed) F1 0.9347 -> 0.9484, precision 0.9933 -> 0.9935; the other families and the demolition series are unchanged (their axis
 // is the vertical).
 bool PointVerdict::displacedAlongFacing(const Eigen::Vector3f& p, OwnSurface& mine) const {
   if (s_.displacement_reach <= 0.0f || off(PointRule::FacingDisplacement)) return false;
   if (s_.facing_axis.squaredNorm() == 0.0f || std::abs(s_.facing_axis.z()) >= kVertical) return false;
   const auto& own = mine.get();
-  // The walk runs along p's plane when the axis lies within 30 degrees of it.
+  // The walk runs along p's plane when the axis lies within 30 degrees of it; there, the other date's
+  // surface going on on both sides of p in p's plane makes p a hole of that date's (missing data): the
+  // top of a balcony on both dates, unseen over a metre by one (tests/filters FacadeSurfaces: 0.815 of
+  // those points flagged without this, 0.635 with it, as without the walk). It costs the facade family
+  // 0.001-0.002 of F1 (seeds 1-3: 0.9587 / 0.9624 / 0.9502 -> 0.9575 / 0.9611 / 0.9484).
   const bool along = own.planar && std::abs(own.normal.dot(s_.facing_axis)) < 0.5f;
+  if (along && s_.max_hole_size > 0.0 && bracketedAlongPlane(own, p)) return false;
   return displacedAlong(p, s_.facing_axis, along ? &own.normal : nullptr);
 }
 

@@ -1,0 +1,97 @@
+// New surfaces on a facade surveyed from the front (the facade family's kind of change: a balcony added):
+// the survey looks along the level axis its walls face, so the vertical column is no line of sight, and a
+// balcony's floor, top and sides run along the line of sight, where the walk along their own normals
+// meets nothing. The other date's facade they end on is the evidence; a hole in the other date's view of
+// a balcony that stood on both dates is not.
+
+#include "synthetic_site.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace volchange {
+namespace {
+
+enum Label : std::uint8_t { kStable = 0, kFront = 1, kAlong = 2, kCovered = 3, kStableBalcony = 4, kOverHole = 5 };
+
+struct Facade {
+  test::LabelledCloud reference, target;
+};
+
+/// A 10 x 8 m wall in the plane y = 0, seen from -y, with no ground in front (as the facade family: its
+/// ground is the backdrop, and a level ground under a balcony would give the column rules a view). A
+/// balcony (3 x 1.2 m, 1.1 m high: front, floor, top and sides) is added on the second date at x 2-5, z
+/// 2.2-3.3; another at x 6-9, z 4.2-5.3 stands on both dates, and the first date did not see the part of
+/// its top over x 7-8 (an occlusion hole). Points every 0.04 m, 5 mm noise: the facade family's sampling.
+Facade facade() {
+  Facade f;
+  test::SurfaceSampler s(17, 0.04, 0.005);
+  struct Box {
+    double x0, x1, z0, z1;
+  };
+  const Box added{2.0, 5.0, 2.2, 3.3}, stood{6.0, 9.0, 4.2, 5.3};
+  const double depth = 1.2;
+  const auto behind = [](const Box& b, const Eigen::Vector3d& p) { return p.x() > b.x0 && p.x() < b.x1 && p.z() > b.z0 && p.z() < b.z1; };
+  const auto balcony = [&](test::LabelledCloud& out, const Box& b, std::uint8_t front, std::uint8_t along, const test::Mask& skip_top) {
+    const double w = b.x1 - b.x0, h = b.z1 - b.z0;
+    s.rectangle(out, {b.x0, -depth, b.z0}, {w, 0, 0}, {0, 0, h}, front);
+    s.rectangle(out, {b.x0, -depth, b.z0}, {w, 0, 0}, {0, depth, 0}, along);            // floor (its underside)
+    s.rectangle(out, {b.x0, -depth, b.z1}, {w, 0, 0}, {0, depth, 0}, along, skip_top);  // top
+    s.rectangle(out, {b.x0, -depth, b.z0}, {0, depth, 0}, {0, 0, h}, along);            // sides
+    s.rectangle(out, {b.x1, -depth, b.z0}, {0, depth, 0}, {0, 0, h}, along);
+  };
+  for (int d = 0; d < 2; ++d) {
+    test::LabelledCloud& out = d == 0 ? f.reference : f.target;
+    // The wall: behind the stable balcony on neither date, behind the added one on the first only.
+    s.rectangle(out, {0, 0, 0}, {10, 0, 0}, {0, 0, 8}, kStable,
+                [&](const Eigen::Vector3d& p) { return behind(stood, p) || behind(added, p); });
+    s.rectangle(out, {0, 0, 0}, {10, 0, 0}, {0, 0, 8}, kCovered,
+                [&](const Eigen::Vector3d& p) { return d == 1 || !behind(added, p); });
+    if (d == 1) balcony(out, added, kFront, kAlong, {});
+    // The stable balcony; its top over x 7-8 unseen on the first date, labelled on the second.
+    balcony(out, stood, kStableBalcony, kStableBalcony, [&](const Eigen::Vector3d& p) { return p.x() > 7.0 && p.x() < 8.0; });
+    if (d == 0) continue;
+    s.rectangle(out, {7.0, -depth, stood.z1}, {1.0, 0, 0}, {0, depth, 0}, kOverHole);
+  }
+  return f;
+}
+
+double flagged(const HierarchicalOctreeComparator& c, const Facade& f, Label which) {
+  std::size_t n = 0, k = 0;
+  for (int d = 0; d < 2; ++d) {
+    const auto& flags = d == 0 ? c.referenceChanged() : c.targetChanged();
+    const auto& label = d == 0 ? f.reference.label : f.target.label;
+    for (std::size_t i = 0; i < label.size(); ++i)
+      if (label[i] == which) ++n, k += flags[i] != 0;
+  }
+  return n ? double(k) / double(n) : 0.0;
+}
+
+// Measured (leaf 0.313 m, surface distance 0.061 m): before the walk along the facing axis, the added
+// balcony's front 0.756 and its floor, top and sides 0.051 found (the walk along their normals meets
+// nothing, their columns hold no other date); after, 0.871 and 0.768; the standing balcony and the wall
+// 0 either way. The hole in the first date's view of the standing balcony's top is a hole of that date's
+// top going on both sides of it (PointVerdict::bracketedAlongPlane): with a ground strip in front, the
+// walk without that test flagged 0.815 of the points over it, with it 0.635, as without the walk (the
+// column's level surface under those points, the first date's balcony floor: not this rule's).
+
+TEST(FacadeSurfaces, ABalconysFloorAndSidesAreFoundAndAHoleInAStandingOneIsNot) {
+  const Facade f = facade();
+  HierarchicalOctreeComparator comparator;
+  test::compare(comparator, f.reference.cloud, f.target.cloud);
+  const double front = flagged(comparator, f, kFront), along = flagged(comparator, f, kAlong);
+  const double covered = flagged(comparator, f, kCovered), stable = flagged(comparator, f, kStable);
+  const double standing = flagged(comparator, f, kStableBalcony), over_hole = flagged(comparator, f, kOverHole);
+  std::printf("added balcony: front %.3f, floor / top / sides %.3f; wall it covers %.3f; stable %.4f, standing balcony "
+              "%.4f, its top over the first date's hole %.4f\n",
+              front, along, covered, stable, standing, over_hole);
+  EXPECT_GE(front, 0.8);
+  EXPECT_GE(along, 0.6);
+  EXPECT_LE(stable, 0.005);
+  EXPECT_LE(standing, 0.01);
+  EXPECT_LE(over_hole, 0.02);
+}
+
+}  // namespace
+}  // namespace volchange
