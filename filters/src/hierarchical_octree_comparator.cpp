@@ -640,8 +640,12 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   }
   // Each date's facing axis (the displacement walk along it, PointVerdict::displacedAlongFacing).
   detail::PointStepScales ref_scales = scales, tgt_scales = scales;
-  ref_scales.facing_axis = detail::facingAxis(*ref_columns, ref_pts, 2 * r).axis;
-  tgt_scales.facing_axis = detail::facingAxis(*tgt_columns, tgt_pts, 2 * r).axis;
+  const auto facing = [&](const detail::PointColumns& columns, const std::vector<Eigen::Vector3f>& pts) {
+    const detail::FacingAxis f = detail::facingAxis(columns, pts, 2 * r);
+    return f.share > detail::kFacingShare ? f.axis : Eigen::Vector3f::Zero();
+  };
+  ref_scales.facing_axis = facing(*ref_columns, ref_pts);
+  tgt_scales.facing_axis = facing(*tgt_columns, tgt_pts);
   const DateView dates[2] = {
       {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, ref_scales}, &reference_changed_},
       {&tgt_sorted, &tgt_pts, &tgt_sight.sight, {*tgt_columns, *ref_columns, tgt_scales}, &target_changed_}};

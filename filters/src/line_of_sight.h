@@ -41,11 +41,14 @@ SightFromNormals sightFromNormals(const PointCloud& cloud, float radius, bool fo
 /// normals of their planar neighbourhoods within \p radius (the mean of n n^T, whose sign does not
 /// matter), with the share of that tensor's trace it holds (1: every plane faces it, 1/3: no axis).
 /// A nadir survey's ground and roofs face up; a facade survey's walls face its sensor, and its sensor
-/// looks along that axis (the generated facade family: the survey's horizontal axis, 0.8 of the trace).
+/// looks along that axis (the generated facade family: its level axis, 0.70-0.76 of the trace).
 struct FacingAxis {
   Eigen::Vector3f axis = Eigen::Vector3f::UnitZ();
   double share = 0.0;
 };
 FacingAxis facingAxis(const PointColumns& columns, const std::vector<Eigen::Vector3f>& points, float radius);
+/// The share of the tensor over which the axis is the survey's: most of its surfaces face it (the facade
+/// family 0.70-0.76, the nadir families 0.95-0.995, the demolition series 0.83-0.95; no axis 1/3).
+constexpr double kFacingShare = 0.5;
 
 }  // namespace volchange::detail
