@@ -57,17 +57,6 @@ Facade facade() {
   return f;
 }
 
-double flagged(const HierarchicalOctreeComparator& c, const Facade& f, Label which) {
-  std::size_t n = 0, k = 0;
-  for (int d = 0; d < 2; ++d) {
-    const auto& flags = d == 0 ? c.referenceChanged() : c.targetChanged();
-    const auto& label = d == 0 ? f.reference.label : f.target.label;
-    for (std::size_t i = 0; i < label.size(); ++i)
-      if (label[i] == which) ++n, k += flags[i] != 0;
-  }
-  return n ? double(k) / double(n) : 0.0;
-}
-
 // Measured (leaf 0.313 m, surface distance 0.061 m): before the walk along the facing axis, the added
 // balcony's front 0.756 and its floor, top and sides 0.051 found (the walk along their normals meets
 // nothing, their columns hold no other date); after, 0.871 and 0.768; the standing balcony and the wall
@@ -75,14 +64,17 @@ double flagged(const HierarchicalOctreeComparator& c, const Facade& f, Label whi
 // top going on both sides of it (PointVerdict::bracketedAlongPlane): with a ground strip in front, the
 // walk without that test flagged 0.815 of the points over it, with it 0.635, as without the walk (the
 // column's level surface under those points, the first date's balcony floor: not this rule's).
-
 TEST(FacadeSurfaces, ABalconysFloorAndSidesAreFoundAndAHoleInAStandingOneIsNot) {
   const Facade f = facade();
   HierarchicalOctreeComparator comparator;
   test::compare(comparator, f.reference.cloud, f.target.cloud);
-  const double front = flagged(comparator, f, kFront), along = flagged(comparator, f, kAlong);
-  const double covered = flagged(comparator, f, kCovered), stable = flagged(comparator, f, kStable);
-  const double standing = flagged(comparator, f, kStableBalcony), over_hole = flagged(comparator, f, kOverHole);
+  // Both dates' flags and labels, one after the other.
+  std::vector<std::uint8_t> flags = comparator.referenceChanged(), labels = f.reference.label;
+  flags.insert(flags.end(), comparator.targetChanged().begin(), comparator.targetChanged().end());
+  labels.insert(labels.end(), f.target.label.begin(), f.target.label.end());
+  const auto flagged = [&](Label which) { return test::flaggedFraction(flags, labels, [&](std::uint8_t l) { return l == which; }); };
+  const double front = flagged(kFront), along = flagged(kAlong), covered = flagged(kCovered), stable = flagged(kStable);
+  const double standing = flagged(kStableBalcony), over_hole = flagged(kOverHole);
   std::printf("added balcony: front %.3f, floor / top / sides %.3f; wall it covers %.3f; stable %.4f, standing balcony "
               "%.4f, its top over the first date's hole %.4f\n",
               front, along, covered, stable, standing, over_hole);
