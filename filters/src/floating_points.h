@@ -20,4 +20,13 @@ namespace volchange::detail {
 std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint8_t>& changed, float link,
                                 float min_extent);
 
+/// Which changed points (\p changed[i] != 0) lie on no surface patch of their own date: among \p points
+/// within \p radius of the point, no plane through it (within 2 \p tolerance) holds \p min_support of them
+/// within \p tolerance (the date's noise). A surface's point, even on an edge or a fold, has a plane
+/// through it holding a good share of a disc of its date's points; a point of an outlier cluster (a blob
+/// a few decimetres across) or of a swaying crown (volumetric scatter) has none: the planes through it
+/// hold a slice of the blob only. Returns a flag per point (1: changed and unsupported). Deterministic.
+std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed,
+                                             float radius, float tolerance, std::size_t min_support);
+
 }  // namespace volchange::detail

@@ -663,6 +663,21 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     for (int d = 0; d < 2; ++d)
       detail::dropFloatingChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kFloatingLinkSpacings * spacing[d]),
                                   static_cast<float>(opt.min_component_extent));
+  // A changed point on no surface patch of its own date (kSupportSpacings, kSupportShare, kSupportNoises:
+  // an outlier cluster by a surface, a crown's scatter) is neither removed nor added; its voxel stays
+  // in the components. The tolerance is kSupportNoises of one date's own noise (the median off the own
+  // planes, both dates' in quadrature: one date's is 1/sqrt 2 of it), or of the plane distance's
+  // kPlaneDistanceFactor robust deviations when that was given; no plane is thinner than a tenth of
+  // the spacing it is sampled at (noiseless generated grids, float rounding).
+  std::vector<std::uint8_t> unsupported[2];
+  if (!(opt.disabled_rules & static_cast<unsigned>(PointRule::Outliers))) {
+    const double own_sigma = summary.own_plane_median > 0.0 ? kMadToSigma * summary.own_plane_median / std::sqrt(2.0)
+                                                            : plane_distance / kPlaneDistanceFactor;
+    const auto min_support = static_cast<std::size_t>(std::ceil(kSupportShare * EIGEN_PI * kSupportSpacings * kSupportSpacings));
+    for (int d = 0; d < 2; ++d)
+      unsupported[d] = detail::unsupportedChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kSupportSpacings * spacing[d]),
+                                                  static_cast<float>(std::max(kSupportNoises * own_sigma, 0.1 * spacing[d])), min_support);
+  }
   reportProgress(opt.progress, "points", 0.7);
 
   // The finest voxels holding changed points, then their connected components.
@@ -719,7 +734,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       for (std::size_t j = pb; j < pe; ++j) {
         auto& flag = (*date.changed)[(*date.sorted)[j].index];
         if (!flag) continue;
-        if (!keep) {
+        const auto& off_surface = unsupported[is_reference ? 0 : 1];
+        if (!keep || (!off_surface.empty() && off_surface[(*date.sorted)[j].index])) {
           flag = 0;
           continue;
         }

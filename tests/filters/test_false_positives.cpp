@@ -56,3 +56,26 @@ TEST(FalsePositives, AHoleUnderACanopyBothDatesHoldIsNotRemoval) {
   EXPECT_LT(test::flaggedFraction(comparator.referenceChanged(), in_hole, [](auto l) { return l == 1; }), 0.02)
       << "a hole under a roof both dates saw is missing data, not removal";
 }
+
+TEST(FalsePositives, OutlierClustersByANewRoofAreNotChange) {
+  // The target gains a 4 x 3 x 2.6 m container on open ground, with six outlier clusters over and beside
+  // it (10 points in 0.3 m balls, 0.35-0.45 m off its roof and walls: a false match floats off the
+  // surface it belongs to). Within three spacings of the container, they are one component with it and
+  // with its changed voxels; only their own date's lack of a surface through them tells them apart.
+  SurfaceSampler a(35, test::kSiteSpacing, test::kSiteNoise), b(36, test::kSiteSpacing, test::kSiteNoise);
+  LabelledCloud reference, target;
+  test::addSite(a, reference);
+  test::addSite(b, target, [](const Eigen::Vector3d& p) { return p.x() > 27 && p.x() < 31 && p.y() > 28 && p.y() < 31; });
+  b.box(target, {27, 28, 0}, {31, 31, 2.6}, 1);
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(28.0, 29.0, 3.0), Eigen::Vector3d(30.0, 30.2, 3.05), Eigen::Vector3d(29.2, 28.8, 3.0),
+                                   Eigen::Vector3d(26.6, 29.5, 1.5), Eigen::Vector3d(31.4, 30.0, 1.2), Eigen::Vector3d(29.0, 31.4, 1.8)})
+    b.ball(target, c, 0.15, 10, 2);
+  HierarchicalOctreeComparator comparator;
+  compare(comparator, reference.cloud, target.cloud);
+  EXPECT_GE(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 1; }), 0.8)
+      << "the container is added";
+  // 0.63 of their points flagged without the surface-patch rule (kSupportShare), 0.35 with it: a plane
+  // through a few of a ball's points and the roof under them holds a quarter of a disc now and then.
+  EXPECT_LE(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 2; }), 0.45)
+      << "outlier clusters by a surface hold no surface patch of their own date: not change";
+}

@@ -248,6 +248,20 @@ class HierarchicalOctreeComparator {
   /// of real change, a bricked-up opening's 1.5 m): measured, not kept. Most flagged outlier clusters lie
   /// within three spacings of a surface, where this rule cannot part them from it.
   static constexpr double kFloatingLinkSpacings = 3.0;
+  /// A changed point is change only where its own date holds a surface patch through it: among its own
+  /// date's points within kSupportSpacings of that date's spacings, a plane through it holding
+  /// kSupportShare of what a disc of that radius holds at that spacing (pi kSupportSpacings^2 points;
+  /// a quarter: an edge's half disc, a fold's face) within kSupportNoises of the date's own noise. An
+  /// outlier cluster by a surface (a blob a few decimetres across, 4-12 points) and a swaying crown
+  /// (volumetric scatter) hold no such plane. Such a point keeps its voxel in the components (a real
+  /// change's component is not cut up by its rim) but is neither removed nor added. Tuning seeds 1-3,
+  /// worst seed, outliers flagged / F1: yard 0.159 -> 0.108 / 0.814 -> 0.811, earthworks 0.044 -> 0.037 /
+  /// 0.924 -> 0.924, facade 0.013 -> 0.003 / 0.935 -> 0.931, sparse LiDAR 0.083 -> 0.074 / 0.896 ->
+  /// 0.885. A third of the disc, or the point cleared before the components (its voxel gone with it),
+  /// cut more outliers (yard 0.082) but cost up to 0.03 of the facade's recall and 0.15 of the LiDAR's.
+  static constexpr double kSupportSpacings = 3.0;
+  static constexpr double kSupportShare = 0.25;
+  static constexpr double kSupportNoises = 2.0;
 
   struct DepthSummary {
     int depth = 0;
