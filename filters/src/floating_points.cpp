@@ -1,5 +1,7 @@
 #include "floating_points.h"
 
+#include <volchange/common/parallel_for.h>
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -113,12 +115,16 @@ struct CellIndex {
 };
 CellIndex indexNearChanges(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed, float cell) {
   const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / cell).array().floor().cast<int>()); };
-  std::unordered_set<std::uint64_t> near_change;
+  std::vector<std::uint64_t> changed_cells;
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (changed[i])
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) near_change.insert(cellKey(cellOf(points[i]) + Eigen::Array3i(dx, dy, dz)));
+    if (changed[i]) changed_cells.push_back(cellKey(cellOf(points[i])));
+  std::sort(changed_cells.begin(), changed_cells.end());
+  changed_cells.erase(std::unique(changed_cells.begin(), changed_cells.end()), changed_cells.end());
+  std::unordered_set<std::uint64_t> near_change;
+  for (const std::uint64_t key : changed_cells)
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) near_change.insert(cellKey(cellFromKey(key) + Eigen::Array3i(dx, dy, dz)));
   CellIndex index;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::uint64_t key = cellKey(cellOf(points[i]));
@@ -146,70 +152,79 @@ Eigen::Vector3f planeOf(const std::vector<Eigen::Vector3f>& v, Eigen::Vector3f& 
 }  // namespace
 
 std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed,
-                                             float radius, float tolerance, std::size_t min_support) {
+                                             float radius, float tolerance, std::size_t min_support, int threads) {
   std::vector<std::uint8_t> unsupported(points.size(), 0);
   if (!(radius > 0.0f) || !(tolerance > 0.0f) || min_support == 0 || points.empty()) return unsupported;
   const CellIndex index = indexNearChanges(points, changed, radius);
   const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / radius).array().floor().cast<int>()); };
   const float radius2 = radius * radius;
-  std::vector<Eigen::Vector3f> near;  // p's neighbours within radius, relative to p
-  std::vector<Eigen::Vector3f> slab;
+  std::vector<std::uint32_t> judged;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (changed[i]) judged.push_back(static_cast<std::uint32_t>(i));
   constexpr std::size_t kNearest = 8;  // the planes tried: through p and two of its kNearest nearest
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!changed[i]) continue;
-    const Eigen::Vector3f& p = points[i];
-    near.clear();
-    const Eigen::Array3i c = cellOf(p);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = index.cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
-          if (it == index.cells.end()) continue;
-          for (std::uint32_t k = it->second.first; k < it->second.second; ++k) {
-            const std::uint32_t n = index.by_cell[k].second;
-            const Eigen::Vector3f v = points[n] - p;
-            if (n != i && v.squaredNorm() < radius2) near.push_back(v);
+  parallelFor(judged.size(), 256, threads, [&](std::size_t jb, std::size_t je) {
+    std::vector<Eigen::Vector3f> near;  // p's neighbours within radius, relative to p
+    std::vector<Eigen::Vector3f> slab;
+    for (std::size_t j = jb; j < je; ++j) {
+      const std::uint32_t i = judged[j];
+      const Eigen::Vector3f& p = points[i];
+      near.clear();
+      const Eigen::Array3i c = cellOf(p);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto it = index.cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
+            if (it == index.cells.end()) continue;
+            for (std::uint32_t k = it->second.first; k < it->second.second; ++k) {
+              const std::uint32_t n = index.by_cell[k].second;
+              const Eigen::Vector3f v = points[n] - p;
+              if (n != i && v.squaredNorm() < radius2) near.push_back(v);
+            }
           }
+      if (near.size() < min_support) {
+        unsupported[i] = 1;
+        continue;
+      }
+      // Whether the plane through p along \p n, fitted again on the neighbours within 3 then 2 tolerances
+      // of it (the plane of three noisy points tilts by the noise over their spacing, many noises at the
+      // disc's rim), holds min_support of them within the tolerance, p within 2.
+      const auto holds = [&](const Eigen::Vector3f& n, const Eigen::Vector3f& m) {
+        if (std::abs(n.dot(m)) > 2.0f * tolerance) return false;
+        std::size_t held = 0;
+        for (const Eigen::Vector3f& v : near) held += std::abs(n.dot(v - m)) <= tolerance;
+        return held >= min_support;
+      };
+      // \p m: a point of the plane, relative to p.
+      const auto supports = [&](Eigen::Vector3f n, Eigen::Vector3f m) {
+        if (holds(n, m)) return true;  // most surface points: no refit needed
+        for (const float band : {3.0f, 2.0f}) {
+          slab.clear();
+          for (const Eigen::Vector3f& v : near)
+            if (std::abs(n.dot(v - m)) <= band * tolerance) slab.push_back(v);
+          if (slab.size() < min_support) return false;
+          m = planeOf(slab, n);
         }
-    if (near.size() < min_support) {
-      unsupported[i] = 1;
-      continue;
+        return holds(n, m);
+      };
+      // The plane of the whole neighbourhood first: it holds most surface points' disc.
+      Eigen::Vector3f normal;
+      const Eigen::Vector3f centroid = planeOf(near, normal);
+      if (supports(normal, centroid)) continue;
+      // An edge, a corner, a fold: the plane through p and two of its nearest neighbours on one face.
+      const std::size_t k = std::min(kNearest, near.size());
+      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end(),
+                        [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.squaredNorm() < b.squaredNorm(); });
+      bool supported = false;
+      for (std::size_t a = 0; a < k && !supported; ++a)
+        for (std::size_t b = a + 1; b < k && !supported; ++b) {
+          const Eigen::Vector3f n = near[a].cross(near[b]);
+          const float len = n.norm();
+          // Nearly in line with p: no plane (sine of the angle under 0.25).
+          if (len > 0.25f * near[a].norm() * near[b].norm()) supported = supports(n / len, Eigen::Vector3f::Zero());
+        }
+      unsupported[i] = !supported;
     }
-    // Whether the plane through p along \p n, fitted again on the neighbours within 3 then 2 tolerances
-    // of it (the plane of three noisy points tilts by the noise over their spacing, many noises at the
-    // disc's rim), holds min_support of them within the tolerance, p within 2.
-    const auto supports = [&](Eigen::Vector3f n) {
-      Eigen::Vector3f m = Eigen::Vector3f::Zero();  // a point of the plane, relative to p
-      for (const float band : {3.0f, 2.0f}) {
-        slab.clear();
-        for (const Eigen::Vector3f& v : near)
-          if (std::abs(n.dot(v - m)) <= band * tolerance) slab.push_back(v);
-        if (slab.size() < min_support) return false;
-        m = planeOf(slab, n);
-      }
-      if (std::abs(n.dot(m)) > 2.0f * tolerance) return false;
-      std::size_t held = 0;
-      for (const Eigen::Vector3f& v : near) held += std::abs(n.dot(v - m)) <= tolerance;
-      return held >= min_support;
-    };
-    // The plane of the whole neighbourhood first: it holds most surface points' disc.
-    Eigen::Vector3f normal;
-    planeOf(near, normal);
-    if (supports(normal)) continue;
-    // An edge, a corner, a fold: the plane through p and two of its nearest neighbours on one face.
-    const std::size_t k = std::min(kNearest, near.size());
-    std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end(),
-                      [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.squaredNorm() < b.squaredNorm(); });
-    bool supported = false;
-    for (std::size_t a = 0; a < k && !supported; ++a)
-      for (std::size_t b = a + 1; b < k && !supported; ++b) {
-        const Eigen::Vector3f n = near[a].cross(near[b]);
-        const float len = n.norm();
-        // Nearly in line with p: no plane (sine of the angle under 0.25).
-        if (len > 0.25f * near[a].norm() * near[b].norm()) supported = supports(n / len);
-      }
-    unsupported[i] = !supported;
-  }
+  });
   return unsupported;
 }
 

@@ -25,8 +25,9 @@ std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std:
 /// within \p tolerance (the date's noise). A surface's point, even on an edge or a fold, has a plane
 /// through it holding a good share of a disc of its date's points; a point of an outlier cluster (a blob
 /// a few decimetres across) or of a swaying crown (volumetric scatter) has none: the planes through it
-/// hold a slice of the blob only. Returns a flag per point (1: changed and unsupported). Deterministic.
+/// hold a slice of the blob only. Returns a flag per point (1: changed and unsupported), judged on
+/// \p threads (0: all cores). Deterministic.
 std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed,
-                                             float radius, float tolerance, std::size_t min_support);
+                                             float radius, float tolerance, std::size_t min_support, int threads);
 
 }  // namespace volchange::detail

@@ -676,7 +676,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const auto min_support = static_cast<std::size_t>(std::ceil(kSupportShare * EIGEN_PI * kSupportSpacings * kSupportSpacings));
     for (int d = 0; d < 2; ++d)
       unsupported[d] = detail::unsupportedChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kSupportSpacings * spacing[d]),
-                                                  static_cast<float>(std::max(kSupportNoises * own_sigma, 0.1 * spacing[d])), min_support);
+                                                  static_cast<float>(std::max(kSupportNoises * own_sigma, 0.1 * spacing[d])), min_support,
+                                                  threads);
   }
   reportProgress(opt.progress, "points", 0.7);
 
