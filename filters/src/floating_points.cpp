@@ -24,17 +24,14 @@ Eigen::Array3i cellFromKey(std::uint64_t key) {
   const auto field = [&](int shift) { return static_cast<int>(static_cast<std::int64_t>((key >> shift) & 0x1fffff) - kOffset); };
   return {field(0), field(21), field(42)};
 }
-}  // namespace
-
-std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint8_t>& changed, float link,
-                                float min_extent) {
-  if (!(link > 0.0f) || !(min_extent > 0.0f) || points.empty()) return 0;
-  if (std::none_of(changed.begin(), changed.end(), [](std::uint8_t f) { return f != 0; })) return 0;
-  const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / link).array().floor().cast<int>()); };
-  // An exploration stops once it spans min_extent, so every point it looks at lies within min_extent +
-  // link of its seed along each axis, in the blocks of that edge by the seed's: only the points of the
-  // blocks by a changed point's are indexed.
-  const float block = min_extent + link;
+// The points of the blocks (edge \p block) by the changed points' blocks, sorted by their cells (edge
+// \p cell), and each cell's range in that order.
+struct CellIndex {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_cell;
+  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells;
+};
+CellIndex indexNearChanges(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed, float block,
+                           float cell) {
   const auto blockOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / block).array().floor().cast<int>()); };
   std::vector<std::uint64_t> changed_blocks;
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -48,19 +45,32 @@ std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std:
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) near_change.insert(cellKey(b + Eigen::Array3i(dx, dy, dz)));
   }
-  // Those points by cell: a sorted order and each cell's range in it.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_cell;
+  CellIndex index;
   for (std::size_t i = 0; i < points.size(); ++i)
     if (near_change.count(cellKey(blockOf(points[i]))))
-      by_cell.emplace_back(cellKey(cellOf(points[i])), static_cast<std::uint32_t>(i));
-  std::sort(by_cell.begin(), by_cell.end());
-  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells;
-  for (std::size_t b = 0; b < by_cell.size();) {
+      index.by_cell.emplace_back(cellKey(Eigen::Array3i((points[i] / cell).array().floor().cast<int>())), static_cast<std::uint32_t>(i));
+  std::sort(index.by_cell.begin(), index.by_cell.end());
+  for (std::size_t b = 0; b < index.by_cell.size();) {
     std::size_t e = b + 1;
-    while (e < by_cell.size() && by_cell[e].first == by_cell[b].first) ++e;
-    cells.emplace(by_cell[b].first, std::pair{static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(e)});
+    while (e < index.by_cell.size() && index.by_cell[e].first == index.by_cell[b].first) ++e;
+    index.cells.emplace(index.by_cell[b].first, std::pair{static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(e)});
     b = e;
   }
+  return index;
+}
+}  // namespace
+
+std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint8_t>& changed, float link,
+                                float min_extent) {
+  if (!(link > 0.0f) || !(min_extent > 0.0f) || points.empty()) return 0;
+  if (std::none_of(changed.begin(), changed.end(), [](std::uint8_t f) { return f != 0; })) return 0;
+  const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / link).array().floor().cast<int>()); };
+  // An exploration stops once it spans min_extent, so every point it looks at lies within min_extent +
+  // link of its seed along each axis, in the blocks of that edge by the seed's: only the points of the
+  // blocks by a changed point's are indexed.
+  const CellIndex index = indexNearChanges(points, changed, min_extent + link, link);
+  const auto& by_cell = index.by_cell;
+  const auto& cells = index.cells;
   enum : std::uint8_t { kUnknown = 0, kSurface = 1, kFloating = 2, kQueued = 3 };
   std::vector<std::uint8_t> state(points.size(), kUnknown);
   std::vector<std::uint32_t> reached;
@@ -108,37 +118,6 @@ std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std:
 }
 
 namespace {
-// The points of the cells (edge \p cell) by the changed points' cells, sorted by cell, and each cell's range.
-struct CellIndex {
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_cell;
-  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells;
-};
-CellIndex indexNearChanges(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed, float cell) {
-  const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / cell).array().floor().cast<int>()); };
-  std::vector<std::uint64_t> changed_cells;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (changed[i]) changed_cells.push_back(cellKey(cellOf(points[i])));
-  std::sort(changed_cells.begin(), changed_cells.end());
-  changed_cells.erase(std::unique(changed_cells.begin(), changed_cells.end()), changed_cells.end());
-  std::unordered_set<std::uint64_t> near_change;
-  for (const std::uint64_t key : changed_cells)
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) near_change.insert(cellKey(cellFromKey(key) + Eigen::Array3i(dx, dy, dz)));
-  CellIndex index;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const std::uint64_t key = cellKey(cellOf(points[i]));
-    if (near_change.count(key)) index.by_cell.emplace_back(key, static_cast<std::uint32_t>(i));
-  }
-  std::sort(index.by_cell.begin(), index.by_cell.end());
-  for (std::size_t b = 0; b < index.by_cell.size();) {
-    std::size_t e = b + 1;
-    while (e < index.by_cell.size() && index.by_cell[e].first == index.by_cell[b].first) ++e;
-    index.cells.emplace(index.by_cell[b].first, std::pair{static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(e)});
-    b = e;
-  }
-  return index;
-}
 // The least-squares plane of \p v: its centroid, returned, and its \p normal.
 Eigen::Vector3f planeOf(const std::vector<Eigen::Vector3f>& v, Eigen::Vector3f& normal) {
   Eigen::Vector3f m = Eigen::Vector3f::Zero();
@@ -155,7 +134,7 @@ std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>&
                                              float radius, float tolerance, std::size_t min_support, int threads) {
   std::vector<std::uint8_t> unsupported(points.size(), 0);
   if (!(radius > 0.0f) || !(tolerance > 0.0f) || min_support == 0 || points.empty()) return unsupported;
-  const CellIndex index = indexNearChanges(points, changed, radius);
+  const CellIndex index = indexNearChanges(points, changed, radius, radius);
   const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / radius).array().floor().cast<int>()); };
   const float radius2 = radius * radius;
   std::vector<std::uint32_t> judged;
@@ -181,10 +160,9 @@ std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>&
               if (n != i && v.squaredNorm() < radius2) near.push_back(v);
             }
           }
-      if (near.size() < min_support) {
-        unsupported[i] = 1;
-        continue;
-      }
+      // Too few points around p to hold a patch: sparse data (a wall a nadir scan grazes), judged by
+      // the isolated-point rule, not this one (Autzen lost a core of agreement with M3C2 to it).
+      if (near.size() < min_support) continue;
       // Whether the plane through p along \p n, fitted again on the neighbours within 3 then 2 tolerances
       // of it (the plane of three noisy points tilts by the noise over their spacing, many noises at the
       // disc's rim), holds min_support of them within the tolerance, p within 2.

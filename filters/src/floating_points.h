@@ -21,7 +21,8 @@ std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std:
                                 float min_extent);
 
 /// Which changed points (\p changed[i] != 0) lie on no surface patch of their own date: among \p points
-/// within \p radius of the point, no plane through it (within 2 \p tolerance) holds \p min_support of them
+/// within \p radius of the point (when they are \p min_support or more: fewer say nothing of a patch),
+/// no plane through it (within 2 \p tolerance) holds \p min_support of them
 /// within \p tolerance (the date's noise). A surface's point, even on an edge or a fold, has a plane
 /// through it holding a good share of a disc of its date's points; a point of an outlier cluster (a blob
 /// a few decimetres across) or of a swaying crown (volumetric scatter) has none: the planes through it

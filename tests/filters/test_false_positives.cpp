@@ -74,7 +74,7 @@ TEST(FalsePositives, OutlierClustersByANewRoofAreNotChange) {
   compare(comparator, reference.cloud, target.cloud);
   EXPECT_GE(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 1; }), 0.8)
       << "the container is added";
-  // 0.63 of their points flagged without the surface-patch rule (kSupportShare), 0.35 with it: a plane
+  // 0.63 of their points flagged without the surface-patch rule (kSupportShare), 0.33 with it: a plane
   // through a few of a ball's points and the roof under them holds a quarter of a disc now and then.
   EXPECT_LE(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 2; }), 0.45)
       << "outlier clusters by a surface hold no surface patch of their own date: not change";

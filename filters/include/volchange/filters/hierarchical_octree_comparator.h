@@ -253,12 +253,16 @@ class HierarchicalOctreeComparator {
   /// kSupportShare of what a disc of that radius holds at that spacing (pi kSupportSpacings^2 points;
   /// a quarter: an edge's half disc, a fold's face) within kSupportNoises of the date's own noise. An
   /// outlier cluster by a surface (a blob a few decimetres across, 4-12 points) and a swaying crown
-  /// (volumetric scatter) hold no such plane. Such a point keeps its voxel in the components (a real
-  /// change's component is not cut up by its rim) but is neither removed nor added. Tuning seeds 1-3,
-  /// worst seed, outliers flagged / F1: yard 0.159 -> 0.108 / 0.814 -> 0.811, earthworks 0.044 -> 0.037 /
-  /// 0.924 -> 0.924, facade 0.013 -> 0.003 / 0.935 -> 0.931, sparse LiDAR 0.083 -> 0.074 / 0.896 ->
-  /// 0.885. A third of the disc, or the point cleared before the components (its voxel gone with it),
-  /// cut more outliers (yard 0.082) but cost up to 0.03 of the facade's recall and 0.15 of the LiDAR's.
+  /// (volumetric scatter) hold no such plane. Fewer points than that around it say nothing of a patch
+  /// (sparse data: the isolated-point rule judges those). Such a point keeps its voxel in the components
+  /// (a real change's component is not cut up by its rim) but is neither removed nor added.
+  /// bench_families --no-anchors, worst seed, outliers flagged / F1, tuning seeds 1-3: yard 0.159 ->
+  /// 0.128 / 0.814 -> 0.811, sparse LiDAR 0.083 -> 0.076 / 0.896 -> 0.891, earthworks 0.044 -> 0.040 /
+  /// 0.924 -> 0.924, facade 0.013 -> 0.007 / 0.935 -> 0.934; precision up on every seed. Measured, not
+  /// kept: a third of the disc, or the points cleared before the components (their voxels gone with
+  /// them), cut more outliers (yard 0.082) but cost up to 0.03 of the facade's recall and 0.15 of the
+  /// LiDAR's; judging the sparse points too cut the yard's to 0.108 but lost LiDAR recall (0.830 ->
+  /// 0.819 on seed 2) and a core of Autzen's agreement with M3C2.
   static constexpr double kSupportSpacings = 3.0;
   static constexpr double kSupportShare = 0.25;
   static constexpr double kSupportNoises = 2.0;
