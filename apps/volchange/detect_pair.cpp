@@ -118,6 +118,7 @@ nlohmann::json changesJson(const PairChange& r, const PairChangeOptions& options
                           {"two_surface_above_m3", i.two_surface_above_m3},
                           {"unseen_below_m3", i.unseen_below_m3},
                           {"unseen_above_m3", i.unseen_above_m3},
+                          {"undetected_m3", i.undetected_m3},
                           {"above_detection_m3", i.above_detection_m3}};
   };
   j["volume_uncertainty"] = {{"removed", parts(v.removed_interval)},

@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
     ("hole-fill-distance", po::value(&options.volume.hole_fill_distance)->default_value(options.volume.hole_fill_distance),
      "the volume's hole fill distance, m")
     ("leaf-size", po::value(&options.detection.leaf_size)->default_value(0.0), "the detector's leaf, m (0 = automatic)")
-    ("verbose", "each family pair's volume report")
+    ("verbose", "each family pair's volume report and the 8 cells that carry the most volume")
     ("truth-voxels", "the volume stage alone: fed the voxels of the truly changed points, not the detector's")
 #ifdef VOLCHANGE_HAVE_FAMILIES
     ("families", po::value<std::string>()->default_value(""),
@@ -212,7 +212,19 @@ int main(int argc, char** argv) {
         const scene::Series pair = scene::generateFamilyPair(family, family_options);
         const scene::IntervalTruth& t = pair.intervals.front();
         const VolumeFromChangedVoxels::Summary v = measure(pair.dates[0].cloud, pair.dates[1].cloud, t);
-        if (vm.count("verbose")) std::printf("      %s\n", v.BriefReport().c_str());
+        if (vm.count("verbose")) {
+          std::printf("      %s\n", v.BriefReport().c_str());
+          // The cells that carry the most volume: where a wrong volume comes from.
+          std::vector<VolumeFromChangedVoxels::Cell> cells = v.cells;
+          const auto carried = [](const VolumeFromChangedVoxels::Cell& c) { return c.removed_height + c.added_height; };
+          std::sort(cells.begin(), cells.end(), [&](const auto& a, const auto& b) { return carried(a) > carried(b); });
+          for (std::size_t c = 0; c < std::min<std::size_t>(cells.size(), 8); ++c)
+            std::printf("        cell x %.2f y %.2f: reference %.3f%s target %.3f%s removed %.3f added %.3f sigma %.3f m\n",
+                        v.origin.x() + (cells[c].ix + 0.5) * v.grid_size, v.origin.y() + (cells[c].iy + 0.5) * v.grid_size,
+                        cells[c].reference_height, cells[c].reference_filled ? " (filled)" : "", cells[c].target_height,
+                        cells[c].target_filled ? " (filled)" : "", cells[c].removed_height, cells[c].added_height,
+                        cells[c].height_change_sigma);
+        }
         const std::string name = std::string(scene::familyName(family)).substr(0, 6) + (control ? "'" : "");
         row(seed, pair.options.point_spacing, name, "removed", t.removed_m3, v.removed_interval, v.registration_sigma_m);
         row(seed, pair.options.point_spacing, name, "added", t.added_m3, v.added_interval, v.registration_sigma_m);

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <iterator>
 #include <future>
 #include <limits>
 #include <map>
@@ -36,6 +37,71 @@ struct Extent {
     hi = std::max(hi, b);
   }
   bool empty() const { return lo > hi; }
+};
+
+/// The heights at which one date holds points, in leaves, per ground cell around the change: for the
+/// test of whether a sample lies in a hole of that date's surface (holeRimLevels).
+class DateLevels {
+ public:
+  /// Indexes the points of \p cloud over \p cells (ix, iy).
+  DateLevels(const PointCloud& cloud, const detail::GroundLattice& lattice, const std::vector<std::pair<int, int>>& cells,
+             double leaf, int threads)
+      : lattice_(lattice), leaf_(leaf), index_(2 * cells.size()), levels_(cells.size()) {
+    for (std::size_t c = 0; c < cells.size(); ++c) index_.emplace(cells[c].first, cells[c].second, static_cast<std::uint32_t>(c));
+    index_.indexRectangle();
+    const auto& points = cloud.points;
+    std::vector<std::pair<std::uint32_t, int>> found;  // (cell, level)
+    std::vector<std::vector<std::pair<std::uint32_t, int>>> chunks(32);
+    const std::size_t chunk = std::max<std::size_t>(1 << 16, (points.size() + chunks.size() - 1) / chunks.size());
+    parallelFor(points.size(), chunk, threads, [&](std::size_t first, std::size_t last) {
+      auto& mine = chunks[first / chunk];
+      for (std::size_t i = first; i < last; ++i) {
+        const Eigen::Vector3f& p = points[i];
+        if (const std::uint32_t* c = index_.findScreened(lattice.ix(p.x()), lattice.iy(p.y())))
+          mine.emplace_back(*c, levelOf(p.z()));
+      }
+    });
+    for (const auto& mine : chunks)
+      for (const auto& [c, level] : mine) levels_[c].push_back(level);
+    for (auto& l : levels_) {
+      std::sort(l.begin(), l.end());
+      l.erase(std::unique(l.begin(), l.end()), l.end());
+    }
+  }
+  int levelOf(double z) const { return static_cast<int>(std::floor(z / leaf_)); }
+  double heightOf(int level) const { return (level + 0.5) * leaf_; }
+
+  /// The levels at which this date holds points all around cell (ix, iy): in each of the 8 directions
+  /// (along the rows, the columns and the diagonals), within \p rings cells, a point within a level of
+  /// it. Ascending. A surface of the date there with no point over the cell itself is a hole in it (an
+  /// occlusion in a roof the date saw all around), where the date's surface under the hole (the
+  /// building's underside, seen from below) is not its surface over the place.
+  std::vector<int> holeRimLevels(int ix, int iy, int rings) const {
+    static constexpr int kDirections[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
+    std::vector<int> rim;
+    for (int d = 0; d < 8; ++d) {
+      std::vector<int> along;  // the levels held along direction d, each widened by one either side
+      for (int k = 1; k <= rings; ++k)
+        if (const std::uint32_t* c = index_.find(ix + k * kDirections[d][0], iy + k * kDirections[d][1]))
+          for (const int l : levels_[*c]) along.insert(along.end(), {l - 1, l, l + 1});
+      std::sort(along.begin(), along.end());
+      along.erase(std::unique(along.begin(), along.end()), along.end());
+      if (d == 0) rim = std::move(along);
+      else {
+        std::vector<int> both;
+        std::set_intersection(rim.begin(), rim.end(), along.begin(), along.end(), std::back_inserter(both));
+        rim = std::move(both);
+      }
+      if (rim.empty()) break;
+    }
+    return rim;
+  }
+
+ private:
+  detail::GroundLattice lattice_;
+  double leaf_;
+  detail::CellTable<std::uint32_t> index_;
+  std::vector<std::vector<int>> levels_;
 };
 
 /// The change extent of every cell a changed voxel overlaps (an open overlap: touching edges don't count).
@@ -210,6 +276,7 @@ void setIntervals(std::vector<HeightErrors>& errors, double point_noise, VolumeF
   summary.cells_two_surface = 0;
   std::vector<double> lods;
   lods.reserve(errors.size());
+  std::vector<std::array<std::uint8_t, 2>> detected(errors.size(), {0, 0});  // a block beyond its LoD: removed, added
   summary.cells_below_detection = 0;
   for (std::size_t c = 0; c < errors.size(); ++c) {
     HeightErrors& e = errors[c];
@@ -251,8 +318,8 @@ void setIntervals(std::vector<HeightErrors>& errors, double point_noise, VolumeF
       cell.removed_height += b.weight * std::max(0.0, -b.height_change);
       cell.added_height += b.weight * std::max(0.0, b.height_change);
     }
-    summary.removed_m3 += area * cell.removed_height;
-    summary.added_m3 += area * cell.added_height;
+    for (const Block& b : e.blocks)
+      if (std::abs(b.height_change) > lod / std::sqrt(b.weight)) detected[c][b.height_change < 0.0 ? 0 : 1] = 1;
     // A block of a share w of the cell's points has its change's sigma over sqrt(w).
     for (const Block& b : e.blocks) by_chance += area * std::sqrt(b.weight) * cell.height_change_sigma * chance_beyond;
     // A column where a date holds two surfaces (a canopy over ground it saw) is measured from its top;
@@ -287,6 +354,37 @@ void setIntervals(std::vector<HeightErrors>& errors, double point_noise, VolumeF
     }
   }
   summary.median_level_of_detection_m = lods.empty() ? 0.0 : detail::median(std::move(lods));
+  // The estimates count a cell's change where it is detected: beyond the cell's level of detection, or
+  // joined to such a cell (8-connected) by cells that changed the same way (a change's edges, where it
+  // covers part of a cell, lie within the noise of the cells they cross). A change within the noise of
+  // cells none of which shows one beyond it may be none at all (the positive parts of the noise over a
+  // no-change control's flagged cells: 1.5-2 m3 per 1,000 m2): the intervals reach up to it
+  // (VolumeInterval::undetected_m3), the estimates leave it out.
+  double undetected[2] = {0.0, 0.0};
+  {
+    detail::CellTable<std::uint32_t> index(2 * summary.cells.size());
+    for (std::size_t c = 0; c < summary.cells.size(); ++c)
+      index.emplace(summary.cells[c].ix, summary.cells[c].iy, static_cast<std::uint32_t>(c));
+    for (int k = 0; k < 2; ++k) {
+      const auto part = [&](const VolumeFromChangedVoxels::Cell& cell) { return k == 0 ? cell.removed_height : cell.added_height; };
+      std::vector<std::uint8_t> counted(summary.cells.size(), 0);
+      std::vector<std::uint32_t> front;
+      for (std::size_t c = 0; c < summary.cells.size(); ++c)
+        if (detected[c][k]) counted[c] = 1, front.push_back(static_cast<std::uint32_t>(c));
+      while (!front.empty()) {
+        const VolumeFromChangedVoxels::Cell& cell = summary.cells[front.back()];
+        front.pop_back();
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            if (const std::uint32_t* n = index.find(cell.ix + dx, cell.iy + dy))
+              if (!counted[*n] && part(summary.cells[*n]) > 0.0) counted[*n] = 1, front.push_back(*n);
+      }
+      for (std::size_t c = 0; c < summary.cells.size(); ++c) {
+        (k == 0 ? summary.removed_m3 : summary.added_m3) += counted[c] ? area * part(summary.cells[c]) : 0.0;
+        undetected[k] += counted[c] ? 0.0 : area * part(summary.cells[c]);
+      }
+    }
+  }
   VolumeInterval* intervals[2] = {&summary.removed_interval, &summary.added_interval};
   const double volumes[2] = {summary.removed_m3, summary.added_m3};
   for (int k = 0; k < 2; ++k) {
@@ -299,6 +397,7 @@ void setIntervals(std::vector<HeightErrors>& errors, double point_noise, VolumeF
     intervals[k]->two_surface_above_m3 = beyond[k];
     intervals[k]->unseen_below_m3 = unseen_less[k];
     intervals[k]->unseen_above_m3 = unseen_more[k];
+    intervals[k]->undetected_m3 = undetected[k];
   }
   // Said when it matters: when a choice of surface moves a volume by more than its noise does.
   const auto material = [&](int k) {
@@ -418,6 +517,19 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   for (const auto& cell : footprint) footprint_cells.push_back(cell.first);
   for (const auto& ij : detail::enclosedCells(footprint_cells, 2 * rings)) footprint.emplace(ij, Extent{});
   const auto extents = dilatedExtents(footprint, rings);
+  // Each date's levels over the extents' cells and the rings around them, for the hole test.
+  std::vector<std::pair<int, int>> level_cells;  // (ix, iy)
+  {
+    detail::CellTable<char> seen(extents.size());
+    for (const auto& cell : extents)
+      for (int dy = -rings; dy <= rings; ++dy)
+        for (int dx = -rings; dx <= rings; ++dx)
+          if ((dx == 0 || dy == 0 || std::abs(dx) == std::abs(dy)) &&
+              seen.emplace(cell.first.second + dx, cell.first.first + dy, 0).second)
+            level_cells.emplace_back(cell.first.second + dx, cell.first.first + dy);
+  }
+  const DateLevels levels[2] = {DateLevels(*reference_, lattice, level_cells, leaf, options_.threads),
+                                DateLevels(*target_, lattice, level_cells, leaf, options_.threads)};
 
   // Every cell a hole may take its height from is gathered, up to the top of the change extents it serves
   // and 3 leaves above it: neighbours for the normals of its top points. In two steps: around every cell
@@ -490,12 +602,34 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
                                         target.measure(ix, iy, lo, hi, m.samples)};
       // Where one date sees its surface at a sample and the other does not (its surface there lies
       // across a wall from a hole), nothing shows a change at that sample: missing data is not change.
+      const std::vector<int> rims[2] = {levels[0].holeRimLevels(ix, iy, rings), levels[1].holeRimLevels(ix, iy, rings)};
       if (heights[0].found == detail::DateSurface::Found::Surface && heights[1].found == detail::DateSurface::Found::Surface)
         for (std::size_t k = 0; k < heights[0].z.size(); ++k) {
           double& r = heights[0].z[k];
           double& t = heights[1].z[k];
           if (std::isnan(r)) r = t;
           else if (std::isnan(t)) t = r;
+          // A height difference is change only where the lower date saw the place: where that date
+          // holds a surface all around the cell at a level above its surface here (holeRimLevels), its
+          // surface here is what it saw through a hole in that one (a roof's occlusion hole over the
+          // building's underside, seen from below: 9 m a cell on the facade family's no-change control,
+          // where the dates' densities differ and both surfaces over the hole are flagged). Its surface
+          // is the rim's level (the highest in the extent): at the other date's, nothing changed here;
+          // below it, the change reaches down to the rim only; above it (a hole in a storey's new roof),
+          // the change is the other way.
+          if (std::isnan(r) || std::abs(r - t) <= 3.0 * leaf) continue;
+          const int below = r > t ? 1 : 0;
+          double& lower = below == 1 ? t : r;
+          const double upper = std::max(r, t);
+          const std::vector<int>& rim = rims[below];
+          // Levels are a leaf thick and widened by one either side: within two leaves of a surface, the same.
+          for (auto l = rim.rbegin(); l != rim.rend(); ++l) {
+            const double level = levels[below].heightOf(*l);
+            if (level > hi + leaf) continue;
+            if (level <= lower + 2.0 * leaf) break;
+            lower = std::abs(level - upper) <= 2.0 * leaf ? upper : level;
+            break;
+          }
         }
       if (heights[0].found == detail::DateSurface::Found::Surface && heights[1].found == detail::DateSurface::Found::Surface) {
         unseenRanges(heights[0], heights[1], m.unseen_more, m.unseen_less);

@@ -11,7 +11,9 @@ double VolumeInterval::lo95() const {
   return std::max(0.0, above_detection_m3 - two_surface_below_m3 - unseen_below_m3 - kZ95 * sigma_m3());
 }
 
-double VolumeInterval::hi95() const { return volume_m3 + two_surface_above_m3 + unseen_above_m3 + kZ95 * sigma_m3(); }
+double VolumeInterval::hi95() const {
+  return volume_m3 + undetected_m3 + two_surface_above_m3 + unseen_above_m3 + kZ95 * sigma_m3();
+}
 
 VolumeInterval VolumeInterval::sum(const std::vector<VolumeInterval>& parts) {
   VolumeInterval total;
@@ -26,6 +28,7 @@ VolumeInterval VolumeInterval::sum(const std::vector<VolumeInterval>& parts) {
     total.two_surface_above_m3 += p.two_surface_above_m3;
     total.unseen_below_m3 += p.unseen_below_m3;
     total.unseen_above_m3 += p.unseen_above_m3;
+    total.undetected_m3 += p.undetected_m3;
   }
   total.random_sigma_m3 = std::sqrt(random2);
   return total;

@@ -150,8 +150,10 @@ TEST(LibraryPlugins, VolumeGivesTheLibraryResult) {
     EXPECT_EQ(field(cells, "height_change")[i], expected.cells[i].height_change);
     removed += std::max(0.0, -field(cells, "height_change")[i]) * 0.25;
   }
-  // V = sum s^2 h over the cells the plugin returned.
-  EXPECT_NEAR(removed, expected.removed_m3, 1e-6 * std::max(1.0, expected.removed_m3));
+  // V = sum s^2 h over the cells the plugin returned (with the change of the cells within their noise
+  // that join no detected change, which the estimate leaves to the interval).
+  const double counted = expected.removed_m3 + expected.removed_interval.undetected_m3;
+  EXPECT_NEAR(removed, counted, 1e-6 * std::max(1.0, counted));
 }
 
 TEST(LibraryPlugins, VolumeNamesAMissingVoxelField) {

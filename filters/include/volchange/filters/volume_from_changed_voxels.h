@@ -54,6 +54,17 @@
 ///   the points' order (0 to 48 m3 on one canopy). Whether the space between was solid the data cannot
 ///   say: the interval reaches the volume measured from either date's lower surface
 ///   (VolumeInterval::two_surface_below_m3, two_surface_above_m3), and Summary::warnings names the cells.
+/// - A sample's lower surface is the lower date's only where that date saw the place: where it holds
+///   points all around the cell (in each of the 8 directions along the rows, columns and diagonals,
+///   within Options::hole_fill_distance) at a level above its surface there, that surface was seen
+///   through a hole in one at the rim's level (an occlusion hole in a roof, the building's underside
+///   seen from below through it: the facade family's no-change control put 13 m3 there over 114 m2,
+///   the detector flagging both surfaces where the dates' densities differ). The sample takes the
+///   rim's level, the highest within the extent (two leaves of tolerance: the levels are a leaf
+///   thick): at the other date's surface nothing changed; below it the change reaches down to the rim
+///   (a storey added over a hole in the old roof adds the storey, not two); above it, the other way.
+///   A hole wider than twice the distance, or open on one side, stays a change: the data cannot tell it
+///   from a removal, as the detector cannot (HierarchicalOctreeComparator::Options::max_hole_size).
 /// - Walls have no ground area: a cell whose date holds only wall points in the extent is a hole of that
 ///   date (its top would make a storey of the sliver a facade's foot covers). A 2.5D grid counts thin
 ///   walls and parapets by the cells their top surface covers: that is the limit of any projection to a
@@ -87,6 +98,12 @@
 ///   less the volume blocks of no change put there by chance (every block's w s^2 sigma_dh / sqrt(w) phi(1.96)). The lower end starts from V_lod because a volume sums
 ///   the positive parts of the changes: over cells that did not change, their noise adds up to a volume
 ///   > 0 that the interval must not exclude 0 from.
+/// - The estimates count the change that is detected: a cell beyond its level of detection, and the
+///   cells that changed the same way joined to it (8-connected: a change's edge cells, which it covers
+///   in part, lie within their noise). A change within the noise of cells none of which is beyond it may
+///   be none at all (the positive parts of the noise on a no-change control's flagged cells: 1.7 m3
+///   per 1,000 m2 surveyed on the airborne control, 0.05 so): the interval's upper end holds it
+///   (VolumeInterval::undetected_m3), the estimate does not, and the cells keep their heights.
 /// - Where a date saw nothing (VolumeInterval::unseen_below_m3, unseen_above_m3): a sample farther than
 ///   two of the date's spacings from its nearest surface point (the spacing: the cell size over the
 ///   root of the median surface points per cell) takes that point's height, the far side of a hole,
@@ -163,7 +180,8 @@ class VolumeFromChangedVoxels {
   struct Cell {
     int ix = 0, iy = 0;
     double reference_height = 0, target_height = 0, height_change = 0;  ///< change = target - reference
-    /// The cell's removed and added heights (>= 0; the volumes are s^2 times their sums): the negative
+    /// The cell's removed and added heights (>= 0; the volumes are s^2 times their sums over the cells of
+    /// detected change, the rest VolumeInterval::undetected_m3): the negative
     /// and positive parts of its blocks' changes, blocks of a few points each, so that a cell that lost
     /// a car in one bay and gained one in the next counts both (added - removed = height_change).
     double removed_height = 0, added_height = 0;

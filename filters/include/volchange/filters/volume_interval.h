@@ -44,16 +44,19 @@ struct VolumeInterval {
   /// point's, the hole's far side; on the hole's rim it could be as low or as high as any point there,
   /// and the volume this much less or more (both >= 0). Not noise either: the ends move by them whole.
   double unseen_below_m3 = 0.0, unseen_above_m3 = 0.0;
+  /// The change of the cells within their level of detection that join no cell beyond it: left out of
+  /// the estimate (it may be none at all: the noise's positive parts), inside the interval (>= 0).
+  double undetected_m3 = 0.0;
 
   double sigma_m3() const;
   /// max(0, above_detection - two_surface_below - unseen_below - z95 sigma).
   double lo95() const;
-  /// volume + two_surface_above + unseen_above + z95 sigma.
+  /// volume + undetected + two_surface_above + unseen_above + z95 sigma.
   double hi95() const;
   bool contains(double v) const { return v >= lo95() && v <= hi95(); }
 
   /// The volumes of several pairs added up (a series' cumulative volume): volumes, detection,
-  /// two-surface and unseen parts add, the random parts add in quadrature, the systematic and edge parts linearly (consecutive pairs share a
+  /// undetected, two-surface and unseen parts add, the random parts add in quadrature, the systematic and edge parts linearly (consecutive pairs share a
   /// date and its registration, so their offsets are not independent: adding them is the safe bound).
   static VolumeInterval sum(const std::vector<VolumeInterval>& parts);
 };
