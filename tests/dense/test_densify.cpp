@@ -137,6 +137,32 @@ TEST(Densify, PosesOnlyModelAtHalfSize) {
   EXPECT_TRUE(sameBytes(out.file("dense.ply"), out.file("one_thread.ply")));
 }
 
+// Every depth map and the cloud are the same bytes on 1, 2 and 3 threads (3: more workers than this
+// machine's cores, so the rows' chunks go to the threads in another interleaving), whatever the machine's
+// core count (the default, 0, would compare 1 with 1 on one core). The tie-point model at half size.
+TEST(Densify, DepthMapsAndCloudAreTheSameBytesOnOneTwoAndThreeThreads) {
+  const RenderedModel& m = model();
+  TempDir out;
+  std::vector<std::string> depth_files;
+  for (int threads : {1, 2, 3}) {
+    dense::DensifyOptions options;
+    options.max_image_size = 160;
+    options.threads = threads;
+    const std::string tag = std::to_string(threads);
+    options.depth_cache_dir = out.file("depth" + tag);
+    const auto s = dense::densify(m.sparse, m.images, out.file("dense" + tag + ".ply"), options);
+    ASSERT_EQ(s.depth_maps_computed, 12) << s.FullReport();
+    if (threads == 1) {
+      for (const auto& e : fs::directory_iterator(options.depth_cache_dir)) depth_files.push_back(e.path().filename().string());
+      ASSERT_EQ(depth_files.size(), 12u);
+      continue;
+    }
+    EXPECT_TRUE(sameBytes(out.file("dense1.ply"), out.file("dense" + tag + ".ply"))) << threads << " threads";
+    for (const auto& f : depth_files)
+      EXPECT_TRUE(sameBytes(out.file("depth1/" + f), options.depth_cache_dir + "/" + f)) << f << ", " << threads << " threads";
+  }
+}
+
 TEST(Densify, MissingImageIsAnErrorAndNothingIsWritten) {
   const RenderedModel& m = model();
   TempDir images, out;
