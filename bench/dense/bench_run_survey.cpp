@@ -8,7 +8,20 @@
 //
 // --width scales the block (height 3/4 of it, focal length with it, so the same ground is seen at a finer
 // GSD). The last lines, "TABLE", are one row per interval: removed and added, measured against true, and
-// the seconds of the run.
+// the seconds of the run, and whether each 95% interval holds the true volume.
+//
+// Measured 2026-12-25 on the survey of tests/run (seed 17, fractions 0,0.3, crate in place, 640 px; that test's
+// options: --threads 2 --max-features 1200 --neighbours 6 --focal-px 582 --max-image-size 640 --gps-sigma 0.05):
+// removed 803.4 m3 against 777.6 (+3.3%), 95% 781.2-820.1: it misses the truth by 3.6 m3. Where: per side of
+// the demolished part, measured minus true, the east facade +14.0 m3, the south +10.0, the north +0.5, the cut
+// -1.7, the inside +0.7. The dense cloud's roof ends within 2.4 cm of the true edges (east 11.976 m for 12),
+// but the ground at a facade's foot is matched in too few views (presumably the wall hides it from the cameras beyond; a point
+// needs 3): next to the east facade 5 ground points in the first 10 cm for 120 in each 10 cm beyond, a sparse
+// patch 0.1-0.45 m wide. Its samples take the roof's edge as their nearest point from 1 to 2 spacings away
+// (spacing 8.5 cm) and the footprint grows by half the patch, a bias the interval's edge part (an edge placed
+// within one spacing) and its unseen part (samples beyond two spacings) both leave out. The noise is not the
+// cause: 2.7 mm per date, 0.8 m3 of random sigma. Not in the interval either: the datum's scale (the GPS
+// centroid and scale of date 1's 12 priors, 5 cm each, spread 13.0 m rms: 0.11% scale, 2.6 m3 of volume, 1 sigma).
 
 #include <dense_checks/dense_checks.h>
 
@@ -116,11 +129,19 @@ int main(int argc, char** argv) {
       const auto& v = volumes["intervals"][i];
       const SyntheticVolumeChange truth = syntheticVolumeChange(survey, static_cast<int>(i), static_cast<int>(i) + 1);
       const double removed = v["removed_m3"].get<double>(), added = v["added_m3"].get<double>();
-      std::printf("TABLE w%d seed %u | %s -> %s | removed %.1f m3, true %.1f (%+.1f%%) | added %.1f m3, true %.1f | "
-                  "%.0f s, %d threads, load %.1f\n",
+      // Whether each 95% interval holds the true volume: a volume that may be wrong must say so.
+      const auto interval = [&](const char* key, double t) {
+        const double lo = v[key][0].get<double>(), hi = v[key][1].get<double>();
+        char text[96];
+        std::snprintf(text, sizeof text, "95%% %.1f-%.1f %s", lo, hi, t >= lo && t <= hi ? "holds it" : "MISSES it");
+        return std::string(text);
+      };
+      std::printf("TABLE w%d seed %u | %s -> %s | removed %.1f m3, true %.1f (%+.1f%%), %s | added %.1f m3, true %.1f, "
+                  "%s | %.0f s, %d threads, load %.1f\n",
                   width, seed, v["from"].get<std::string>().c_str(), v["to"].get<std::string>().c_str(), removed,
-                  truth.removed_m3, truth.removed_m3 > 0 ? 100.0 * (removed / truth.removed_m3 - 1.0) : 0.0, added,
-                  truth.added_m3, seconds, threads, dense_checks::loadAverage());
+                  truth.removed_m3, truth.removed_m3 > 0 ? 100.0 * (removed / truth.removed_m3 - 1.0) : 0.0,
+                  interval("removed_m3_ci95", truth.removed_m3).c_str(), added, truth.added_m3,
+                  interval("added_m3_ci95", truth.added_m3).c_str(), seconds, threads, dense_checks::loadAverage());
     }
     return 0;
   } catch (const std::exception& e) {
