@@ -240,6 +240,7 @@ int main(int argc, char** argv) {
           {"hole test (max_hole_size 0)", [](HierarchicalOctreeComparator::Options& o) { o.max_hole_size = 0.0; }},
           {"displacement along the normal", [](HierarchicalOctreeComparator::Options& o) { o.displacement_reach = 0.0; }},
           {"moving clutter", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::MovingClutter); }},
+          {"under the other date's cover", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::UnderCover); }},
           {"outliers never change", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::Outliers); }},
           {"component filter", [](HierarchicalOctreeComparator::Options& o) { o.min_component = 1; }},
           {"component extent (0 m)", [](HierarchicalOctreeComparator::Options& o) { o.min_component_extent = 0.0; }},

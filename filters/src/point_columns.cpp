@@ -320,6 +320,11 @@ PointColumns::LocalSurface PointColumns::surfaceNear(const Eigen::Vector3f& p, f
   return fitSurface(p, radius, p.z() - radius, p.z() + radius, true);
 }
 
+PointColumns::LocalSurface PointColumns::surfaceInCylinder(const Eigen::Vector3f& p, float radius, float z_low,
+                                                           float z_high) const {
+  return fitSurface(p, radius, z_low, z_high, false);
+}
+
 PointColumns::LocalSurface PointColumns::surfaceAround(const Eigen::Vector3f& p, float inner, float radius) const {
   return fitSurface(p, radius, p.z() - radius, p.z() + radius, true, inner);
 }

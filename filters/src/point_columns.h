@@ -53,6 +53,8 @@ class PointColumns {
     bool scattered() const { return points >= kMinPlanePoints && spread(0) > kScatter * spread(2); }
   };
   LocalSurface surfaceNear(const Eigen::Vector3f& p, float radius) const;
+  /// The points in the vertical cylinder of \p radius about p with height in [z_low, z_high], as a surface.
+  LocalSurface surfaceInCylinder(const Eigen::Vector3f& p, float radius, float z_low, float z_high) const;
   /// The same over the shell between \p inner and \p radius: p's surrounding surface without what lies
   /// right by p (a cluster p belongs to).
   LocalSurface surfaceAround(const Eigen::Vector3f& p, float inner, float radius) const;

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <limits>
 
 namespace volchange::detail {
 
@@ -93,6 +94,8 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
     // A counterpart closer than the plane distance: p is on the other date's surface (and the plane
     // fits below, the costly part, are skipped for most stable points).
     if (other_.hasPointWithin(p, s_.plane_distance)) return Verdict::Unchanged;
+    // Seen from above, p lies under the other date's surface: inside what the other date's solid was.
+    if (!sight && underCover(p)) return Verdict::Changed;
     // The other date's surface passes within the surface distance: p is changed when that surface is a
     // plane and p stands off it (the foot of a removed wall over the slab left) and off its plane over two
     // surface distances too, where that is one (a plane through the few points of one surface distance
@@ -403,6 +406,48 @@ bool PointVerdict::newOver(const Eigen::Vector3f& p, const PointColumns::LocalSu
   const float cosine = mine.normal.dot(c.normal);
   if (std::abs(cosine) < 0.9f) return true;
   return std::abs((cosine < 0.0f ? -mine.distance : mine.distance) - c.distance) > s_.surface_distance;
+}
+
+// p lies under the other date's surface, seen from above: the other date's points in the vertical
+// cylinder of half a surface distance about p (two at least: one may be an outlier) all lie higher than p
+// by more than the plane distance, and p's own date has nothing over p (within a surface distance, and in
+// the cone of its line of sight above that, as alongSight's): the other date's view from above stopped
+// on that surface where p's own date saw through to p, so p's place was inside the other date's solid
+// (the ground a car, a container, a razed block or a heap stood on, or came to stand on). The nearness
+// rules keep such points wherever the other date's ground beyond the solid's edge, or the solid's side,
+// lies within a surface distance of p (an edge there, no plane), and the hole test takes that ground for
+// a hole's rims. The cover must be one:
+// - spread over no more height than the cylinder's width (no steeper than 45 degrees: a roof, a heap's
+//   flank), or standing on a level plane at its foot (a car's roof with its cabin's wall beside p), not
+//   a wall beside p whose foot the other date did not see (an occlusion hole at a wall's foot);
+// - half a surface's worth of points over two surface distances (the median count within 2r: a roof
+//   cut by its edge holds half), not a cluster of the other date's outliers floating over p.
+// p's own date with nothing over it rules out the ground the other date did not see under a canopy, a
+// crown or an underside both dates hold (the facade family's underside under a roof 9 m over it, on
+// the date whose roof has a hole: its points within a surface distance are too few to tell).
+// Measured with detection_breakdown on seed 2 of the families: truth-changed ground lost at the point
+// rules 5,168 -> 3,920 (yard), 771 -> 360 (LiDAR), 2,057 -> 1,680 (earthworks), facade unchanged; the
+// rest the other date did not see (a hole over p: nothing of it within 0.3 m of p's vertical) or within
+// half a surface distance of the solid's side.
+bool PointVerdict::underCover(const Eigen::Vector3f& p) const {
+  if (off(PointRule::UnderCover)) return false;
+  const float r = s_.surface_distance, radius = 0.5f * r;
+  constexpr float kNoLimit = std::numeric_limits<float>::infinity();
+  const float lowest = other_.lowestAbove(p, radius, -kNoLimit);
+  if (!std::isfinite(lowest) || lowest <= p.z() + s_.plane_distance) return false;
+  if (!std::isfinite(other_.lowestAbove(p, radius, lowest))) return false;  // a second point over p
+  if (other_.highestBelow(p, radius, kNoLimit) - lowest > 2.0f * radius) {
+    const auto foot = other_.surfaceInCylinder(p, r, lowest - s_.plane_distance, lowest + s_.plane_distance);
+    if (!foot.planar || std::abs(foot.normal.z()) < kVertical) return false;
+  }
+  if (other_.surfaceInCylinder(p, 2 * r, lowest, lowest + 2 * r).points < s_.surface_points / 2) return false;
+  if (std::isfinite(own_.lowestAbove(p, r, p.z() + s_.plane_distance))) return false;
+  for (float d = 2.0f * r; d < s_.sight_reach;) {
+    const float probe = std::max(0.9f * r, std::min(kSightCone * d, kSightConeLeaves * s_.leaf));
+    if (own_.hasPointWithin(p + Eigen::Vector3f::UnitZ() * (d + probe), probe)) return false;
+    d += 2.0f * probe;
+  }
+  return true;
 }
 
 bool PointVerdict::levelSurfaceUnder(const Eigen::Vector3f& p) const {

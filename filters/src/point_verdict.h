@@ -74,6 +74,9 @@ class PointVerdict {
   /// Whether the other date's first surface under p (within the surface distance of p's vertical) is a
   /// level plane: its nadir view passed through p's place.
   bool levelSurfaceUnder(const Eigen::Vector3f& p) const;
+  /// Whether the other date's surface lies over p in its vertical cylinder of half a surface distance,
+  /// and p's own date has nothing over p there (see the definition).
+  bool underCover(const Eigen::Vector3f& p) const;
   /// Whether the other date's nearest point to p lies on level ground that p stands above.
   bool bareGroundNearest(const Eigen::Vector3f& p) const;
   bool outlier(const Eigen::Vector3f& p) const;

@@ -110,6 +110,7 @@ class HierarchicalOctreeComparator {
     WallHiding = 4,      ///< free-space evidence from a wall of the other date that hid the point
     MovingClutter = 8,   ///< scattered points (crowns, clusters) with the other date around are not change
     Outliers = 16,       ///< points alone or standing off their own date's surface are not change
+    UnderCover = 32,     ///< changed when the other date's surface lies over the point's column and its own not
   };
 
   struct Options {
