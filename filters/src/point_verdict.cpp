@@ -426,9 +426,16 @@ bool PointVerdict::newOver(const Eigen::Vector3f& p, const PointColumns::LocalSu
 // crown or an underside both dates hold (the facade family's underside under a roof 9 m over it, on
 // the date whose roof has a hole: its points within a surface distance are too few to tell).
 // Measured with detection_breakdown on seed 2 of the families: truth-changed ground lost at the point
-// rules 5,168 -> 3,920 (yard), 771 -> 360 (LiDAR), 2,057 -> 1,680 (earthworks), facade unchanged; the
-// rest the other date did not see (a hole over p: nothing of it within 0.3 m of p's vertical) or within
-// half a surface distance of the solid's side.
+// rules 5,168 -> 4,448 (yard), 771 -> 397 (LiDAR), 2,057 -> 1,706 (earthworks). Of the yard's 5,168,
+// 2,269 had nothing of the other date within 0.3 m of their vertical (a hole over the car: missing data);
+// most of the rest lie within half a surface distance of the car's side. The facade family's ground (its
+// wall, seen from the side) never reaches this rule. Each condition, measured against the others: without
+// the level plane at the cover's foot, yard recall 0.8267 against 0.8294 and the test's scene 0.715
+// against 0.807; without the height spread, yard precision 0.9732 against 0.9787 and its control 198
+// points flagged against 164; without the half surface's worth, the earthworks control (seed 3) 95
+// against 63 (the other date's outlier clusters over the ground); with p's own date looked for in the
+// half-surface-distance cylinder only, the facade control (seed 1) 607 against 241 (the underside under
+// a 9 m roof), within r but without the cone 254.
 bool PointVerdict::underCover(const Eigen::Vector3f& p) const {
   if (off(PointRule::UnderCover)) return false;
   const float r = s_.surface_distance, radius = 0.5f * r;
