@@ -418,10 +418,15 @@ bool PointVerdict::newOver(const Eigen::Vector3f& p, const PointColumns::LocalSu
 // lies within a surface distance of p (an edge there, no plane), and the hole test takes that ground for
 // a hole's rims. The cover must be one:
 // - spread over no more height than the cylinder's width (no steeper than 45 degrees: a roof, a heap's
-//   flank), or standing on a level plane at its foot (a car's roof with its cabin's wall beside p), not
-//   a wall beside p whose foot the other date did not see (an occlusion hole at a wall's foot);
-// - half a surface's worth of points over two surface distances (the median count within 2r: a roof
-//   cut by its edge holds half), not a cluster of the other date's outliers floating over p.
+//   flank), or standing on a level plane at its foot that passes over p (a car's roof with its cabin's
+//   wall beside p), not a wall beside p whose foot the other date did not see (an occlusion hole at a
+//   wall's foot) or stands on p's own ground (p just outside a removed box, the other date's ground
+//   missing from the narrow cylinder by chance);
+// - over two surface distances, half a surface's worth of points (the median count within 2r: a roof
+//   cut by its edge holds half), not a cluster of the other date's outliers floating over p; and no
+//   wall (a plane steeper than 60 degrees): a few of a wall's noisy points can fall in the narrow
+//   cylinder of a point a noise or two beyond it (the removed box of
+//   HierarchicalOctreeComparator.FindsARemovedBoxAndNothingElse: the ground 0.13 m outside its wall).
 // p's own date with nothing over it rules out the ground the other date did not see under a canopy, a
 // crown or an underside both dates hold (the facade family's underside under a roof 9 m over it, on
 // the date whose roof has a hole: its points within a surface distance are too few to tell).
@@ -445,9 +450,10 @@ bool PointVerdict::underCover(const Eigen::Vector3f& p) const {
   if (!std::isfinite(other_.lowestAbove(p, radius, lowest))) return false;  // a second point over p
   if (other_.highestBelow(p, radius, kNoLimit) - lowest > 2.0f * radius) {
     const auto foot = other_.surfaceInCylinder(p, r, lowest - s_.plane_distance, lowest + s_.plane_distance);
-    if (!foot.planar || std::abs(foot.normal.z()) < kVertical) return false;
+    if (!foot.planar || std::abs(foot.normal.z()) < kVertical || std::abs(foot.distance) <= s_.plane_distance) return false;
   }
-  if (other_.surfaceInCylinder(p, 2 * r, lowest, lowest + 2 * r).points < s_.surface_points / 2) return false;
+  const auto cover = other_.surfaceInCylinder(p, 2 * r, lowest, lowest + 2 * r);
+  if (cover.points < s_.surface_points / 2 || (cover.planar && std::abs(cover.normal.z()) < kVertical)) return false;
   if (std::isfinite(own_.lowestAbove(p, r, p.z() + s_.plane_distance))) return false;
   for (float d = 2.0f * r; d < s_.sight_reach;) {
     const float probe = std::max(0.9f * r, std::min(kSightCone * d, kSightConeLeaves * s_.leaf));
