@@ -431,7 +431,7 @@ bool PointVerdict::newOver(const Eigen::Vector3f& p, const PointColumns::LocalSu
 // crown or an underside both dates hold (the facade family's underside under a roof 9 m over it, on
 // the date whose roof has a hole: its points within a surface distance are too few to tell).
 // Measured with detection_breakdown on seed 2 of the families: truth-changed ground lost at the point
-// rules 5,168 -> 4,448 (yard), 771 -> 397 (LiDAR), 2,057 -> 1,706 (earthworks). Of the yard's 5,168,
+// rules 5,168 -> 4,449 (yard), 771 -> 397 (LiDAR), 2,057 -> 1,706 (earthworks). Of the yard's 5,168,
 // 2,269 had nothing of the other date within 0.3 m of their vertical (a hole over the car: missing data);
 // most of the rest lie within half a surface distance of the car's side. The facade family's ground (its
 // wall, seen from the side) never reaches this rule. Each condition, measured against the others: without
