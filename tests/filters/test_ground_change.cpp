@@ -96,15 +96,12 @@ Pair site() {
   return y;
 }
 
+/// The share of both dates' points labelled \p which that are flagged.
 double flagged(const HierarchicalOctreeComparator& c, const Pair& y, Label which) {
-  std::size_t n = 0, f = 0;
-  for (int d = 0; d < 2; ++d) {
-    const auto& flags = d == 0 ? c.referenceChanged() : c.targetChanged();
-    const auto& label = d == 0 ? y.reference.label : y.target.label;
-    for (std::size_t i = 0; i < label.size(); ++i)
-      if (label[i] == which) ++n, f += flags[i] != 0;
-  }
-  return n ? double(f) / double(n) : 0.0;
+  std::vector<std::uint8_t> flags = c.referenceChanged(), labels = y.reference.label;
+  flags.insert(flags.end(), c.targetChanged().begin(), c.targetChanged().end());
+  labels.insert(labels.end(), y.target.label.begin(), y.target.label.end());
+  return test::flaggedFraction(flags, labels, [which](std::uint8_t l) { return l == which; });
 }
 
 // Measured: before the other date's cover over a point's column (PointVerdict::underCover), 0.657 of the
