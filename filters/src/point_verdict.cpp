@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <limits>
 
 namespace volchange::detail {
 
@@ -93,6 +94,8 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
     // A counterpart closer than the plane distance: p is on the other date's surface (and the plane
     // fits below, the costly part, are skipped for most stable points).
     if (other_.hasPointWithin(p, s_.plane_distance)) return Verdict::Unchanged;
+    // Seen from above, p lies under the other date's surface: inside what the other date's solid was.
+    if (!sight && underCover(p)) return Verdict::Changed;
     // The other date's surface passes within the surface distance: p is changed when that surface is a
     // plane and p stands off it (the foot of a removed wall over the slab left) and off its plane over two
     // surface distances too, where that is one (a plane through the few points of one surface distance
@@ -441,6 +444,61 @@ bool PointVerdict::newOver(const Eigen::Vector3f& p, const PointColumns::LocalSu
   const float cosine = mine.normal.dot(c.normal);
   if (std::abs(cosine) < 0.9f) return true;
   return std::abs((cosine < 0.0f ? -mine.distance : mine.distance) - c.distance) > s_.surface_distance;
+}
+
+// p lies under the other date's surface, seen from above: the other date's points in the vertical
+// cylinder of half a surface distance about p (two at least: one may be an outlier) all lie higher than p
+// by more than the plane distance, and p's own date has nothing over p (within a surface distance, and in
+// the cone of its line of sight above that, as alongSight's): the other date's view from above stopped
+// on that surface where p's own date saw through to p, so p's place was inside the other date's solid
+// (the ground a car, a container, a razed block or a heap stood on, or came to stand on). The nearness
+// rules keep such points wherever the other date's ground beyond the solid's edge, or the solid's side,
+// lies within a surface distance of p (an edge there, no plane), and the hole test takes that ground for
+// a hole's rims. The cover must be one:
+// - spread over no more height than the cylinder's width (no steeper than 45 degrees: a roof, a heap's
+//   flank), or standing on a level plane at its foot that passes over p (a car's roof with its cabin's
+//   wall beside p), not a wall beside p whose foot the other date did not see (an occlusion hole at a
+//   wall's foot) or stands on p's own ground (p just outside a removed box, the other date's ground
+//   missing from the narrow cylinder by chance);
+// - over two surface distances, half a surface's worth of points (the median count within 2r: a roof
+//   cut by its edge holds half), not a cluster of the other date's outliers floating over p; and no
+//   wall (a plane steeper than 60 degrees): a few of a wall's noisy points can fall in the narrow
+//   cylinder of a point a noise or two beyond it (the removed box of
+//   HierarchicalOctreeComparator.FindsARemovedBoxAndNothingElse: the ground 0.13 m outside its wall).
+// p's own date with nothing over it rules out the ground the other date did not see under a canopy, a
+// crown or an underside both dates hold (the facade family's underside under a roof 9 m over it, on
+// the date whose roof has a hole: its points within a surface distance are too few to tell).
+// Measured with detection_breakdown on seed 2 of the families: truth-changed ground lost at the point
+// rules 5,168 -> 4,449 (yard), 771 -> 397 (LiDAR), 2,057 -> 1,706 (earthworks). Of the yard's 5,168,
+// 2,269 had nothing of the other date within 0.3 m of their vertical (a hole over the car: missing data);
+// most of the rest lie within half a surface distance of the car's side. The facade family's ground (its
+// wall, seen from the side) never reaches this rule. Each condition, measured against the others: without
+// the level plane at the cover's foot, yard recall 0.8267 against 0.8294 and the test's scene 0.715
+// against 0.807; without the height spread, yard precision 0.9732 against 0.9787 and its control 198
+// points flagged against 164; without the half surface's worth, the earthworks control (seed 3) 95
+// against 63 (the other date's outlier clusters over the ground); with p's own date looked for in the
+// half-surface-distance cylinder only, the facade control (seed 1) 607 against 241 (the underside under
+// a 9 m roof), within r but without the cone 254.
+bool PointVerdict::underCover(const Eigen::Vector3f& p) const {
+  if (off(PointRule::UnderCover)) return false;
+  const float r = s_.surface_distance, radius = 0.5f * r;
+  constexpr float kNoLimit = std::numeric_limits<float>::infinity();
+  const float lowest = other_.lowestAbove(p, radius, -kNoLimit);
+  if (!std::isfinite(lowest) || lowest <= p.z() + s_.plane_distance) return false;
+  if (!std::isfinite(other_.lowestAbove(p, radius, lowest))) return false;  // a second point over p
+  if (other_.highestBelow(p, radius, kNoLimit) - lowest > 2.0f * radius) {
+    const auto foot = other_.surfaceInCylinder(p, r, lowest - s_.plane_distance, lowest + s_.plane_distance);
+    if (!foot.planar || std::abs(foot.normal.z()) < kVertical || std::abs(foot.distance) <= s_.plane_distance) return false;
+  }
+  const auto cover = other_.surfaceInCylinder(p, 2 * r, lowest, lowest + 2 * r);
+  if (cover.points < s_.surface_points / 2 || (cover.planar && std::abs(cover.normal.z()) < kVertical)) return false;
+  if (std::isfinite(own_.lowestAbove(p, r, p.z() + s_.plane_distance))) return false;
+  for (float d = 2.0f * r; d < s_.sight_reach;) {
+    const float probe = std::max(0.9f * r, std::min(kSightCone * d, kSightConeLeaves * s_.leaf));
+    if (own_.hasPointWithin(p + Eigen::Vector3f::UnitZ() * (d + probe), probe)) return false;
+    d += 2.0f * probe;
+  }
+  return true;
 }
 
 bool PointVerdict::levelSurfaceUnder(const Eigen::Vector3f& p) const {

@@ -115,6 +115,7 @@ class HierarchicalOctreeComparator {
     MovingClutter = 8,   ///< scattered points (crowns, clusters) with the other date around are not change
     Outliers = 16,       ///< points alone or standing off their own date's surface are not change
     FacingDisplacement = 32,  ///< the displacement test along the level axis the date's surfaces face
+    UnderCover = 64,     ///< changed when the other date's surface lies over the point's column and its own not
   };
 
   struct Options {
