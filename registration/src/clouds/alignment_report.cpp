@@ -46,15 +46,17 @@ void writeTransformJson(const std::string& path, const AlignmentResult& r) {
   }
   {
     // The honest figures: the prediction widened where disjoint parts of the stable space, or the
-    // delete-a-sector jackknife, disagree.
+    // delete-a-sector jackknife, disagree, and by what growing the change mask moves.
     const auto& d = r.standard_deviation;
     const auto& k = r.precision_inflation;
+    const auto& m = r.precision_mask;
     j["standard_deviation"] = {{"x_m", d(3)},          {"y_m", d(4)},           {"z_m", d(5)},
                                {"roll_degrees", d(0)}, {"pitch_degrees", d(1)}, {"yaw_degrees", d(2)},
                                {"about", vec(r.deviation_centre + r.origin)}};
     j["precision_check"] = {{"parts", r.precision_parts},
                             {"jackknife_sectors", r.precision_sectors},
-                            {"inflation", {k(0), k(1), k(2), k(3), k(4), k(5)}}};
+                            {"inflation", {k(0), k(1), k(2), k(3), k(4), k(5)}},
+                            {"mask", {m(0), m(1), m(2), m(3), m(4), m(5)}}};
   }
   nlohmann::json motions = nlohmann::json::array();
   for (const auto& c : r.candidates) motions.push_back({{"matrix", rows(c.global.matrix())}, {"agreement", c.agreement}});

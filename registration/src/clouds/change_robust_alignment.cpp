@@ -403,11 +403,16 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   result.standard_deviation.head<3>() *= 180.0 / M_PI;
   if (options_.check_precision) {
     reportProgress(options_.progress, "checking the precision on parts", 0.0);
+    // The changed space grown by the detector's own resolution (one cell): where its edge could as well be.
+    RobustPointToPlaneIcp::Exclusion grown;
+    if (changed && !changed->empty())
+      grown = [&](const Eigen::Vector3d& p) { return changed->within(p, changed->radius() + cell); };
     const detail::PrecisionCheck check = detail::checkPrecision(
-        fine, last, [&](const Eigen::Vector3d& p) { return changed && changed->contains(p); });
+        fine, last, [&](const Eigen::Vector3d& p) { return changed && changed->contains(p); }, grown);
     result.precision_parts = check.parts;
     result.precision_sectors = check.sectors;
     result.precision_inflation = check.inflation;
+    result.precision_mask = check.mask;
     result.standard_deviation = result.standard_deviation.cwiseProduct(check.inflation);
     if (check.inflation.maxCoeff() > options_.max_precision_inflation) {
       const char* names[] = {"roll", "pitch", "yaw", "x", "y", "z"};
@@ -418,6 +423,7 @@ AlignmentResult ChangeRobustAlignment::compute() const {
         << "(halves, quadrants) depart from the whole's fit by up to " << check.inflation(worst)
         << " times what their precision allows (in " << names[worst] << ", at most " << options_.max_precision_inflation
         << " accepted; the jackknife over " << check.sectors << " sectors: " << check.jackknife(worst)
+        << "; the changed space grown by a cell moves it by " << check.mask(worst)
         << "): the scene does not fix one rigid motion (a wrong match, or a deformed date)";
       throw Error(m.str());
     }
@@ -495,8 +501,8 @@ std::string AlignmentResult::FullReport() const {
     << "  standard deviation       x " << 1e3 * standard_deviation(3) << ", y " << 1e3 * standard_deviation(4)
     << ", z " << 1e3 * standard_deviation(5) << " mm; roll " << standard_deviation(0) << ", pitch "
     << standard_deviation(1) << ", yaw " << standard_deviation(2) << " deg (about " << deviation_centre.transpose()
-    << "; widened by " << precision_inflation.transpose() << " after " << precision_parts << " parts and "
-    << precision_sectors << " sectors)\n"
+    << "; widened by " << precision_inflation.transpose() << " after " << precision_parts << " parts, "
+    << precision_sectors << " sectors and the mask grown by a cell, " << precision_mask.transpose() << ")\n"
     << "  time                     " << seconds << " s\n";
   const Eigen::Vector3d centre = origin + deviation_centre;
   for (std::size_t i = 0; i < candidates.size(); ++i)

@@ -6,10 +6,10 @@
 
 namespace volchange::registration::detail {
 
-bool ChangedSpace::contains(const Eigen::Vector3d& p) const {
+bool ChangedSpace::within(const Eigen::Vector3d& p, double radius) const {
   if (empty()) return false;
   float sq = 0.0f;
-  return search_->nearest(p.cast<float>(), &sq) >= 0 && double(sq) <= radius_ * radius_;
+  return search_->nearest(p.cast<float>(), &sq) >= 0 && double(sq) <= radius * radius;
 }
 
 ChangedSpace ChangedSpace::detect(const std::vector<Eigen::Vector3f>& reference,

@@ -23,7 +23,9 @@ class ChangedSpace {
                              double cell, double radius, const ProgressCallback& progress);
 
   /// Thread-safe.
-  bool contains(const Eigen::Vector3d& p) const;
+  bool contains(const Eigen::Vector3d& p) const { return within(p, radius_); }
+  /// Within \p radius of a changed point (thread-safe): the changed space grown or shrunk.
+  bool within(const Eigen::Vector3d& p, double radius) const;
   bool empty() const { return !search_ || search_->size() == 0; }
   std::size_t changedReferencePoints() const { return changed_reference_; }
   std::size_t changedTargetPoints() const { return changed_target_; }

@@ -50,7 +50,8 @@ Eigen::Matrix<double, 6, 6> covarianceAbout(const Eigen::Matrix<double, 6, 6>& c
 }
 
 PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPlaneIcp::Result& whole,
-                              const RobustPointToPlaneIcp::Exclusion& stable_exclusion) {
+                              const RobustPointToPlaneIcp::Exclusion& stable_exclusion,
+                              const RobustPointToPlaneIcp::Exclusion& grown_exclusion) {
   const Eigen::Vector3d c = whole.summary.covariance_centre;
   const Eigen::Matrix<double, 6, 6>& whole_cov = whole.summary.covariance;
   // Cut through the stable samples' centroid along the reference frame's x and y: halves, then quadrants.
@@ -105,6 +106,21 @@ PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPl
     }
     if (r.summary.converged) left_out.push_back(departure(r.transform, whole.transform, c));
   }
+  // The mask's own uncertainty: the whole refitted with the changed space grown. Its departure is the
+  // samples it leaves out (their share of the noise: the variance difference, a nested subset) plus what
+  // the mask's edge biases; only the excess counts.
+  if (grown_exclusion) {
+    try {
+      // Unsettled after the short fit, its departure so far still bounds how far the mask moves it.
+      const RobustPointToPlaneIcp::Result r = fine.align(whole.transform, grown_exclusion);
+      const Eigen::Matrix<double, 6, 1> d = departure(r.transform, whole.transform, c);
+      const Eigen::Matrix<double, 6, 6> cov = covarianceAbout(r.summary.covariance, r.summary.covariance_centre, c);
+      const Eigen::Matrix<double, 6, 1> noise = (cov.diagonal() - whole_cov.diagonal()).cwiseMax(0.0);
+      check.mask = (d.cwiseAbs2() - noise).cwiseMax(0.0).cwiseQuotient(whole_cov.diagonal().cwiseMax(1e-30)).cwiseSqrt();
+    } catch (const Error&) {
+      // too little stable surface left once the mask is grown: the term is not measured
+    }
+  }
   fine.setOptions(saved);
   check.sectors = int(left_out.size());
   if (check.sectors >= kMinParts) {
@@ -118,8 +134,11 @@ PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPl
     check.jackknife = widen * var.cwiseQuotient(whole_cov.diagonal().cwiseMax(1e-30)).cwiseSqrt();
   }
   check.parts = int(z2.size());
+  auto withMask = [&](const Eigen::Matrix<double, 6, 1>& k) {
+    return (k.cwiseAbs2() + check.mask.cwiseAbs2()).cwiseSqrt();
+  };
   if (check.parts < kMinParts) {
-    check.inflation = check.jackknife.cwiseMax(1.0);
+    check.inflation = withMask(check.jackknife.cwiseMax(1.0));
     return check;
   }
   // The mean over the parts that settled: a part that still slides was skipped above, every other
@@ -127,7 +146,7 @@ PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPl
   // of the generated repetitive sites).
   Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
   for (const auto& z : z2) mean += z;
-  check.inflation = (mean / double(z2.size())).cwiseSqrt().cwiseMax(check.jackknife).cwiseMax(1.0);
+  check.inflation = withMask((mean / double(z2.size())).cwiseSqrt().cwiseMax(check.jackknife).cwiseMax(1.0));
   return check;
 }
 

@@ -20,12 +20,21 @@ struct PrecisionCheck {
   /// to Student's t for its few degrees of freedom (0: fewer than three sectors' fits settled).
   Eigen::Matrix<double, 6, 1> jackknife = Eigen::Matrix<double, 6, 1>::Zero();
   int sectors = 0;  ///< sectors whose leave-one-out fit settled
+  /// How far the whole's fit moves when the changed space is grown by its own resolution, beyond what
+  /// the samples left out explain, in units of the whole's predicted standard deviation (0: no change
+  /// mask, or the grown fit did not settle). Every part shares the mask, so a changed surface that leaks
+  /// past its edge biases them alike, and neither the parts nor the jackknife see it.
+  Eigen::Matrix<double, 6, 1> mask = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
 /// \p fine: reference and target set (its options are restored on return); \p whole: its fit on the stable space (\p stable_exclusion true
-/// for changed space). Covariances are compared at whole.summary.covariance_centre.
+/// for changed space; \p grown_exclusion: the changed space grown by the change detector's resolution,
+/// empty when there is no mask). Covariances are compared at whole.summary.covariance_centre.
+/// inflation: the larger of the parts' disagreement and the jackknife (at least 1), with `mask` added
+/// in quadrature.
 PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPlaneIcp::Result& whole,
-                              const RobustPointToPlaneIcp::Exclusion& stable_exclusion);
+                              const RobustPointToPlaneIcp::Exclusion& stable_exclusion,
+                              const RobustPointToPlaneIcp::Exclusion& grown_exclusion);
 
 /// \p covariance (rotation, translation) about \p from, expressed about \p to.
 Eigen::Matrix<double, 6, 6> covarianceAbout(const Eigen::Matrix<double, 6, 6>& covariance, const Eigen::Vector3d& from,

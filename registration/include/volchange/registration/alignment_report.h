@@ -8,7 +8,8 @@
 /// "scale", "rms_stable_m", "sigma_m", "fraction_used", "fraction_in_changed_space", "iterations"
 /// {coarse, fine, rounds}, "converged", "model", "predicted_standard_deviation" (the last fit's, a
 /// floor), "standard_deviation" (checked on disjoint parts and widened; "about": the global point the
-/// translations' figures hold at), "precision_check" {parts, inflation}, "motions_compared" (each a
+/// translations' figures hold at), "precision_check" {parts, jackknife_sectors, inflation,
+/// mask}, "motions_compared" (each a
 /// global "matrix" and its "agreement", best first), "decided_by", and the coarse stage's figures.
 
 #include <volchange/registration/change_robust_alignment.h>

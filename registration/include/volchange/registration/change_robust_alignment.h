@@ -94,7 +94,10 @@ struct AlignmentOptions {
   /// allow; and by a delete-a-sector jackknife: the whole refitted with each of eight sectors about its
   /// centre left out, the spread of those fits a variance that needs no model of how the residuals
   /// correlate (widened to Student's t for its seven degrees of freedom). A standard deviation is widened
-  /// to the larger of the two. Costs sixteen short fits. Off, the standard deviations are the clustered
+  /// to the larger of the two. And by the change mask's own uncertainty: the whole refitted with the
+  /// changed space grown by one detector cell; how far that moves it, beyond what the samples it leaves
+  /// out explain, is added in quadrature (every part shares the mask, so a changed surface leaking past
+  /// its edge biases them alike and they cannot see it). Costs seventeen short fits. Off, the standard deviations are the clustered
   /// covariance's alone, which on the generated repetitive sites covered the error (3 sd, every motion)
   /// on 59% of them.
   bool check_precision = true;
@@ -149,9 +152,12 @@ struct AlignmentResult {
   /// it allows.
   Eigen::Matrix<double, 6, 1> standard_deviation = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Vector3d deviation_centre = Eigen::Vector3d::Zero();  ///< relative to origin (reference frame)
-  /// Per motion: how many times the parts' spread, or the jackknife's, exceeds the prediction (1 =
-  /// agrees; never under 1).
+  /// Per motion: how many times the parts' spread, or the jackknife's, exceeds the prediction (at
+  /// least 1), with precision_mask added in quadrature.
   Eigen::Matrix<double, 6, 1> precision_inflation = Eigen::Matrix<double, 6, 1>::Ones();
+  /// Per motion: how far the fit moves when the changed space is grown by one detector cell, beyond
+  /// the noise of the samples that leaves out, in predicted standard deviations (0: no mask).
+  Eigen::Matrix<double, 6, 1> precision_mask = Eigen::Matrix<double, 6, 1>::Zero();
   int precision_parts = 0;        ///< parts fitted for the check (0: not checked)
   int precision_sectors = 0;      ///< sectors whose leave-one-out fit settled, for the jackknife (0: none)
   /// The distinct motions refined and compared, best agreement first; the chosen one among them.
