@@ -18,6 +18,11 @@
 // refusal, which came after): 10 accepted, 1 refused (1027, degenerate, as before), max 3.9 mm / 0.0095 deg,
 // all 10 within 2 cm and 0.01 deg, 9/10 within 3 sd (1033 at 5.6 sd); fixed 12 on the same seeds: 7
 // accepted, 4 refused, max 10.6 mm / 0.0145 deg, 2 within 2 cm and 0.01 deg, 7/7 within 3 sd.
+// The change mask's own uncertainty added to the sds (the changed space grown by a cell; transform.json
+// precision_check.mask), measured one site at a time under load 20-35: held-out 1010 4.26 -> 3.13 sd (y
+// left, 3.2 sd from the truth on the true mask too), 1033 5.57 -> 1.76 (roll), 1036 3.85 -> 3.60 (z:
+// growing the mask explains 1.3 sd of it), 1001 1.98 -> 1.97, 1026 1.59 -> 1.04, 1027 refused (degenerate);
+// tuning 2002, 2019, 2037: 1.29 -> 1.26, 1.13 -> 1.11, 2.01 -> 1.53 (max error / sd over the six motions).
 
 namespace volchange::bench {
 int runRepetitiveSites(int argc, char** argv);
