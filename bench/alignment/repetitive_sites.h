@@ -23,6 +23,9 @@
 // left, 3.2 sd from the truth on the true mask too), 1033 5.57 -> 1.76 (roll), 1036 3.85 -> 3.60 (z:
 // growing the mask explains 1.3 sd of it), 1001 1.98 -> 1.97, 1026 1.59 -> 1.04, 1027 refused (degenerate);
 // tuning 2002, 2019, 2037: 1.29 -> 1.26, 1.13 -> 1.11, 2.01 -> 1.53 (max error / sd over the six motions).
+// Held-out 1001-1013 and 1026-1040 (28 sites, two niced lanes; the rest not reached): 27 accepted, 1 refused
+// (1027), max 3.3 mm / 0.0073 deg, all 27 within 2 cm and 0.01 deg; within 3 sd 24/27 -> 25/27 (92.6%; 1010
+// at 3.13, 1036 at 3.60), median max error / sd 1.64 -> 1.31.
 
 namespace volchange::bench {
 int runRepetitiveSites(int argc, char** argv);
