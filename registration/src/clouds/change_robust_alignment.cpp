@@ -414,6 +414,18 @@ AlignmentResult ChangeRobustAlignment::compute() const {
     result.precision_inflation = check.inflation;
     result.precision_mask = check.mask;
     result.standard_deviation = result.standard_deviation.cwiseProduct(check.inflation);
+    // An unchecked precision is not an honest one: on the demolition crop where only a slab's edge fixes
+    // the yaw, 1 of 6 parts and 1 of 8 sectors settled and the fit was accepted 0.1-0.3 deg off.
+    if (check.unchecked()) {
+      const Eigen::Matrix<double, 6, 1>& sd = result.standard_deviation;
+      std::ostringstream m;
+      m << "align: degenerate scene: fitted alone, " << check.parts << " of the stable space's disjoint parts "
+        << "(halves, quadrants) and " << check.sectors << " of its leave-one-sector-out fits settle (at least "
+        << detail::PrecisionCheck::kMinSettled << " needed to check the precision): the motion hangs on a few "
+        << "places; the fit would leave standard deviations of x " << 1e3 * sd(3) << ", y " << 1e3 * sd(4)
+        << ", z " << 1e3 * sd(5) << " mm, roll " << sd(0) << ", pitch " << sd(1) << ", yaw " << sd(2) << " deg";
+      throw Error(m.str());
+    }
     if (check.inflation.maxCoeff() > options_.max_precision_inflation) {
       const char* names[] = {"roll", "pitch", "yaw", "x", "y", "z"};
       int worst = 0;

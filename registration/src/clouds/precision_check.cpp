@@ -15,8 +15,7 @@ namespace volchange::registration::detail {
 namespace {
 
 constexpr int kPartIterations = 20;
-/// Fewer parts that fit cannot say how far the prediction is off: the check is reported as not done.
-constexpr int kMinParts = 3;
+constexpr int kMinParts = PrecisionCheck::kMinSettled;
 /// Sectors about the centre for the delete-a-sector jackknife: each left out in turn. More give the
 /// variance more degrees of freedom, at one short fit each; each must stay wide enough that what biases
 /// one (an edge's planes, a misfit along a wall) is its own, not its neighbour's.

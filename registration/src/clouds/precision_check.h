@@ -12,6 +12,8 @@
 namespace volchange::registration::detail {
 
 struct PrecisionCheck {
+  /// Fewer parts (or sectors) that settle cannot say how far the prediction is off.
+  static constexpr int kMinSettled = 3;
   /// Per motion (roll, pitch, yaw, x, y, z): the larger of the RMS of the parts' departures in units of
   /// their predicted standard deviation and `jackknife`, at least 1.
   Eigen::Matrix<double, 6, 1> inflation = Eigen::Matrix<double, 6, 1>::Ones();
@@ -25,6 +27,9 @@ struct PrecisionCheck {
   /// mask, or the grown fit did not settle). Every part shares the mask, so a changed surface that leaks
   /// past its edge biases them alike, and neither the parts nor the jackknife see it.
   Eigen::Matrix<double, 6, 1> mask = Eigen::Matrix<double, 6, 1>::Zero();
+  /// Neither the parts nor the leave-one-sector-out fits settled often enough to check the prediction:
+  /// the motion hangs on a few places of the stable space (leaving out any eighth of it, the fit slides).
+  bool unchecked() const { return parts < kMinSettled && sectors < kMinSettled; }
 };
 
 /// \p fine: reference and target set (its options are restored on return); \p whole: its fit on the stable space (\p stable_exclusion true

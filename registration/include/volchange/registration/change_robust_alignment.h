@@ -184,7 +184,8 @@ class ChangeRobustAlignment {
 
   /// Throws volchange::Error on invalid options, empty or tiny clouds, non-finite points, clouds that do
   /// not overlap, a degenerate scene (planar; or stable surfaces that leave a motion so weakly held
-  /// that a refinement round's fit still moves at its iteration limit), and parts of the stable space
+  /// that a refinement round's fit still moves at its iteration limit, or that too few of its parts and
+  /// leave-one-sector-out fits settle for the precision to be checked), and parts of the stable space
   /// that disagree beyond max_precision_inflation; AmbiguousAlignment when two motions explain the
   /// scene nearly equally. The message says which. Never returns a transform it could not verify.
   AlignmentResult compute() const;
