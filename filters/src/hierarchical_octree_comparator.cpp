@@ -603,6 +603,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   if (!ref_sight.why.empty()) summary.reference_sight += " (" + ref_sight.why + ")";
   if (!tgt_sight.why.empty()) summary.target_sight += " (" + tgt_sight.why + ")";
   double spacing[2] = {0.0, 0.0};  // each date's point spacing, m
+  std::size_t own_counts[2] = {0, 0};   // each date's median count alone (PointStepScales::own_surface_points)
   {
     // The median count of a point's own neighbours within two surface distances, over a sample of each
     // date: what a surface holds at this spacing and radius.
@@ -623,6 +624,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       };
       const std::vector<double> near = countsWithin(2 * r);
       counts.insert(counts.end(), near.begin(), near.end());
+      own_counts[d] = static_cast<std::size_t>(detail::median(near));
       double radius = 2.0 * r;
       double own = detail::median(near);
       // A disc too small to hold a plane says nothing of the spacing: dates sampled on one grid have
@@ -645,6 +647,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     return f.share > detail::kFacingShare ? f.axis : Eigen::Vector3f::Zero();
   };
   ref_scales.facing_axis = facing(*ref_columns, ref_pts);
+  ref_scales.own_surface_points = own_counts[0];
+  tgt_scales.own_surface_points = own_counts[1];
   tgt_scales.facing_axis = facing(*tgt_columns, tgt_pts);
   const DateView dates[2] = {
       {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, ref_scales}, &reference_changed_},

@@ -563,7 +563,16 @@ bool PointVerdict::movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) con
   // neighbourhood holds a surface's worth of points (a car's faces; a crown's leaves and an outlier
   // cluster are sparser) and the other date's first surface under p is level ground, or the other
   // date's nearest point lies on level ground under p (a crown's is the crown again, or a facade).
-  if (s_.surface_points > 0 && mine.get().points >= s_.surface_points && levelSurfaceUnder(p)) return false;
+  // A surface's worth is the median over both dates, or p's own date's alone where that is lower: the
+  // sparser date's faces hold fewer points at the same radius (yard seed 1, density ratio 0.54: the
+  // moved cars' faces of its sparse date mostly held fewer points than the pooled median), while
+  // the denser date keeps the pooled bar (its own: the cars of yard seed 1's dense date lost, 2,444 ->
+  // 2,609 points; half its own: the demolition series' low crowns flagged, seed 1 P 0.9963 -> 0.9950).
+  // Tuning seeds 1-3 (bench_families, detection_breakdown): yard F1 0.8330 / 0.8969 / 0.8321 ->
+  // 0.8398 / 0.8975 / 0.8356, precision up on each, small objects' recall 0.791 -> 0.806 (worst
+  // seed); the other families and the demolition series number for number the same.
+  const std::size_t worth = std::min(s_.surface_points, s_.own_surface_points);
+  if (worth > 0 && mine.get().points >= worth && levelSurfaceUnder(p)) return false;
   return !bareGroundNearest(p);
 }
 

@@ -26,6 +26,9 @@ struct PointStepScales {
   /// The median count of a point's own date's points within two surface distances: what a surface holds
   /// there. 0 = unknown.
   std::size_t surface_points = 0;
+  /// The same median over the judged date's own points alone: what a surface of that date holds at its
+  /// own spacing (the dates' densities differ by x0.5 to x2). 0 = unknown.
+  std::size_t own_surface_points = 0;
   /// How far along a point's normal the other date's displaced surface is looked for, m; 0 = not.
   float displacement_reach = 0.0f;
   /// How far along a point's line of sight (see PointVerdict::judge) the other date's surfaces are

@@ -21,11 +21,12 @@ struct Yard {
 /// Twelve bays 2.6 m apart (gaps of 0.8 m between the cars), cars of 1.8 x 4.5 m with a 1.0 m body and a
 /// 0.6 m cabin; on the first date the first eleven are taken, on the second the cars of bays 2, 5 and 8
 /// have left and one has arrived in bay 11. Two crowns (3 m radius blobs, 6 m up) sway by 0.3 m. Points
-/// every 0.2 m, 2 cm noise: the yard family's sampling.
-Yard yard() {
+/// every 0.2 m, 2 cm noise: the yard family's sampling; the second date's every \p target_spacing m
+/// (the families' dates differ in density by x0.5 to x2).
+Yard yard(double target_spacing = 0.2) {
   Yard y;
   const double spacing = 0.2, noise = 0.02;
-  test::SurfaceSampler s(11, spacing, noise);
+  test::SurfaceSampler first(11, spacing, noise), second(12, target_spacing, noise);
   const double width = 1.8, length = 4.5;
   const auto lo = [&](int bay) { return Eigen::Vector2d(4.0 + 2.6 * bay - width / 2, 8.0 - length / 2); };
   const auto taken = [](int date, int bay) {
@@ -34,6 +35,7 @@ Yard yard() {
   };
   for (int d = 0; d < 2; ++d) {
     test::LabelledCloud& out = d == 0 ? y.reference : y.target;
+    test::SurfaceSampler& s = d == 0 || target_spacing == spacing ? first : second;
     const auto onCar = [&](int date, const Eigen::Vector3d& p) {
       for (int bay = 0; bay < 12; ++bay) {
         const Eigen::Vector2d a = lo(bay);
@@ -58,7 +60,8 @@ Yard yard() {
       std::normal_distribution<double> normal(0.0, 1.0);
       std::uniform_real_distribution<double> unit(0.0, 1.0);
       const double area = 4.0 * M_PI * 3.0 * 3.0;
-      for (long i = 0, n = std::lround(area / (spacing * spacing)); i < n; ++i) {
+      const double at = d == 0 ? spacing : target_spacing;
+      for (long i = 0, n = std::lround(area / (at * at)); i < n; ++i) {
         Eigen::Vector3d dir(normal(rng), normal(rng), normal(rng));
         dir.normalize();
         out.append(centre + (0.85 + 0.15 * unit(rng)) * 3.0 * dir + sway, kCrown);
@@ -97,6 +100,32 @@ TEST(MovedObjects, CarsGoneFromBetweenParkedOnesAreFoundAndSwayingCrownsAreNot) 
   std::printf("moved cars %.3f, bared ground %.3f, parked cars %.4f, crowns %.4f, stable ground %.4f\n", moved, bared,
               parked, crown, stable);
   EXPECT_GE(moved, 0.80);
+  EXPECT_LE(parked, 0.01);
+  EXPECT_LE(crown, 0.02);
+  EXPECT_LE(stable, 0.005);
+}
+
+// The same yard with the second date at half the density (spacing x1.41, the yard family's seed 1 has a
+// ratio of 0.54): the faces of its moved car (bay 11) hold fewer points within two surface distances than
+// the median over both dates, which the moving-clutter rule asked of a rigid body, so they were taken for a
+// crown. Measured: the sparse date's moved car 0.832 found before, 0.904 after (p's own date's median where
+// that is lower: PointStepScales::own_surface_points); the dense date's moved cars, parked cars and crowns
+// are judged as before.
+TEST(MovedObjects, ACarOnTheSparserDateIsABodyNotACrown) {
+  const Yard y = yard(0.2 * std::sqrt(2.0));
+  HierarchicalOctreeComparator comparator;
+  test::compare(comparator, y.reference.cloud, y.target.cloud);
+  const auto& rf = comparator.referenceChanged();
+  const auto& tf = comparator.targetChanged();
+  std::size_t moved = 0, found = 0;  // the sparse date's moved car
+  for (std::size_t i = 0; i < tf.size(); ++i)
+    if (y.target.label[i] == kMoved) ++moved, found += tf[i] != 0;
+  ASSERT_GT(moved, 100u);
+  const double sparse_moved = double(found) / double(moved);
+  const double parked = flagged(rf, tf, y, kParked), crown = flagged(rf, tf, y, kCrown), stable = flagged(rf, tf, y, kStable);
+  std::printf("sparse date's moved car %.3f, parked cars %.4f, crowns %.4f, stable ground %.4f\n", sparse_moved, parked,
+              crown, stable);
+  EXPECT_GE(sparse_moved, 0.85);
   EXPECT_LE(parked, 0.01);
   EXPECT_LE(crown, 0.02);
   EXPECT_LE(stable, 0.005);
