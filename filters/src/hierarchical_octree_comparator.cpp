@@ -649,6 +649,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   ref_scales.facing_axis = facing(*ref_columns, ref_pts);
   ref_scales.own_surface_points = own_counts[0];
   tgt_scales.own_surface_points = own_counts[1];
+  ref_scales.other_surface_points = own_counts[1];
+  tgt_scales.other_surface_points = own_counts[0];
   tgt_scales.facing_axis = facing(*tgt_columns, tgt_pts);
   const DateView dates[2] = {
       {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, ref_scales}, &reference_changed_},

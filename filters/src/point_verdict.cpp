@@ -25,6 +25,9 @@ constexpr float kSightCone = 0.7f;
 constexpr float kSightConeLeaves = 8.0f;
 // A surface the cone meets crosses the line of sight when its normal is within 60 degrees of it.
 constexpr float kAcrossSight = 0.5f;
+// The points a cylinder under a point should hold of the other date's surface, on average, for its plane
+// (see levelSurfaceUnder): with a Poisson count of mean 7.5, fewer than kMinPlanePoints one time in eight.
+constexpr float kPlaneCylinderPoints = 1.5f * PointColumns::kMinPlanePoints;
 }  // namespace
 
 class PointVerdict::OwnSurface {
@@ -501,8 +504,20 @@ bool PointVerdict::underCover(const Eigen::Vector3f& p) const {
   return true;
 }
 
+// The cylinder is a surface distance wide, or wider where the other date is too sparse for that to hold
+// kPlaneCylinderPoints of its surface on average (its median count within two surface distances over 4 *
+// kPlaneCylinderPoints): at yard seed 3's density ratio of 1.86 the sparse date's ground under a car that
+// arrived held fewer than the kMinPlanePoints a plane needs about half the time, and the hole test took
+// the parked neighbours for a hole's rims (vehicle points lost at the point rules 2,283 -> 1,654). Tuning seeds
+// 1-3: yard seed 3 F1 0.8356 -> 0.8536, small objects' recall 0.801 -> 0.842, precision 0.9685 ->
+// 0.9696; LiDAR seed 2 and earthworks seed 1 +0.0001; the others and the demolition series number for
+// number the same. Twice kMinPlanePoints instead widened the demolition series' cylinders (medians of
+// 34-35) by 7% and lost 1-3 of every 10,000 of its changed points.
 bool PointVerdict::levelSurfaceUnder(const Eigen::Vector3f& p) const {
-  const auto under = other_.firstSurfaceBelow(p, s_.surface_distance);
+  float radius = s_.surface_distance;
+  if (s_.other_surface_points > 0 && static_cast<float>(s_.other_surface_points) < 4.0f * kPlaneCylinderPoints)
+    radius = 2.0f * s_.surface_distance * std::sqrt(kPlaneCylinderPoints / static_cast<float>(s_.other_surface_points));
+  const auto under = other_.firstSurfaceBelow(p, radius);
   return under.planar && std::abs(under.normal.z()) >= kVertical;
 }
 

@@ -29,6 +29,8 @@ struct PointStepScales {
   /// The same median over the judged date's own points alone: what a surface of that date holds at its
   /// own spacing (the dates' densities differ by x0.5 to x2). 0 = unknown.
   std::size_t own_surface_points = 0;
+  /// The same median over the other date's points alone. 0 = unknown.
+  std::size_t other_surface_points = 0;
   /// How far along a point's normal the other date's displaced surface is looked for, m; 0 = not.
   float displacement_reach = 0.0f;
   /// How far along a point's line of sight (see PointVerdict::judge) the other date's surfaces are
@@ -76,8 +78,9 @@ class PointVerdict {
   bool roofAbove(const Eigen::Vector3f& p, CoverAbove& cover) const;
   bool newOver(const Eigen::Vector3f& p, const PointColumns::LocalSurface& c, int radii) const;
   bool movingClutter(const Eigen::Vector3f& p, OwnSurface& mine) const;
-  /// Whether the other date's first surface under p (within the surface distance of p's vertical) is a
-  /// level plane: its nadir view passed through p's place.
+  /// Whether the other date's first surface under p (within the surface distance of p's vertical, or
+  /// the radius that holds kPlaneCylinderPoints of a sparser other date's surface) is a level plane:
+  /// its nadir view passed through p's place.
   bool levelSurfaceUnder(const Eigen::Vector3f& p) const;
   /// Whether the other date's surface lies over p in its vertical cylinder of half a surface distance,
   /// and p's own date has nothing over p there (see the definition).

@@ -131,5 +131,28 @@ TEST(MovedObjects, ACarOnTheSparserDateIsABodyNotACrown) {
   EXPECT_LE(stable, 0.005);
 }
 
+// The same pair the other way round: the dense date's cars gone from bays 2, 5 and 8 judged against the
+// sparse date, whose ground under them holds too few points within a surface distance of a roof's
+// vertical for a plane, so the hole test took the parked neighbours for a hole's rims. Measured: 0.541 of
+// those cars' points found with the cylinder of one surface distance, 0.793 with it widened to hold
+// 1.5 kMinPlanePoints of the other date's surface (PointVerdict::levelSurfaceUnder).
+TEST(MovedObjects, CarsGoneOnTheDenseDateAreFoundOverTheSparseDatesGround) {
+  const Yard y = yard(0.2 * std::sqrt(2.0));
+  HierarchicalOctreeComparator comparator;
+  test::compare(comparator, y.target.cloud, y.reference.cloud);
+  const auto& dense = comparator.targetChanged();
+  std::size_t moved = 0, found = 0;
+  for (std::size_t i = 0; i < dense.size(); ++i)
+    if (y.reference.label[i] == kMoved) ++moved, found += dense[i] != 0;
+  ASSERT_GT(moved, 100u);
+  const double share = double(found) / double(moved);
+  const double parked = flagged(comparator.targetChanged(), comparator.referenceChanged(), y, kParked);
+  const double crown = flagged(comparator.targetChanged(), comparator.referenceChanged(), y, kCrown);
+  std::printf("dense date's moved cars %.3f, parked cars %.4f, crowns %.4f\n", share, parked, crown);
+  EXPECT_GE(share, 0.75);
+  EXPECT_LE(parked, 0.01);
+  EXPECT_LE(crown, 0.02);
+}
+
 }  // namespace
 }  // namespace volchange
