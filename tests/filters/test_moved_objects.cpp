@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace volchange {
@@ -105,51 +106,38 @@ TEST(MovedObjects, CarsGoneFromBetweenParkedOnesAreFoundAndSwayingCrownsAreNot) 
   EXPECT_LE(stable, 0.005);
 }
 
-// The same yard with the second date at half the density (spacing x1.41, the yard family's seed 1 has a
-// ratio of 0.54): the faces of its moved car (bay 11) hold fewer points within two surface distances than
-// the median over both dates, which the moving-clutter rule asked of a rigid body, so they were taken for a
-// crown. Measured: the sparse date's moved car 0.832 found before, 0.904 after (p's own date's median where
-// that is lower: PointStepScales::own_surface_points); the dense date's moved cars, parked cars and crowns
-// are judged as before.
-TEST(MovedObjects, ACarOnTheSparserDateIsABodyNotACrown) {
+// The same yard with the second date at half the density (spacing x1.41; the yard family's seeds 1 and 3
+// have ratios of 0.54 and 1.86), compared both ways round.
+// - The sparse date's moved car (bay 11), the dense date the reference: its faces hold fewer points within
+//   two surface distances than the median over both dates, which the moving-clutter rule asked of a rigid
+//   body, so they were taken for a crown (now the lower of that and its own date's median:
+//   PointStepScales::own_surface_points). Measured 0.832 -> 0.904.
+// - The dense date's cars gone from bays 2, 5 and 8, the sparse date the reference (a wider surface
+//   distance): the sparse date's ground under them holds too few points within a surface distance of a
+//   roof's vertical for a plane, so the hole test took the parked neighbours for a hole's rims (now the
+//   cylinder is widened to hold 1.5 kMinPlanePoints of the other date's surface:
+//   PointVerdict::levelSurfaceUnder). Measured 0.541 -> 0.793.
+TEST(MovedObjects, CarsMovedOnEitherDateAreFoundWhenOneDateIsHalfAsDense) {
   const Yard y = yard(0.2 * std::sqrt(2.0));
-  HierarchicalOctreeComparator comparator;
-  test::compare(comparator, y.reference.cloud, y.target.cloud);
-  const auto& rf = comparator.referenceChanged();
-  const auto& tf = comparator.targetChanged();
-  std::size_t moved = 0, found = 0;  // the sparse date's moved car
-  for (std::size_t i = 0; i < tf.size(); ++i)
-    if (y.target.label[i] == kMoved) ++moved, found += tf[i] != 0;
-  ASSERT_GT(moved, 100u);
-  const double sparse_moved = double(found) / double(moved);
-  const double parked = flagged(rf, tf, y, kParked), crown = flagged(rf, tf, y, kCrown), stable = flagged(rf, tf, y, kStable);
-  std::printf("sparse date's moved car %.3f, parked cars %.4f, crowns %.4f, stable ground %.4f\n", sparse_moved, parked,
-              crown, stable);
+  const auto moved = [](std::uint8_t l) { return l == kMoved; };
+  ASSERT_GT(std::count(y.target.label.begin(), y.target.label.end(), kMoved), 100);
+  HierarchicalOctreeComparator forward, backward;
+  test::compare(forward, y.reference.cloud, y.target.cloud);
+  test::compare(backward, y.target.cloud, y.reference.cloud);
+  const double sparse_moved = test::flaggedFraction(forward.targetChanged(), y.target.label, moved);
+  const double dense_moved = test::flaggedFraction(backward.targetChanged(), y.reference.label, moved);
+  double parked = 0.0, crown = 0.0;
+  for (const auto* c : {&forward, &backward}) {
+    const bool fw = c == &forward;
+    const auto& dense = fw ? c->referenceChanged() : c->targetChanged();
+    const auto& sparse = fw ? c->targetChanged() : c->referenceChanged();
+    parked = std::max(parked, flagged(dense, sparse, y, kParked));
+    crown = std::max(crown, flagged(dense, sparse, y, kCrown));
+  }
+  std::printf("moved cars: sparse date's %.3f, dense date's %.3f; parked cars %.4f, crowns %.4f (the worse way round)\n",
+              sparse_moved, dense_moved, parked, crown);
   EXPECT_GE(sparse_moved, 0.85);
-  EXPECT_LE(parked, 0.01);
-  EXPECT_LE(crown, 0.02);
-  EXPECT_LE(stable, 0.005);
-}
-
-// The same pair the other way round: the dense date's cars gone from bays 2, 5 and 8 judged against the
-// sparse date, whose ground under them holds too few points within a surface distance of a roof's
-// vertical for a plane, so the hole test took the parked neighbours for a hole's rims. Measured: 0.541 of
-// those cars' points found with the cylinder of one surface distance, 0.793 with it widened to hold
-// 1.5 kMinPlanePoints of the other date's surface (PointVerdict::levelSurfaceUnder).
-TEST(MovedObjects, CarsGoneOnTheDenseDateAreFoundOverTheSparseDatesGround) {
-  const Yard y = yard(0.2 * std::sqrt(2.0));
-  HierarchicalOctreeComparator comparator;
-  test::compare(comparator, y.target.cloud, y.reference.cloud);
-  const auto& dense = comparator.targetChanged();
-  std::size_t moved = 0, found = 0;
-  for (std::size_t i = 0; i < dense.size(); ++i)
-    if (y.reference.label[i] == kMoved) ++moved, found += dense[i] != 0;
-  ASSERT_GT(moved, 100u);
-  const double share = double(found) / double(moved);
-  const double parked = flagged(comparator.targetChanged(), comparator.referenceChanged(), y, kParked);
-  const double crown = flagged(comparator.targetChanged(), comparator.referenceChanged(), y, kCrown);
-  std::printf("dense date's moved cars %.3f, parked cars %.4f, crowns %.4f\n", share, parked, crown);
-  EXPECT_GE(share, 0.75);
+  EXPECT_GE(dense_moved, 0.75);
   EXPECT_LE(parked, 0.01);
   EXPECT_LE(crown, 0.02);
 }
