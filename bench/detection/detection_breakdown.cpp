@@ -150,7 +150,10 @@ int main(int argc, char** argv) {
      "volume hole-fill distance, m")
     ("cells", po::value<std::string>(),
      "with --volumes: the per-cell height changes as CSV (global x,y), PREFIX_FROM_TO_detector.csv and "
-     "PREFIX_FROM_TO_truth.csv, to see which cells a volume difference comes from");
+     "PREFIX_FROM_TO_truth.csv, to see which cells a volume difference comes from")
+    ("points", po::value<std::string>(),
+     "every point of both dates as CSV, PREFIX_FROM_TO.csv: date (0 reference, 1 target), x, y, z (the "
+     "reference's local frame), class, truth changed, flagged, flagged before the component filter");
   po::variables_map vm;
   if (!bench::parseCommandLine(argc, argv, desc, vm)) return 0;
   scene::Series series;
@@ -181,6 +184,7 @@ int main(int argc, char** argv) {
     target_errors.add(comparator.targetChanged(), truth.target_changed, to.point_class);
     std::printf("pair %d->%d (%zu + %zu points, %.2f s): %s\n  %s\n", truth.from, truth.to, from.cloud.size(),
                 to.cloud.size(), seconds, accuracy.report().c_str(), summary.BriefReport().c_str());
+    std::printf("  surface distance %.4f m\n", summary.surface_distance);
     std::printf("  plane distance %.4f m from the spread: cross-date median %.4f m, own noise %.4f m (ratio %.2f)\n",
                 summary.plane_distance, summary.cross_plane_median, summary.own_plane_median,
                 summary.own_plane_median > 0.0 ? summary.cross_plane_median / summary.own_plane_median : 0.0);
@@ -206,6 +210,25 @@ int main(int argc, char** argv) {
       losses.add(to.cloud, to.cloud.shift - from.cloud.shift, truth.target_changed, to.point_class, comparator.targetChanged(),
                  raw.targetChanged(), coarse, finest);
       losses.print();
+      if (vm.count("points")) {
+        const std::string path = vm["points"].as<std::string>() + "_" + std::to_string(truth.from) + "_" +
+                                 std::to_string(truth.to) + ".csv";
+        std::FILE* out = std::fopen(path.c_str(), "w");
+        if (!out) throw Error("cannot write " + path);
+        std::fprintf(out, "date,x,y,z,class,truth,flagged,raw\n");
+        const auto write = [&](int date, const scene::SurveyDate& d, const std::vector<std::uint8_t>& t,
+                               const std::vector<std::uint8_t>& flagged, const std::vector<std::uint8_t>& raw_flagged) {
+          const Eigen::Vector3d to_reference = d.cloud.shift - from.cloud.shift;
+          for (std::size_t i = 0; i < d.cloud.size(); ++i) {
+            const Eigen::Vector3d p = d.cloud.points[i].cast<double>() + to_reference;
+            std::fprintf(out, "%d,%.3f,%.3f,%.3f,%d,%d,%d,%d\n", date, p.x(), p.y(), p.z(), int(d.point_class[i]),
+                         int(t[i]), int(flagged[i]), int(raw_flagged[i]));
+          }
+        };
+        write(0, from, truth.reference_changed, comparator.referenceChanged(), raw.referenceChanged());
+        write(1, to, truth.target_changed, comparator.targetChanged(), raw.targetChanged());
+        std::fclose(out);
+      }
     }
     std::printf("  %-20s %10s %10s %10s %10s\n", "class", "ref FP", "ref FN", "tgt FP", "tgt FN");
     for (int c = 0; c < kClasses; ++c) {

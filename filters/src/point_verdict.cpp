@@ -1,5 +1,7 @@
 #include "point_verdict.h"
 
+#include "wall_under_roof.h"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -174,13 +176,27 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
 // 0.0006 of F1 and Autzen a core of agreement with M3C2 (its real changed points by sparse edges).
 bool PointVerdict::outlier(const Eigen::Vector3f& p) const {
   const float r = s_.surface_distance;
-  const auto shell = own_.surfaceAround(p, 0.5f * r, 2 * r);
-  if (shell.points < s_.isolated_below) return true;
   const float off_by = std::max(s_.plane_distance, 0.3f * r);
-  if (shell.planar) return std::abs(shell.distance) > off_by;
-  const auto kept = own_.surfaceAroundTrimmed(p, 0.5f * r, 2 * r, off_by);
-  return kept.planar && static_cast<double>(kept.points) >= kTrimmedShare * static_cast<double>(shell.points) &&
-         std::abs(kept.distance) > off_by;
+  const auto shell = own_.surfaceAround(p, 0.5f * r, 2 * r);
+  const auto floating = [&] {
+    if (shell.points < s_.isolated_below) return true;
+    if (shell.planar) return std::abs(shell.distance) > off_by;
+    const auto kept = own_.surfaceAroundTrimmed(p, 0.5f * r, 2 * r, off_by);
+    return kept.planar && static_cast<double>(kept.points) >= kTrimmedShare * static_cast<double>(shell.points) &&
+           std::abs(kept.distance) > off_by;
+  };
+  if (!floating()) return false;
+  // Seen from above (the date's surfaces facing up), a wall is sampled a tenth as densely as the roofs or
+  // less, and its points stand as alone as outliers do: a point under a roof of its own date that the
+  // other date lacks (see underRoofOfOneDate) is on the wall of a building razed or built, unless it is
+  // a knot denser than the surface there (an outlier cluster by the wall; a surface holds a sixteenth of
+  // the 2r disc's points within r/2). bench_families --no-anchors, seeds 1-3: sparse LiDAR F1 0.9329 /
+  // 0.9199 / 0.9091 -> 0.9407 / 0.9321 / 0.9275, precision up on each (razed walls' points lost 389 ->
+  // 252 on seed 2); free outliers flagged 0.057 / 0.076 / 0.030 -> 0.059 / 0.078 / 0.032. Without the
+  // facing test, the facade family's F1 0.9601 -> 0.9588 (seed 2: its outliers under balconies);
+  // without the knot test, LiDAR precision 0.9821 -> 0.9756 and outliers 0.032 -> 0.058 (seed 3).
+  if (std::abs(s_.facing_axis.z()) < kVertical) return true;
+  return own_.surfaceNear(p, 0.5f * r).points * 16 > s_.surface_points + 16 || !underRoofOfOneDate(own_, other_, p, r, off_by);
 }
 
 // The other date's surface has moved along p's normal, in front of p or behind it, to where p's own
