@@ -579,6 +579,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const std::vector<Eigen::Vector3f>* sight;  // empty: the vertical
     detail::PointVerdict verdict;
     std::vector<std::uint8_t>* changed;
+    std::vector<std::uint8_t>* walls;  // changed points on a sparse wall (PointVerdict::onSparseWall)
   };
   detail::PointStepScales scales;
   scales.surface_distance = r;
@@ -646,9 +647,10 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   };
   ref_scales.facing_axis = facing(*ref_columns, ref_pts);
   tgt_scales.facing_axis = facing(*tgt_columns, tgt_pts);
+  std::vector<std::uint8_t> walls[2] = {std::vector<std::uint8_t>(ref_pts.size(), 0), std::vector<std::uint8_t>(tgt_pts.size(), 0)};
   const DateView dates[2] = {
-      {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, ref_scales}, &reference_changed_},
-      {&tgt_sorted, &tgt_pts, &tgt_sight.sight, {*tgt_columns, *ref_columns, tgt_scales}, &target_changed_}};
+      {&ref_sorted, &ref_pts, &ref_sight.sight, {*ref_columns, *tgt_columns, ref_scales}, &reference_changed_, &walls[0]},
+      {&tgt_sorted, &tgt_pts, &tgt_sight.sight, {*tgt_columns, *ref_columns, tgt_scales}, &target_changed_, &walls[1]}};
   parallelFor(candidates.size(), 256, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t c = b; c < e; ++c) {
       for (const DateView& date : dates) {
@@ -659,6 +661,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
           const auto result = date.verdict.judge(p, date.sight->empty() ? nullptr : &(*date.sight)[idx]);
           if (result.verdict == detail::Verdict::NoEvidence) ++without_evidence[c];
           if (result.changed) (*date.changed)[idx] = 1;
+          if (result.changed && date.verdict.onSparseWall(p)) (*date.walls)[idx] = 1;
         }
       }
     }
@@ -667,10 +670,13 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   // Outliers are never change: a changed point whose own date's points, linked kFloatingLinkSpacings of
   // that date's spacings apart, make a component spanning less than min_component_extent (a lone point,
   // a cluster floating off a surface) is neither removed nor added.
+  // A sparse wall's points (PointVerdict::onSparseWall) lie farther apart than the link: they stay changed.
   if (!(opt.disabled_rules & static_cast<unsigned>(PointRule::Outliers)))
-    for (int d = 0; d < 2; ++d)
+    for (int d = 0; d < 2; ++d) {
       detail::dropFloatingChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kFloatingLinkSpacings * spacing[d]),
                                   static_cast<float>(opt.min_component_extent));
+      for (std::size_t i = 0; i < walls[d].size(); ++i) (*dates[d].changed)[i] |= walls[d][i];
+    }
   // A changed point on no surface patch of its own date (kSupportSpacings, kSupportShare, kSupportNoises:
   // an outlier cluster by a surface, a crown's scatter) is neither removed nor added; its voxel stays
   // in the components. The tolerance is kSupportNoises of one date's own noise (the median off the own
@@ -682,10 +688,13 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const double own_sigma = summary.own_plane_median > 0.0 ? kMadToSigma * summary.own_plane_median / std::sqrt(2.0)
                                                             : plane_distance / kPlaneDistanceFactor;
     const auto min_support = static_cast<std::size_t>(std::ceil(kSupportShare * EIGEN_PI * kSupportSpacings * kSupportSpacings));
-    for (int d = 0; d < 2; ++d)
+    for (int d = 0; d < 2; ++d) {
       unsupported[d] = detail::unsupportedChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kSupportSpacings * spacing[d]),
                                                   static_cast<float>(std::max(kSupportNoises * own_sigma, 0.1 * spacing[d])), min_support,
                                                   threads);
+      // Neither is a sparse wall a surface patch (its points a few metres apart): its points stay changed.
+      for (std::size_t i = 0; i < walls[d].size(); ++i) unsupported[d][i] &= static_cast<std::uint8_t>(!walls[d][i]);
+    }
   }
   reportProgress(opt.progress, "points", 0.7);
 

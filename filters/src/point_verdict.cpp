@@ -185,18 +185,29 @@ bool PointVerdict::outlier(const Eigen::Vector3f& p) const {
     return kept.planar && static_cast<double>(kept.points) >= kTrimmedShare * static_cast<double>(shell.points) &&
            std::abs(kept.distance) > off_by;
   };
-  if (!floating()) return false;
-  // Seen from above (the date's surfaces facing up), a wall is sampled a tenth as densely as the roofs or
-  // less, and its points stand as alone as outliers do: a point under a roof of its own date that the
-  // other date lacks (see underRoofOfOneDate) is on the wall of a building razed or built, unless it is
-  // a knot denser than the surface there (an outlier cluster by the wall; a surface holds a sixteenth of
-  // the 2r disc's points within r/2). bench_families --no-anchors, seeds 1-3: sparse LiDAR F1 0.9329 /
-  // 0.9199 / 0.9091 -> 0.9407 / 0.9321 / 0.9275, precision up on each (razed walls' points lost 389 ->
-  // 252 on seed 2); free outliers flagged 0.057 / 0.076 / 0.030 -> 0.059 / 0.078 / 0.032. Without the
-  // facing test, the facade family's F1 0.9601 -> 0.9588 (seed 2: its outliers under balconies);
-  // without the knot test, LiDAR precision 0.9821 -> 0.9756 and outliers 0.032 -> 0.058 (seed 3).
-  if (std::abs(s_.facing_axis.z()) < kVertical) return true;
-  return own_.surfaceNear(p, 0.5f * r).points * 16 > s_.surface_points + 16 || !underRoofOfOneDate(own_, other_, p, r, off_by);
+  return floating() && !onSparseWall(p);
+}
+
+// Seen from above (the date's surfaces facing up), a wall is sampled a tenth as densely as the roofs or
+// less, and its points stand as alone as outliers do: a point under a roof of its own date that the other
+// date lacks (see underRoofOfOneDate) is on the wall of a building razed or built, unless it is a knot
+// denser than the surface there (an outlier cluster by the wall; a surface holds a sixteenth of the 2r
+// disc's points within r/2). The comparator keeps such points from the floating and the surface-patch
+// tests too (their points lie farther apart than those link, and the roof's plane does not pass through
+// them). bench_families --no-anchors, seeds 1-3, sparse LiDAR F1 0.9329 / 0.9199 / 0.9091 -> 0.9407 /
+// 0.9321 / 0.9275 with the outlier test alone, 0.9538 / 0.9479 / 0.9400 with all three, precision up on
+// each seed; razed buildings' wall points lost 389 -> 252 -> 93 (seed 2, detection_breakdown); free
+// outliers flagged 0.057 / 0.076 / 0.030 -> 0.060 / 0.083 / 0.033. Without the facing test the facade
+// family's F1 0.9601 -> 0.9588 (seed 2: its outliers under balconies); without the knot test LiDAR
+// precision 0.9821 -> 0.9756 and outliers 0.032 -> 0.058 (seed 3, the outlier test alone); without the
+// other date's roof lacking, earthworks precision 0.9892 -> 0.9889 (a stockpile's sparse flank under
+// its top, both dates) and LiDAR 0.9821 -> 0.9779 (standing buildings' walls).
+bool PointVerdict::onSparseWall(const Eigen::Vector3f& p) const {
+  if (std::abs(s_.facing_axis.z()) < kVertical) return false;
+  const float r = s_.surface_distance;
+  // The roof first: most changed points have none of their own date over them (a query of the columns).
+  return underRoofOfOneDate(own_, other_, p, r, std::max(s_.plane_distance, 0.3f * r)) &&
+         own_.surfaceNear(p, 0.5f * r).points * 16 <= s_.surface_points + 16;
 }
 
 // The other date's surface has moved along p's normal, in front of p or behind it, to where p's own

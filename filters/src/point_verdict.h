@@ -55,6 +55,10 @@ class PointVerdict {
   /// With \p seen_from (unit, from p toward the sensor that saw it) pointing sideways or down, the
   /// free-space evidence is looked for along it first (see alongSight), then in the column.
   Result judge(const Eigen::Vector3f& p, const Eigen::Vector3f* seen_from = nullptr) const;
+  /// Whether p, seen from above (the date's surfaces face up), stands on a sparse wall under a roof of its
+  /// own date that the other date lacks (underRoofOfOneDate), not in a knot denser than the surface: a
+  /// razed or new building's wall, sampled as sparsely as outliers are, which no outlier rule clears.
+  bool onSparseWall(const Eigen::Vector3f& p) const;
 
  private:
   /// p's own neighbourhood over two surface distances, fitted on first use.
