@@ -209,8 +209,10 @@ bool PointVerdict::outlier(const Eigen::Vector3f& p) const {
 // tests too (their points lie farther apart than those link, and the roof's plane does not pass through
 // them). bench_families --no-anchors, seeds 1-3, sparse LiDAR F1 0.9329 / 0.9199 / 0.9091 -> 0.9407 /
 // 0.9321 / 0.9275 with the outlier test alone, 0.9538 / 0.9479 / 0.9400 with all three, precision up on
-// each seed; razed buildings' wall points lost 389 -> 252 -> 93 (seed 2, detection_breakdown); free
-// outliers flagged 0.057 / 0.076 / 0.030 -> 0.060 / 0.083 / 0.033. Without the facing test the facade
+// each seed; razed buildings' wall points lost 389 -> 252 -> 43 (seed 2, detection_breakdown); free
+// outliers flagged 0.057 / 0.076 / 0.030 -> 0.060 / 0.083 / 0.033 (with the roof over p by more than
+// the radius, see underRoofOfOneDate: F1 0.9506 / 0.9474 / 0.9380 with the crown test, earthworks
+// unchanged). Without the facing test the facade
 // family's F1 0.9601 -> 0.9588 (seed 2: its outliers under balconies); without the knot test LiDAR
 // precision 0.9821 -> 0.9756 and outliers 0.032 -> 0.058 (seed 3, the outlier test alone); without the
 // other date's roof lacking, earthworks precision 0.9892 -> 0.9889 (a stockpile's sparse flank under

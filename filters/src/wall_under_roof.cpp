@@ -7,8 +7,13 @@ namespace volchange::detail {
 
 bool underRoofOfOneDate(const PointColumns& own, const PointColumns& other, const Eigen::Vector3f& p, float radius,
                         float band) {
+  // Over p by more than the radius: a heap's flank under its own top, sparse on a steep slope, climbs
+  // less than that within the cylinder (bench_families seeds 1-3 with the band instead: earthworks F1
+  // 0.9328 -> 0.9327 and precision -0.0002 on two seeds, a grown or cut heap's flank and the outliers
+  // by it; with half the radius the same; with the radius every earthworks number as without the rule,
+  // sparse LiDAR F1 0.9552 / 0.9526 / 0.9406 -> 0.9506 / 0.9474 / 0.9380: the wall's top metre lost).
   const float top = own.highestBelow(p, radius, std::numeric_limits<float>::infinity());
-  if (!(top > p.z() + band) || !(own.highestBelow(p, radius, top) > p.z() + band)) return false;
+  if (!(top > p.z() + radius) || !(own.highestBelow(p, radius, top) > p.z() + band)) return false;
   // Level: steeper than 60 degrees is a wall, as kVertical in point_verdict.cpp.
   const auto level = [](const PointColumns::LocalSurface& s) { return s.planar && std::abs(s.normal.z()) >= 0.5f; };
   if (!level(own.surfaceInCylinder(p, 2.0f * radius, top - band, top + band))) return false;

@@ -61,6 +61,14 @@ double flaggedFraction(const std::vector<std::uint8_t>& flags, const std::vector
   return n == 0 ? 0.0 : static_cast<double>(f) / static_cast<double>(n);
 }
 
+double flaggedInBoth(const HierarchicalOctreeComparator& comparator, const LabelledCloud& reference,
+                     const LabelledCloud& target, std::uint8_t which) {
+  std::vector<std::uint8_t> flags = comparator.referenceChanged(), labels = reference.label;
+  flags.insert(flags.end(), comparator.targetChanged().begin(), comparator.targetChanged().end());
+  labels.insert(labels.end(), target.label.begin(), target.label.end());
+  return flaggedFraction(flags, labels, [which](std::uint8_t l) { return l == which; });
+}
+
 HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comparator, const PointCloud& reference,
                                               const PointCloud& target,
                                               const HierarchicalOctreeComparator::Options& options) {

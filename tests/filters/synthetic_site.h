@@ -56,6 +56,11 @@ void addSite(SurfaceSampler& sampler, LabelledCloud& out, const Mask& skip = {})
 double flaggedFraction(const std::vector<std::uint8_t>& flags, const std::vector<std::uint8_t>& label,
                        const std::function<bool(std::uint8_t)>& which);
 
+/// The share of both dates' points labelled \p which that \p comparator flagged (run on \p reference and
+/// \p target).
+double flaggedInBoth(const HierarchicalOctreeComparator& comparator, const LabelledCloud& reference,
+                     const LabelledCloud& target, std::uint8_t which);
+
 /// Runs \p comparator on the pair with \p options and prints its full report (shown on failure).
 HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comparator, const PointCloud& reference,
                                               const PointCloud& target,

@@ -98,10 +98,7 @@ Pair site() {
 
 /// The share of both dates' points labelled \p which that are flagged.
 double flagged(const HierarchicalOctreeComparator& c, const Pair& y, Label which) {
-  std::vector<std::uint8_t> flags = c.referenceChanged(), labels = y.reference.label;
-  flags.insert(flags.end(), c.targetChanged().begin(), c.targetChanged().end());
-  labels.insert(labels.end(), y.target.label.begin(), y.target.label.end());
-  return test::flaggedFraction(flags, labels, [which](std::uint8_t l) { return l == which; });
+  return test::flaggedInBoth(c, y.reference, y.target, which);
 }
 
 // Measured: before the other date's cover over a point's column (PointVerdict::underCover), 0.657 of the

@@ -75,35 +75,33 @@ Pair site() {
   return y;
 }
 
-/// The share of both dates' points labelled \p which that are flagged.
-double flagged(const HierarchicalOctreeComparator& c, const Pair& y, Label which) {
-  std::vector<std::uint8_t> flags = c.referenceChanged(), labels = y.reference.label;
-  flags.insert(flags.end(), c.targetChanged().begin(), c.targetChanged().end());
-  labels.insert(labels.end(), y.target.label.begin(), y.target.label.end());
-  return test::flaggedFraction(flags, labels, [which](std::uint8_t l) { return l == which; });
-}
-
 // Measured: before the points on a sparse wall under a roof that the other date lacks were told from
 // outliers (PointVerdict::onSparseWall), 0.125 of the razed building's walls were flagged: the outlier
 // test took them for points alone in free space, the floating test (dropFloatingChanges: linked three
 // spacings apart, they make no component) and the surface-patch test (unsupportedChanges: the roof's
 // plane does not pass through them) for an outlier cluster's. With the outlier test only, 0.375; with all
-// three, 0.950. The roof 1.000, the bared ground 0.780, standing walls, outliers and stable ground 0
-// either way.
+// three, 0.950; 0.850 with the roof required higher than the cylinder's radius over the point (not the
+// wall's top metre: a heap's flank climbs less). The roof 1.000, the bared ground 0.780, standing walls,
+// outliers and stable ground 0 either way.
 TEST(SparseWalls, ARazedBuildingsSparseWallsAreFoundAndStandingWallsAndOutliersAreNot) {
   const Pair y = site();
   HierarchicalOctreeComparator comparator;
   test::compare(comparator, y.reference.cloud, y.target.cloud);
-  const double roof = flagged(comparator, y, kRazedRoof), wall = flagged(comparator, y, kRazedWall);
-  const double standing = flagged(comparator, y, kStandingWall), outlier = flagged(comparator, y, kOutlier);
-  const double stable = flagged(comparator, y, kStable), bared = flagged(comparator, y, kBared);
-  std::printf("razed roof %.3f, razed walls %.3f, bared ground %.3f, standing walls %.4f, outliers %.4f, stable %.4f\n",
-              roof, wall, bared, standing, outlier, stable);
-  EXPECT_GE(roof, 0.95);
-  EXPECT_GE(wall, 0.8);
-  EXPECT_LE(standing, 0.02);
-  EXPECT_LE(outlier, 0.01);
-  EXPECT_LE(stable, 0.005);
+  // The share of each class's points flagged, on both dates, and its bounds (the bared ground: shown).
+  struct Bound {
+    Label label;
+    const char* name;
+    double at_least, at_most;
+  };
+  const Bound bounds[] = {{kRazedRoof, "razed roof", 0.95, 1.0},  {kRazedWall, "razed walls", 0.8, 1.0},
+                          {kBared, "bared ground", 0.0, 1.0},    {kStandingWall, "standing walls", 0.0, 0.02},
+                          {kOutlier, "outliers", 0.0, 0.01},      {kStable, "stable ground", 0.0, 0.005}};
+  for (const Bound& b : bounds) {
+    const double share = test::flaggedInBoth(comparator, y.reference, y.target, b.label);
+    std::printf("%s %.4f\n", b.name, share);
+    EXPECT_GE(share, b.at_least) << b.name;
+    EXPECT_LE(share, b.at_most) << b.name;
+  }
 }
 
 }  // namespace
