@@ -15,9 +15,14 @@ bool underRoofOfOneDate(const PointColumns& own, const PointColumns& other, cons
   const float top = own.highestBelow(p, radius, std::numeric_limits<float>::infinity());
   if (!(top > p.z() + radius) || !(own.highestBelow(p, radius, top) > p.z() + band)) return false;
   // Level: steeper than 60 degrees is a wall, as kVertical in point_verdict.cpp.
-  const auto level = [](const PointColumns::LocalSurface& s) { return s.planar && std::abs(s.normal.z()) >= 0.5f; };
-  if (!level(own.surfaceInCylinder(p, 2.0f * radius, top - band, top + band))) return false;
-  return !level(other.surfaceInCylinder(p, 2.0f * radius, top - band, top + band));
+  const auto roof = own.surfaceInCylinder(p, 2.0f * radius, top - band, top + band);
+  if (!roof.planar || std::abs(roof.normal.z()) < 0.5f) return false;
+  // The other date holds nothing over p (the building razed, or not built yet). Asking only for no level
+  // plane of it at the roof's height let a crown through (its cap, swayed by decimetres, a level plane
+  // of a few points at another height on each date): earthworks seed 4, 7 crown points. Seeds 1-3: LiDAR
+  // precision 0.9695 / 0.9707 -> 0.9701 / 0.9710 (seeds 1, 2), yard outliers flagged 0.1295 / 0.1028 /
+  // 0.0883 -> 0.1284 / 0.1017 / 0.0875, every F1 equal or up.
+  return !std::isfinite(other.lowestAbove(p, radius, p.z() + band));
 }
 
 }  // namespace volchange::detail

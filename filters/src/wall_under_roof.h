@@ -14,10 +14,10 @@ namespace volchange::detail {
 /// than p by more than the radius (steeper than 45 degrees: a wall, not the flank of a heap climbing in
 /// the cylinder), the second highest by more than \p band; its own date's points within \p band of the
 /// highest make a level plane over a cylinder of twice the radius (a roof whose edge passes over p: p
-/// is on that building's wall, or where the wall meets the roof), and the other date's make none there
-/// (the building razed or new). A point floating in free space has nothing over it; one under a crown
-/// has the crown's scatter, no plane; a sparse point on a stable solid's flank has the other date's top
-/// over it too.
+/// is on that building's wall, or where the wall meets the roof), and the other date holds nothing over
+/// p by more than the band in the cylinder (the building razed or new). A point floating in free space
+/// has nothing over it; one under a crown has the crown's scatter, no plane, or the other date's crown
+/// over it too; a sparse point on a stable solid's flank has the other date's top over it too.
 bool underRoofOfOneDate(const PointColumns& own, const PointColumns& other, const Eigen::Vector3f& p, float radius,
                         float band);
 
