@@ -1,5 +1,7 @@
 #include "point_verdict.h"
 
+#include "wall_under_roof.h"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -118,6 +120,19 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
         const auto wide = other_.surfaceNear(p, 2 * r);
         if (off(PointRule::PlaneOffset)) return Verdict::Unchanged;
         if (!sensorSide(near)) return Verdict::NoEvidence;
+        // Both dates' surfaces there rougher than two robust deviations of the stable spread (half the
+        // plane distance, RMS off their planes): a crown's cap, whose sway by decimetres is no change, not a
+        // surface displaced by more than its noise. Sparse LiDAR seeds 1-3 (bench_families): precision
+        // 0.9664 / 0.9611 / 0.9821 -> 0.9695 / 0.9709 / 0.9832, F1 0.9538 / 0.9479 / 0.9400 -> 0.9552 /
+        // 0.9526 / 0.9406 (seed 2: crown points flagged 138 -> 68); every other family number for number
+        // the same. A third of the plane distance: LiDAR precision up to 0.9751-0.9862, but yard and
+        // earthworks F1 -0.0001; the other date's roughness alone (over a quarter): earthworks F1 -0.012
+        // to -0.017 (a heap's curved flank is rough at a surface distance on both dates too: that is what
+        // the own date's test keeps).
+        const auto rough = [&](const PointColumns::LocalSurface& s) {
+          return s.spread(0) > 0.25f * s_.plane_distance * s_.plane_distance;
+        };
+        if (rough(near) && rough(own_.surfaceNear(p, r))) return Verdict::Unchanged;
         return wide.planar && std::abs(wide.distance) <= s_.plane_distance ? Verdict::Unchanged : Verdict::Changed;
       }
       if (near.points >= PointColumns::kMinPlanePoints)  // the cheapest test first
@@ -177,13 +192,40 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
 // 0.0006 of F1 and Autzen a core of agreement with M3C2 (its real changed points by sparse edges).
 bool PointVerdict::outlier(const Eigen::Vector3f& p) const {
   const float r = s_.surface_distance;
-  const auto shell = own_.surfaceAround(p, 0.5f * r, 2 * r);
-  if (shell.points < s_.isolated_below) return true;
   const float off_by = std::max(s_.plane_distance, 0.3f * r);
-  if (shell.planar) return std::abs(shell.distance) > off_by;
-  const auto kept = own_.surfaceAroundTrimmed(p, 0.5f * r, 2 * r, off_by);
-  return kept.planar && static_cast<double>(kept.points) >= kTrimmedShare * static_cast<double>(shell.points) &&
-         std::abs(kept.distance) > off_by;
+  const auto shell = own_.surfaceAround(p, 0.5f * r, 2 * r);
+  const auto floating = [&] {
+    if (shell.points < s_.isolated_below) return true;
+    if (shell.planar) return std::abs(shell.distance) > off_by;
+    const auto kept = own_.surfaceAroundTrimmed(p, 0.5f * r, 2 * r, off_by);
+    return kept.planar && static_cast<double>(kept.points) >= kTrimmedShare * static_cast<double>(shell.points) &&
+           std::abs(kept.distance) > off_by;
+  };
+  return floating() && !onSparseWall(p);
+}
+
+// Seen from above (the date's surfaces facing up), a wall is sampled a tenth as densely as the roofs or
+// less, and its points stand as alone as outliers do: a point under a roof of its own date that the other
+// date lacks (see underRoofOfOneDate) is on the wall of a building razed or built, unless it is a knot
+// denser than the surface there (an outlier cluster by the wall; a surface holds a sixteenth of the 2r
+// disc's points within r/2). The comparator keeps such points from the floating and the surface-patch
+// tests too (their points lie farther apart than those link, and the roof's plane does not pass through
+// them). bench_families --no-anchors, seeds 1-3, sparse LiDAR F1 0.9329 / 0.9199 / 0.9091 -> 0.9407 /
+// 0.9321 / 0.9275 with the outlier test alone, 0.9538 / 0.9479 / 0.9400 with all three, precision up on
+// each seed; razed buildings' wall points lost 389 -> 252 -> 43 (seed 2, detection_breakdown); free
+// outliers flagged 0.057 / 0.076 / 0.030 -> 0.060 / 0.083 / 0.033 (with the roof over p by more than
+// the radius, see underRoofOfOneDate: F1 0.9506 / 0.9474 / 0.9380 with the crown test, earthworks
+// unchanged). Without the facing test the facade
+// family's F1 0.9601 -> 0.9588 (seed 2: its outliers under balconies); without the knot test LiDAR
+// precision 0.9821 -> 0.9756 and outliers 0.032 -> 0.058 (seed 3, the outlier test alone); without the
+// other date's roof lacking, earthworks precision 0.9892 -> 0.9889 (a stockpile's sparse flank under
+// its top, both dates) and LiDAR 0.9821 -> 0.9779 (standing buildings' walls).
+bool PointVerdict::onSparseWall(const Eigen::Vector3f& p) const {
+  if (std::abs(s_.facing_axis.z()) < kVertical) return false;
+  const float r = s_.surface_distance;
+  // The roof first: most changed points have none of their own date over them (a query of the columns).
+  return underRoofOfOneDate(own_, other_, p, r, std::max(s_.plane_distance, 0.3f * r)) &&
+         own_.surfaceNear(p, 0.5f * r).points * 16 <= s_.surface_points + 16;
 }
 
 // The other date's surface has moved along p's normal, in front of p or behind it, to where p's own
