@@ -652,6 +652,21 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
   // and their own rings are classified only for the holes the rings before left unfilled (most fill
   // from the first ring).
   const double s = lattice.s;
+  // Whether most of what a ring cell saw (its samples within two spacings of its points) lies across a
+  // wall from (x, y): its surface is the far side's.
+  const auto seenAcross = [&](const detail::WallCrossing& walls, double x, double y,
+                              const detail::DateSurface::Height& h, int ix, int iy, int samples) {
+    if (walls.empty()) return false;
+    const detail::WallCrossing::Start from = walls.start(x, y);
+    int seen = 0, across = 0;
+    for (std::size_t k = 0; k < h.z.size(); ++k)
+      if (!std::isnan(h.z[k]) && (h.rim_lo.empty() || std::isnan(h.rim_lo[k]))) {
+        ++seen;
+        across += walls.crosses(from, lattice.x0 + (ix + (static_cast<double>(k % samples) + 0.5) / samples) * s,
+                                lattice.y0 + (iy + (static_cast<double>(k / samples) + 0.5) / samples) * s);
+      }
+    return 2 * across > seen;
+  };
   int classified = 1;  // the cells within this many rings of every hole (the measured cells' ring)
   for (int ring = 1; ring <= rings; ++ring) {
     if (ring == first_rings + 1) {
@@ -706,6 +721,10 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
               if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
               if (walls.crosses(cx, cy, cx + dx * s, cy + dy * s)) continue;
               const detail::DateSurface::Height around = date.measure(ix + dx, iy + dy, lo, hi, m.samples);
+              // Nor from a ring cell whose surface lies across a wall within it: the roof behind a facade
+              // that the cell's corner overhangs, for a hole in front of the facade (a balcony's place,
+              // where the earlier date saw nothing: 5 m a cell of false removal on the facade family).
+              if (seenAcross(walls, cx, cy, around, ix + dx, iy + dy, m.samples)) continue;
               const double z = around.mean();
               if (!std::isnan(z))
                 sum += z, sum2 += around.variance() + z * z, ++n, lowest = std::min(lowest, z), highest = std::max(highest, z);
