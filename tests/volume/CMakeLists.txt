@@ -1,6 +1,6 @@
 # The volume stage on generated surfaces (no detector), its GeoTIFF/CSV outputs, and, once the synthetic
 # demolition scene exists, on the scene's truth-labelled changes.
-set(sources test_volume_from_changed_voxels.cpp test_two_surface_columns.cpp test_footprint_holes.cpp test_height_change_raster.cpp test_neighbour_searches.cpp test_wall_crossing.cpp test_coarse_leaf_volumes.cpp test_roof_holes.cpp
+set(sources test_volume_from_changed_voxels.cpp test_two_surface_columns.cpp test_footprint_holes.cpp test_height_change_raster.cpp test_neighbour_searches.cpp test_wall_crossing.cpp test_coarse_leaf_volumes.cpp test_roof_holes.cpp test_facade_front_holes.cpp
             synthetic_site.cpp)
 set(libs volchange::filters volchange_test_support GDAL::GDAL)
 if(TARGET volchange_scene)
