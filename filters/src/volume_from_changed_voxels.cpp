@@ -716,6 +716,8 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
           double sum = 0.0, sum2 = 0.0;  // of the ring cells' means, and of their second moments
           double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;  // of the means
           int n = 0;
+          std::vector<std::pair<int, int>> rim;  // the ring cells with a height, as offsets
+          bool opposite = false;
           for (int dy = -ring; dy <= ring; ++dy)
             for (int dx = -ring; dx <= ring; ++dx) {
               if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
@@ -726,10 +728,15 @@ VolumeFromChangedVoxels::Summary VolumeFromChangedVoxels::compute() {
               // where the earlier date saw nothing: 5 m a cell of false removal on the facade family).
               if (seenAcross(walls, cx, cy, around, ix + dx, iy + dy, m.samples)) continue;
               const double z = around.mean();
-              if (!std::isnan(z))
-                sum += z, sum2 += around.variance() + z * z, ++n, lowest = std::min(lowest, z), highest = std::max(highest, z);
+              if (std::isnan(z)) continue;
+              sum += z, sum2 += around.variance() + z * z, ++n, lowest = std::min(lowest, z), highest = std::max(highest, z);
+              for (const auto& [ox, oy] : rim) opposite = opposite || ox * dx + oy * dy < 0;
+              rim.emplace_back(dx, dy);
             }
-          if (n > 0) {
+          // A hole is filled from its rim, not from one side of it: ring cells more than a right angle
+          // apart round the hole. Cells to one side only (a cluster of outliers in front of a facade the
+          // date saw nothing before, 7.9 m up over a balcony's place) extrapolate: the next ring may close it.
+          if (n > 0 && opposite) {
             const double z = sum / n;
             *heightsOf(m)[d] = z, m.filled[d] = true, m.fill_range[d][0] = lowest, m.fill_range[d][1] = highest;
             m.spread[d] = std::max(0.0, sum2 / n - z * z);  // the ring's surface about the filled height
