@@ -47,8 +47,10 @@
 ///   in the nearest ring of cells that has any (up to Options::hole_fill_distance away, clipped to this
 ///   cell's extent, not across a wall of that date, nor from a ring cell most of whose seen samples lie
 ///   across a wall within it: a cell the facade's line crosses shows the roof behind, not what is in
-///   front), or the cell is left out and counted in Summary::cells_left_out. A hole is never a drop
-///   to zero.
+///   front), and only from a rim: ring cells with heights more than a right angle apart round the hole
+///   (from one side only, a fill extrapolates: a cluster of outliers in front of a facade took a
+///   balcony's place 7.9 m up; the next ring may close the rim), or the cell is left out and counted in
+///   Summary::cells_left_out. A hole is never a drop to zero.
 /// - Where a date holds two surfaces over one place within the extent (a canopy, a balcony or an
 ///   overhang over ground that date also saw), its surface is the top one: a point surrounded in plane
 ///   by points a leaf higher (filters/src/covered_points.h) is set apart, and the samples take the
