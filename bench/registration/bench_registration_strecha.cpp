@@ -636,7 +636,7 @@ int main(int argc, char** argv) {
     std::printf("%-28s %9s %9s %9s %9s %11s %9s %9s %9s %9s %9s\n", "", "date-2", "median C", "median R", "common R",
                 "about line", "rest R", "rel. R", "d1 C rms", "d1 across", "d1 R");
     auto row = [&](const std::string& label, const Errors& e) {
-      std::printf("%-28s %7d/%zu %6.1f mm %5.3f deg %5.3f deg %+7.3f deg %5.3f deg %5.3f deg %6.1f mm %6.1f mm %5.3f deg\n",
+      std::printf("%-28s %7d/%zu %6.1f mm %5.3f deg %5.3f deg %+7.3f deg %5.3f deg %5.3f deg %6.2f mm %6.2f mm %5.3f deg\n",
                   label.c_str(), e.registered, date2.size(), 1000.0 * e.median_centre_m, e.median_rotation_deg,
                   e.common_rotation_deg, e.common_about_line_deg, e.median_residual_rotation_deg,
                   e.median_relative_rotation_deg, 1000.0 * e.date1_centre_rmse_m, 1000.0 * e.date1_centre_across_rmse_m,

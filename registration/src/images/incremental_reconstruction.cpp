@@ -1,5 +1,7 @@
 #include <volchange/registration/incremental_reconstruction.h>
 
+#include <volchange/registration/tracks.h>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
@@ -43,7 +45,7 @@ std::string ReconstructionSummary::BriefReport() const {
     s << " from the initial pair " << initial_pair_a << "-" << initial_pair_b << " (" << initial_pairs_tried << " tried)";
   if (anchor_points > 0) s << " from " << anchor_points << " tie points of the fixed images";
   s << ", " << observations_rejected << " observations and " << points_rejected_for_angle
-    << " narrow-angle points rejected, " << adjustments << " adjustments";
+    << " narrow-angle points rejected, " << tracks_merged << " tracks merged, " << adjustments << " adjustments";
   if (failed_adjustments > 0) s << " (" << failed_adjustments << " failed, undone)";
   if (linear_solver_failures > 0) s << ", " << linear_solver_failures << " linear solver failures (damped, not fatal)";
   s << ", RMSE " << reprojection_rmse_px << " px";
@@ -219,8 +221,11 @@ void adjustGlobally(ImageBlock& block, const ReconstructionOptions& options, boo
   summary->final_adjustment = adjustBundle(block, ba);
   countAdjustment(summary->final_adjustment, summary);
   const int removed = filterBlock(block, options, options.max_error_px, summary);
-  summary->steps.push_back("global " + summary->final_adjustment.BriefReport() + ", " + std::to_string(removed) + " removed");
   completeAndTriangulate(block, options.triangulation, options.max_error_px);
+  const int merged = mergeTracks(block, options.max_error_px);
+  summary->tracks_merged += merged;
+  summary->steps.push_back("global " + summary->final_adjustment.BriefReport() + ", " + std::to_string(removed) +
+                           " removed, " + std::to_string(merged) + " tracks merged");
 }
 
 // The new image and the free images sharing most tie points with it, the rest of the block held: the new
@@ -254,8 +259,11 @@ void adjustLocally(ImageBlock& block, int image, const ReconstructionOptions& op
   for (std::size_t i = 0; i < block.images.size(); ++i) block.images[i].fixed = was_fixed[i] != 0;
   countAdjustment(s, summary);
   const int removed = filterBlock(block, options, options.max_error_px, summary);
-  summary->steps.push_back("local " + s.BriefReport() + ", " + std::to_string(removed) + " removed");
   completeAndTriangulate(block, options.triangulation, options.max_error_px);
+  const int merged = mergeTracks(block, options.max_error_px);
+  summary->tracks_merged += merged;
+  summary->steps.push_back("local " + s.BriefReport() + ", " + std::to_string(removed) + " removed, " +
+                           std::to_string(merged) + " tracks merged");
 }
 
 // ---- growth

@@ -71,6 +71,7 @@ struct ReconstructionSummary {
   int anchor_points = 0;    ///< tie points triangulated from the fixed images alone
   int observations_rejected = 0;
   int points_rejected_for_angle = 0;
+  int tracks_merged = 0;             ///< tie points joined after the adjustments (mergeTracks)
   int adjustments = 0;
   int failed_adjustments = 0;       ///< Ceres found no usable solution: the block was put back
   int linear_solver_failures = 0;   ///< summed over the adjustments (BundleAdjustmentSummary)

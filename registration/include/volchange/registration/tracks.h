@@ -15,4 +15,11 @@ namespace volchange::registration {
 /// number of matches refused.
 int buildTracks(ImageBlock& block);
 
+/// Joins triangulated tie points that a verified match links (tracks split where buildTracks refused a
+/// match, or built apart) when their average, weighted by their observations in registered images,
+/// reprojects within \p max_error_px in every one of them (COLMAP's track merging): longer tracks, more
+/// constraints per point. A merged track may hold two features of one image (SIFT's repeated keypoints at
+/// one place). The point merged away is left empty, so block.points keeps its indices. Returns the merges.
+int mergeTracks(ImageBlock& block, double max_error_px);
+
 }  // namespace volchange::registration
