@@ -2,7 +2,9 @@
 // (its change pair and its no-change control), for a chosen seed. Each false positive is described by
 // what the data says around it: how many points of its own date lie within 2 and 4 of that date's
 // spacings (an isolated point has none), how far the nearest point of the other date is (in spacings),
-// and which stage would have dropped it (the outlier rule, the component filter), by point class.
+// and which stage would have dropped it (the outlier rule, the component filter), by point class; for the
+// flagged outliers, which point rule keeps them (the rules whose switching off alone clears them) and how
+// far their own date's nearest surface point is, in noise deviations.
 // --list writes each false positive's place to stderr.
 
 #include <volchange/filters/hierarchical_octree_comparator.h>
@@ -17,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <unordered_map>
 #include <vector>
 
@@ -98,6 +101,19 @@ void describe(const char* what, const scene::Series& pair, const HierarchicalOct
   auto no_outlier_rule = options;
   no_outlier_rule.disabled_rules |= static_cast<unsigned>(HierarchicalOctreeComparator::PointRule::Outliers);
   const Run loose = detect(pair, no_components), unruled = detect(pair, no_outlier_rule);
+  // Which rule keeps each flagged free outlier: the rules whose switching off clears its flag.
+  using PR = HierarchicalOctreeComparator::PointRule;
+  const PR keepers[] = {PR::PlaneOffset, PR::ColumnEvidence, PR::WallHiding, PR::FacingDisplacement, PR::UnderCover};
+  std::vector<Run> without;
+  for (const PR rule : keepers) {
+    auto o = options;
+    o.disabled_rules |= static_cast<unsigned>(rule);
+    without.push_back(detect(pair, o));
+  }
+  std::map<unsigned, std::size_t> kept_by;  // those rule bits -> flagged free outliers
+  // Each flagged free outlier's distance to its own date's nearest surface point (not an outlier), in
+  // noise deviations: <2, 2-4, 4-8, 8-16, 16+.
+  std::size_t off_surface[5] = {};
   const auto& truth = pair.intervals[0];
   const std::vector<std::uint8_t>* t[2] = {&truth.reference_changed, &truth.target_changed};
   std::vector<Eigen::Vector3f> local[2];
@@ -107,6 +123,13 @@ void describe(const char* what, const scene::Series& pair, const HierarchicalOct
   }
   const float guess = static_cast<float>(pair.options.point_spacing);
   const Grid grids[2] = {Grid(local[0], 2 * guess), Grid(local[1], 2 * guess)};
+  std::vector<Eigen::Vector3f> surface_only[2];
+  for (int d = 0; d < 2; ++d)
+    for (std::size_t i = 0; i < local[d].size(); ++i)
+      if (pair.dates[std::size_t(d)].point_class[i] != static_cast<std::uint8_t>(scene::PointClass::Outlier))
+        surface_only[d].push_back(local[d][i]);
+  const Grid surfaces[2] = {Grid(surface_only[0], 2 * guess), Grid(surface_only[1], 2 * guess)};
+  const float sigma = static_cast<float>(pair.options.noise_sigma);
   const float spacing[2] = {medianSpacing(grids[0], local[0], guess), medianSpacing(grids[1], local[1], guess)};
   std::printf("%s: spacing %.3f / %.3f m (reference / target)\n", what, spacing[0], spacing[1]);
   // Per class: false positives; by own-date points within 2 and 4 spacings (the point itself excluded);
@@ -127,6 +150,14 @@ void describe(const char* what, const scene::Series& pair, const HierarchicalOct
       ++r.fp;
       const Eigen::Vector3f& p = local[d][i];
       if (list) std::fprintf(stderr, "%s %d %d %.3f %.3f %.3f\n", what, d, int(cls[i]), p.x(), p.y(), p.z());
+      if (cls[i] == static_cast<std::uint8_t>(scene::PointClass::Outlier)) {
+        unsigned bits = 0;
+        for (std::size_t k = 0; k < without.size(); ++k)
+          if (!without[k].flags[d][i]) bits |= static_cast<unsigned>(keepers[k]);
+        ++kept_by[bits];
+        const float gap = surfaces[d].nearest(p, 16 * sigma, false) / sigma;
+        ++off_surface[gap < 2 ? 0 : gap < 4 ? 1 : gap < 8 ? 2 : gap < 16 ? 3 : 4];
+      }
       ++r.own2[bucket(grids[d].count(p, 2 * spacing[d]) - 1)];
       ++r.own4[bucket(grids[d].count(p, 4 * spacing[d]) - 1)];
       const float o = grids[1 - d].nearest(p, 8 * spacing[d], false) / spacing[d];
@@ -142,6 +173,11 @@ void describe(const char* what, const scene::Series& pair, const HierarchicalOct
                 scene::pointClassName(static_cast<scene::PointClass>(c)), r.fp, r.own2[0], r.own2[1], r.own2[2], r.own2[3],
                 r.own4[0], r.own4[1], r.own4[2], r.own4[3], r.other[0], r.other[1], r.other[2], r.other[3], r.loose_fp, r.unruled_fp);
   }
+  std::printf("  flagged free outliers by the PointRule bits whose switching off alone clears them (0: none):");
+  for (const auto& [bits, n] : kept_by) std::printf(" %u:%zu", bits, n);
+  std::printf("\n  flagged free outliers by their own date's nearest surface point (not an outlier), noise deviations"
+              " <2 / 2-4 / 4-8 / 8-16 / 16+: %zu %zu %zu %zu %zu\n", off_surface[0], off_surface[1], off_surface[2], off_surface[3],
+              off_surface[4]);
 }
 
 }  // namespace

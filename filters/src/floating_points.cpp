@@ -206,4 +206,49 @@ std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>&
   return unsupported;
 }
 
+std::vector<std::uint8_t> seenThroughChanges(const PointColumns& own, const std::vector<Eigen::Vector3f>& points,
+                                             const std::vector<std::uint8_t>& changed, float column_radius, float surface_radius,
+                                             float stand_off, float tolerance, int threads) {
+  std::vector<std::uint8_t> seen_through(points.size(), 0);
+  if (!(column_radius > 0.0f) || !(surface_radius > 0.0f) || !(tolerance > 0.0f) || !(stand_off >= 0.0f)) return seen_through;
+  constexpr float kLevel = 0.70710678f;  // cos 45 degrees
+  constexpr float h = 0.70710678f;
+  const Eigen::Vector3f compass[8] = {{1, 0, 0}, {h, h, 0}, {0, 1, 0}, {-h, h, 0}, {-1, 0, 0}, {-h, -h, 0}, {0, -1, 0}, {h, -h, 0}};
+  parallelFor(points.size(), 4096, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      if (!changed[i]) continue;
+      const Eigen::Vector3f& p = points[i];
+      // Down p's column to the first point on a plane.
+      float z = p.z() - stand_off;
+      Eigen::Vector3f q;
+      PointColumns::LocalSurface under;
+      for (int step = 0; step < kSeenThroughSteps; ++step) {
+        z = own.highestBelow(p, column_radius, z);
+        if (!std::isfinite(z)) break;
+        q = Eigen::Vector3f(p.x(), p.y(), z);
+        under = own.surfaceInCylinder(q, surface_radius, z - surface_radius, z + tolerance);
+        if (under.planar) break;
+        z -= tolerance;
+      }
+      if (!std::isfinite(z) || !under.planar || std::abs(under.normal.z()) < kLevel || std::abs(under.distance) > tolerance) continue;
+      // p's height over that plane (q's signed distance to it is under.distance).
+      const float over = under.distance + under.normal.dot(p - q);
+      if (!(std::abs(over) > stand_off)) continue;
+      // That plane goes on under p on every side: not the ground by a wall's foot, nor by a box's corner.
+      const Eigen::Vector3f foot = p - over * under.normal;
+      bool all_round = true;
+      for (const Eigen::Vector3f& direction : compass) {
+        const Eigen::Vector3f along = (direction - direction.dot(under.normal) * under.normal).normalized();
+        const PointColumns::Nearest n = own.nearestPoint(foot + surface_radius * along, column_radius);
+        if (!n.found || std::abs(under.normal.dot(n.point - foot)) > 2.0f * tolerance) {
+          all_round = false;
+          break;
+        }
+      }
+      seen_through[i] = all_round;
+    }
+  });
+  return seen_through;
+}
+
 }  // namespace volchange::detail

@@ -3,6 +3,8 @@
 // cloud (a lone point, a cluster of outliers floating off a surface) are neither removed nor added,
 // whatever the other date holds there.
 
+#include "point_columns.h"
+
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -30,5 +32,24 @@ std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std:
 /// \p threads (0: all cores). Deterministic.
 std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed,
                                              float radius, float tolerance, std::size_t min_support, int threads);
+
+/// Which changed points (\p changed[i] != 0) float over a level surface of their own date that their
+/// own date saw all round under them. Down p's vertical cylinder of \p column_radius, from \p stand_off
+/// under p, past at most kSeenThroughSteps points on no plane (the rest of an outlier cluster, a crown's
+/// scatter), the first point q on a plane: the points of the cylinder of \p surface_radius about q, from
+/// \p surface_radius under q to \p tolerance over it (p's cluster over it would tilt that plane), within
+/// \p tolerance of it at q, no steeper than 45 degrees; p stands over it by more than \p stand_off, and
+/// p's own date holds a point of that plane (within 2 \p tolerance) within \p column_radius of each of the
+/// 8 places \p surface_radius from p's foot on it, along the compass directions. A surface's point hides
+/// what lies under it from a view from above (a roof, the ground: nothing of its own date under it), or
+/// has its own surface going on under it (a wall: the first point under it lies on the wall), or stands
+/// by the edge of what is under it (a wall's foot: the ground on its outer side only); an outlier over
+/// the ground or over a car's roof has that ground or roof under it, all round. Returns a flag per
+/// point (1: changed and seen through), judged on \p threads (0: all cores). Deterministic.
+std::vector<std::uint8_t> seenThroughChanges(const PointColumns& own, const std::vector<Eigen::Vector3f>& points,
+                                             const std::vector<std::uint8_t>& changed, float column_radius, float surface_radius,
+                                             float stand_off, float tolerance, int threads);
+/// How many points on no plane seenThroughChanges walks past down a column.
+constexpr int kSeenThroughSteps = 3;
 
 }  // namespace volchange::detail

@@ -682,10 +682,19 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
     const double own_sigma = summary.own_plane_median > 0.0 ? kMadToSigma * summary.own_plane_median / std::sqrt(2.0)
                                                             : plane_distance / kPlaneDistanceFactor;
     const auto min_support = static_cast<std::size_t>(std::ceil(kSupportShare * EIGEN_PI * kSupportSpacings * kSupportSpacings));
-    for (int d = 0; d < 2; ++d)
+    const detail::PointColumns* own_columns[2] = {ref_columns.get(), tgt_columns.get()};
+    const Eigen::Vector3f* facing[2] = {&ref_scales.facing_axis, &tgt_scales.facing_axis};
+    for (int d = 0; d < 2; ++d) {
+      const auto tolerance = static_cast<float>(std::max(kSupportNoises * own_sigma, 0.1 * spacing[d]));
       unsupported[d] = detail::unsupportedChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kSupportSpacings * spacing[d]),
-                                                  static_cast<float>(std::max(kSupportNoises * own_sigma, 0.1 * spacing[d])), min_support,
-                                                  threads);
+                                                  tolerance, min_support, threads);
+      // Seen from above (the date's surfaces face up most: a nadir survey), a changed point over a level
+      // surface its own date saw all round under it floats in what its own date saw as free space.
+      if (std::abs(facing[d]->z()) <= kSeenThroughFacing) continue;
+      const std::vector<std::uint8_t> seen = detail::seenThroughChanges(*own_columns[d], *dates[d].points, *dates[d].changed,
+                                                                        static_cast<float>(spacing[d]), r, plane_threshold, tolerance, threads);
+      for (std::size_t i = 0; i < seen.size(); ++i) unsupported[d][i] |= seen[i];
+    }
   }
   reportProgress(opt.progress, "points", 0.7);
 

@@ -79,3 +79,27 @@ TEST(FalsePositives, OutlierClustersByANewRoofAreNotChange) {
   EXPECT_LE(test::flaggedFraction(comparator.targetChanged(), target.label, [](auto l) { return l == 2; }), 0.45)
       << "outlier clusters by a surface hold no surface patch of their own date: not change";
 }
+
+TEST(FalsePositives, OutlierClustersOverARemovedCarAndOverTheGroundAreNotChange) {
+  // A 4.5 x 1.8 x 1.5 m car leaves open ground. The reference holds outlier clusters (10 points in 0.3 m
+  // balls) 0.35-0.45 m over the car's roof, and two over the ground beside it that both dates hold:
+  // within three spacings of a surface, a plane through a few of a ball's points and the surface under
+  // them holds a quarter of a disc now and then, so the surface-patch rule keeps some. What the
+  // reference says of them: it saw the roof, or the ground, all round under them (the seen-through
+  // rule: 0.18 of their points flagged without it, 0.08 with it; the car 0.95 both ways).
+  SurfaceSampler a(41, test::kSiteSpacing, test::kSiteNoise), b(42, test::kSiteSpacing, test::kSiteNoise);
+  LabelledCloud reference, target;
+  const auto under_car = [](const Eigen::Vector3d& p) { return p.x() > 27 && p.x() < 31.5 && p.y() > 28 && p.y() < 29.8; };
+  test::addSite(a, reference, under_car);
+  a.box(reference, {27, 28, 0}, {31.5, 29.8, 1.5}, 1);
+  test::addSite(b, target);
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(28.0, 28.9, 1.9), Eigen::Vector3d(29.3, 28.8, 1.95), Eigen::Vector3d(30.5, 29.0, 1.85),
+                                   Eigen::Vector3d(26.2, 28.9, 0.4), Eigen::Vector3d(32.3, 28.6, 0.45)})
+    a.ball(reference, c, 0.15, 10, 2);
+  HierarchicalOctreeComparator comparator;
+  compare(comparator, reference.cloud, target.cloud);
+  EXPECT_GE(test::flaggedFraction(comparator.referenceChanged(), reference.label, [](auto l) { return l == 1; }), 0.8)
+      << "the car is removed";
+  EXPECT_LE(test::flaggedFraction(comparator.referenceChanged(), reference.label, [](auto l) { return l == 2; }), 0.1)
+      << "outliers over a surface their own date saw all round under them are not change";
+}

@@ -272,6 +272,22 @@ class HierarchicalOctreeComparator {
   static constexpr double kSupportSpacings = 3.0;
   static constexpr double kSupportShare = 0.25;
   static constexpr double kSupportNoises = 2.0;
+  /// Seen through (issue 16): where a date's surfaces face up most (its facing axis within 45 degrees of
+  /// the vertical, |z| over this: a nadir survey), a changed point of it that floats over a level plane of
+  /// its own date, which that date saw all round under it (the first point on a plane down its column of
+  /// one spacing, past at most detail::kSeenThroughSteps points on none; over it by more than the plane
+  /// distance; a point of that plane a surface distance from its foot in each of 8 directions), stands in
+  /// what its own date saw as free space: an outlier over the ground or a car's roof, a crown over the
+  /// ground. Like the surface-patch rule, its points are neither removed nor added and keep their voxels.
+  /// Not along a level facing axis (a facade seen from the front sees the ground under a balcony). Tuning
+  /// seeds 1-3, bench_families --no-anchors: free outliers flagged yard 0.128 / 0.101 / 0.087 -> 0.119 /
+  /// 0.062 / 0.072, sparse LiDAR 0.057 / 0.076 / 0.030 -> 0.038 / 0.055 / 0.018, earthworks 0.033 / 0.040 /
+  /// 0.028 -> 0.029 / 0.027 / 0.023; F1 no lower on any seed, precision up on every seed. Measured, not
+  /// kept: the plane fitted over the whole sphere about q (an outlier cluster over it makes it no plane:
+  /// a tenth of the effect), 4 directions (a box's wall by its corner has the ground on 4 sides: yard
+  /// recall -0.006), the first point under p only (steps 1: two thirds of the effect) or 6 (LiDAR recall
+  /// -0.003 with the 4-direction test).
+  static constexpr double kSeenThroughFacing = 0.70710678;
 
   struct DepthSummary {
     int depth = 0;
