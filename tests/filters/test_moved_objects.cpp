@@ -48,8 +48,12 @@ Yard yard() {
       if (!taken(d, bay)) continue;
       const std::uint8_t l = taken(1 - d, bay) ? kParked : kMoved;
       const Eigen::Vector2d a = lo(bay);
-      s.box(out, {a.x(), a.y(), 0.0}, {a.x() + width, a.y() + length, 1.0}, l);
-      s.box(out, {a.x() + 0.05, a.y() + 1.0, 1.0}, {a.x() + width - 0.05, a.y() + 3.5, 1.6}, l);
+      // The body's roof under the cabin is no surface a survey sees.
+      const Eigen::Vector2d c_lo(a.x() + 0.05, a.y() + 1.0), c_hi(a.x() + width - 0.05, a.y() + 3.5);
+      s.box(out, {a.x(), a.y(), 0.0}, {a.x() + width, a.y() + length, 1.0}, l, [&](const Eigen::Vector3d& p) {
+        return p.z() > 0.99 && p.x() > c_lo.x() && p.x() < c_hi.x() && p.y() > c_lo.y() && p.y() < c_hi.y();
+      });
+      s.box(out, {c_lo.x(), c_lo.y(), 1.0}, {c_hi.x(), c_hi.y(), 1.6}, l);
     }
     // Crowns: blobs of leaves seen a little inside the envelope, swayed by the wind on each date.
     const Eigen::Vector3d sway = d == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.3, 0.1, 0.0);
