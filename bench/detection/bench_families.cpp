@@ -158,6 +158,7 @@ int main(int argc, char** argv) {
     ("leaf-size", po::value(&detector_options.leaf_size), "detector leaf size, m (default: automatic)")
     ("surface-distance", po::value(&detector_options.surface_distance), "detector surface distance, m")
     ("plane-distance", po::value(&detector_options.plane_distance), "detector plane distance, m")
+    ("disabled-rules", po::value(&detector_options.disabled_rules), "detector PointRule bits switched off (a sum, e.g. 128: seen through)")
     ("verbose", "the detector's brief report on each pair")
     ("no-anchors", "skip PCL's detector and C2C (faster)")
     ("ablation", "also F1 per family with each point-level rule off");
@@ -243,6 +244,7 @@ int main(int argc, char** argv) {
           {"moving clutter", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::MovingClutter); }},
           {"under the other date's cover", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::UnderCover); }},
           {"outliers never change", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::Outliers); }},
+          {"seen through", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::SeenThrough); }},
           {"component filter", [](HierarchicalOctreeComparator::Options& o) { o.min_component = 1; }},
           {"component extent (0 m)", [](HierarchicalOctreeComparator::Options& o) { o.min_component_extent = 0.0; }},
       };

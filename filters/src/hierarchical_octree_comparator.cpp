@@ -690,7 +690,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
                                                   tolerance, min_support, threads);
       // Seen from above (the date's surfaces face up most: a nadir survey), a changed point over a level
       // surface its own date saw all round under it floats in what its own date saw as free space.
-      if (std::abs(facing[d]->z()) <= kSeenThroughFacing) continue;
+      if ((opt.disabled_rules & static_cast<unsigned>(PointRule::SeenThrough)) || std::abs(facing[d]->z()) <= kSeenThroughFacing) continue;
       const std::vector<std::uint8_t> seen = detail::seenThroughChanges(*own_columns[d], *dates[d].points, *dates[d].changed,
                                                                         static_cast<float>(spacing[d]), r, plane_threshold, tolerance, threads);
       for (std::size_t i = 0; i < seen.size(); ++i) unsupported[d][i] |= seen[i];

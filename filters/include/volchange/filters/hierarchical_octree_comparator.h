@@ -116,6 +116,7 @@ class HierarchicalOctreeComparator {
     Outliers = 16,       ///< points alone or standing off their own date's surface are not change
     FacingDisplacement = 32,  ///< the displacement test along the level axis the date's surfaces face
     UnderCover = 64,     ///< changed when the other date's surface lies over the point's column and its own not
+    SeenThrough = 128,   ///< a point over a level surface its own date saw all round under it is not change (kSeenThroughFacing)
   };
 
   struct Options {
