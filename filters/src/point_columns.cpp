@@ -46,6 +46,7 @@ PointColumns::PointColumns(const std::vector<Eigen::Vector3f>& points, const Eig
       column_begin_.push_back(static_cast<std::uint32_t>(i));
     }
     points_[i] = points[records[i] & 0xFFFFFFFFu];
+    highest_ = std::max(highest_, points_[i].z());
   }
   column_begin_.push_back(static_cast<std::uint32_t>(points_.size()));
   // Ties in height keep input order (stable), so the layout is the same on every run. A column holds a

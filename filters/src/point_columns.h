@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace volchange::detail {
@@ -25,6 +26,8 @@ class PointColumns {
     return static_cast<std::int32_t>(std::clamp(c, 0.0f, static_cast<float>(cells_ - 1)));
   }
 
+  /// The height of the highest point (minus infinity when there is none): nothing lies over it.
+  float highest() const { return highest_; }
   /// Whether some point lies within \p radius of \p p.
   bool hasPointWithin(const Eigen::Vector3f& p, float radius) const;
   /// Whether some point lies within \p radius of one of the steps start + direction * (spacing * i), i
@@ -137,6 +140,7 @@ class PointColumns {
   std::vector<std::uint32_t> occupied_before_;
   std::vector<std::uint32_t> column_begin_;  // occupied columns + 1 offsets into points_, row by row
   std::vector<Eigen::Vector3f> points_;      // by column, then by height
+  float highest_ = -std::numeric_limits<float>::infinity();
 };
 
 }  // namespace volchange::detail

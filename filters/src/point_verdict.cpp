@@ -495,7 +495,11 @@ bool PointVerdict::underCover(const Eigen::Vector3f& p) const {
   if (std::isfinite(own_.lowestAbove(p, r, p.z() + s_.plane_distance))) return false;
   for (float d = 2.0f * r; d < s_.sight_reach;) {
     const float probe = std::max(0.9f * r, std::min(kSightCone * d, kSightConeLeaves * s_.leaf));
-    if (own_.hasPointWithin(p + Eigen::Vector3f::UnitZ() * (d + probe), probe)) return false;
+    const Eigen::Vector3f centre = p + Eigen::Vector3f::UnitZ() * (d + probe);
+    // A probe whose lowest height is over the own date's highest point finds nothing, nor does any
+    // above it: the walk up to the scene's reach made a fifth of a detection's work (the 500k pair).
+    if (centre.z() - probe > own_.highest()) break;
+    if (own_.hasPointWithin(centre, probe)) return false;
     d += 2.0f * probe;
   }
   return true;
