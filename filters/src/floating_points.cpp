@@ -1,19 +1,21 @@
 #include "floating_points.h"
 
+#include "flat_key_table.h"
+
 #include <volchange/common/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
-#include <unordered_set>
 #include <utility>
 
 namespace volchange::detail {
 
 namespace {
-// A cell of edge `link`, packed in 21 bits an axis (offset so that negative cells stay apart).
+// A cell of edge `link`, packed in 21 bits an axis (offset so that negative cells stay apart): bit 63
+// is never set, so kNoCell is no cell's key.
+constexpr std::uint64_t kNoCell = ~std::uint64_t{0};
 std::uint64_t cellKey(const Eigen::Array3i& c) {
   constexpr std::int64_t kOffset = 1 << 20;
   const auto field = [](std::int64_t v) { return static_cast<std::uint64_t>((v + kOffset) & 0x1fffff); };
@@ -25,10 +27,12 @@ Eigen::Array3i cellFromKey(std::uint64_t key) {
   return {field(0), field(21), field(42)};
 }
 // The points of the blocks (edge \p block) by the changed points' blocks, sorted by their cells (edge
-// \p cell), and each cell's range in that order.
+// \p cell), and each cell's range in that order. Flat tables: the blocks' set is asked once a point of
+// the cloud, the cells' ranges 27 times a point judged (std::unordered_map and set cost a modulo and a
+// node's cache miss each, 5% of a detection's instructions).
 struct CellIndex {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> by_cell;
-  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells;
+  FlatKeyTable<std::pair<std::uint32_t, std::uint32_t>, kNoCell, MurmurSlot> cells;
 };
 CellIndex indexNearChanges(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed, float block,
                            float cell) {
@@ -38,16 +42,16 @@ CellIndex indexNearChanges(const std::vector<Eigen::Vector3f>& points, const std
     if (changed[i]) changed_blocks.push_back(cellKey(blockOf(points[i])));
   std::sort(changed_blocks.begin(), changed_blocks.end());
   changed_blocks.erase(std::unique(changed_blocks.begin(), changed_blocks.end()), changed_blocks.end());
-  std::unordered_set<std::uint64_t> near_change;
+  FlatKeyTable<bool, kNoCell, MurmurSlot> near_change(4 * changed_blocks.size());
   for (const std::uint64_t key : changed_blocks) {
     const Eigen::Array3i b = cellFromKey(key);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) near_change.insert(cellKey(b + Eigen::Array3i(dx, dy, dz)));
+        for (int dz = -1; dz <= 1; ++dz) near_change.emplace(cellKey(b + Eigen::Array3i(dx, dy, dz)), true);
   }
   CellIndex index;
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (near_change.count(cellKey(blockOf(points[i]))))
+    if (near_change.find(cellKey(blockOf(points[i]))))
       index.by_cell.emplace_back(cellKey(Eigen::Array3i((points[i] / cell).array().floor().cast<int>())), static_cast<std::uint32_t>(i));
   std::sort(index.by_cell.begin(), index.by_cell.end());
   for (std::size_t b = 0; b < index.by_cell.size();) {
@@ -89,9 +93,9 @@ std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std:
       for (int dx = -1; dx <= 1 && !surface; ++dx)
         for (int dy = -1; dy <= 1 && !surface; ++dy)
           for (int dz = -1; dz <= 1 && !surface; ++dz) {
-            const auto it = cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
-            if (it == cells.end()) continue;
-            for (std::uint32_t k = it->second.first; k < it->second.second; ++k) {
+            const auto* range = cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
+            if (!range) continue;
+            for (std::uint32_t k = range->first; k < range->second; ++k) {
               const std::uint32_t n = by_cell[k].second;
               if (state[n] == kQueued || (points[n] - p).squaredNorm() >= link2) continue;
               if (state[n] == kSurface) {
@@ -152,9 +156,9 @@ std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>&
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz) {
-            const auto it = index.cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
-            if (it == index.cells.end()) continue;
-            for (std::uint32_t k = it->second.first; k < it->second.second; ++k) {
+            const auto* range = index.cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
+            if (!range) continue;
+            for (std::uint32_t k = range->first; k < range->second; ++k) {
               const std::uint32_t n = index.by_cell[k].second;
               const Eigen::Vector3f v = points[n] - p;
               if (n != i && v.squaredNorm() < radius2) near.push_back(v);
