@@ -667,25 +667,26 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   // Outliers are never change: a changed point whose own date's points, linked kFloatingLinkSpacings of
   // that date's spacings apart, make a component spanning less than min_component_extent (a lone point,
   // a cluster floating off a surface) is neither removed nor added.
-  if (!(opt.disabled_rules & static_cast<unsigned>(PointRule::Outliers)))
-    for (int d = 0; d < 2; ++d)
-      detail::dropFloatingChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kFloatingLinkSpacings * spacing[d]),
-                                  static_cast<float>(opt.min_component_extent));
   // A changed point on no surface patch of its own date (kSupportSpacings, kSupportShare, kSupportNoises:
   // an outlier cluster by a surface, a crown's scatter) is neither removed nor added; its voxel stays
   // in the components. The tolerance is kSupportNoises of one date's own noise (the median off the own
   // planes, both dates' in quadrature: one date's is 1/sqrt 2 of it), or of the plane distance's
   // kPlaneDistanceFactor robust deviations when that was given; no plane is thinner than a tenth of
   // the spacing it is sampled at (noiseless generated grids, float rounding).
+  // Each date's two rules read and write that date's points and flags only: the two dates run at once
+  // (the floating rule and the patch rule's index are serial within a date).
   std::vector<std::uint8_t> unsupported[2];
   if (!(opt.disabled_rules & static_cast<unsigned>(PointRule::Outliers))) {
     const double own_sigma = summary.own_plane_median > 0.0 ? kMadToSigma * summary.own_plane_median / std::sqrt(2.0)
                                                             : plane_distance / kPlaneDistanceFactor;
     const auto min_support = static_cast<std::size_t>(std::ceil(kSupportShare * EIGEN_PI * kSupportSpacings * kSupportSpacings));
-    for (int d = 0; d < 2; ++d)
+    parallelForEach(2, 1, threads, [&](std::size_t d) {
+      detail::dropFloatingChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kFloatingLinkSpacings * spacing[d]),
+                                  static_cast<float>(opt.min_component_extent));
       unsupported[d] = detail::unsupportedChanges(*dates[d].points, *dates[d].changed, static_cast<float>(kSupportSpacings * spacing[d]),
                                                   static_cast<float>(std::max(kSupportNoises * own_sigma, 0.1 * spacing[d])), min_support,
                                                   threads);
+    });
   }
   reportProgress(opt.progress, "points", 0.7);
 
