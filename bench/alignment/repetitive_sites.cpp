@@ -81,6 +81,10 @@ int runRepetitiveSites(int argc, char** argv) {
   if (truth_only && argc > 6) planes.smallest = std::atoi(argv[6]);
   if (truth_only && argc > 7) planes.stop_sigmas = std::atof(argv[7]);
   reg::AlignmentOptions options;
+  // --samples N (anywhere after the seed): the fine fit's samples per date (the ablation of how much of the
+  // stable space it measures; RobustPointToPlaneIcp::Options::target_points).
+  for (int k = 4; k + 1 < argc; ++k)
+    if (std::string(argv[k]) == "--samples") options.fine_options.target_points = std::size_t(std::atol(argv[k + 1]));
   if (single) options.searches = 1, options.hypotheses = 1, options.check_precision = false;
   int accepted = 0, refused = 0, within_2cm = 0, off_5cm = 0, covered = 0;
   std::printf("| seed | changed | result | translation error (mm) | rotation error (deg) | error / sd (max) | time (s) | note |\n");

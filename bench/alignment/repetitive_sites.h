@@ -1,5 +1,5 @@
 #pragma once
-// bench_alignment --repetitive [SITES] [FIRST_SEED] [--single | --detail | --truth [MAX [MIN [STOP]]]]:
+// bench_alignment --repetitive [SITES] [FIRST_SEED] [--single | --detail | --truth [MAX [MIN [STOP]]]] [--samples N]:
 // volchange align on generated repetitive sites (tests/registration_clouds/repetitive_site.h), one row per
 // site and the issue-18 summary: accepted within 2 cm / 0.01 deg, accepted off by more than 5 cm, refused
 // (ambiguity named, truth among the named), and the error within 3 reported standard deviations. --single:
@@ -8,7 +8,8 @@
 // truth on the true change mask (what the formulation leaves without search or detector); --truth: that fit
 // alone, its planes over a fixed MAX voxel centroids when given, or with MIN grown from MIN to MAX centroids,
 // stopped at STOP sd (the ablation behind RobustPointToPlaneIcp::Options::plane_neighbours,
-// min_plane_neighbours, plane_stop_sigmas). Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
+// min_plane_neighbours, plane_stop_sigmas); --samples N: the fine fit's samples per date (default 40000; the ablation
+// of how much of the stable space it measures). Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
 // planes over a fixed 12 centroids (before) 46 accepted, 4 refused, 0 off by more than 5 cm, max 10.6 mm /
 // 0.0145 deg, 35 within 2 cm and 0.01 deg, 44/46 within 3 sd; over a fixed 6: 48 accepted, 2 refused, 0 off,
 // max 5.5 mm / 0.0080 deg, 48 within 2 cm and 0.01 deg, 45/48 within 3 sd (seeds 1010, 1033, 1043 at 3.6-4.6

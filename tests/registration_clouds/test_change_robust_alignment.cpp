@@ -124,9 +124,20 @@ TEST(ChangeRobustAlignment, RefusesBadInputWithAClearMessage) {
   EXPECT_NE(messageOf([&] { reg::alignToReference(c.reference, nan); }).find("non-finite"), std::string::npos);
 }
 
-TEST(ChangeRobustAlignment, SameResultOnEveryRun) {
+// Every stage on 1, 2 and 3 threads (explicit, so that a one-core machine still compares): the same bits of
+// the transform and of its standard deviations, the same rounds and iterations; it replaces the check that
+// two runs on the default count agree.
+TEST(ChangeRobustAlignment, SameBitsOnOneTwoAndThreeThreads) {
   const Case c = displacedDemolition({-6.0, 9.0, 1.0}, 2.0, 1.0, -3.0);
-  const auto a = reg::alignToReference(c.reference, c.target);
-  const auto b = reg::alignToReference(c.reference, c.target);
-  EXPECT_EQ(a.transform.matrix(), b.transform.matrix());
+  reg::AlignmentOptions o;
+  o.threads = 1;
+  const auto one = reg::alignToReference(c.reference, c.target, o);
+  for (int threads : {2, 3}) {
+    o.threads = threads;
+    const auto r = reg::alignToReference(c.reference, c.target, o);
+    EXPECT_EQ(r.transform.matrix(), one.transform.matrix()) << threads << " threads";
+    EXPECT_EQ(r.standard_deviation, one.standard_deviation) << threads << " threads";
+    EXPECT_EQ(r.rounds, one.rounds) << threads << " threads";
+    EXPECT_EQ(r.fine_iterations, one.fine_iterations) << threads << " threads";
+  }
 }

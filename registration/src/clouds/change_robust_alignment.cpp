@@ -84,6 +84,7 @@ bool AlignmentOptions::IsValid(std::string* error) const {
   if (!(round_tolerance > 0.0)) return fail("round_tolerance must be positive");
   if (!(min_constraint_ratio >= 0.0 && min_constraint_ratio < 1.0)) return fail("min_constraint_ratio must be in [0, 1)");
   if (searches < 1) return fail("searches must be at least 1");
+  if (threads < 0) return fail("threads must be >= 0 (0: all cores)");
   if (hypotheses < 1) return fail("hypotheses must be at least 1");
   if (!(ambiguity_ratio > 0.0 && ambiguity_ratio <= 1.0)) return fail("ambiguity_ratio must be in (0, 1]");
   if (!(max_precision_inflation >= 1.0)) return fail("max_precision_inflation must be at least 1");
@@ -123,6 +124,7 @@ std::vector<SimilarityTransform> startingMotions(const AlignmentOptions& o, cons
     co.max_offset = o.max_offset;
     co.progress = o.progress;
     co.seed = o.coarse_options.seed + std::uint32_t(k);
+    co.threads = o.threads;
     co.feature_radius_voxels *= kRadiusSteps[k % 2];
     coarse.setOptions(co);
     try {
@@ -184,6 +186,7 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   RobustPointToPlaneIcp::Options fine_options = options_.fine_options;
   fine_options.model = options_.model;
   fine_options.progress = options_.progress;
+  fine_options.threads = options_.threads;
   fine.setOptions(fine_options);
   fine.setReference(reference);
   std::string weakest;
@@ -335,7 +338,7 @@ AlignmentResult ChangeRobustAlignment::compute() const {
   result.fine.push_back(last.summary);
   result.rounds = 1;
   result.converged = !options_.detect_change;
-  const double spacing = detail::medianSpacing(reference);
+  const double spacing = detail::medianSpacing(reference, options_.threads);
   const double cell = options_.change_cell > 0.0 ? options_.change_cell : kChangeCellSpacings * spacing;
   std::optional<detail::ChangedSpace> changed;
   if (options_.detect_change) {
@@ -345,11 +348,13 @@ AlignmentResult ChangeRobustAlignment::compute() const {
     const std::vector<Eigen::Vector3f> target_thin = thinned(target, spacing);
     const double reach = options_.change_reach > 0.0
                              ? options_.change_reach
-                             : kChangeReachSpacings * std::max(spacing, detail::medianSpacing(reference_thin));
+                             : kChangeReachSpacings *
+                                   std::max(spacing, detail::medianSpacing(reference_thin, options_.threads));
     int unsettled_rounds = 0;
     for (int round = 1; round < options_.max_rounds + 1; ++round) {
       reportProgress(options_.progress, "change-robust alignment", double(round) / (options_.max_rounds + 1));
-      changed = detail::ChangedSpace::detect(reference_thin, moved(target_thin, current), cell, reach, options_.progress);
+      changed = detail::ChangedSpace::detect(reference_thin, moved(target_thin, current), cell, reach, options_.threads,
+                                             options_.progress);
       // Later rounds start close: tighten the first correspondence gate to what the fit left.
       fine_options.initial_max_distance = 2.0 * last.summary.reference_voxel + 6.0 * last.summary.sigma;
       fine.setOptions(fine_options);

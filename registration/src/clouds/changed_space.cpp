@@ -14,7 +14,7 @@ bool ChangedSpace::within(const Eigen::Vector3d& p, double radius) const {
 
 ChangedSpace ChangedSpace::detect(const std::vector<Eigen::Vector3f>& reference,
                                   const std::vector<Eigen::Vector3f>& target, double cell, double radius,
-                                  const ProgressCallback& progress) {
+                                  int threads, const ProgressCallback& progress) {
   PointCloud ref, tgt;
   ref.points = reference;
   tgt.points = target;
@@ -25,6 +25,7 @@ ChangedSpace ChangedSpace::detect(const std::vector<Eigen::Vector3f>& reference,
   // one level at these coarse cells flags more of the stable space (the demolition series' first-to-last
   // crop, 5 m around both buildings, then no longer settles).
   options.max_coarse_subvoxel = std::numeric_limits<double>::infinity();
+  options.threads = threads;
   options.progress = progress;
   comparator.setOptions(options);
   comparator.setReferenceCloud(ref);

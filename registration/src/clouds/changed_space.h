@@ -18,9 +18,9 @@ class ChangedSpace {
  public:
   /// Runs the HierarchicalOctreeComparator on the two point sets (one local frame) with finest voxels
   /// of edge \p cell, and keeps its point-level verdicts: the space within \p radius of a changed point
-  /// of either date is changed.
+  /// of either date is changed. On \p threads threads (0: all cores; the same whatever the number).
   static ChangedSpace detect(const std::vector<Eigen::Vector3f>& reference, const std::vector<Eigen::Vector3f>& target,
-                             double cell, double radius, const ProgressCallback& progress);
+                             double cell, double radius, int threads, const ProgressCallback& progress);
 
   /// Thread-safe.
   bool contains(const Eigen::Vector3d& p) const { return within(p, radius_); }

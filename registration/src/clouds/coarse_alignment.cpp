@@ -40,14 +40,14 @@ Eigen::Vector3f centroidOf(const std::vector<Eigen::Vector3f>& p) {
 }
 
 Keypoints describe(const std::vector<Eigen::Vector3f>& cloud, double voxel, double feature_radius,
-                   double max_variation) {
+                   double max_variation, int threads) {
   const std::vector<Eigen::Vector3f> thin = detail::voxelCentroids(cloud, voxel);
   const detail::PointSearch search(thin);
   // A viewpoint high above the cloud's own centre orients every surface alike on both dates.
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
   for (const auto& p : thin) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const Eigen::Vector3f viewpoint = centroidOf(thin) + Eigen::Vector3f(0, 0, 10.0f * (hi - lo).norm() + 1.0f);
-  const detail::LocalPlanes planes = detail::fitLocalPlanes(thin, search, kPlaneNeighbours, viewpoint);
+  const detail::LocalPlanes planes = detail::fitLocalPlanes(thin, search, kPlaneNeighbours, viewpoint, threads);
 
   auto xyz = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   auto normals = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
@@ -63,6 +63,7 @@ Keypoints describe(const std::vector<Eigen::Vector3f>& cloud, double voxel, doub
     if (planes.variation[i] <= max_variation) keep->push_back(int(i));
 
   pcl::FPFHEstimationOMP<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh;
+  fpfh.setNumberOfThreads(unsigned(std::max(0, threads)));
   fpfh.setInputCloud(xyz);
   fpfh.setIndices(keep);
   fpfh.setInputNormals(normals);
@@ -129,6 +130,7 @@ bool CoarseAlignment::Options::IsValid(std::string* error) const {
     return false;
   };
   if (!(max_offset >= 0.0)) return fail("max_offset must be >= 0 (0: unbounded)");
+  if (threads < 0) return fail("threads must be >= 0 (0: all cores)");
   if (!(max_rotation_degrees > 0.0 && max_rotation_degrees <= 180.0))
     return fail("max_rotation_degrees must be in (0, 180]");
   if (!(max_scale_change >= 0.0 && max_scale_change < 1.0)) return fail("max_scale_change must be in [0, 1)");
@@ -154,14 +156,15 @@ CoarseAlignment::Result CoarseAlignment::compute(const std::vector<Eigen::Vector
   Summary& s = result.summary;
   reportProgress(options_.progress, "coarse alignment", 0.0);
 
-  const double spacing = std::max(detail::medianSpacing(reference), detail::medianSpacing(target));
+  const double spacing =
+      std::max(detail::medianSpacing(reference, options_.threads), detail::medianSpacing(target, options_.threads));
   s.voxel = options_.voxel > 0.0 ? options_.voxel
                                  : detail::voxelForCount(reference, options_.working_points, 2.0 * spacing);
   const double tau = options_.inlier_voxels * s.voxel;
   const Keypoints ref = describe(reference, s.voxel, options_.feature_radius_voxels * s.voxel,
-                                 options_.max_surface_variation);
+                                 options_.max_surface_variation, options_.threads);
   const Keypoints tgt = describe(target, s.voxel, options_.feature_radius_voxels * s.voxel,
-                                 options_.max_surface_variation);
+                                 options_.max_surface_variation, options_.threads);
   s.reference_keypoints = ref.points.size();
   s.target_keypoints = tgt.points.size();
   if (ref.points.size() < kMinKeypoints || tgt.points.size() < kMinKeypoints)

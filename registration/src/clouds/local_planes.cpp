@@ -38,11 +38,11 @@ LocalPlane fitPlane(const std::vector<Eigen::Vector3f>& points, const std::vecto
 }
 
 LocalPlanes fitLocalPlanes(const std::vector<Eigen::Vector3f>& points, const PointSearch& search, int k,
-                           const Eigen::Vector3f& viewpoint) {
+                           const Eigen::Vector3f& viewpoint, int threads) {
   LocalPlanes out;
   out.normals.assign(points.size(), Eigen::Vector3f::UnitZ());
   out.variation.assign(points.size(), 1.0f);
-  parallelForEach(points.size(), 512, 0, [&](std::size_t i) {
+  parallelForEach(points.size(), 512, threads, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
     search.nearestK(points[i], k, idx, sq);

@@ -40,9 +40,10 @@ struct LocalPlanes {
 };
 
 /// A plane through the \p k nearest neighbours of every point, normals turned towards \p viewpoint so
-/// that both dates orient a surface alike (features depend on the sign).
+/// that both dates orient a surface alike (features depend on the sign). On \p threads threads (0: all
+/// cores; the same whatever the number).
 LocalPlanes fitLocalPlanes(const std::vector<Eigen::Vector3f>& points, const PointSearch& search, int k,
-                           const Eigen::Vector3f& viewpoint);
+                           const Eigen::Vector3f& viewpoint, int threads = 0);
 
 /// How well point-to-plane residuals on these (point, normal) pairs pin down a rigid motion: the ratio
 /// of the weakest to the strongest eigenvalue of the 6x6 information matrix, with rotations scaled by

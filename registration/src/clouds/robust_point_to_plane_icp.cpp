@@ -63,7 +63,7 @@ struct PlaneSet {
 /// and the plane's own uncertainty there: a plane stops where the next centroid would carry it over an
 /// edge onto another face. \p smallest equal to \p largest: a fixed count.
 PlaneSet fitPlaneSet(const std::vector<Eigen::Vector3f>& points, double voxel, int smallest, int largest,
-                     double stop_sigmas, double max_variation) {
+                     double stop_sigmas, double max_variation, int threads) {
   PlaneSet set;
   set.voxel = voxel;
   set.anchors = detail::voxelCentroids(points, voxel);
@@ -80,7 +80,7 @@ PlaneSet fitPlaneSet(const std::vector<Eigen::Vector3f>& points, double voxel, i
   double noise = HUGE_VAL;
   if (smallest < largest && n > 0) {
     std::vector<double> v(n, HUGE_VAL);
-    parallelForEach(n, 512, 0, [&](std::size_t i) {
+    parallelForEach(n, 512, threads, [&](std::size_t i) {
       std::vector<int> idx;
       std::vector<float> sq;
       set.search->nearestK(set.anchors[i], smallest, idx, sq);
@@ -90,7 +90,7 @@ PlaneSet fitPlaneSet(const std::vector<Eigen::Vector3f>& points, double voxel, i
     std::nth_element(v.begin(), v.begin() + n / 2, v.end());
     if (std::isfinite(v[n / 2])) noise = std::max(v[n / 2], 1e-6 * voxel * voxel);
   }
-  parallelForEach(n, 512, 0, [&](std::size_t i) {
+  parallelForEach(n, 512, threads, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
     set.search->nearestK(set.anchors[i], largest, idx, sq);
@@ -200,6 +200,7 @@ bool RobustPointToPlaneIcp::Options::IsValid(std::string* error) const {
   if (!(min_sigma > 0.0)) return fail("min_sigma must be positive");
   if (!(agreement_scale >= 0.0)) return fail("agreement_scale must be >= 0 (0: one reference voxel)");
   if (!(min_constraint_ratio >= 0.0 && min_constraint_ratio < 1.0)) return fail("min_constraint_ratio must be in [0, 1)");
+  if (threads < 0) return fail("threads must be >= 0 (0: all cores)");
   return true;
 }
 
@@ -209,10 +210,10 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   if (reference.size() < kMinPlanes)
     throw Error("fine alignment: the reference has fewer than " + std::to_string(kMinPlanes) + " points");
   auto ref = std::make_unique<Reference>();
-  const double spacing = detail::medianSpacing(reference);
+  const double spacing = detail::medianSpacing(reference, options_.threads);
   ref->planes = fitPlaneSet(reference, planeVoxel(reference, spacing, options_.reference_points),
                             options_.min_plane_neighbours, options_.plane_neighbours, options_.plane_stop_sigmas,
-                            options_.max_surface_variation);
+                            options_.max_surface_variation, options_.threads);
   if (std::count(ref->planes.planar.begin(), ref->planes.planar.end(), 1) < std::ptrdiff_t(kMinPlanes))
     throw Error("fine alignment: the reference has almost no smooth surface to measure against");
   if (options_.symmetric) ref->samples = samplesOf(reference, spacing, options_.target_points);
@@ -220,7 +221,7 @@ void RobustPointToPlaneIcp::setReference(const std::vector<Eigen::Vector3f>& ref
   ref->wide_search = std::make_unique<detail::PointSearch>(ref->wide_anchors);
   ref->wide_normals.assign(ref->wide_anchors.size(), Eigen::Vector3f::UnitZ());
   ref->wide_planar.assign(ref->wide_anchors.size(), 0.0);
-  parallelForEach(ref->wide_anchors.size(), 512, 0, [&](std::size_t i) {
+  parallelForEach(ref->wide_anchors.size(), 512, options_.threads, [&](std::size_t i) {
     std::vector<int> idx;
     std::vector<float> sq;
     ref->wide_search->nearestK(ref->wide_anchors[i], kConstraintNeighbours, idx, sq);
@@ -249,12 +250,12 @@ std::unique_ptr<RobustPointToPlaneIcp::Target> RobustPointToPlaneIcp::prepareTar
   if (target.size() < kMinPlanes)
     throw Error("fine alignment: the target has fewer than " + std::to_string(kMinPlanes) + " points");
   auto out = std::make_unique<Target>();
-  const double spacing = detail::medianSpacing(target);
+  const double spacing = detail::medianSpacing(target, options_.threads);
   out->samples = samplesOf(target, spacing, options_.target_points);
   if (options_.symmetric || options_.plane_candidates > 1)
     out->planes = fitPlaneSet(target, planeVoxel(target, spacing, options_.reference_points),
                               options_.min_plane_neighbours, options_.plane_neighbours, options_.plane_stop_sigmas,
-                              options_.max_surface_variation);
+                              options_.max_surface_variation, options_.threads);
   return out;
 }
 
@@ -288,7 +289,7 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const Target& prepare
 
   std::vector<std::uint8_t> usable = ref.planes.planar;
   if (exclude)
-    parallelForEach(usable.size(), 512, 0, [&](std::size_t i) {
+    parallelForEach(usable.size(), 512, options_.threads, [&](std::size_t i) {
       if (usable[i] && exclude(ref.planes.centres[i])) usable[i] = 0;
     });
   // Target samples [0, forward) against the reference's planes; in a symmetric fit the reference's
@@ -313,7 +314,7 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const Target& prepare
   std::vector<Eigen::Vector3d> own_normal(samples.size(), Eigen::Vector3d::UnitZ());
   std::vector<std::uint8_t> own_valid(samples.size(), 0);
   if (by_orientation)
-    parallelForEach(samples.size(), 512, 0, [&](std::size_t i) {
+    parallelForEach(samples.size(), 512, options_.threads, [&](std::size_t i) {
       const PlaneSet& own = i < forward ? target_planes : ref.planes;
       const int j = own.search->nearest(samples[i].cast<float>(), nullptr);
       if (j < 0 || !own.planar[j]) return;
@@ -322,7 +323,7 @@ RobustPointToPlaneIcp::Result RobustPointToPlaneIcp::align(const Target& prepare
     });
   auto match = [&](const SimilarityTransform& tr) {
     const SimilarityTransform back = tr.inverse();
-    parallelForEach(samples.size(), 512, 0, [&](std::size_t i) {
+    parallelForEach(samples.size(), 512, options_.threads, [&](std::size_t i) {
       const bool is_target = i < forward;
       moved[i] = is_target ? tr(samples[i]) : samples[i];
       state[i] = 0;

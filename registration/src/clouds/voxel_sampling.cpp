@@ -112,13 +112,13 @@ double voxelForCount(const std::vector<Eigen::Vector3f>& points, std::size_t tar
   return std::max(voxel, min_voxel);
 }
 
-double medianSpacing(const std::vector<Eigen::Vector3f>& points, std::size_t max_probes) {
+double medianSpacing(const std::vector<Eigen::Vector3f>& points, int threads, std::size_t max_probes) {
   if (points.size() < 2) return 0.0;
   const PointSearch search(points);
   const std::size_t stride = std::max<std::size_t>(1, points.size() / max_probes);
   const std::size_t probes = (points.size() + stride - 1) / stride;
   std::vector<double> d(probes, 0.0);
-  parallelForEach(probes, 512, 0, [&](std::size_t k) {
+  parallelForEach(probes, 512, threads, [&](std::size_t k) {
     std::vector<int> idx;
     std::vector<float> sq;
     search.nearestK(points[k * stride], 2, idx, sq);

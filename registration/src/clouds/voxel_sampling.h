@@ -24,7 +24,8 @@ std::size_t occupiedVoxelCount(const std::vector<Eigen::Vector3f>& points, doubl
 double voxelForCount(const std::vector<Eigen::Vector3f>& points, std::size_t target_count, double min_voxel);
 
 /// Median distance from a point to its nearest neighbour, over an evenly strided subset of at most
-/// \p max_probes points. 0 for fewer than two points.
-double medianSpacing(const std::vector<Eigen::Vector3f>& points, std::size_t max_probes = 20000);
+/// \p max_probes points, on \p threads threads (0: all cores; the same whatever the number). 0 for fewer
+/// than two points.
+double medianSpacing(const std::vector<Eigen::Vector3f>& points, int threads = 0, std::size_t max_probes = 20000);
 
 }  // namespace volchange::registration::detail

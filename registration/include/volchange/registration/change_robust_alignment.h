@@ -106,6 +106,10 @@ struct AlignmentOptions {
   double max_precision_inflation = 30.0;
   CoarseAlignment::Options coarse_options;
   RobustPointToPlaneIcp::Options fine_options;
+  /// Worker threads of every stage (coarse_options' and fine_options' own are overridden), 0 = all cores.
+  /// The result is the same bits whatever the number: every parallel loop writes only its own elements
+  /// and every sum is taken in index order.
+  int threads = 0;
   ProgressCallback progress;
 
   bool IsValid(std::string* error) const;

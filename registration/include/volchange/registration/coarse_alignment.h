@@ -57,6 +57,9 @@ class CoarseAlignment {
     /// hypothesis. Under it the clouds either do not overlap or have changed beyond recognition.
     double min_overlap = 0.2;
     std::uint32_t seed = 5489u;
+    /// Worker threads, 0 = all cores. The result is the same bits whatever the number: every parallel
+    /// loop writes only its own elements and every sum is taken in index order.
+    int threads = 0;
     ProgressCallback progress;
 
     bool IsValid(std::string* error) const;

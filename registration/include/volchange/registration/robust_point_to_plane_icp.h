@@ -108,6 +108,9 @@ class RobustPointToPlaneIcp {
     /// Competing motions compare only at one scale: a few times the residuals' sigma separates a
     /// motion a fraction of a voxel off from the right one, a voxel does not.
     double agreement_scale = 0.0;
+    /// Worker threads, 0 = all cores. The result is the same bits whatever the number: every parallel
+    /// loop writes only its own elements and every sum is taken in index order.
+    int threads = 0;
     ProgressCallback progress;
 
     bool IsValid(std::string* error) const;
