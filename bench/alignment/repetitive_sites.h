@@ -9,7 +9,13 @@
 // alone, its planes over a fixed MAX voxel centroids when given, or with MIN grown from MIN to MAX centroids,
 // stopped at STOP sd (the ablation behind RobustPointToPlaneIcp::Options::plane_neighbours,
 // min_plane_neighbours, plane_stop_sigmas); --samples N: the fine fit's samples per date (default 40000; the ablation
-// of how much of the stable space it measures). Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
+// of how much of the stable space it measures: all of a site's points at 0.35 m, rather than one in about four).
+// Measured under load 20-28 (tuning 2001-2003, 40000 -> 160000): rotation error 0.0010 / 0.0036 / 0.0017 ->
+// 0.0011 / 0.0024 / 0.0021 deg, translation 0.4 / 1.0 / 0.8 -> 0.6 / 0.7 / 0.8 mm, sd yaw 0.0085 / 0.0089 / 0.0088
+// -> 0.0048 / 0.0037 / 0.0094 deg, sd x 4.6 / 1.1 / 1.7 -> 3.7 / 0.6 / 1.1 mm, max error / sd 0.74 / 0.50 / 0.70 ->
+// 0.98 / 0.61 / 0.97 (80000 on 2001: 0.0012 deg, sd yaw 0.0059, 0.93); held-out 1020 (0.0104 deg, sd yaw 0.0060
+// at 40000, the last stop's run) 0.0060 deg, 2.9 mm, sd yaw 0.0082, 1.12 sd; about 1.5-2 times the CPU a site.
+// Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
 // planes over a fixed 12 centroids (before) 46 accepted, 4 refused, 0 off by more than 5 cm, max 10.6 mm /
 // 0.0145 deg, 35 within 2 cm and 0.01 deg, 44/46 within 3 sd; over a fixed 6: 48 accepted, 2 refused, 0 off,
 // max 5.5 mm / 0.0080 deg, 48 within 2 cm and 0.01 deg, 45/48 within 3 sd (seeds 1010, 1033, 1043 at 3.6-4.6
