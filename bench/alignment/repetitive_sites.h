@@ -14,7 +14,10 @@
 // 0.0011 / 0.0024 / 0.0021 deg, translation 0.4 / 1.0 / 0.8 -> 0.6 / 0.7 / 0.8 mm, sd yaw 0.0085 / 0.0089 / 0.0088
 // -> 0.0048 / 0.0037 / 0.0094 deg, sd x 4.6 / 1.1 / 1.7 -> 3.7 / 0.6 / 1.1 mm, max error / sd 0.74 / 0.50 / 0.70 ->
 // 0.98 / 0.61 / 0.97 (80000 on 2001: 0.0012 deg, sd yaw 0.0059, 0.93); held-out 1020 (0.0104 deg, sd yaw 0.0060
-// at 40000, the last stop's run) 0.0060 deg, 2.9 mm, sd yaw 0.0082, 1.12 sd; about 1.5-2 times the CPU a site.
+// at 40000, the last stop's run) 0.0060 deg, 2.9 mm, sd yaw 0.0082, 1.12 sd; held-out 1036 (accepted at 40000, 3.6 sd
+// in z) refused: the jackknife's spread in x 36.3 times the clustered sd (at most 30), which more samples shrink
+// while the sectors' disagreement stays; about 1.5-2 times the CPU a site. Not the default: the sds shrink on 2
+// of 3 tuning sites, the errors do not, and a refusal comes in.
 // Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
 // planes over a fixed 12 centroids (before) 46 accepted, 4 refused, 0 off by more than 5 cm, max 10.6 mm /
 // 0.0145 deg, 35 within 2 cm and 0.01 deg, 44/46 within 3 sd; over a fixed 6: 48 accepted, 2 refused, 0 off,
