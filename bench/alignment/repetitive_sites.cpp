@@ -38,6 +38,7 @@ Eigen::Matrix<double, 6, 1> motionErrors(const reg::SimilarityTransform& got, co
 struct PlaneSupport {
   int largest = 0, smallest = 0;
   double stop_sigmas = 0.0;
+  std::size_t samples = 0;  ///< --samples: RobustPointToPlaneIcp::Options::target_points (0: the default)
 };
 void fitOnTrueMask(const test::RepetitivePair& pair, const PlaneSupport& planes) {
   const Eigen::Vector3d o = pair.reference.shift;
@@ -47,6 +48,7 @@ void fitOnTrueMask(const test::RepetitivePair& pair, const PlaneSupport& planes)
   if (planes.largest > 0) fine.options().plane_neighbours = planes.largest;
   if (planes.smallest > 0) fine.options().min_plane_neighbours = planes.smallest;
   if (planes.stop_sigmas > 0.0) fine.options().plane_stop_sigmas = planes.stop_sigmas;
+  if (planes.samples > 0) fine.options().target_points = planes.samples;
   reg::RobustPointToPlaneIcp::Result r;
   try {
     fine.setReference(pair.reference.points);
@@ -84,7 +86,8 @@ int runRepetitiveSites(int argc, char** argv) {
   // --samples N (anywhere after the seed): the fine fit's samples per date (the ablation of how much of the
   // stable space it measures; RobustPointToPlaneIcp::Options::target_points).
   for (int k = 4; k + 1 < argc; ++k)
-    if (std::string(argv[k]) == "--samples") options.fine_options.target_points = std::size_t(std::atol(argv[k + 1]));
+    if (std::string(argv[k]) == "--samples")
+      planes.samples = options.fine_options.target_points = std::size_t(std::atol(argv[k + 1]));
   if (single) options.searches = 1, options.hypotheses = 1, options.check_precision = false;
   int accepted = 0, refused = 0, within_2cm = 0, off_5cm = 0, covered = 0;
   std::printf("| seed | changed | result | translation error (mm) | rotation error (deg) | error / sd (max) | time (s) | note |\n");

@@ -8,14 +8,17 @@
 // truth on the true change mask (what the formulation leaves without search or detector); --truth: that fit
 // alone, its planes over a fixed MAX voxel centroids when given, or with MIN grown from MIN to MAX centroids,
 // stopped at STOP sd (the ablation behind RobustPointToPlaneIcp::Options::plane_neighbours,
-// min_plane_neighbours, plane_stop_sigmas); --samples N: the fine fit's samples per date (default 40000; the ablation
-// of how much of the stable space it measures: all of a site's points at 0.35 m, rather than one in about four).
+// min_plane_neighbours, plane_stop_sigmas); --samples N: the fine fit's samples per date, --detail's fit from the
+// truth's too (default 40000; the ablation of how much of the stable space it measures: all of a site's points
+// at 0.35 m, rather than one in about four).
 // Measured under load 20-28 (tuning 2001-2003, 40000 -> 160000): rotation error 0.0010 / 0.0036 / 0.0017 ->
 // 0.0011 / 0.0024 / 0.0021 deg, translation 0.4 / 1.0 / 0.8 -> 0.6 / 0.7 / 0.8 mm, sd yaw 0.0085 / 0.0089 / 0.0088
 // -> 0.0048 / 0.0037 / 0.0094 deg, sd x 4.6 / 1.1 / 1.7 -> 3.7 / 0.6 / 1.1 mm, max error / sd 0.74 / 0.50 / 0.70 ->
 // 0.98 / 0.61 / 0.97 (80000 on 2001: 0.0012 deg, sd yaw 0.0059, 0.93); held-out 1020 (0.0104 deg, sd yaw 0.0060
-// at 40000, the last stop's run) 0.0060 deg, 2.9 mm, sd yaw 0.0082, 1.12 sd; held-out 1036 (accepted at 40000, 3.6 sd
-// in z) refused: the jackknife's spread in x 36.3 times the clustered sd (at most 30), which more samples shrink
+// at 40000, the last stop's run) 0.0060 deg, 2.9 mm, sd yaw 0.0082, 1.12 sd (--detail: from the truth on the true
+// mask its yaw error is 0.0096 deg at 40000, 0.0049 at 160000: 1020's yaw is the fine fit's sampling of the stable
+// space, not the mask nor the search; its yaw widening 3.3 -> 6.6, so the sd grows); held-out 1036 (accepted at
+// 40000, 3.6 sd in z) refused: the jackknife's spread in x 36.3 times the clustered sd (at most 30), which more samples shrink
 // while the sectors' disagreement stays; about 1.5-2 times the CPU a site. Not the default: the sds shrink on 2
 // of 3 tuning sites, the errors do not, and a refusal comes in.
 // Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
