@@ -18,9 +18,9 @@
 // at 40000, the last stop's run) 0.0060 deg, 2.9 mm, sd yaw 0.0082, 1.12 sd (--detail: from the truth on the true
 // mask its yaw error is 0.0096 deg at 40000, 0.0049 at 160000: 1020's yaw is the fine fit's sampling of the stable
 // space, not the mask nor the search; its yaw widening 3.3 -> 6.6, so the sd grows); held-out 1036 (accepted at
-// 40000, 3.6 sd in z) refused: the jackknife's spread in x 36.3 times the clustered sd (at most 30), which more samples shrink
-// while the sectors' disagreement stays; about 1.5-2 times the CPU a site. Not the default: the sds shrink on 2
-// of 3 tuning sites, the errors do not, and a refusal comes in.
+// 40000, 3.6 sd in z) refused: the jackknife's spread in x 36.3 times the clustered sd (at most 30), which more
+// samples shrink while the sectors' disagreement stays; about 1.5-2 times the CPU a site. Not the default: the
+// sds shrink on 2 of 3 tuning sites, the errors do not, and a refusal comes in.
 // Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
 // planes over a fixed 12 centroids (before) 46 accepted, 4 refused, 0 off by more than 5 cm, max 10.6 mm /
 // 0.0145 deg, 35 within 2 cm and 0.01 deg, 44/46 within 3 sd; over a fixed 6: 48 accepted, 2 refused, 0 off,
