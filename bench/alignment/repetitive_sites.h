@@ -11,16 +11,17 @@
 // min_plane_neighbours, plane_stop_sigmas); --samples N: the fine fit's samples per date, --detail's fit from the
 // truth's too (default 40000; the ablation of how much of the stable space it measures: all of a site's points
 // at 0.35 m, rather than one in about four).
-// Measured under load 20-28 (tuning 2001-2003, 40000 -> 160000): rotation error 0.0010 / 0.0036 / 0.0017 ->
-// 0.0011 / 0.0024 / 0.0021 deg, translation 0.4 / 1.0 / 0.8 -> 0.6 / 0.7 / 0.8 mm, sd yaw 0.0085 / 0.0089 / 0.0088
-// -> 0.0048 / 0.0037 / 0.0094 deg, sd x 4.6 / 1.1 / 1.7 -> 3.7 / 0.6 / 1.1 mm, max error / sd 0.74 / 0.50 / 0.70 ->
-// 0.98 / 0.61 / 0.97 (80000 on 2001: 0.0012 deg, sd yaw 0.0059, 0.93); held-out 1020 (0.0104 deg, sd yaw 0.0060
+// Measured (tuning 2001-2006, 40000 -> 160000): rotation error 0.0010 / 0.0036 / 0.0017 / 0.0077 / 0.0059 /
+// 0.0034 -> 0.0011 / 0.0024 / 0.0021 / 0.0045 / 0.0045 / 0.0012 deg (median 0.0035 -> 0.0023), translation
+// median 1.5 -> 0.75 mm, sd yaw median 0.0087 -> 0.0064 deg, max error / sd 0.74 / 0.50 / 0.70 / 2.89 / 2.58 /
+// 0.99 -> 0.98 / 0.61 / 0.97 / 1.23 / 2.04 / 0.75 (median 0.87 -> 0.98), 6 of 6 within 3 sd either way (80000
+// on 2001: 0.0012 deg, sd yaw 0.0059, 0.93); held-out 1020 (0.0104 deg, sd yaw 0.0060
 // at 40000, the last stop's run) 0.0060 deg, 2.9 mm, sd yaw 0.0082, 1.12 sd (--detail: from the truth on the true
 // mask its yaw error is 0.0096 deg at 40000, 0.0049 at 160000: 1020's yaw is the fine fit's sampling of the stable
 // space, not the mask nor the search; its yaw widening 3.3 -> 6.6, so the sd grows); held-out 1036 (accepted at
 // 40000, 3.6 sd in z) refused: the jackknife's spread in x 36.3 times the clustered sd (at most 30), which more
-// samples shrink while the sectors' disagreement stays; about 1.5-2 times the CPU a site. Not the default: the
-// sds shrink on 2 of 3 tuning sites, the errors do not, and a refusal comes in.
+// samples shrink while the sectors' disagreement stays; about 1.5-2 times the CPU a site. Not made the default this
+// stop: 1036's refusal (the inflation cap meets the smaller clustered sd) and the 500k pair's 30 s bar come first.
 // Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
 // planes over a fixed 12 centroids (before) 46 accepted, 4 refused, 0 off by more than 5 cm, max 10.6 mm /
 // 0.0145 deg, 35 within 2 cm and 0.01 deg, 44/46 within 3 sd; over a fixed 6: 48 accepted, 2 refused, 0 off,
