@@ -120,19 +120,6 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
         const auto wide = other_.surfaceNear(p, 2 * r);
         if (off(PointRule::PlaneOffset)) return Verdict::Unchanged;
         if (!sensorSide(near)) return Verdict::NoEvidence;
-        // Both dates' surfaces there rougher than two robust deviations of the stable spread (half the
-        // plane distance, RMS off their planes): a crown's cap, whose sway by decimetres is no change, not a
-        // surface displaced by more than its noise. Sparse LiDAR seeds 1-3 (bench_families): precision
-        // 0.9664 / 0.9611 / 0.9821 -> 0.9695 / 0.9709 / 0.9832, F1 0.9538 / 0.9479 / 0.9400 -> 0.9552 /
-        // 0.9526 / 0.9406 (seed 2: crown points flagged 138 -> 68); every other family number for number
-        // the same. A third of the plane distance: LiDAR precision up to 0.9751-0.9862, but yard and
-        // earthworks F1 -0.0001; the other date's roughness alone (over a quarter): earthworks F1 -0.012
-        // to -0.017 (a heap's curved flank is rough at a surface distance on both dates too: that is what
-        // the own date's test keeps).
-        const auto rough = [&](const PointColumns::LocalSurface& s) {
-          return s.spread(0) > 0.25f * s_.plane_distance * s_.plane_distance;
-        };
-        if (rough(near) && rough(own_.surfaceNear(p, r))) return Verdict::Unchanged;
         return wide.planar && std::abs(wide.distance) <= s_.plane_distance ? Verdict::Unchanged : Verdict::Changed;
       }
       if (near.points >= PointColumns::kMinPlanePoints)  // the cheapest test first
