@@ -15,7 +15,6 @@ namespace volchange::registration::detail {
 namespace {
 
 constexpr int kPartIterations = 20;
-constexpr int kMinParts = PrecisionCheck::kMinSettled;
 /// Sectors about the centre for the delete-a-sector jackknife: each left out in turn. More give the
 /// variance more degrees of freedom, at one short fit each; each must stay wide enough that what biases
 /// one (an edge's planes, a misfit along a wall) is its own, not its neighbour's.
@@ -122,7 +121,7 @@ PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPl
   }
   fine.setOptions(saved);
   check.sectors = int(left_out.size());
-  if (check.sectors >= kMinParts) {
+  if (check.sectors >= PrecisionCheck::kMinSettled) {
     Eigen::Matrix<double, 6, 1> var = Eigen::Matrix<double, 6, 1>::Zero();
     for (const auto& d : left_out) var += d.cwiseAbs2();
     var *= double(check.sectors - 1) / double(check.sectors);
@@ -136,7 +135,7 @@ PrecisionCheck checkPrecision(RobustPointToPlaneIcp& fine, const RobustPointToPl
   auto withMask = [&](const Eigen::Matrix<double, 6, 1>& k) {
     return (k.cwiseAbs2() + check.mask.cwiseAbs2()).cwiseSqrt();
   };
-  if (check.parts < kMinParts) {
+  if (check.parts < PrecisionCheck::kMinSettled) {
     check.inflation = withMask(check.jackknife.cwiseMax(1.0));
     return check;
   }
