@@ -249,15 +249,24 @@ bool PointVerdict::displacedAlongFacing(const Eigen::Vector3f& p, OwnSurface& mi
   // 0.001-0.002 of F1 (seeds 1-3: 0.9587 / 0.9624 / 0.9502 -> 0.9575 / 0.9611 / 0.9484).
   const bool along = own.planar && std::abs(own.normal.dot(s_.facing_axis)) < 0.5f;
   if (along && s_.max_hole_size > 0.0 && bracketedAlongPlane(own, p)) return false;
-  return displacedAlong(p, s_.facing_axis, along ? &own.normal : nullptr);
+  return displacedAlong(p, s_.facing_axis, along ? &own.normal : nullptr, true);
 }
 
-bool PointVerdict::displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis, const Eigen::Vector3f* plane) const {
+bool PointVerdict::displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis, const Eigen::Vector3f* plane,
+                                  bool runs_on) const {
   const float r = s_.surface_distance;
   // Probes of 0.9 r every 1.5 r leave no gap along the walk: a surface across it is met.
   const int steps = std::min(64, std::max(1, static_cast<int>(std::ceil(s_.displacement_reach / (1.5f * r))) - 1));
   const float step = std::max(1.5f * r, s_.displacement_reach / static_cast<float>(steps + 1));
   const float probe = 0.9f * r;
+  // Whether p's own date holds a point within r of every step of the walk from its start up to step i
+  // (excluded): what it holds at step i is then p's own surface running on along the walk, not an
+  // occluder in front of p.
+  const auto runsOnTo = [&](const Eigen::Vector3f& start, const Eigen::Vector3f& n, int i) {
+    for (int k = 0; k < i; ++k)
+      if (!own_.hasPointWithin(start + n * (step * static_cast<float>(k)), r)) return false;
+    return true;
+  };
   for (const float sign : {1.0f, -1.0f}) {
     const Eigen::Vector3f n = sign * axis;
     const Eigen::Vector3f start = p + n * r;
@@ -271,9 +280,18 @@ bool PointVerdict::displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3
       // other date saw): an occluder crosses p's plane, seen on both sides. The probes (0.45 r, 0.6 r off
       // the plane) reach within 0.15 r of it: where the noise reaches that far, p's surface's own points
       // fill both, and the walk stops as it would without a plane.
+      // Without a plane (p by an edge of its surface: a balcony's front by its top, sides and floor, a
+      // storey's side by its front), the own date's points at q are an occluder unless they run on from
+      // p all along the walk (\p runs_on, the walk along the facing axis): the face beside p's edge, which
+      // runs along the line of sight to the other date's facade it ends on, not something in front of p.
+      // Facade family, seeds 1-3 (detection_breakdown): the balconies' points lost 5,569 -> 2,306 (3,819
+      // of the 5,569 lay within 0.1 m of an edge), the openings' backs under a bricked-up infill 2,903 ->
+      // 738, the old roof under the added storey 3,421 -> 1,754; F1 0.9561 / 0.9601 / 0.9476 -> 0.9702 /
+      // 0.9722 / 0.9648, precision 0.9996 / 0.9990 / 0.9937 -> 0.9996 / 0.9989 / 0.9938. On the walk
+      // along p's normal too (every family) it cost the yard's seed 3 precision 0.9705 -> 0.9697.
       const bool occluder = plane ? own_.hasPointWithin(q + *plane * (0.6f * r), 0.45f * r) &&
                                         own_.hasPointWithin(q - *plane * (0.6f * r), 0.45f * r)
-                                  : own_.hasPointWithin(q, r);
+                                  : own_.hasPointWithin(q, r) && !(runs_on && runsOnTo(start, n, i));
       if (occluder) break;
       // The displaced surface: a plane about across the walk (within 37 degrees), not stray points.
       const auto moved = other_.surfaceNear(q, 2 * r);

@@ -98,8 +98,11 @@ class PointVerdict {
   /// Whether the other date's surface lies across \p axis (unit), ahead of p or behind it within the
   /// displacement reach, where p's own date saw nothing (the first surface met on each side decides).
   /// With \p plane (p's own plane's normal, the walk running along that plane), where p's own date
-  /// sees it on one side of that plane only.
-  bool displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis, const Eigen::Vector3f* plane = nullptr) const;
+  /// sees it on one side of that plane only. With \p runs_on (the walk along a level facing axis, the
+  /// sensor's line of sight), p's own date's surface running on from p along the walk to where the other
+  /// date's surface is met is no occluder: the face beside p's edge, seen along it.
+  bool displacedAlong(const Eigen::Vector3f& p, const Eigen::Vector3f& axis, const Eigen::Vector3f* plane = nullptr,
+                      bool runs_on = false) const;
   enum class Sight { Nothing, Covered, SeenThrough };
   Sight alongSight(const Eigen::Vector3f& p, const Eigen::Vector3f& sight) const;
 

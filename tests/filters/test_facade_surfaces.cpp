@@ -85,5 +85,34 @@ TEST(FacadeSurfaces, ABalconysFloorAndSidesAreFoundAndAHoleInAStandingOneIsNot) 
   EXPECT_LE(over_hole, 0.02);
 }
 
+// A new balcony's points by its edges (within 2.5 point spacings of another of its faces or of the wall):
+// there a point's neighbourhood over two surface distances holds two faces, no plane, and the walk along
+// the facing axis ran along the adjacent face, whose own points it took for an occluder in front of the
+// point. Measured (the scene above): before PointVerdict::displacedAlong's walk along p's own surface,
+// the edges 0.275 found, the faces away from them 0.961; after, 0.796 and 0.965 (and the test above:
+// front 0.871 -> 0.943, floor / top / sides 0.768 -> 0.917).
+TEST(FacadeSurfaces, ANewBalconysEdgesAreFound) {
+  const Facade f = facade();
+  HierarchicalOctreeComparator comparator;
+  test::compare(comparator, f.reference.cloud, f.target.cloud);
+  // The added balcony: x 2-5, y -1.2-0, z 2.2-3.3 (see facade()).
+  const Eigen::Vector3d lo(2.0, -1.2, 2.2), hi(5.0, 0.0, 3.3);
+  constexpr double kEdge = 2.5 * 0.04;
+  std::size_t edge = 0, edge_found = 0, inner = 0, inner_found = 0;
+  for (std::size_t i = 0; i < f.target.label.size(); ++i) {
+    if (f.target.label[i] != kFront && f.target.label[i] != kAlong) continue;
+    const Eigen::Vector3d p = f.target.cloud.points[i].cast<double>() + f.target.cloud.shift;
+    int near_bounds = 0;  // the coordinates within kEdge of a bound: 1 on a face, 2 by an edge
+    for (int a = 0; a < 3; ++a) near_bounds += std::min(std::abs(p[a] - lo[a]), std::abs(p[a] - hi[a])) < kEdge;
+    const bool found = comparator.targetChanged()[i] != 0;
+    (near_bounds >= 2 ? edge : inner) += 1;
+    (near_bounds >= 2 ? edge_found : inner_found) += found;
+  }
+  const double at_edges = double(edge_found) / double(edge), away = double(inner_found) / double(inner);
+  std::printf("added balcony: %zu points by its edges, %.3f found; %zu away from them, %.3f found\n", edge, at_edges, inner, away);
+  EXPECT_GE(at_edges, 0.7);
+  EXPECT_GE(away, 0.8);
+}
+
 }  // namespace
 }  // namespace volchange
