@@ -355,6 +355,9 @@ bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine, Cove
         if (dx != 0 || dy != 0) counts += other_.countByHeight(cx + dx, cy + dy, p.z(), r);
   }
   const bool above = counts.above >= s_.evidence_points, below = counts.below >= s_.evidence_points;
+  // With nothing of the other date under p, what follows is evidence from above: the vertical must be
+  // p's line of sight (see seenFromAbove).
+  if (!below && !seenFromAbove(p)) return false;
   // Level points in p's column may be a wall's beside p, a column being wider than the surface distance.
   if (counts.level != 0) return above && !below && hiddenBehindWall(p, mine, cover);
   // A roof of the other date over p hid it (a new container or heap over the ground, the old roof
@@ -369,6 +372,25 @@ bool PointVerdict::surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine, Cove
   // bay for the hole's rims (yard seed 1: 3,519 of the moved cars' points lost there).
   if (!above && levelSurfaceUnder(p)) return true;
   return s_.max_hole_size <= 0.0 || !bracketed(p, mine.get());
+}
+
+// A survey along a level axis (the date's facing axis, a facade seen from the front) sees a wall from the
+// side and an underside from below: the vertical is the line of sight of a surface facing up only, whose
+// own date holds nothing over it in its column (a roof's top, the top of a balcony). Elsewhere the other
+// date's surface over p (a roof or a slab that p's own date saw as well) says nothing of whether the other
+// date saw p's place, and a hole of the other date's under it reaching the surface's edge was taken for
+// change: the facade family's controls (detection_breakdown --family facade --control, seeds 1-3) flagged
+// 238 / 0 / 0 points, 236 of them on the building's underside (its bottom, 9 m under the roof), 0 now. On
+// the change pairs F1 0.9702 / 0.9722 / 0.9648 -> 0.9700 / 0.9718 / 0.9672, precision 0.9996 / 0.9989 /
+// 0.9938 -> 0.9996 / 0.9989 / 0.9994 (seed 3: 393 -> 35 false points); the other families, whose axis is
+// the vertical, and the demolition series number for number the same. Column evidence off altogether on
+// such dates (--disabled-rules 2) lost recall 0.9425 -> 0.9108 (seed 1: the storeys' and balconies' walls
+// over the other date's level surfaces); counting the other date's points over such a p as none (so that
+// those under it decided alone) flagged 589 / 570 on seeds 1 and 2 against 42 / 158, and 187 of seed 2's
+// control.
+bool PointVerdict::seenFromAbove(const Eigen::Vector3f& p) const {
+  if (s_.facing_axis.squaredNorm() == 0.0f || std::abs(s_.facing_axis.z()) >= kVertical) return true;
+  return own_.countByHeight(own_.cellOf(p.x(), 0), own_.cellOf(p.y(), 1), p.z(), s_.surface_distance).above == 0;
 }
 
 // p sits in a hole of the other date's surface when that surface goes on, on both sides of p, within

@@ -72,6 +72,10 @@ class PointVerdict {
   class CoverAbove;
 
   bool surfaceMoved(const Eigen::Vector3f& p, OwnSurface& mine, CoverAbove& cover) const;
+  /// Whether p's vertical may be its line of sight: always on a date seen from above (its facing axis
+  /// vertical or unknown); on a date surveyed along a level axis, where p's own date holds nothing over p
+  /// in its column (a roof's top, not a wall or an underside).
+  bool seenFromAbove(const Eigen::Vector3f& p) const;
   bool levelInColumn(const Eigen::Vector3f& p, float band) const;
   bool wallMayHide(const Eigen::Vector3f& p) const;
   bool hiddenBehindWall(const Eigen::Vector3f& p, OwnSurface& mine, CoverAbove& cover) const;

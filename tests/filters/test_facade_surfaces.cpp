@@ -114,5 +114,43 @@ TEST(FacadeSurfaces, ANewBalconysEdgesAreFound) {
   EXPECT_GE(away, 0.8);
 }
 
+// Nothing changed on a facade with a canopy (a slab 6 x 1.5 m, 0.2 m thick, 3 m up), surveyed twice from the
+// front; the second date did not see the canopy's underside by one of its corners (x 2-3.5, the front 1 m:
+// an occlusion hole reaching two of its edges). A survey along a level axis sees an underside from below,
+// never along the vertical: the other date's canopy top over those points, which their own date saw as
+// well, says nothing of whether their place was seen (PointVerdict::seenFromAbove). Measured: before,
+// 0.259 of the first date's underside over the hole flagged; after, 0. (The facade family's controls,
+// seeds 1-3: 238 / 0 / 0 points flagged before, all but 2 of seed 1's on the building's underside; 0 after.)
+TEST(FacadeSurfaces, AHoleInACanopysUndersideIsNotChange) {
+  enum : std::uint8_t { kOther = 0, kUnderHole = 1 };
+  test::SurfaceSampler s(23, 0.04, 0.005);
+  test::LabelledCloud dates[2];
+  const auto in_hole = [](const Eigen::Vector3d& p) { return p.x() < 3.5 && p.y() < -0.5; };
+  for (int d = 0; d < 2; ++d) {
+    test::LabelledCloud& out = dates[d];
+    // The wall, but where the canopy stands against it.
+    s.rectangle(out, {0, 0, 0}, {10, 0, 0}, {0, 0, 8}, kOther,
+                [](const Eigen::Vector3d& p) { return p.x() > 2.0 && p.x() < 8.0 && p.z() > 3.0 && p.z() < 3.2; });
+    s.rectangle(out, {2, -1.5, 3.2}, {6, 0, 0}, {0, 1.5, 0}, kOther);  // top
+    s.rectangle(out, {2, -1.5, 3.0}, {6, 0, 0}, {0, 0, 0.2}, kOther);  // front
+    s.rectangle(out, {2, -1.5, 3.0}, {0, 1.5, 0}, {0, 0, 0.2}, kOther);  // sides
+    s.rectangle(out, {8, -1.5, 3.0}, {0, 1.5, 0}, {0, 0, 0.2}, kOther);
+    if (d == 0) {
+      s.rectangle(out, {2, -1.5, 3.0}, {6, 0, 0}, {0, 1.5, 0}, kOther, in_hole);  // the underside, but over the hole
+      s.rectangle(out, {2, -1.5, 3.0}, {6, 0, 0}, {0, 1.5, 0}, kUnderHole, [&](const Eigen::Vector3d& p) { return !in_hole(p); });
+    } else {
+      s.rectangle(out, {2, -1.5, 3.0}, {6, 0, 0}, {0, 1.5, 0}, kOther, in_hole);
+    }
+  }
+  HierarchicalOctreeComparator comparator;
+  test::compare(comparator, dates[0].cloud, dates[1].cloud);
+  const double over_hole = test::flaggedFraction(comparator.referenceChanged(), dates[0].label,
+                                                 [](std::uint8_t l) { return l == kUnderHole; });
+  const double rest = test::flaggedInBoth(comparator, dates[0], dates[1], kOther);
+  std::printf("no change: the underside over the other date's hole %.4f flagged, the rest %.4f\n", over_hole, rest);
+  EXPECT_LE(over_hole, 0.01);
+  EXPECT_LE(rest, 0.001);
+}
+
 }  // namespace
 }  // namespace volchange
