@@ -245,6 +245,7 @@ int main(int argc, char** argv) {
           {"under the other date's cover", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::UnderCover); }},
           {"outliers never change", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::Outliers); }},
           {"seen through", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::SeenThrough); }},
+          {"crown cap", [](HierarchicalOctreeComparator::Options& o) { o.disabled_rules |= unsigned(PR::CrownCap); }},
           {"component filter", [](HierarchicalOctreeComparator::Options& o) { o.min_component = 1; }},
           {"component extent (0 m)", [](HierarchicalOctreeComparator::Options& o) { o.min_component_extent = 0.0; }},
       };

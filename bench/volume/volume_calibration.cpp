@@ -109,6 +109,8 @@ int main(int argc, char** argv) {
     ("hole-fill-distance", po::value(&options.volume.hole_fill_distance)->default_value(options.volume.hole_fill_distance),
      "the volume's hole fill distance, m")
     ("leaf-size", po::value(&options.detection.leaf_size)->default_value(0.0), "the detector's leaf, m (0 = automatic)")
+    ("disabled-rules", po::value(&options.detection.disabled_rules)->default_value(0),
+     "detector PointRule bits switched off (a sum, e.g. 256: crown cap)")
     ("verbose", "each family pair's volume report and the 8 cells that carry the most volume")
     ("truth-voxels", "the volume stage alone: fed the voxels of the truly changed points, not the detector's")
 #ifdef VOLCHANGE_HAVE_FAMILIES

@@ -1,5 +1,6 @@
 #include "point_verdict.h"
 
+#include "crown_cap.h"
 #include "wall_under_roof.h"
 
 #include <Eigen/Geometry>
@@ -120,6 +121,8 @@ PointVerdict::Result PointVerdict::judge(const Eigen::Vector3f& p, const Eigen::
         const auto wide = other_.surfaceNear(p, 2 * r);
         if (off(PointRule::PlaneOffset)) return Verdict::Unchanged;
         if (!sensorSide(near)) return Verdict::NoEvidence;
+        if (!off(PointRule::CrownCap) && roughOnBothDates(near, own_.surfaceNear(p, r), s_.plane_distance))
+          return Verdict::Unchanged;
         return wide.planar && std::abs(wide.distance) <= s_.plane_distance ? Verdict::Unchanged : Verdict::Changed;
       }
       if (near.points >= PointColumns::kMinPlanePoints)  // the cheapest test first

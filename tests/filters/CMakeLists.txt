@@ -6,7 +6,7 @@ set(sources test_hierarchical_octree_comparator.cpp test_free_space_evidence.cpp
             synthetic_site.cpp)
 set(libs volchange::filters volchange_test_support)
 if(TARGET volchange_scene)
-  list(APPEND sources test_detection_on_scene.cpp test_detection_on_families.cpp)
+  list(APPEND sources test_detection_on_scene.cpp test_detection_on_families.cpp test_swaying_crowns.cpp)
   list(APPEND libs volchange::scene)
 endif()
 volchange_add_test_suite(test_filters SOURCES ${sources} LIBS ${libs})

@@ -25,6 +25,10 @@ ChangedSpace ChangedSpace::detect(const std::vector<Eigen::Vector3f>& reference,
   // one level at these coarse cells flags more of the stable space (the demolition series' first-to-last
   // crop, 5 m around both buildings, then no longer settles).
   options.max_coarse_subvoxel = std::numeric_limits<double>::infinity();
+  // A swaying crown is no change for the volumes (PointRule::CrownCap), but no stable surface either: a
+  // fit that keeps it slides (RepetitiveSiteAlignment.StartsFromAGivenInitialTransform and held-out site
+  // 1041 refused as degenerate with the rule on), so the mask keeps the crowns it flags out of the fit.
+  options.disabled_rules = static_cast<unsigned>(HierarchicalOctreeComparator::PointRule::CrownCap);
   options.threads = threads;
   options.progress = progress;
   comparator.setOptions(options);

@@ -117,6 +117,7 @@ class HierarchicalOctreeComparator {
     FacingDisplacement = 32,  ///< the displacement test along the level axis the date's surfaces face
     UnderCover = 64,     ///< changed when the other date's surface lies over the point's column and its own not
     SeenThrough = 128,   ///< a point over a level surface its own date saw all round under it is not change (kSeenThroughFacing)
+    CrownCap = 256,      ///< off the other date's plane where both dates' surfaces are rough (a swaying crown) is not change; the alignment's mask switches it off
   };
 
   struct Options {
@@ -210,7 +211,8 @@ class HierarchicalOctreeComparator {
     /// where the point's own date saw nothing, has moved (a bricked-up opening, a storey or a balcony
     /// added, a car gone from the ground). Metres, like the changes it finds; 0 disables the test.
     double displacement_reach = 4.0;
-    /// PointRule bits switched off: for ablation studies only (bench_families --ablation); 0 = every
+    /// PointRule bits switched off: for ablation studies (bench_families --ablation), and CrownCap for
+    /// the alignment's change mask (a crown is not change, nor stable ground to fit on); 0 = every
     /// rule on. The hole test, the displacement test and the component filter have their own options.
     unsigned disabled_rules = 0;
     /// Along what the free-space evidence of the point step looks ("did the other date see through where
