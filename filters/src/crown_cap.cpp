@@ -8,6 +8,12 @@ namespace volchange::detail {
 // 0.9751-0.9862, but yard and earthworks F1 -0.0001; the other date's roughness alone (over a quarter):
 // earthworks F1 -0.012 to -0.017 (a heap's curved flank is rough at a surface distance on both dates too:
 // that is what the own date's test keeps).
+// Not kept (h21g, seeds 1-3): the same test over two surface distances as well (either scale rough on both
+// dates), for the crowns whose other date holds only the five or six points of a plane within one surface
+// distance (earthworks): sparse LiDAR F1 0.9524 / 0.9487 / 0.9391 -> 0.9574 / 0.9531 / 0.9403, its controls
+// 0 flagged on every seed, the earthworks controls 0.00013 / 0.00026 / 0.00011 -> 0 / 0.00016 / 0.00006, but
+// a moved car's edges are as rough over two surface distances as a crown (their covariances alike): yard
+// F1 0.8405 -> 0.8244 (seed 1); with p's own date rough within one surface distance too, 0.8284.
 bool roughOnBothDates(const PointColumns::LocalSurface& other_near, const PointColumns::LocalSurface& own_near,
                       float plane_distance) {
   const float half = 0.5f * plane_distance;
