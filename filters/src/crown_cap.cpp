@@ -13,7 +13,9 @@ namespace volchange::detail {
 // distance (earthworks): sparse LiDAR F1 0.9524 / 0.9487 / 0.9391 -> 0.9574 / 0.9531 / 0.9403, its controls
 // 0 flagged on every seed, the earthworks controls 0.00013 / 0.00026 / 0.00011 -> 0 / 0.00016 / 0.00006, but
 // a moved car's edges are as rough over two surface distances as a crown (their covariances alike): yard
-// F1 0.8405 -> 0.8244 (seed 1); with p's own date rough within one surface distance too, 0.8284.
+// F1 0.8405 -> 0.8244 (seed 1); with p's own date rough within one surface distance too, 0.8284; with the
+// two dates' planes over two surface distances within 26 degrees of each other (a crown swayed keeps its
+// shape), 0.8357 (the LiDAR and earthworks gains the same).
 bool roughOnBothDates(const PointColumns::LocalSurface& other_near, const PointColumns::LocalSurface& own_near,
                       float plane_distance) {
   const float half = 0.5f * plane_distance;
