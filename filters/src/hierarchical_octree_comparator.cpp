@@ -334,6 +334,12 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   const double widest = opt.max_coarse_subvoxel > 0.0 ? opt.max_coarse_subvoxel : kAutoCoarseSubvoxel;
   while (coarse_levels > 1 && leaf * std::ldexp(1.0, coarse_levels - levels) > widest) --coarse_levels;
   const int coarse = opt.coarse_depth > 0 ? std::min(opt.coarse_depth, depth) : std::max(1, depth - coarse_levels);
+  // Where even one level up the sub-voxels are wider than that, the coarse node is also scored on the
+  // tree's own cells (its finest sub-voxels, which hold the median count the finest depth was chosen
+  // for): see Options::max_coarse_subvoxel.
+  const int coarse_split = finest - coarse;
+  const bool split_finer = opt.coarse_depth == 0 && opt.threshold == 0.0 && coarse_split > levels &&
+                           cube_size / std::ldexp(1.0, coarse + levels) > widest;
   summary.depth = depth;
   summary.coarse_depth = coarse;
   summary.leaf_size = leaf;
@@ -412,6 +418,8 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
   std::vector<std::vector<NodeRef>> examined(static_cast<std::size_t>(depth) + 1);
   examined[static_cast<std::size_t>(coarse)] = nodesAtDepth(tree, cube_root, coarse);
   std::vector<NodeRef> level_nodes = examined[static_cast<std::size_t>(coarse)];
+  const double finest_edge = cube_size / std::ldexp(1.0, finest);
+  const double finest_inverse_volume = 1.0 / (finest_edge * finest_edge * finest_edge);
   for (int d = coarse; d <= depth; ++d) {
     const auto t_depth = Clock::now();
     DepthSummary ds;
@@ -442,6 +450,10 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
         ChangeNodeData v = nodes[i].node->getValue();
         v.score = static_cast<float>(s.score);
         changed[i] = s.score > thresholds[i];
+        if (d == coarse && split_finer && !changed[i]) {
+          const NodeScore f = scoreNode(tree, nodes[i].node, coarse_split, ratio, finest_inverse_volume, scratch);
+          changed[i] = f.score > kAutoThresholdFactor * f.expected;
+        }
         v.state = changed[i] ? ChangeNodeData::Changed : ChangeNodeData::Unchanged;
         nodes[i].node->setValue(v);
       }

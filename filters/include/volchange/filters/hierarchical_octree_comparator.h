@@ -133,7 +133,18 @@ class HierarchicalOctreeComparator {
     /// levels up the sub-voxels are two leaves: 13.8 m on sparse airborne LiDAR (leaf 6.9 m), 3.8 m on
     /// earthworks and on the yard at 1.9 m leaves. Not fewer than one: scored at the finest depth, nodes
     /// hold too few points for the coarse bar (tried, seeds 1-3: the no-change controls flagged up to
-    /// 0.12% of their points against 0.06%, LiDAR precision 0.949 against 0.953).
+    /// 0.12% of their points against 0.06%, LiDAR precision 0.949 against 0.953). Where even one level
+    /// up the sub-voxels are wider than max_coarse_subvoxel (a leaf of metres: sparse airborne LiDAR at
+    /// a point a metre apart, 6.9-7.5 m leaves), a coarse node below the bar on its own sub-voxels is
+    /// scored again on the tree's cells under it (the finest depth's sub-voxels, which hold the median
+    /// count the finest depth was chosen for) and is changed when that score passes the same bar
+    /// (kAutoThresholdFactor times its own null mean): a one-storey building razed or built, lower than
+    /// the leaf, has its roof and the ground under it in one sub-voxel of the node but not of its
+    /// cells. Only with the automatic threshold and coarse depth. Measured (bench_families, LiDAR seeds
+    /// 1-3 and 11-40): F1 unchanged on 1-3, seed 14 (1.01 m spacing, two such buildings lost whole at
+    /// the coarse depth) 0.745 -> 0.904; the cost, swaying crowns a 3.5 m cell sees and a 7 m one
+    /// averages out (seed 15 precision -0.016); earthworks and the yard (1.9 m leaves) F1 +0.006-0.008 and
+    /// +0.002 on seeds 1-3 (stockpiles cut or grown within a sub-voxel).
     /// Coarser = fewer nodes to score but a small change must stand out of a larger node; finer = the
     /// hierarchy does less, and more points are judged (one level on the 500k demolition pair, leaf
     /// 0.63 m: +27% changed finest voxels, +5% CPU, the same changed points; there two levels are kept).
