@@ -1,6 +1,9 @@
 #include "synthetic_site.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 namespace volchange::test {
@@ -24,6 +27,13 @@ void SurfaceSampler::box(LabelledCloud& out, const Eigen::Vector3d& lo, const Ei
   const Eigen::Vector3d d = hi - lo;
   const Eigen::Vector3d ex(d.x(), 0, 0), ey(0, d.y(), 0), ez(0, 0, d.z());
   rectangle(out, {lo.x(), lo.y(), hi.z()}, ex, ey, l, skip);  // roof
+  sides(out, lo, hi, l, skip);
+}
+
+void SurfaceSampler::sides(LabelledCloud& out, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::uint8_t l,
+                           const Mask& skip) {
+  const Eigen::Vector3d d = hi - lo;
+  const Eigen::Vector3d ex(d.x(), 0, 0), ey(0, d.y(), 0), ez(0, 0, d.z());
   rectangle(out, lo, ex, ez, l, skip);                        // south
   rectangle(out, {lo.x(), hi.y(), lo.z()}, ex, ez, l, skip);  // north
   rectangle(out, lo, ey, ez, l, skip);                        // west
@@ -78,6 +88,16 @@ HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comp
   const auto summary = comparator.compute();
   std::cout << summary.FullReport();
   return summary;
+}
+
+void expectFlaggedShares(const HierarchicalOctreeComparator& comparator, const LabelledCloud& reference,
+                         const LabelledCloud& target, std::initializer_list<FlaggedShare> bounds) {
+  for (const FlaggedShare& b : bounds) {
+    const double share = flaggedInBoth(comparator, reference, target, b.label);
+    std::printf("%s %.4f\n", b.name, share);
+    EXPECT_GE(share, b.at_least) << b.name;
+    EXPECT_LE(share, b.at_most) << b.name;
+  }
 }
 
 }  // namespace volchange::test

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <random>
 #include <vector>
 
@@ -38,6 +39,8 @@ class SurfaceSampler {
   /// The rectangle corner + a*u + b*v, a, b in [0, 1]; label \p l; points where \p skip holds are left out.
   void rectangle(LabelledCloud& out, const Eigen::Vector3d& corner, const Eigen::Vector3d& u, const Eigen::Vector3d& v,
                  std::uint8_t l, const Mask& skip = {});
+  /// The four upright faces of an axis-aligned box (its walls: no roof, no bottom).
+  void sides(LabelledCloud& out, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::uint8_t l, const Mask& skip = {});
   /// The faces of an axis-aligned box except its bottom.
   void box(LabelledCloud& out, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::uint8_t l, const Mask& skip = {});
   /// \p n points scattered uniformly in a ball (a speck, a tree crown).
@@ -52,6 +55,12 @@ class SurfaceSampler {
 /// A 40 x 40 m site, label 0: ground at z = 0 and a 10 x 10 x 8 m building at x, y in [5, 15]; \p skip: holes.
 void addSite(SurfaceSampler& sampler, LabelledCloud& out, const Mask& skip = {});
 
+/// Whether \p p lies over the footprint of the box [lo, hi] grown by \p margin in x and y.
+inline bool overFootprint(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                          double margin = 0.0) {
+  return p.x() > lo.x() - margin && p.x() < hi.x() + margin && p.y() > lo.y() - margin && p.y() < hi.y() + margin;
+}
+
 /// Fraction of points with flag set among those whose label satisfies \p which.
 double flaggedFraction(const std::vector<std::uint8_t>& flags, const std::vector<std::uint8_t>& label,
                        const std::function<bool(std::uint8_t)>& which);
@@ -60,6 +69,16 @@ double flaggedFraction(const std::vector<std::uint8_t>& flags, const std::vector
 /// \p target).
 double flaggedInBoth(const HierarchicalOctreeComparator& comparator, const LabelledCloud& reference,
                      const LabelledCloud& target, std::uint8_t which);
+
+/// Bounds on the share of one label's points flagged (flaggedInBoth).
+struct FlaggedShare {
+  std::uint8_t label;
+  const char* name;
+  double at_least, at_most;
+};
+/// Prints each label's flagged share and expects it within its bounds.
+void expectFlaggedShares(const HierarchicalOctreeComparator& comparator, const LabelledCloud& reference,
+                         const LabelledCloud& target, std::initializer_list<FlaggedShare> bounds);
 
 /// Runs \p comparator on the pair with \p options and prints its full report (shown on failure).
 HierarchicalOctreeComparator::Summary compare(HierarchicalOctreeComparator& comparator, const PointCloud& reference,

@@ -9,15 +9,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <utility>
 
 namespace volchange {
 namespace {
 
 enum Label : std::uint8_t { kStable = 0, kRazedRoof = 1, kBuiltRoof = 2, kStandingRoof = 3, kWall = 4, kUnder = 5 };
-
-struct Pair {
-  test::LabelledCloud reference, target;
-};
 
 /// A 120 x 120 m block on flat ground: a 16 x 16 x 10 m building that stands, a 24 x 20 x 4 m shed
 /// razed between the dates, and a 22 x 22 x 3.5 m one built (wide enough to fill the smallest kept
@@ -25,17 +22,18 @@ struct Pair {
 /// date, 1.2 m on the second (0.83 and 0.69 points/m^2), walls every four spacings, 4 cm noise. The
 /// ground under the razed and the built footprints, and every wall, are in neither count (kUnder,
 /// kWall): this test is about the roofs, which nothing but the coarse stage can lose.
-Pair site() {
-  Pair y;
+std::pair<test::LabelledCloud, test::LabelledCloud> site() {
+  std::pair<test::LabelledCloud, test::LabelledCloud> y;
   const double noise = 0.04;
   const Eigen::Vector3d standing_lo(80.0, 80.0, 0.0), standing_hi(96.0, 96.0, 10.0);
   const Eigen::Vector3d razed_lo(15.0, 20.0, 0.0), razed_hi(39.0, 40.0, 4.0);
   const Eigen::Vector3d built_lo(25.0, 70.0, 0.0), built_hi(47.0, 92.0, 3.5);
+  // The ground within 0.3 m of a wall (a few noises and the walls' sampling) counts with the footprint.
   const auto inFootprint = [](const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-    return p.x() > lo.x() - 0.3 && p.x() < hi.x() + 0.3 && p.y() > lo.y() - 0.3 && p.y() < hi.y() + 0.3;
+    return test::overFootprint(p, lo, hi, 0.3);
   };
   for (int d = 0; d < 2; ++d) {
-    test::LabelledCloud& out = d == 0 ? y.reference : y.target;
+    test::LabelledCloud& out = d == 0 ? y.first : y.second;
     const double spacing = d == 0 ? 1.1 : 1.2;
     test::SurfaceSampler surfaces(d == 0 ? 41u : 42u, spacing, noise), walls(d == 0 ? 43u : 44u, 4.0 * spacing, noise);
     const bool razed_there = d == 0, built_there = d == 1;
@@ -48,12 +46,8 @@ Pair site() {
         return is != l;
       });
     const auto addBuilding = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Label roof) {
-      const Eigen::Vector3d e = hi - lo, ex(e.x(), 0, 0), ey(0, e.y(), 0), ez(0, 0, e.z());
-      surfaces.rectangle(out, {lo.x(), lo.y(), hi.z()}, ex, ey, roof);
-      walls.rectangle(out, lo, ex, ez, kWall);
-      walls.rectangle(out, {lo.x(), hi.y(), lo.z()}, ex, ez, kWall);
-      walls.rectangle(out, lo, ey, ez, kWall);
-      walls.rectangle(out, {hi.x(), lo.y(), lo.z()}, ey, ez, kWall);
+      surfaces.rectangle(out, {lo.x(), lo.y(), hi.z()}, {hi.x() - lo.x(), 0, 0}, {0, hi.y() - lo.y(), 0}, roof);
+      walls.sides(out, lo, hi, kWall);
     };
     addBuilding(standing_lo, standing_hi, kStandingRoof);
     if (razed_there) addBuilding(razed_lo, razed_hi, kRazedRoof);
@@ -67,27 +61,17 @@ Pair site() {
 // and the built one on 0 (leaf 7.5 m: both roofs and the ground under them in one 7.5 m sub-voxel);
 // after, 0.998 and 1.000. The standing roof and the stable ground 0 either way.
 TEST(SparseLowBuildings, AOneStoreyBuildingRazedOrBuiltIsFoundWhenTheLeafIsTallerThanIt) {
-  const Pair y = site();
+  const auto y = site();
   HierarchicalOctreeComparator comparator;
-  const HierarchicalOctreeComparator::Summary summary = test::compare(comparator, y.reference.cloud, y.target.cloud);
+  const HierarchicalOctreeComparator::Summary summary = test::compare(comparator, y.first.cloud, y.second.cloud);
   std::printf("leaf %.2f m, depths %d..%d\n", summary.leaf_size, summary.coarse_depth, summary.depth);
   // The case this test is about: the finest voxel taller than both low roofs.
   ASSERT_GT(summary.leaf_size, 4.0);
-  struct Bound {
-    Label label;
-    const char* name;
-    double at_least, at_most;
-  };
-  const Bound bounds[] = {{kRazedRoof, "razed roof", 0.9, 1.0},
-                          {kBuiltRoof, "built roof", 0.9, 1.0},
-                          {kStandingRoof, "standing roof", 0.0, 0.01},
-                          {kStable, "stable ground", 0.0, 0.005}};
-  for (const Bound& b : bounds) {
-    const double share = test::flaggedInBoth(comparator, y.reference, y.target, b.label);
-    std::printf("%s %.4f\n", b.name, share);
-    EXPECT_GE(share, b.at_least) << b.name;
-    EXPECT_LE(share, b.at_most) << b.name;
-  }
+  test::expectFlaggedShares(comparator, y.first, y.second,
+                            {{kRazedRoof, "razed roof", 0.9, 1.0},
+                             {kBuiltRoof, "built roof", 0.9, 1.0},
+                             {kStandingRoof, "standing roof", 0.0, 0.01},
+                             {kStable, "stable ground", 0.0, 0.005}});
 }
 
 }  // namespace

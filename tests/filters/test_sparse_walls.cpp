@@ -30,7 +30,7 @@ Pair site() {
   const Eigen::Vector3d standing_lo(50.0, 50.0, 0.0), standing_hi(64.0, 64.0, 9.0);
   const Eigen::Vector3d razed_lo(15.0, 20.0, 0.0), razed_hi(31.0, 32.0, 8.0);
   const auto inFootprint = [](const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-    return p.x() > lo.x() && p.x() < hi.x() && p.y() > lo.y() && p.y() < hi.y();
+    return test::overFootprint(p, lo, hi);
   };
   for (int d = 0; d < 2; ++d) {
     test::LabelledCloud& out = d == 0 ? y.reference : y.target;
@@ -49,13 +49,9 @@ Pair site() {
         return is != l;
       });
     const auto addBuilding = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Label roof, Label wall) {
-      const Eigen::Vector3d e = hi - lo, ex(e.x(), 0, 0), ey(0, e.y(), 0), ez(0, 0, e.z());
-      surfaces.rectangle(out, {lo.x(), lo.y(), hi.z()}, ex, ey, roof);
+      surfaces.rectangle(out, {lo.x(), lo.y(), hi.z()}, {hi.x() - lo.x(), 0, 0}, {0, hi.y() - lo.y(), 0}, roof);
       const std::size_t first = out.label.size();
-      walls.rectangle(out, lo, ex, ez, wall);
-      walls.rectangle(out, {lo.x(), hi.y(), lo.z()}, ex, ez, wall);
-      walls.rectangle(out, lo, ey, ez, wall);
-      walls.rectangle(out, {hi.x(), lo.y(), lo.z()}, ey, ez, wall);
+      walls.sides(out, lo, hi, wall);
       for (std::size_t i = first; i < out.label.size(); ++i)
         if (out.cloud.points[i].z() < 0.5f) out.label[i] = kFoot;
     };
@@ -88,20 +84,13 @@ TEST(SparseWalls, ARazedBuildingsSparseWallsAreFoundAndStandingWallsAndOutliersA
   HierarchicalOctreeComparator comparator;
   test::compare(comparator, y.reference.cloud, y.target.cloud);
   // The share of each class's points flagged, on both dates, and its bounds (the bared ground: shown).
-  struct Bound {
-    Label label;
-    const char* name;
-    double at_least, at_most;
-  };
-  const Bound bounds[] = {{kRazedRoof, "razed roof", 0.95, 1.0},  {kRazedWall, "razed walls", 0.8, 1.0},
-                          {kBared, "bared ground", 0.0, 1.0},    {kStandingWall, "standing walls", 0.0, 0.02},
-                          {kOutlier, "outliers", 0.0, 0.01},      {kStable, "stable ground", 0.0, 0.005}};
-  for (const Bound& b : bounds) {
-    const double share = test::flaggedInBoth(comparator, y.reference, y.target, b.label);
-    std::printf("%s %.4f\n", b.name, share);
-    EXPECT_GE(share, b.at_least) << b.name;
-    EXPECT_LE(share, b.at_most) << b.name;
-  }
+  test::expectFlaggedShares(comparator, y.reference, y.target,
+                            {{kRazedRoof, "razed roof", 0.95, 1.0},
+                             {kRazedWall, "razed walls", 0.8, 1.0},
+                             {kBared, "bared ground", 0.0, 1.0},
+                             {kStandingWall, "standing walls", 0.0, 0.02},
+                             {kOutlier, "outliers", 0.0, 0.01},
+                             {kStable, "stable ground", 0.0, 0.005}});
 }
 
 }  // namespace
