@@ -9,7 +9,8 @@
 //       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed]
 //       [--principal-point truth|centre] [--calibration-sharing auto|shared|per-date] [--reuse-ours]
 //       [--object none|box|wall] [--object-coverage F] [--object-depth F]
-//       [--loss-scale-px F] [--final-max-error-px F] [--function-tolerance F] [--max-features N]
+//       [--loss-scale-px F] [--final-max-error-px F] [--final-loss huber|squared] [--function-tolerance F]
+//       [--max-features N]
 //
 // --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
 // its original size) and COLMAP's default (3200 px); otherwise both work at that long side. --focal-error is
@@ -52,7 +53,8 @@
 // cameras through the fitted similarity, at 1 sigma (protocolResolution).
 //
 // Ablations of the library's defaults (0 or absent: the default): --loss-scale-px (the bundle
-// adjustments' Huber scale), --final-max-error-px (the final rounds' reprojection filter),
+// adjustments' Huber scale), --final-max-error-px (the final rounds' reprojection filter), --final-loss (the
+// final rounds' loss: the bundle adjustments' Huber, or plain squares as COLMAP's global adjustment),
 // --function-tolerance (Ceres's relative cost change to stop at), --max-features (per image).
 
 #include <volchange/registration/colmap_text.h>
@@ -108,6 +110,15 @@ struct Errors {
   };
   /// Per evaluated image: a median over 4-5 cameras moves with any one of them.
   std::map<std::string, PerImage> per_image;
+  /// Per date-1 image: its centre's residual after the fit across the line (what turns the fit about it),
+  /// in the plane of the line and the cameras' mean optical axis and normal to it, and its orientation's
+  /// error about the line; with the date-1 orientations' common error about the line. Which images
+  /// carry the roll the date-2 cameras inherit.
+  struct Date1Image {
+    double across_in_m, across_out_m, about_line_deg;
+  };
+  std::map<std::string, Date1Image> date1_per_image;
+  double date1_common_about_line_deg = 0.0;
 };
 
 double median(std::vector<double> v) {
@@ -199,6 +210,21 @@ Errors evaluate(const std::map<std::string, CameraPose>& poses, const StrechaSet
   e.date1_centre_across_rmse_m = std::sqrt(sq_across / static_cast<double>(from.size()));
   e.date1_median_rotation_deg = median(r1);
   e.date1_common_rotation_deg = rotationAngleDegrees(commonOf(reference), Eigen::Matrix3d::Identity());
+  e.date1_common_about_line_deg = rotationVector(commonOf(reference)).dot(line) * 180.0 / M_PI;
+  {
+    // "in": across the line within the plane of the line and the mean viewing direction (towards or
+    // away from the scene); "out": normal to that plane.
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    for (const auto& n : reference) axis += truth.camera(n).rotation().row(2).transpose();
+    const Eigen::Vector3d in = (axis - axis.dot(line) * line).normalized(), out = line.cross(in);
+    std::size_t k = 0;
+    for (const auto& n : reference) {
+      if (!poses.count(n)) continue;
+      const Eigen::Vector3d r = s.apply(from[k]) - to[k];
+      ++k;
+      e.date1_per_image[n] = {r.dot(in), r.dot(out), rotationVector(worldError(n)).dot(line) * 180.0 / M_PI};
+    }
+  }
 
   const Eigen::Matrix3d common = commonOf(evaluated);
   e.common_rotation_deg = rotationAngleDegrees(common, Eigen::Matrix3d::Identity());
@@ -346,6 +372,7 @@ struct Args {
   // 0: the library's default.
   double loss_scale_px = 0.0, final_max_error_px = 0.0, function_tolerance = -1.0;
   int max_features = 0;
+  std::string final_loss = "huber";
 };
 
 bool parseArgs(int argc, char** argv, Args* a) {
@@ -378,11 +405,12 @@ bool parseArgs(int argc, char** argv, Args* a) {
     else if (k == "--final-max-error-px") a->final_max_error_px = std::atof(v.c_str());
     else if (k == "--function-tolerance") a->function_tolerance = std::atof(v.c_str());
     else if (k == "--max-features") a->max_features = std::atoi(v.c_str());
+    else if (k == "--final-loss") a->final_loss = v;
     else return false;
   }
   return (a->split == "even-odd" || a->split == "halves") &&
          (a->colmap == "run" || a->colmap == "skip" || a->colmap == "reuse") &&
-         (a->strategy == "progressive" || a->strategy == "joint") &&
+         (a->strategy == "progressive" || a->strategy == "joint") && (a->final_loss == "huber" || a->final_loss == "squared") &&
          (a->object == "none" || a->object == "box" || a->object == "wall") &&
          (a->principal_point == "truth" || a->principal_point == "centre") &&
          (a->calibration_sharing == "auto" || a->calibration_sharing == "shared" || a->calibration_sharing == "per-date");
@@ -456,7 +484,7 @@ int main(int argc, char** argv) {
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
                  "[--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed] [--principal-point truth|centre] "
                  "[--calibration-sharing auto|shared|per-date] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F] "
-                 "[--loss-scale-px F] [--final-max-error-px F] [--function-tolerance F] [--max-features N]\n";
+                 "[--loss-scale-px F] [--final-max-error-px F] [--final-loss huber|squared] [--function-tolerance F] [--max-features N]\n";
     return 2;
   }
   const StrechaSet truth = volchange::strecha::readStrechaSet(a.set);
@@ -507,6 +535,7 @@ int main(int argc, char** argv) {
   if (a.final_max_error_px > 0.0) opt.reconstruction.final_max_error_px = a.final_max_error_px;
   if (a.function_tolerance >= 0.0) opt.reconstruction.bundle.function_tolerance = a.function_tolerance;
   if (a.max_features > 0) opt.features.max_features = a.max_features;
+  opt.reconstruction.final_squared_loss = a.final_loss == "squared";
   opt.calibration_sharing = a.calibration_sharing == "shared"     ? CalibrationSharing::Shared
                             : a.calibration_sharing == "per-date" ? CalibrationSharing::PerDate
                                                                   : CalibrationSharing::Auto;
@@ -654,6 +683,21 @@ int main(int argc, char** argv) {
         else
           std::snprintf(b, sizeof b, "%7.1f mm %6.3f %6.3f %6.3f deg", 1000.0 * it->second.centre_m,
                         it->second.rotation_deg, it->second.relative_rotation_deg, it->second.residual_rotation_deg);
+        return std::string(b);
+      };
+      std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
+    }
+    std::printf("per date-1 image: centre residual across the line, towards the scene / normal to it, mm; orientation error "
+                "about the line, deg (common: %+.3f / %+.3f)\n%-10s %30s %30s\n", e_ours.date1_common_about_line_deg,
+                e_colmap.date1_common_about_line_deg, "image", "volchange", "COLMAP");
+    for (const auto& n : date1) {
+      auto cell = [&](const Errors& e) {
+        char b[80];
+        const auto it = e.date1_per_image.find(n);
+        if (it == e.date1_per_image.end()) std::snprintf(b, sizeof b, "%30s", "not registered");
+        else
+          std::snprintf(b, sizeof b, "%+6.2f %+6.2f mm %+7.3f deg", 1000.0 * it->second.across_in_m,
+                        1000.0 * it->second.across_out_m, it->second.about_line_deg);
         return std::string(b);
       };
       std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <sstream>
@@ -113,8 +114,9 @@ struct Layout {
 
 ceres::Solver::Summary solve(ImageBlock& block, const BundleAdjustmentOptions& options, const Layout& layout,
                              const std::vector<std::vector<int>>& held_of_camera) {
-  // One loss shared by every residual, owned here and declared before the problem that uses it.
-  const auto loss_owner = std::make_unique<ceres::HuberLoss>(options.loss_scale_px);
+  // One loss shared by every residual, owned here and declared before the problem that uses it (none:
+  // plain squares).
+  const auto loss_owner = options.robust_loss ? std::make_unique<ceres::HuberLoss>(options.loss_scale_px) : nullptr;
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
@@ -172,7 +174,8 @@ bool holdInsignificantCalibration(ImageBlock& block, const BundleAdjustmentOptio
   if (refinedByOptions(I::kCx)) groups.push_back({"principal point", {I::kCx, I::kCy}});
   if (refinedByOptions(I::kP1)) groups.push_back({"p1 p2", {I::kP1, I::kP2}});
   if (groups.empty()) return false;
-  const std::vector<IntrinsicsPrecision> precision = intrinsicsPrecision(block, refined, options.loss_scale_px);
+  const std::vector<IntrinsicsPrecision> precision = intrinsicsPrecision(
+      block, refined, options.robust_loss ? options.loss_scale_px : std::numeric_limits<double>::infinity());
   bool any = false;
   std::ostringstream s;
   for (std::size_t c = 0; c < block.cameras.size(); ++c) {

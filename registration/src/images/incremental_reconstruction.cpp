@@ -459,6 +459,7 @@ int refineBlock(ImageBlock& block, const ReconstructionOptions& options, Reconst
   for (int round = 0; round < 4; ++round) {
     BundleAdjustmentOptions ba = options.bundle;
     ba.refine_intrinsics = true;
+    ba.robust_loss = ba.robust_loss && !options.final_squared_loss;
     summary->final_adjustment = adjustBundle(block, ba);
     countAdjustment(summary->final_adjustment, summary);
     const int removed = filterBlock(block, options, options.final_max_error_px, summary);

@@ -37,6 +37,10 @@ struct ReconstructionOptions {
   /// The final rounds remove observations over this: a tie point on a changed structure that the robust
   /// loss has pulled to within a few pixels is removed here.
   double final_max_error_px = 2.0;
+  /// The final rounds' adjustments with plain squared residuals instead of bundle's robust loss (what
+  /// COLMAP's global adjustment does once its filter has run): every observation left within
+  /// final_max_error_px weighs alike.
+  bool final_squared_loss = false;
   /// The initial pair needs this many points in front of both cameras and this median triangulation
   /// angle; among those that have them, a pair's score is its inliers, times its median angle over
   /// initial_good_angle_deg while that is below 1 (a narrow pair places its points poorly, a wide one
