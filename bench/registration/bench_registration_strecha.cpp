@@ -9,7 +9,7 @@
 //       [--colmap run|skip|reuse] [--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed]
 //       [--principal-point truth|centre] [--calibration-sharing auto|shared|per-date] [--reuse-ours]
 //       [--object none|box|wall] [--object-coverage F] [--object-depth F]
-//       [--loss-scale-px F] [--final-max-error-px F] [--final-loss huber|squared] [--function-tolerance F]
+//       [--loss-scale-px F] [--final-max-error-px F] [--loss huber|soft-l1|colmap] [--final-loss huber|squared] [--function-tolerance F]
 //       [--max-features N]
 //
 // --max-image-size 0 is volchange's own default rule (a date within Options::full_size_pixels is measured at
@@ -53,8 +53,9 @@
 // cameras through the fitted similarity, at 1 sigma (protocolResolution).
 //
 // Ablations of the library's defaults (0 or absent: the default): --loss-scale-px (the bundle
-// adjustments' Huber scale), --final-max-error-px (the final rounds' reprojection filter), --final-loss (the
-// final rounds' loss: the bundle adjustments' Huber, or plain squares as COLMAP's global adjustment),
+// adjustments' Huber scale), --loss (every adjustment's: Huber, soft-L1, or COLMAP's: soft-L1 in the local
+// adjustments, plain squares in the global ones), --final-max-error-px (the final rounds' reprojection
+// filter), --final-loss (the final rounds' loss: the bundle adjustments', or plain squares),
 // --function-tolerance (Ceres's relative cost change to stop at), --max-features (per image).
 
 #include <volchange/registration/colmap_text.h>
@@ -372,7 +373,7 @@ struct Args {
   // 0: the library's default.
   double loss_scale_px = 0.0, final_max_error_px = 0.0, function_tolerance = -1.0;
   int max_features = 0;
-  std::string final_loss = "huber";
+  std::string final_loss = "huber", loss = "huber";
 };
 
 bool parseArgs(int argc, char** argv, Args* a) {
@@ -406,11 +407,13 @@ bool parseArgs(int argc, char** argv, Args* a) {
     else if (k == "--function-tolerance") a->function_tolerance = std::atof(v.c_str());
     else if (k == "--max-features") a->max_features = std::atoi(v.c_str());
     else if (k == "--final-loss") a->final_loss = v;
+    else if (k == "--loss") a->loss = v;
     else return false;
   }
   return (a->split == "even-odd" || a->split == "halves") &&
          (a->colmap == "run" || a->colmap == "skip" || a->colmap == "reuse") &&
          (a->strategy == "progressive" || a->strategy == "joint") && (a->final_loss == "huber" || a->final_loss == "squared") &&
+         (a->loss == "huber" || a->loss == "soft-l1" || a->loss == "colmap") &&
          (a->object == "none" || a->object == "box" || a->object == "wall") &&
          (a->principal_point == "truth" || a->principal_point == "centre") &&
          (a->calibration_sharing == "auto" || a->calibration_sharing == "shared" || a->calibration_sharing == "per-date");
@@ -484,7 +487,7 @@ int main(int argc, char** argv) {
                  "[--focal-error F] [--prior-sigma M] [--seed N] [--threads N] [--colmap run|skip|reuse] "
                  "[--strategy progressive|joint] [--calibration test|refine-pp|test-pp|centre|free|no-radial|fixed] [--principal-point truth|centre] "
                  "[--calibration-sharing auto|shared|per-date] [--reuse-ours] [--object none|box|wall] [--object-coverage F] [--object-depth F] "
-                 "[--loss-scale-px F] [--final-max-error-px F] [--final-loss huber|squared] [--function-tolerance F] [--max-features N]\n";
+                 "[--loss-scale-px F] [--final-max-error-px F] [--loss huber|soft-l1|colmap] [--final-loss huber|squared] [--function-tolerance F] [--max-features N]\n";
     return 2;
   }
   const StrechaSet truth = volchange::strecha::readStrechaSet(a.set);
@@ -536,6 +539,8 @@ int main(int argc, char** argv) {
   if (a.function_tolerance >= 0.0) opt.reconstruction.bundle.function_tolerance = a.function_tolerance;
   if (a.max_features > 0) opt.features.max_features = a.max_features;
   opt.reconstruction.final_squared_loss = a.final_loss == "squared";
+  if (a.loss == "soft-l1") opt.reconstruction.bundle.loss = BundleAdjustmentOptions::Loss::SoftL1;
+  opt.reconstruction.colmap_losses = a.loss == "colmap";
   opt.calibration_sharing = a.calibration_sharing == "shared"     ? CalibrationSharing::Shared
                             : a.calibration_sharing == "per-date" ? CalibrationSharing::PerDate
                                                                   : CalibrationSharing::Auto;

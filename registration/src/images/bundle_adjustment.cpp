@@ -116,7 +116,10 @@ ceres::Solver::Summary solve(ImageBlock& block, const BundleAdjustmentOptions& o
                              const std::vector<std::vector<int>>& held_of_camera) {
   // One loss shared by every residual, owned here and declared before the problem that uses it (none:
   // plain squares).
-  const auto loss_owner = options.robust_loss ? std::make_unique<ceres::HuberLoss>(options.loss_scale_px) : nullptr;
+  using Loss = BundleAdjustmentOptions::Loss;
+  std::unique_ptr<ceres::LossFunction> loss_owner;
+  if (options.loss == Loss::Huber) loss_owner = std::make_unique<ceres::HuberLoss>(options.loss_scale_px);
+  if (options.loss == Loss::SoftL1) loss_owner = std::make_unique<ceres::SoftLOneLoss>(options.loss_scale_px);
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
@@ -175,7 +178,9 @@ bool holdInsignificantCalibration(ImageBlock& block, const BundleAdjustmentOptio
   if (refinedByOptions(I::kP1)) groups.push_back({"p1 p2", {I::kP1, I::kP2}});
   if (groups.empty()) return false;
   const std::vector<IntrinsicsPrecision> precision = intrinsicsPrecision(
-      block, refined, options.robust_loss ? options.loss_scale_px : std::numeric_limits<double>::infinity());
+      // Huber's weights stand for soft-L1's (alike to the scale, both downweighting beyond it).
+      block, refined,
+      options.loss == BundleAdjustmentOptions::Loss::Squared ? std::numeric_limits<double>::infinity() : options.loss_scale_px);
   bool any = false;
   std::ostringstream s;
   for (std::size_t c = 0; c < block.cameras.size(); ++c) {

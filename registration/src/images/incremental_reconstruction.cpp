@@ -216,6 +216,7 @@ int filterBlock(ImageBlock& block, const ReconstructionOptions& options, double 
 void adjustGlobally(ImageBlock& block, const ReconstructionOptions& options, bool intrinsics, ReconstructionSummary* summary) {
   BundleAdjustmentOptions ba = options.bundle;
   ba.refine_intrinsics = intrinsics;
+  if (options.colmap_losses) ba.loss = BundleAdjustmentOptions::Loss::Squared;
   // While the block grows, a rough optimum is enough: the next image and the final rounds refine it.
   ba.max_iterations = std::min(ba.max_iterations, intrinsics ? 50 : 25);
   summary->final_adjustment = adjustBundle(block, ba);
@@ -254,6 +255,7 @@ void adjustLocally(ImageBlock& block, int image, const ReconstructionOptions& op
   }
   BundleAdjustmentOptions ba = options.bundle;
   ba.refine_intrinsics = false;
+  if (options.colmap_losses) ba.loss = BundleAdjustmentOptions::Loss::SoftL1;
   ba.max_iterations = std::min(ba.max_iterations, 25);
   const BundleAdjustmentSummary s = adjustBundle(block, ba);
   for (std::size_t i = 0; i < block.images.size(); ++i) block.images[i].fixed = was_fixed[i] != 0;
@@ -459,7 +461,7 @@ int refineBlock(ImageBlock& block, const ReconstructionOptions& options, Reconst
   for (int round = 0; round < 4; ++round) {
     BundleAdjustmentOptions ba = options.bundle;
     ba.refine_intrinsics = true;
-    ba.robust_loss = ba.robust_loss && !options.final_squared_loss;
+    if (options.final_squared_loss || options.colmap_losses) ba.loss = BundleAdjustmentOptions::Loss::Squared;
     summary->final_adjustment = adjustBundle(block, ba);
     countAdjustment(summary->final_adjustment, summary);
     const int removed = filterBlock(block, options, options.final_max_error_px, summary);

@@ -18,13 +18,15 @@
 namespace volchange::registration {
 
 struct BundleAdjustmentOptions {
-  /// Huber loss scale in working pixels: residuals beyond it count linearly, so a wrong tie point pulls
-  /// less. Smaller is more robust but slows convergence from a poor start.
+  /// The residuals' loss: Huber (quadratic to loss_scale_px, linear beyond), soft-L1 (COLMAP's local
+  /// adjustment: smooth, sqrt-like beyond the scale) or plain squares (the maximum-likelihood estimate
+  /// under Gaussian image noise once the outliers are gone, COLMAP's global adjustment after its outlier
+  /// filter; a wrong tie point left in the block pulls at full weight).
+  enum class Loss { Huber, SoftL1, Squared };
+  Loss loss = Loss::Huber;
+  /// The robust losses' scale in working pixels: residuals beyond it pull less. Smaller is more robust
+  /// but slows convergence from a poor start.
   double loss_scale_px = 1.0;
-  /// Off: plain squared residuals (no robust loss), the maximum-likelihood estimate under Gaussian image
-  /// noise once the outliers are gone (COLMAP's global adjustment after its outlier filter). On a block
-  /// still holding wrong tie points, they pull at full weight.
-  bool robust_loss = true;
   /// Self-calibration: off while a block is being built (too few images to separate the calibration
   /// from the poses), on for the final adjustments.
   bool refine_intrinsics = false;

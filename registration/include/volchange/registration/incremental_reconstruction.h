@@ -39,8 +39,14 @@ struct ReconstructionOptions {
   double final_max_error_px = 2.0;
   /// The final rounds' adjustments with plain squared residuals instead of bundle's robust loss (what
   /// COLMAP's global adjustment does once its filter has run): every observation left within
-  /// final_max_error_px weighs alike.
+  /// final_max_error_px weighs alike. COLMAP's incremental mapper's losses (colmap_losses): soft-L1 in the
+  /// local adjustments, plain squares in every global one (while the block grows and in the final
+  /// rounds), in place of bundle's loss. Both off: on the Strecha splits (1200 px) they help a date 1
+  /// that spans the whole walk and hurt one along half of it, whose focal length then drifts (Herz-Jesus-P8
+  /// halves -0.26% -> -0.49%, date-2 median 20.8 -> 34.8 / 37.4 mm; fountain-P11 halves 12.6 -> 20.0 /
+  /// 19.7; even-odd 16.6 -> 14.6 / 12.9 and 2.2 -> 1.6 / 1.4): the Huber loss at 1 px holds the weak block.
   bool final_squared_loss = false;
+  bool colmap_losses = false;
   /// The initial pair needs this many points in front of both cameras and this median triangulation
   /// angle; among those that have them, a pair's score is its inliers, times its median angle over
   /// initial_good_angle_deg while that is below 1 (a narrow pair places its points poorly, a wide one
