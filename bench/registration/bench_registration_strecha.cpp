@@ -678,35 +678,36 @@ int main(int argc, char** argv) {
     };
     row(ours_label, e_ours);
     row("COLMAP 3.8 mapper", e_colmap);
+    // One row per image, ours then COLMAP's; format writes a cell, false when the image is not in e.
+    auto table = [&](const std::vector<std::string>& names, int width, auto format) {
+      for (const auto& n : names) {
+        auto cell = [&](const Errors& e) {
+          char b[80];
+          if (!format(e, n, b, sizeof b)) std::snprintf(b, sizeof b, "%*s", width, "not registered");
+          return std::string(b);
+        };
+        std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
+      }
+    };
     std::printf("per date-2 image: centre error mm / rotation error / relative rotation error / error less the common, deg\n"
                 "%-10s %36s %36s\n", "image", "volchange", "COLMAP");
-    for (const auto& n : date2) {
-      auto cell = [&](const Errors& e) {
-        char b[80];
-        const auto it = e.per_image.find(n);
-        if (it == e.per_image.end()) std::snprintf(b, sizeof b, "%36s", "not registered");
-        else
-          std::snprintf(b, sizeof b, "%7.1f mm %6.3f %6.3f %6.3f deg", 1000.0 * it->second.centre_m,
-                        it->second.rotation_deg, it->second.relative_rotation_deg, it->second.residual_rotation_deg);
-        return std::string(b);
-      };
-      std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
-    }
+    table(date2, 36, [](const Errors& e, const std::string& n, char* b, std::size_t size) {
+      const auto it = e.per_image.find(n);
+      if (it == e.per_image.end()) return false;
+      std::snprintf(b, size, "%7.1f mm %6.3f %6.3f %6.3f deg", 1000.0 * it->second.centre_m, it->second.rotation_deg,
+                    it->second.relative_rotation_deg, it->second.residual_rotation_deg);
+      return true;
+    });
     std::printf("per date-1 image: centre residual across the line, towards the scene / normal to it, mm; orientation error "
                 "about the line, deg (common: %+.3f / %+.3f)\n%-10s %30s %30s\n", e_ours.date1_common_about_line_deg,
                 e_colmap.date1_common_about_line_deg, "image", "volchange", "COLMAP");
-    for (const auto& n : date1) {
-      auto cell = [&](const Errors& e) {
-        char b[80];
-        const auto it = e.date1_per_image.find(n);
-        if (it == e.date1_per_image.end()) std::snprintf(b, sizeof b, "%30s", "not registered");
-        else
-          std::snprintf(b, sizeof b, "%+6.2f %+6.2f mm %+7.3f deg", 1000.0 * it->second.across_in_m,
-                        1000.0 * it->second.across_out_m, it->second.about_line_deg);
-        return std::string(b);
-      };
-      std::printf("%-10s %s %s\n", n.c_str(), cell(e_ours).c_str(), cell(e_colmap).c_str());
-    }
+    table(date1, 30, [](const Errors& e, const std::string& n, char* b, std::size_t size) {
+      const auto it = e.date1_per_image.find(n);
+      if (it == e.date1_per_image.end()) return false;
+      std::snprintf(b, size, "%+6.2f %+6.2f mm %+7.3f deg", 1000.0 * it->second.across_in_m, 1000.0 * it->second.across_out_m,
+                    it->second.about_line_deg);
+      return true;
+    });
   }
   if (!colmap.empty() && !ours.empty())
     std::printf("\nvolchange's date 2 on COLMAP's date 1 (carried through the date-1 orientations and centres, then COLMAP's "
