@@ -4,7 +4,10 @@
 // spacings (an isolated point has none), how far the nearest point of the other date is (in spacings),
 // and which stage would have dropped it (the outlier rule, the component filter), by point class; for the
 // flagged outliers, which point rule keeps them (the rules whose switching off alone clears them) and how
-// far their own date's nearest surface point is, in noise deviations.
+// far their own date's nearest surface point is, in noise deviations; and where they stand: isolated or
+// in a cluster, on their own date's surface (within the plane distance of its plane there: no point rule
+// can part them from that surface's noise), off it by a real change (within two surface distances of the
+// truth's changed surface points), or elsewhere.
 // --list writes each false positive's place to stderr.
 
 #include <volchange/filters/hierarchical_octree_comparator.h>
@@ -12,6 +15,7 @@
 
 #include "command_line.h"
 
+#include <Eigen/Eigenvalues>
 #include <boost/program_options.hpp>
 
 #include <algorithm>
@@ -38,6 +42,14 @@ class Grid {
     std::size_t n = 0;
     visit(p, radius, [&](std::uint32_t i) { n += (points_[i] - p).norm() <= radius; });
     return n;
+  }
+  /// The points within \p radius of \p p.
+  std::vector<Eigen::Vector3f> within(const Eigen::Vector3f& p, float radius) const {
+    std::vector<Eigen::Vector3f> out;
+    visit(p, radius, [&](std::uint32_t i) {
+      if ((points_[i] - p).norm() <= radius) out.push_back(points_[i]);
+    });
+    return out;
   }
   float nearest(const Eigen::Vector3f& p, float radius, bool skip_self) const {
     float best = radius * 2;
@@ -72,6 +84,17 @@ class Grid {
   std::unordered_map<Key, std::vector<std::uint32_t>> cells_;
 };
 
+/// The distance of \p p to the least-squares plane of \p v (at least 3 points).
+float planeDistance(const std::vector<Eigen::Vector3f>& v, const Eigen::Vector3f& p) {
+  Eigen::Vector3f m = Eigen::Vector3f::Zero();
+  for (const Eigen::Vector3f& q : v) m += q;
+  m /= static_cast<float>(v.size());
+  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
+  for (const Eigen::Vector3f& q : v) cov += (q - m) * (q - m).transpose();
+  const Eigen::Vector3f n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f>(cov).eigenvectors().col(0);
+  return std::abs(n.dot(p - m));
+}
+
 float medianSpacing(const Grid& grid, const std::vector<Eigen::Vector3f>& points, float guess) {
   std::vector<float> d;
   for (std::size_t i = 0; i < points.size(); i += std::max<std::size_t>(1, points.size() / 2000))
@@ -82,6 +105,7 @@ float medianSpacing(const Grid& grid, const std::vector<Eigen::Vector3f>& points
 
 struct Run {
   std::vector<std::uint8_t> flags[2];
+  double surface_distance = 0.0, plane_distance = 0.0;  ///< the detector's, m
 };
 
 Run detect(const scene::Series& pair, HierarchicalOctreeComparator::Options options) {
@@ -89,8 +113,8 @@ Run detect(const scene::Series& pair, HierarchicalOctreeComparator::Options opti
   comparator.setOptions(options);
   comparator.setReferenceCloud(pair.dates[0].cloud);
   comparator.setTargetCloud(pair.dates[1].cloud);
-  comparator.compute();
-  return {{comparator.referenceChanged(), comparator.targetChanged()}};
+  const auto summary = comparator.compute();
+  return {{comparator.referenceChanged(), comparator.targetChanged()}, summary.surface_distance, summary.plane_distance};
 }
 
 void describe(const char* what, const scene::Series& pair, const HierarchicalOctreeComparator::Options& options, bool list) {
@@ -111,6 +135,9 @@ void describe(const char* what, const scene::Series& pair, const HierarchicalOct
     without.push_back(detect(pair, o));
   }
   std::map<unsigned, std::size_t> kept_by;  // those rule bits -> flagged free outliers
+  // Each flagged free outlier by where it stands (see the file comment): [clustered][place].
+  enum Place { kOnChanged, kOnUnchanged, kByChange, kElsewhere, kPlaces };
+  std::size_t placed[2][kPlaces] = {};
   // Each flagged free outlier's distance to its own date's nearest surface point (not an outlier), in
   // noise deviations: <2, 2-4, 4-8, 8-16, 16+.
   std::size_t off_surface[5] = {};
@@ -129,6 +156,16 @@ void describe(const char* what, const scene::Series& pair, const HierarchicalOct
       if (pair.dates[std::size_t(d)].point_class[i] != static_cast<std::uint8_t>(scene::PointClass::Outlier))
         surface_only[d].push_back(local[d][i]);
   const Grid surfaces[2] = {Grid(surface_only[0], 2 * guess), Grid(surface_only[1], 2 * guess)};
+  std::vector<Eigen::Vector3f> outliers_only[2], changed_surface;
+  for (int d = 0; d < 2; ++d)
+    for (std::size_t i = 0; i < local[d].size(); ++i) {
+      const bool outlier = pair.dates[std::size_t(d)].point_class[i] == static_cast<std::uint8_t>(scene::PointClass::Outlier);
+      if (outlier) outliers_only[d].push_back(local[d][i]);
+      else if ((*t[d])[i]) changed_surface.push_back(local[d][i]);
+    }
+  const Grid outlier_grids[2] = {Grid(outliers_only[0], 2 * guess), Grid(outliers_only[1], 2 * guess)};
+  const Grid changed_grid(changed_surface, 2 * guess);
+  const auto reach = static_cast<float>(base.surface_distance), plane_distance = static_cast<float>(base.plane_distance);
   const float sigma = static_cast<float>(pair.options.noise_sigma);
   const float spacing[2] = {medianSpacing(grids[0], local[0], guess), medianSpacing(grids[1], local[1], guess)};
   std::printf("%s: spacing %.3f / %.3f m (reference / target)\n", what, spacing[0], spacing[1]);
@@ -155,6 +192,21 @@ void describe(const char* what, const scene::Series& pair, const HierarchicalOct
         for (std::size_t k = 0; k < without.size(); ++k)
           if (!without[k].flags[d][i]) bits |= static_cast<unsigned>(keepers[k]);
         ++kept_by[bits];
+        // Clustered: another outlier of its date within kClusterReach (the generator's clusters scatter
+        // by 0.12 m about their centre); on its own surface: within the plane distance of the plane of
+        // its date's surface points (not outliers) within r; by a change: the truth's changed surface
+        // points of either date within 2 r.
+        constexpr float kClusterReach = 0.5f;
+        const bool clustered = outlier_grids[d].count(p, kClusterReach) >= 3;
+        const std::vector<Eigen::Vector3f> own = surfaces[d].within(p, reach);
+        Place place = kElsewhere;
+        if (own.size() >= 5 && planeDistance(own, p) <= plane_distance) {
+          const float to_changed = changed_grid.nearest(p, reach, false);
+          place = to_changed < reach && std::abs(to_changed - surfaces[d].nearest(p, reach, false)) < 1e-6f ? kOnChanged : kOnUnchanged;
+        } else if (changed_grid.count(p, 2 * reach) > 0) {
+          place = kByChange;
+        }
+        ++placed[clustered][place];
         const float gap = surfaces[d].nearest(p, 16 * sigma, false) / sigma;
         ++off_surface[gap < 2 ? 0 : gap < 4 ? 1 : gap < 8 ? 2 : gap < 16 ? 3 : 4];
       }
@@ -178,6 +230,11 @@ void describe(const char* what, const scene::Series& pair, const HierarchicalOct
   std::printf("\n  flagged free outliers by their own date's nearest surface point (not an outlier), noise deviations"
               " <2 / 2-4 / 4-8 / 8-16 / 16+: %zu %zu %zu %zu %zu\n", off_surface[0], off_surface[1], off_surface[2], off_surface[3],
               off_surface[4]);
+  std::printf("  flagged free outliers, isolated / clustered (another outlier within 0.5 m): on their own date's changed surface"
+              " (within the plane distance of the plane of its surface points within r, the nearest of them changed) %zu / %zu,"
+              " on an unchanged one %zu / %zu, off their surface within 2 r of a changed surface point %zu / %zu, elsewhere %zu / %zu\n",
+              placed[0][kOnChanged], placed[1][kOnChanged], placed[0][kOnUnchanged], placed[1][kOnUnchanged], placed[0][kByChange],
+              placed[1][kByChange], placed[0][kElsewhere], placed[1][kElsewhere]);
 }
 
 }  // namespace
