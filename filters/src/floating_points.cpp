@@ -255,4 +255,101 @@ std::vector<std::uint8_t> seenThroughChanges(const PointColumns& own, const std:
   return seen_through;
 }
 
+namespace {
+/// The least-squares plane of \p v: its centroid, its unit normal, whether it is a plane (the spread
+/// across it under PointColumns::kPlanarity of the spread along it) and whether \p v fills a volume.
+struct FittedPlane {
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero(), normal = Eigen::Vector3f::UnitZ();
+  bool planar = false;
+  bool scattered = false;  ///< spread in all three directions (PointColumns::kScatter): a blob, a crown
+};
+FittedPlane fitPlane(const std::vector<Eigen::Vector3f>& v) {
+  FittedPlane plane;
+  if (v.empty()) return plane;
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& q : v) m += q.cast<double>();
+  m /= static_cast<double>(v.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3f& q : v) cov += (q.cast<double>() - m) * (q.cast<double>() - m).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(cov);
+  plane.centroid = m.cast<float>();
+  plane.normal = eigen.eigenvectors().col(0).cast<float>();
+  plane.planar = eigen.eigenvalues()(0) <= PointColumns::kPlanarity * eigen.eigenvalues()(1);
+  plane.scattered = eigen.eigenvalues()(0) > PointColumns::kScatter * eigen.eigenvalues()(2);
+  return plane;
+}
+}  // namespace
+
+// PointVerdict::outlier fits the same shell but asks its plane to hold 0.9 of it: an outlier cluster
+// over a surface (4-12 points, 0.3-0.5 m across, the shell's inner radius half a surface distance) has
+// members in the shell off that plane, and a few of them fail it (earthworks seed 1: 12 of 25 held, the
+// rest the cluster's). Here the knot is left out of the share, and must fill a volume: as a plane or
+// a face or two (kPlanarity instead of kScatter) it cost the yard's moved cars 3 points a seed (cabins
+// over their bodies), with the 0.9 share asked of the points beyond the knot too it kept a third of the
+// effect on earthworks, with the knot out to 1.5 or 2 surface distances it cost 10-34 car points a seed.
+// bench_families --no-anchors, seeds 1-3, free outliers flagged: earthworks 0.0288 / 0.0269 / 0.0232 ->
+// 0.0214 / 0.0228 / 0.0204, yard 0.1196 / 0.0635 / 0.0730 -> 0.1164 / 0.0554 / 0.0682, sparse LiDAR
+// 0.0392 / 0.0611 / 0.0219 -> 0.0384 / 0.0611 / 0.0210, facade unchanged; F1 equal or up on every seed,
+// the yard's moved-object recall unchanged.
+std::vector<std::uint8_t> knotsOffSurface(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed,
+                                          float surface_radius, float off_by, int threads) {
+  std::vector<std::uint8_t> knotted(points.size(), 0);
+  if (!(surface_radius > 0.0f) || !(off_by > 0.0f) || points.empty()) return knotted;
+  const float reach = 2.0f * surface_radius, inner = 0.5f * surface_radius;
+  const CellIndex index = indexNearChanges(points, changed, reach, reach);
+  const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / reach).array().floor().cast<int>()); };
+  std::vector<std::uint32_t> judged;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (changed[i]) judged.push_back(static_cast<std::uint32_t>(i));
+  constexpr double kHeldShare = 0.9;  // of the shell but p's knot, as PointVerdict::outlier's kTrimmedShare
+  constexpr float kLevel = 0.70710678f;  // cos 45 degrees, as seenThroughChanges
+  parallelFor(judged.size(), 256, threads, [&](std::size_t jb, std::size_t je) {
+    std::vector<Eigen::Vector3f> near, shell, kept, knot;  // relative to p
+    for (std::size_t j = jb; j < je; ++j) {
+      const std::uint32_t i = judged[j];
+      const Eigen::Vector3f& p = points[i];
+      near.clear();
+      shell.clear();
+      const Eigen::Array3i c = cellOf(p);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto* range = index.cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
+            if (!range) continue;
+            for (std::uint32_t k = range->first; k < range->second; ++k) {
+              const Eigen::Vector3f v = points[index.by_cell[k].second] - p;
+              const float d = v.norm();
+              if (d > reach) continue;
+              near.push_back(v);
+              if (d >= inner) shell.push_back(v);
+            }
+          }
+      if (shell.size() < PointColumns::kMinPlanePoints) continue;
+      const FittedPlane first = fitPlane(shell);
+      kept.clear();
+      for (const Eigen::Vector3f& v : shell)
+        if (std::abs(first.normal.dot(v - first.centroid)) <= off_by) kept.push_back(v);
+      if (kept.size() < PointColumns::kMinPlanePoints) continue;
+      const FittedPlane plane = fitPlane(kept);
+      const float over = -plane.normal.dot(plane.centroid);  // p's signed distance to it
+      if (!plane.planar || std::abs(plane.normal.z()) < kLevel || !(std::abs(over) > off_by)) continue;
+      std::size_t held = 0, knot_in_shell = 0;
+      knot.clear();
+      for (const Eigen::Vector3f& v : near) {
+        const float off = plane.normal.dot(v - plane.centroid);
+        const bool in_shell = v.norm() >= inner;
+        if (std::abs(off) <= off_by) {
+          held += in_shell;
+        } else if (off * over > 0.0f && v.norm() <= surface_radius) {
+          knot.push_back(v);
+          knot_in_shell += in_shell;
+        }
+      }
+      if (knot.size() < PointColumns::kMinPlanePoints || !fitPlane(knot).scattered) continue;
+      knotted[i] = static_cast<double>(held) >= kHeldShare * static_cast<double>(shell.size() - knot_in_shell);
+    }
+  });
+  return knotted;
+}
+
 }  // namespace volchange::detail

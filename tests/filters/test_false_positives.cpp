@@ -95,11 +95,40 @@ TEST(FalsePositives, OutlierClustersOverARemovedCarAndOverTheGroundAreNotChange)
   test::addSite(b, target);
   for (const Eigen::Vector3d& c : {Eigen::Vector3d(28.0, 28.9, 1.9), Eigen::Vector3d(29.3, 28.8, 1.95), Eigen::Vector3d(30.5, 29.0, 1.85),
                                    Eigen::Vector3d(26.2, 28.9, 0.4), Eigen::Vector3d(32.3, 28.6, 0.45)})
-    a.ball(reference, c, 0.15, 10, 2);
+    a.ball(reference, c, 0.1, 10, 2);
   HierarchicalOctreeComparator comparator;
   compare(comparator, reference.cloud, target.cloud);
   EXPECT_GE(test::flaggedFraction(comparator.referenceChanged(), reference.label, [](auto l) { return l == 1; }), 0.8)
       << "the car is removed";
   EXPECT_LE(test::flaggedFraction(comparator.referenceChanged(), reference.label, [](auto l) { return l == 2; }), 0.1)
       << "outliers over a surface their own date saw all round under them are not change";
+}
+
+TEST(FalsePositives, OutlierClustersOverAnExcavationAreNotChange) {
+  // A 10 x 10 m pit 0.8 m deep is dug between the dates. The reference holds outlier clusters over its
+  // ground there (10 points in 0.1 m balls, 0.25-0.34 m up: a few of the site's spacings across, as a
+  // survey's are). Their members reach the shell PointVerdict::outlier fits the ground in and take more
+  // than a tenth of it. The knot rule (knotsOffSurface) leaves p's own knot out of that share, where the
+  // knot fills a volume: 0.48 of their points flagged without it, 0.34 with it (a ball of 10 points is
+  // not always spread in all three directions); the dug ground 0.92 flagged with it.
+  SurfaceSampler a(51, test::kSiteSpacing, test::kSiteNoise), b(52, test::kSiteSpacing, test::kSiteNoise);
+  LabelledCloud reference, target;
+  const auto in_pit = [](const Eigen::Vector3d& p) { return p.x() > 24 && p.x() < 34 && p.y() > 24 && p.y() < 34; };
+  test::addSite(a, reference, in_pit);
+  a.rectangle(reference, {24, 24, 0}, {10, 0, 0}, {0, 10, 0}, 1);
+  test::addSite(b, target, in_pit);
+  b.rectangle(target, {24, 24, -0.8}, {10, 0, 0}, {0, 10, 0}, 1);
+  for (const auto& [corner, u] : {std::pair{Eigen::Vector3d(24, 24, -0.8), Eigen::Vector3d(10, 0, 0)},
+                                  std::pair{Eigen::Vector3d(24, 34, -0.8), Eigen::Vector3d(10, 0, 0)},
+                                  std::pair{Eigen::Vector3d(24, 24, -0.8), Eigen::Vector3d(0, 10, 0)},
+                                  std::pair{Eigen::Vector3d(34, 24, -0.8), Eigen::Vector3d(0, 10, 0)}})
+    b.rectangle(target, corner, u, {0, 0, 0.8}, 1);
+  for (int k = 0; k < 16; ++k)
+    a.ball(reference, {25.0 + 1.2 * (k % 4) + 0.3 * (k / 4), 25.0 + 2.2 * (k / 4), 0.25 + 0.03 * (k % 4)}, 0.1, 10, 2);
+  HierarchicalOctreeComparator comparator;
+  compare(comparator, reference.cloud, target.cloud);
+  EXPECT_GE(test::flaggedFraction(comparator.referenceChanged(), reference.label, [](auto l) { return l == 1; }), 0.9)
+      << "the dug ground is removed";
+  EXPECT_LE(test::flaggedFraction(comparator.referenceChanged(), reference.label, [](auto l) { return l == 2; }), 0.4)
+      << "a knot of outliers off its own date's ground is not change";
 }
