@@ -48,7 +48,9 @@
 ///     where p's own date sees that facade on one side of p's plane only; and outliers are never change: a point with few points of its
 ///     own date within two surface distances (kIsolatedFraction of the median count), or off the plane
 ///     of its own date's shell from half a surface distance to two (a point or a cluster floating over
-///     a surface), or whose own date's points linked kFloatingLinkSpacings spacings apart make a component
+///     a surface), or in a knot off its own date's level surface (a few points filling a volume there,
+///     nothing else of that date off the surface around them), or whose own date's points linked
+///     kFloatingLinkSpacings spacings apart make a component
 ///     spanning less than Options::min_component_extent (floating apart from every surface: a lone point,
 ///     an outlier cluster beside a real change, which the voxel components would keep with it). A roof of
 ///     the other date over p is evidence only where it is new over p (p's own date does not hold the same
