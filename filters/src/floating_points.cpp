@@ -62,6 +62,24 @@ CellIndex indexNearChanges(const std::vector<Eigen::Vector3f>& points, const std
   }
   return index;
 }
+/// Calls \p visit(n) for each point n \p index holds in cell \p c and the 26 around it.
+template <class Visit>
+void forPointsAround(const CellIndex& index, const Eigen::Array3i& c, Visit&& visit) {
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto* range = index.cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
+        if (!range) continue;
+        for (std::uint32_t k = range->first; k < range->second; ++k) visit(index.by_cell[k].second);
+      }
+}
+/// The indices of the changed points.
+std::vector<std::uint32_t> changedIndices(const std::vector<std::uint8_t>& changed) {
+  std::vector<std::uint32_t> judged;
+  for (std::size_t i = 0; i < changed.size(); ++i)
+    if (changed[i]) judged.push_back(static_cast<std::uint32_t>(i));
+  return judged;
+}
 }  // namespace
 
 std::size_t dropFloatingChanges(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint8_t>& changed, float link,
@@ -141,9 +159,7 @@ std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>&
   const CellIndex index = indexNearChanges(points, changed, radius, radius);
   const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / radius).array().floor().cast<int>()); };
   const float radius2 = radius * radius;
-  std::vector<std::uint32_t> judged;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (changed[i]) judged.push_back(static_cast<std::uint32_t>(i));
+  const std::vector<std::uint32_t> judged = changedIndices(changed);
   constexpr std::size_t kNearest = 8;  // the planes tried: through p and two of its kNearest nearest
   parallelFor(judged.size(), 256, threads, [&](std::size_t jb, std::size_t je) {
     std::vector<Eigen::Vector3f> near;  // p's neighbours within radius, relative to p
@@ -152,18 +168,10 @@ std::vector<std::uint8_t> unsupportedChanges(const std::vector<Eigen::Vector3f>&
       const std::uint32_t i = judged[j];
       const Eigen::Vector3f& p = points[i];
       near.clear();
-      const Eigen::Array3i c = cellOf(p);
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const auto* range = index.cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
-            if (!range) continue;
-            for (std::uint32_t k = range->first; k < range->second; ++k) {
-              const std::uint32_t n = index.by_cell[k].second;
-              const Eigen::Vector3f v = points[n] - p;
-              if (n != i && v.squaredNorm() < radius2) near.push_back(v);
-            }
-          }
+      forPointsAround(index, cellOf(p), [&](std::uint32_t n) {
+        const Eigen::Vector3f v = points[n] - p;
+        if (n != i && v.squaredNorm() < radius2) near.push_back(v);
+      });
       // Too few points around p to hold a patch: sparse data (a wall a nadir scan grazes), judged by
       // the isolated-point rule, not this one (Autzen lost a core of agreement with M3C2 to it).
       if (near.size() < min_support) continue;
@@ -298,9 +306,7 @@ std::vector<std::uint8_t> knotsOffSurface(const std::vector<Eigen::Vector3f>& po
   const float reach = 2.0f * surface_radius, inner = 0.5f * surface_radius;
   const CellIndex index = indexNearChanges(points, changed, reach, reach);
   const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / reach).array().floor().cast<int>()); };
-  std::vector<std::uint32_t> judged;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (changed[i]) judged.push_back(static_cast<std::uint32_t>(i));
+  const std::vector<std::uint32_t> judged = changedIndices(changed);
   constexpr double kHeldShare = 0.9;  // of the shell but p's knot, as PointVerdict::outlier's kTrimmedShare
   constexpr float kLevel = 0.70710678f;  // cos 45 degrees, as seenThroughChanges
   parallelFor(judged.size(), 256, threads, [&](std::size_t jb, std::size_t je) {
@@ -310,20 +316,13 @@ std::vector<std::uint8_t> knotsOffSurface(const std::vector<Eigen::Vector3f>& po
       const Eigen::Vector3f& p = points[i];
       near.clear();
       shell.clear();
-      const Eigen::Array3i c = cellOf(p);
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const auto* range = index.cells.find(cellKey(c + Eigen::Array3i(dx, dy, dz)));
-            if (!range) continue;
-            for (std::uint32_t k = range->first; k < range->second; ++k) {
-              const Eigen::Vector3f v = points[index.by_cell[k].second] - p;
-              const float d = v.norm();
-              if (d > reach) continue;
-              near.push_back(v);
-              if (d >= inner) shell.push_back(v);
-            }
-          }
+      forPointsAround(index, cellOf(p), [&](std::uint32_t n) {
+        const Eigen::Vector3f v = points[n] - p;
+        const float d = v.norm();
+        if (d > reach) return;
+        near.push_back(v);
+        if (d >= inner) shell.push_back(v);
+      });
       if (shell.size() < PointColumns::kMinPlanePoints) continue;
       const FittedPlane first = fitPlane(shell);
       kept.clear();
