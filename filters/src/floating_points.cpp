@@ -299,16 +299,29 @@ FittedPlane fitPlane(const std::vector<Eigen::Vector3f>& v) {
 // 0.0214 / 0.0228 / 0.0204, yard 0.1196 / 0.0635 / 0.0730 -> 0.1164 / 0.0554 / 0.0682, sparse LiDAR
 // 0.0392 / 0.0611 / 0.0219 -> 0.0384 / 0.0611 / 0.0210, facade unchanged; F1 equal or up on every seed,
 // the yard's moved-object recall unchanged.
-std::vector<std::uint8_t> knotsOffSurface(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed,
-                                          float surface_radius, float off_by, int threads) {
+std::vector<std::uint8_t> knotsOffSurface(const PointColumns& own, const std::vector<Eigen::Vector3f>& points,
+                                          const std::vector<std::uint8_t>& changed, float surface_radius, float off_by, int threads) {
   std::vector<std::uint8_t> knotted(points.size(), 0);
   if (!(surface_radius > 0.0f) || !(off_by > 0.0f) || points.empty()) return knotted;
   const float reach = 2.0f * surface_radius, inner = 0.5f * surface_radius;
-  const CellIndex index = indexNearChanges(points, changed, reach, reach);
-  const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / reach).array().floor().cast<int>()); };
-  const std::vector<std::uint32_t> judged = changedIndices(changed);
   constexpr double kHeldShare = 0.9;  // of the shell but p's knot, as PointVerdict::outlier's kTrimmedShare
   constexpr float kLevel = 0.70710678f;  // cos 45 degrees, as seenThroughChanges
+  // The same trimmed shell plane from the date's columns first (z-sorted, no copies): most changed
+  // points lie on it, and only those standing off it are indexed and looked at again for their knot
+  // (detect's CPU on the 500k pair +17% without this, +12% with the test but the index of every changed
+  // point's neighbourhood).
+  std::vector<std::uint8_t> off_plane(points.size(), 0);
+  parallelFor(points.size(), 4096, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      if (!changed[i]) continue;
+      const PointColumns::LocalSurface around = own.surfaceAroundTrimmed(points[i], inner, reach, off_by);
+      off_plane[i] = around.planar && std::abs(around.normal.z()) >= kLevel && std::abs(around.distance) > off_by;
+    }
+  });
+  const std::vector<std::uint32_t> judged = changedIndices(off_plane);
+  if (judged.empty()) return knotted;
+  const CellIndex index = indexNearChanges(points, off_plane, reach, reach);
+  const auto cellOf = [&](const Eigen::Vector3f& p) { return Eigen::Array3i((p / reach).array().floor().cast<int>()); };
   parallelFor(judged.size(), 256, threads, [&](std::size_t jb, std::size_t je) {
     std::vector<Eigen::Vector3f> near, shell, kept, knot;  // relative to p
     for (std::size_t j = jb; j < je; ++j) {

@@ -50,7 +50,7 @@ std::vector<std::uint8_t> seenThroughChanges(const PointColumns& own, const std:
                                              const std::vector<std::uint8_t>& changed, float column_radius, float surface_radius,
                                              float stand_off, float tolerance, int threads);
 /// Which changed points (\p changed[i] != 0) stand in a knot off their own date's surface: the points of
-/// p's own date from \p surface_radius / 2 to 2 \p surface_radius of p (the shell) are fitted with a
+/// p's own date (\p points, and \p own over them) from \p surface_radius / 2 to 2 \p surface_radius of p (the shell) are fitted with a
 /// plane, fitted again on those within \p off_by of it; that plane is a plane (see PointColumns::
 /// kPlanarity) no steeper than 45 degrees, p stands off it by more than \p off_by, and every shell point
 /// is on it but for a tenth and for p's knot: the points within \p surface_radius of p standing off the
@@ -61,8 +61,8 @@ std::vector<std::uint8_t> seenThroughChanges(const PointColumns& own, const std:
 /// a blob filling a volume, the only thing off the surface around it.
 /// Returns a flag per point (1: changed and in such a knot), judged on \p threads (0: all cores).
 /// Deterministic.
-std::vector<std::uint8_t> knotsOffSurface(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint8_t>& changed,
-                                          float surface_radius, float off_by, int threads);
+std::vector<std::uint8_t> knotsOffSurface(const PointColumns& own, const std::vector<Eigen::Vector3f>& points,
+                                          const std::vector<std::uint8_t>& changed, float surface_radius, float off_by, int threads);
 
 /// How many points on no plane seenThroughChanges walks past down a column.
 constexpr int kSeenThroughSteps = 3;

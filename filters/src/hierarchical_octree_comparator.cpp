@@ -709,7 +709,7 @@ HierarchicalOctreeComparator::Summary HierarchicalOctreeComparator::compute() {
       // A changed point in a knot off its own date's level surface (a blob filling a volume, nothing else
       // off that surface around it) is an outlier cluster over that surface; off it by what
       // PointVerdict::outlier asks (the plane distance, a curved surface's bend).
-      const std::vector<std::uint8_t> knots = detail::knotsOffSurface(*dates[d].points, *dates[d].changed, r,
+      const std::vector<std::uint8_t> knots = detail::knotsOffSurface(*own_columns[d], *dates[d].points, *dates[d].changed, r,
                                                                        std::max(plane_threshold, 0.3f * r), threads);
       for (std::size_t i = 0; i < knots.size(); ++i) unsupported[d][i] |= knots[i];
       // Neither is a sparse wall a surface patch (its points a few metres apart): its points stay changed.
