@@ -297,7 +297,7 @@ FittedPlane fitPlane(const std::vector<Eigen::Vector3f>& v) {
 // effect on earthworks, with the knot out to 1.5 or 2 surface distances it cost 10-34 car points a seed.
 // bench_families --no-anchors, seeds 1-3, free outliers flagged: earthworks 0.0288 / 0.0269 / 0.0232 ->
 // 0.0214 / 0.0228 / 0.0204, yard 0.1196 / 0.0635 / 0.0730 -> 0.1164 / 0.0554 / 0.0682, sparse LiDAR
-// 0.0392 / 0.0611 / 0.0219 -> 0.0384 / 0.0611 / 0.0210, facade unchanged; F1 equal or up on every seed,
+// 0.0392 / 0.0611 / 0.0219 -> 0.0384 / 0.0611 / 0.0219, facade unchanged; F1 equal or up on every seed,
 // the yard's moved-object recall unchanged.
 std::vector<std::uint8_t> knotsOffSurface(const PointColumns& own, const std::vector<Eigen::Vector3f>& points,
                                           const std::vector<std::uint8_t>& changed, float surface_radius, float off_by, int threads) {
@@ -308,12 +308,16 @@ std::vector<std::uint8_t> knotsOffSurface(const PointColumns& own, const std::ve
   constexpr float kLevel = 0.70710678f;  // cos 45 degrees, as seenThroughChanges
   // The same trimmed shell plane from the date's columns first (z-sorted, no copies): most changed
   // points lie on it, and only those standing off it are indexed and looked at again for their knot
-  // (detect's CPU on the 500k pair +17% without this, +12% with the test but the index of every changed
-  // point's neighbourhood).
+  // (detect's CPU on the 500k pair, bench_detection: +17% without this, +12% with the test but the index
+  // of every changed point's neighbourhood, +4% with the untrimmed shell asked first; that first test
+  // gives up the knot of LiDAR seed 3, free outliers flagged 0.0210 -> 0.0219, nothing else).
   std::vector<std::uint8_t> off_plane(points.size(), 0);
   parallelFor(points.size(), 4096, threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       if (!changed[i]) continue;
+      // On the plane of its whole shell (a surface's point): on the trimmed one too, one pass cheaper.
+      const PointColumns::LocalSurface shell = own.surfaceAround(points[i], inner, reach);
+      if (shell.planar && std::abs(shell.distance) <= off_by) continue;
       const PointColumns::LocalSurface around = own.surfaceAroundTrimmed(points[i], inner, reach, off_by);
       off_plane[i] = around.planar && std::abs(around.normal.z()) >= kLevel && std::abs(around.distance) > off_by;
     }
