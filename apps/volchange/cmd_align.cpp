@@ -32,7 +32,9 @@ int runAlign(const std::vector<std::string>& args) {
         ("initial", po::value<std::string>(), "a known target -> reference transform (a transform.json, e.g. "
          "from an earlier run): searched from, and between look-alike motions the nearer to it is taken")
         ("no-coarse", "skip the global stage: the dates are known to be within about a metre")
-        ("no-change-detection", "rely on the robust loss alone, without the change detector's rounds");
+        ("no-change-detection", "rely on the robust loss alone, without the change detector's rounds")
+        ("threads,j", po::value<int>()->default_value(0), "worker threads of every stage, 0 = all cores (the "
+         "transform and its standard deviations are the same bits whatever the number)");
     po::variables_map vm;
     if (!parse("align",
                "Aligns TARGET onto REFERENCE: a global feature-based alignment for dates metres and degrees\n"
@@ -59,6 +61,8 @@ int runAlign(const std::vector<std::string>& args) {
     opt.coarse = !vm.count("no-coarse");
     opt.detect_change = !vm.count("no-change-detection");
     opt.prefer_small_motion = vm.count("prefer-small-motion") > 0;
+    opt.threads = vm["threads"].as<int>();
+    if (opt.threads < 0) throw po::error("--threads must be >= 0 (0: all cores)");
     if (vm.count("initial")) opt.initial = registration::readTransformJson(vm["initial"].as<std::string>());
     opt.progress = terminalProgress(showProgress(vm));
 

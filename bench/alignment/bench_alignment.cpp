@@ -3,7 +3,8 @@
 // volchange's change-robust alignment and, from the same start, by PCL's ICP and GICP (the anchors).
 // Prints one table row per (displacement, method): translation and rotation error against the truth,
 // RMS on the truly stable points, and time.
-// bench_alignment POINTS --no-anchors: volchange align alone.
+// bench_alignment POINTS --no-anchors [--max-fine-samples N]: volchange align alone (N: AlignmentOptions::
+// max_fine_samples, 0 for the ablation without the denser refit).
 // bench_alignment --repetitive [SITES] [FIRST_SEED] [--single]: see repetitive_sites.h.
 
 #include "repetitive_sites.h"
@@ -109,6 +110,10 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--repetitive") return volchange::bench::runRepetitiveSites(argc, argv);
   const std::size_t points = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 500000;
   const bool anchors = !(argc > 2 && std::string(argv[2]) == "--no-anchors");
+  // --max-fine-samples N (after the point count): AlignmentOptions::max_fine_samples (0: no denser refit).
+  reg::AlignmentOptions align_options;
+  for (int k = 2; k + 1 < argc; ++k)
+    if (std::string(argv[k]) == "--max-fine-samples") align_options.max_fine_samples = std::size_t(std::atol(argv[k + 1]));
   scene::SceneOptions options;
   const auto t0 = std::chrono::steady_clock::now();
   const scene::Series pair = scene::generateDemolitionPair(options, points);
@@ -161,9 +166,10 @@ int main(int argc, char** argv) {
       Row row{d.name, "volchange align"};
       const Stopwatch watch;
       try {
-        const reg::AlignmentResult r = reg::alignToReference(reference, target);
+        const reg::AlignmentResult r = reg::alignToReference(reference, target, align_options);
         watch.stop(row);
-        row.note = std::to_string(r.rounds) + " rounds";
+        row.note = std::to_string(r.rounds) + " rounds, " + std::to_string(r.fine_samples) + " samples (lever " +
+                   std::to_string(r.rotation_lever) + ")";
         score(row, r.transform);  // origin = shift: site frame
       } catch (const std::exception& e) {
         watch.stop(row);

@@ -1,5 +1,6 @@
 #pragma once
-// bench_alignment --repetitive [SITES] [FIRST_SEED] [--single | --detail | --truth [MAX [MIN [STOP]]]] [--samples N]:
+// bench_alignment --repetitive [SITES] [FIRST_SEED] [--single | --detail | --truth [MAX [MIN [STOP]]]] [--samples N]
+//     [--max-fine-samples N] [--and-base]:
 // volchange align on generated repetitive sites (tests/registration_clouds/repetitive_site.h), one row per
 // site and the issue-18 summary: accepted within 2 cm / 0.01 deg, accepted off by more than 5 cm, refused
 // (ambiguity named, truth among the named), and the error within 3 reported standard deviations. --single:
@@ -10,7 +11,9 @@
 // stopped at STOP sd (the ablation behind RobustPointToPlaneIcp::Options::plane_neighbours,
 // min_plane_neighbours, plane_stop_sigmas); --samples N: the fine fit's samples per date, --detail's fit from the
 // truth's too (default 40000; the ablation of how much of the stable space it measures: all of a site's points
-// at 0.35 m, rather than one in about four).
+// at 0.35 m, rather than one in about four); --max-fine-samples N: AlignmentOptions::max_fine_samples (0: no
+// denser refit where the rotation is the weak link); --and-base: each site so refitted aligned again without it,
+// both summaries printed (median error, sd, error / sd, CPU a site).
 // Measured (tuning 2001-2006, 40000 -> 160000): rotation error 0.0010 / 0.0036 / 0.0017 / 0.0077 / 0.0059 /
 // 0.0034 -> 0.0011 / 0.0024 / 0.0021 / 0.0045 / 0.0045 / 0.0012 deg (median 0.0035 -> 0.0023), translation
 // median 1.5 -> 0.75 mm, sd yaw median 0.0087 -> 0.0064 deg, max error / sd 0.74 / 0.50 / 0.70 / 2.89 / 2.58 /

@@ -57,6 +57,19 @@ double largestDisagreement(const SimilarityTransform& a, const SimilarityTransfo
   return d;
 }
 
+/// The largest rotation standard deviation of \p covariance (rotation in radians, translation in m)
+/// carried to the box of half-extent \p half (each axis' lever the box's half-diagonal across it), over
+/// the largest translation standard deviation.
+double rotationLever(const Eigen::Matrix<double, 6, 6>& covariance, const Eigen::Vector3d& half) {
+  double lever = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double arm = std::hypot(half((i + 1) % 3), half((i + 2) % 3));
+    lever = std::max(lever, std::sqrt(std::max(0.0, covariance(i, i))) * arm);
+  }
+  const double shift = std::sqrt(std::max({covariance(3, 3), covariance(4, 4), covariance(5, 5), 1e-30}));
+  return lever / shift;
+}
+
 std::vector<Eigen::Vector3f> moved(const std::vector<Eigen::Vector3f>& points, const SimilarityTransform& t) {
   std::vector<Eigen::Vector3f> out(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) out[i] = t(points[i].cast<double>()).cast<float>();
@@ -397,32 +410,30 @@ AlignmentResult ChangeRobustAlignment::compute() const {
     }
   }
 
-  result.transform = current;
-  result.rms = last.summary.rms;
-  result.sigma = last.summary.sigma;
-  result.fraction_used = double(last.summary.used) / double(std::max<std::size_t>(1, last.summary.samples));
-  result.changed_fraction = double(last.summary.excluded) / double(std::max<std::size_t>(1, last.summary.samples));
-  for (const auto& f : result.fine) result.fine_iterations += f.iterations;
-  result.deviation_centre = last.summary.covariance_centre;
-  result.standard_deviation = last.summary.covariance.diagonal().cwiseSqrt();
-  result.standard_deviation.head<3>() *= 180.0 / M_PI;
+  // Is the rotation the weak link? Its predicted deviation carried to the stable space's extent against
+  // the translation's: both shrink alike with samples, so a denser fit (below) brings the rotation's
+  // share at the site's edge down to what the translation already leaves.
+  result.fine_samples = fine_options.target_points;
+  result.rotation_lever = rotationLever(last.summary.covariance, 0.5 * (hi - lo));
+  auto stable_space = [&](const Eigen::Vector3d& p) { return changed && changed->contains(p); };
+  Eigen::Matrix<double, 6, 1> inflation = Eigen::Matrix<double, 6, 1>::Ones();
   if (options_.check_precision) {
     reportProgress(options_.progress, "checking the precision on parts", 0.0);
     // The changed space grown by the detector's own resolution (one cell): where its edge could as well be.
     RobustPointToPlaneIcp::Exclusion grown;
     if (changed && !changed->empty())
       grown = [&](const Eigen::Vector3d& p) { return changed->within(p, changed->radius() + cell); };
-    const detail::PrecisionCheck check = detail::checkPrecision(
-        fine, last, [&](const Eigen::Vector3d& p) { return changed && changed->contains(p); }, grown);
+    const detail::PrecisionCheck check = detail::checkPrecision(fine, last, stable_space, grown);
     result.precision_parts = check.parts;
     result.precision_sectors = check.sectors;
     result.precision_inflation = check.inflation;
     result.precision_mask = check.mask;
-    result.standard_deviation = result.standard_deviation.cwiseProduct(check.inflation);
+    inflation = check.inflation;
     // An unchecked precision is not an honest one: on the demolition crop where only a slab's edge fixes
     // the yaw, 1 of 6 parts and 1 of 8 sectors settled and the fit was accepted 0.1-0.3 deg off.
     if (check.unchecked()) {
-      const Eigen::Matrix<double, 6, 1>& sd = result.standard_deviation;
+      Eigen::Matrix<double, 6, 1> sd = last.summary.covariance.diagonal().cwiseSqrt().cwiseProduct(check.inflation);
+      sd.head<3>() *= 180.0 / M_PI;
       std::ostringstream m;
       m << "align: degenerate scene: fitted alone, " << check.parts << " of the stable space's disjoint parts "
         << "(halves, quadrants) and " << check.sectors << " of its leave-one-sector-out fits settle (at least "
@@ -445,6 +456,40 @@ AlignmentResult ChangeRobustAlignment::compute() const {
       throw Error(m.str());
     }
   }
+  // What the check found beyond the base fit's prediction: a floor (radians, metres) that more samples
+  // leave, carried into the variance; the rest is the prediction, of the denser fit when there is one.
+  Eigen::Matrix<double, 6, 1> floor_var =
+      (inflation.cwiseAbs2().array() - 1.0).cwiseMax(0.0).matrix().cwiseProduct(last.summary.covariance.diagonal());
+  const std::size_t dense_samples = std::size_t(std::min<double>(
+      double(options_.max_fine_samples), double(fine_options.target_points) * std::pow(result.rotation_lever, 2)));
+  if (result.rotation_lever > 1.0 && dense_samples > fine_options.target_points) {
+    reportProgress(options_.progress, "refitting the rotation on more samples", 0.0);
+    RobustPointToPlaneIcp::Options dense_options = fine_options;
+    dense_options.target_points = dense_samples;
+    fine.setOptions(dense_options);
+    fine.resample(reference, target);
+    const RobustPointToPlaneIcp::Result dense = fine.align(current, stable_space);
+    // A denser fit that still moves at its limit from the settled answer slides where the base one held:
+    // the checked base fit stands.
+    if (dense.summary.converged) {
+      const Eigen::Matrix<double, 6, 6> base_about =
+          detail::covarianceAbout(last.summary.covariance, last.summary.covariance_centre, dense.summary.covariance_centre);
+      floor_var = (inflation.cwiseAbs2().array() - 1.0).cwiseMax(0.0).matrix().cwiseProduct(base_about.diagonal());
+      last = dense;
+      current = dense.transform;
+      result.fine.push_back(dense.summary);
+      result.fine_samples = dense_samples;
+    }
+  }
+  result.transform = current;
+  result.rms = last.summary.rms;
+  result.sigma = last.summary.sigma;
+  result.fraction_used = double(last.summary.used) / double(std::max<std::size_t>(1, last.summary.samples));
+  result.changed_fraction = double(last.summary.excluded) / double(std::max<std::size_t>(1, last.summary.samples));
+  for (const auto& f : result.fine) result.fine_iterations += f.iterations;
+  result.deviation_centre = last.summary.covariance_centre;
+  result.standard_deviation = (last.summary.covariance.diagonal() + floor_var).cwiseSqrt();
+  result.standard_deviation.head<3>() *= 180.0 / M_PI;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   reportProgress(options_.progress, "change-robust alignment", 1.0);
   return result;
@@ -520,6 +565,8 @@ std::string AlignmentResult::FullReport() const {
     << standard_deviation(1) << ", yaw " << standard_deviation(2) << " deg (about " << deviation_centre.transpose()
     << "; widened by " << precision_inflation.transpose() << " after " << precision_parts << " parts, "
     << precision_sectors << " sectors and the mask grown by a cell, " << precision_mask.transpose() << ")\n"
+    << "  fine samples             " << fine_samples << " a date (rotation's deviation at the extent over the "
+    << "translation's: " << rotation_lever << ")\n"
     << "  time                     " << seconds << " s\n";
   const Eigen::Vector3d centre = origin + deviation_centre;
   for (std::size_t i = 0; i < candidates.size(); ++i)

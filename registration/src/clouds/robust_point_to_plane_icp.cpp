@@ -245,6 +245,16 @@ void RobustPointToPlaneIcp::setTarget(const std::vector<Eigen::Vector3f>& target
   target_ = prepareTarget(target);
 }
 
+void RobustPointToPlaneIcp::resample(const std::vector<Eigen::Vector3f>& reference,
+                                     const std::vector<Eigen::Vector3f>& target) {
+  if (!reference_ || !target_) throw Error("fine alignment: setReference() and setTarget() must be called first");
+  std::string why;
+  if (!options_.IsValid(&why)) throw Error("fine alignment: " + why);
+  if (options_.symmetric)
+    reference_->samples = samplesOf(reference, detail::medianSpacing(reference, options_.threads), options_.target_points);
+  target_->samples = samplesOf(target, detail::medianSpacing(target, options_.threads), options_.target_points);
+}
+
 std::unique_ptr<RobustPointToPlaneIcp::Target> RobustPointToPlaneIcp::prepareTarget(
     const std::vector<Eigen::Vector3f>& target) const {
   if (target.size() < kMinPlanes)

@@ -104,6 +104,15 @@ struct AlignmentOptions {
   /// Refuse when the parts disagree by more than this many times what their predictions allow: the
   /// fit's model (a rigid motion on stable surfaces) does not hold.
   double max_precision_inflation = 30.0;
+  /// The fine fit's samples per date may be raised up to this many where the data says its rotation is
+  /// the weak link: when the rotation's predicted standard deviation, carried to the stable space's extent
+  /// (the target's half-extent about each axis), exceeds the translation's, the settled fit is refitted
+  /// on (that ratio)^2 times fine_options.target_points samples, at most this many, so that the rotation
+  /// leaves at the site's edge about what the translation leaves everywhere. The precision check runs at
+  /// the base count; what it finds beyond the base fit's prediction is a floor in degrees and metres that
+  /// more samples do not shrink, added in quadrature to the denser fit's prediction. Costs one refit at
+  /// the larger count on the sites that need it; at most fine_options.target_points: never.
+  std::size_t max_fine_samples = 160000;
   CoarseAlignment::Options coarse_options;
   RobustPointToPlaneIcp::Options fine_options;
   /// Worker threads of every stage (coarse_options' and fine_options' own are overridden), 0 = all cores.
@@ -153,7 +162,8 @@ struct AlignmentResult {
   /// Standard deviations of (roll, pitch, yaw) in degrees and (x, y, z) in m of the transform about
   /// deviation_centre: the last fit's clustered covariance (RobustPointToPlaneIcp::Summary::covariance),
   /// widened by precision_inflation where fits on disjoint parts, or the jackknife, disagree more than
-  /// it allows.
+  /// it allows (after a denser refit, fine_samples: the denser fit's covariance plus what the check at
+  /// the base count found beyond the base fit's, in quadrature).
   Eigen::Matrix<double, 6, 1> standard_deviation = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Vector3d deviation_centre = Eigen::Vector3d::Zero();  ///< relative to origin (reference frame)
   /// Per motion: how many times the parts' spread, or the jackknife's, exceeds the prediction (at
@@ -164,6 +174,12 @@ struct AlignmentResult {
   Eigen::Matrix<double, 6, 1> precision_mask = Eigen::Matrix<double, 6, 1>::Zero();
   int precision_parts = 0;        ///< parts fitted for the check (0: not checked)
   int precision_sectors = 0;      ///< sectors whose leave-one-out fit settled, for the jackknife (0: none)
+  /// Samples per date of the fit the transform comes from: fine_options.target_points, or more when the
+  /// rotation was the weak link (AlignmentOptions::max_fine_samples).
+  std::size_t fine_samples = 0;
+  /// The rotation's predicted standard deviation carried to the stable space's extent, over the
+  /// translation's, at fine_options.target_points (what decides a denser refit).
+  double rotation_lever = 0.0;
   /// The distinct motions refined and compared, best agreement first; the chosen one among them.
   std::vector<AlignmentCandidate> candidates;
   /// What chose the result: "agreement" (no other motion came close), "prefer-small-motion", "initial".

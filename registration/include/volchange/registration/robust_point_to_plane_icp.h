@@ -175,6 +175,9 @@ class RobustPointToPlaneIcp {
   /// Samples the target and fits its planes once, for several align(initial, exclude) calls (competing
   /// hypotheses, fits on parts of the scene). Throws volchange::Error on a target too small.
   void setTarget(const std::vector<Eigen::Vector3f>& target);
+  /// Draws options().target_points samples afresh from both clouds (the same ones given to setReference()
+  /// and setTarget()), keeping every plane: a denser fit of the same surfaces without refitting them.
+  void resample(const std::vector<Eigen::Vector3f>& reference, const std::vector<Eigen::Vector3f>& target);
   /// align() on the target given to setTarget().
   Result align(const SimilarityTransform& initial, const Exclusion& exclude = {}) const;
   /// The Summary's figures of the target given to setTarget() at \p transform, without fitting.
