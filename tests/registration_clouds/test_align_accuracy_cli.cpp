@@ -36,7 +36,7 @@ TEST(AlignCli, AlignsWritesTransformJsonAndKeepsFields) {
   ASSERT_EQ(run.exit_code, 1) << "the output folder does not exist yet: expected a clear refusal";
   std::filesystem::create_directories(dir.file("out"));
   const auto ok = runVolchange({"align", dir.file("ref.ply"), dir.file("tgt.ply"), "-o", dir.file("out/aligned.ply"),
-                                "--max-offset", "25", "--quiet"});
+                                "--max-offset", "25", "--threads", "2", "--quiet"});
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
 
   const reg::SimilarityTransform found = reg::readTransformJson(dir.file("out/transform.json"));
@@ -44,7 +44,8 @@ TEST(AlignCli, AlignsWritesTransformJsonAndKeepsFields) {
   EXPECT_LT(e.translation, 0.02);
   EXPECT_LT(e.rotation_degrees, 0.01);
   const nlohmann::json j = nlohmann::json::parse(volchange::test::readText(dir.file("out/transform.json")));
-  for (const char* key : {"matrix", "translation", "rotation_degrees", "scale", "rms_stable_m", "fraction_used", "iterations"})
+  for (const char* key : {"matrix", "translation", "rotation_degrees", "scale", "rms_stable_m", "fraction_used", "iterations",
+                          "fine_samples"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_GT(j["fraction_used"].get<double>(), 0.2);
   // The precision the fit claims is on the scale of what it reached: under the targets, not zero.
@@ -85,6 +86,10 @@ TEST(AlignCli, RefusesEmptyAndNonOverlappingClouds) {
                                "--model", "affine"});
   EXPECT_NE(m.exit_code, 0);
   EXPECT_NE(m.err.find("affine"), std::string::npos) << m.err;
+  const auto t = runVolchange({"align", dir.file("site.ply"), dir.file("far.ply"), "-o", dir.file("a.ply"),
+                               "--threads", "-1"});
+  EXPECT_NE(t.exit_code, 0);
+  EXPECT_NE(t.err.find("--threads"), std::string::npos) << t.err;
 }
 
 TEST(AccuracyCli, WritesJsonErrorMapAndHistogram) {

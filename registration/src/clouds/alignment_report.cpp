@@ -57,6 +57,8 @@ void writeTransformJson(const std::string& path, const AlignmentResult& r) {
                             {"jackknife_sectors", r.precision_sectors},
                             {"inflation", {k(0), k(1), k(2), k(3), k(4), k(5)}},
                             {"mask", {m(0), m(1), m(2), m(3), m(4), m(5)}}};
+    // Samples a date of the fit the transform comes from (more where the rotation was the weak link).
+    j["fine_samples"] = {{"count", r.fine_samples}, {"rotation_lever", r.rotation_lever}};
   }
   nlohmann::json motions = nlohmann::json::array();
   for (const auto& c : r.candidates) motions.push_back({{"matrix", rows(c.global.matrix())}, {"agreement", c.agreement}});
