@@ -67,9 +67,11 @@ TEST(RepetitiveSiteAlignment, AlignedWithinTwoCentimetresOrRefusedNamingTheTruth
       EXPECT_GE(r.precision_parts, 3) << r.FullReport();
       EXPECT_GE(r.precision_sectors, 3) << r.FullReport();
       // Refitted on more samples exactly where the rotation's deviation at the site's edge exceeds the
-      // translation's, and never beyond the cap: the result's figures are the denser fit's.
+      // translation's and the cap allows it (AlignmentOptions::max_fine_samples), never beyond the cap.
       const reg::AlignmentOptions defaults;
-      EXPECT_EQ(r.fine_samples > defaults.fine_options.target_points, r.rotation_lever > 1.0) << r.FullReport();
+      EXPECT_EQ(r.fine_samples > defaults.fine_options.target_points,
+                r.rotation_lever > 1.0 && defaults.max_fine_samples > defaults.fine_options.target_points)
+          << r.FullReport();
       EXPECT_LE(r.fine_samples, defaults.max_fine_samples) << r.FullReport();
     } catch (const reg::AmbiguousAlignment& e) {
       ASSERT_EQ(e.candidates().size(), 2u);

@@ -111,8 +111,12 @@ struct AlignmentOptions {
   /// leaves at the site's edge about what the translation leaves everywhere. The precision check runs at
   /// the base count; what it finds beyond the base fit's prediction is a floor in degrees and metres that
   /// more samples do not shrink, added in quadrature to the denser fit's prediction. Costs one refit at
-  /// the larger count on the sites that need it; at most fine_options.target_points: never.
-  std::size_t max_fine_samples = 160000;
+  /// the larger count on the sites that need it; at most fine_options.target_points (0, the default):
+  /// never. At 160000, measured: held-out repetitive site 1020 0.0105 -> 0.0057 deg (within the issue's
+  /// 0.01), tuning sites' median rotation error 0.0029 -> 0.0023 deg at +0.6 to +3.8 s CPU a site, but the
+  /// rule fires on the 500k demolition pair too (lever 2.6-2.8) and takes it from 28.8-29.5 to 37.4-38.0 s
+  /// CPU, over its 30 s bar: not the default until the refit is cheaper or fires only where it must.
+  std::size_t max_fine_samples = 0;
   CoarseAlignment::Options coarse_options;
   RobustPointToPlaneIcp::Options fine_options;
   /// Worker threads of every stage (coarse_options' and fine_options' own are overridden), 0 = all cores.
