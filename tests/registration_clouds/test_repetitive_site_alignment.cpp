@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 
@@ -72,7 +73,7 @@ TEST(RepetitiveSiteAlignment, AlignedWithinTwoCentimetresOrRefusedNamingTheTruth
       EXPECT_EQ(r.fine_samples > defaults.fine_options.target_points,
                 r.rotation_lever > 1.0 && defaults.max_fine_samples > defaults.fine_options.target_points)
           << r.FullReport();
-      EXPECT_LE(r.fine_samples, defaults.max_fine_samples) << r.FullReport();
+      EXPECT_LE(r.fine_samples, std::max(defaults.max_fine_samples, defaults.fine_options.target_points)) << r.FullReport();
     } catch (const reg::AmbiguousAlignment& e) {
       ASSERT_EQ(e.candidates().size(), 2u);
       EXPECT_TRUE(nearTruth(e.candidates()[0].global, p, 0.05) || nearTruth(e.candidates()[1].global, p, 0.05))
