@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 
@@ -66,6 +67,13 @@ TEST(RepetitiveSiteAlignment, AlignedWithinTwoCentimetresOrRefusedNamingTheTruth
       EXPECT_LT(r.standard_deviation.tail<3>().maxCoeff(), 0.02) << r.FullReport();
       EXPECT_GE(r.precision_parts, 3) << r.FullReport();
       EXPECT_GE(r.precision_sectors, 3) << r.FullReport();
+      // Refitted on more samples exactly where the rotation's deviation at the site's edge exceeds the
+      // translation's and the cap allows it (AlignmentOptions::max_fine_samples), never beyond the cap.
+      const reg::AlignmentOptions defaults;
+      EXPECT_EQ(r.fine_samples > defaults.fine_options.target_points,
+                r.rotation_lever > 1.0 && defaults.max_fine_samples > defaults.fine_options.target_points)
+          << r.FullReport();
+      EXPECT_LE(r.fine_samples, std::max(defaults.max_fine_samples, defaults.fine_options.target_points)) << r.FullReport();
     } catch (const reg::AmbiguousAlignment& e) {
       ASSERT_EQ(e.candidates().size(), 2u);
       EXPECT_TRUE(nearTruth(e.candidates()[0].global, p, 0.05) || nearTruth(e.candidates()[1].global, p, 0.05))
