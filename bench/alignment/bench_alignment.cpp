@@ -4,7 +4,7 @@
 // Prints one table row per (displacement, method): translation and rotation error against the truth,
 // RMS on the truly stable points, and time.
 // bench_alignment POINTS --no-anchors [--max-fine-samples N]: volchange align alone (N: AlignmentOptions::
-// max_fine_samples: 160000 turns the denser refit on, the default 0 leaves it off).
+// max_fine_samples: 0 turns the denser refit off, the default is 160000).
 // bench_alignment --repetitive [SITES] [FIRST_SEED] [--single]: see repetitive_sites.h.
 
 #include "repetitive_sites.h"
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--repetitive") return volchange::bench::runRepetitiveSites(argc, argv);
   const std::size_t points = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 500000;
   const bool anchors = !(argc > 2 && std::string(argv[2]) == "--no-anchors");
-  // --max-fine-samples N (after the point count): AlignmentOptions::max_fine_samples (default 0: no denser refit).
+  // --max-fine-samples N (after the point count): AlignmentOptions::max_fine_samples (0: no denser refit; default 160000).
   reg::AlignmentOptions align_options;
   for (int k = 2; k + 1 < argc; ++k)
     if (std::string(argv[k]) == "--max-fine-samples") align_options.max_fine_samples = std::size_t(std::atol(argv[k + 1]));

@@ -192,7 +192,7 @@ int runRepetitiveSites(int argc, char** argv) {
   for (int k = 4; k + 1 < argc; ++k)
     if (std::string(argv[k]) == "--samples")
       planes.samples = options.fine_options.target_points = std::size_t(std::atol(argv[k + 1]));
-  // --max-fine-samples N: AlignmentOptions::max_fine_samples (default 0: never a denser refit; 160000 the rule measured).
+  // --max-fine-samples N: AlignmentOptions::max_fine_samples (0: never a denser refit; the default 160000).
   for (int k = 4; k + 1 < argc; ++k)
     if (std::string(argv[k]) == "--max-fine-samples") options.max_fine_samples = std::size_t(std::atol(argv[k + 1]));
   if (single) options.searches = 1, options.hypotheses = 1, options.check_precision = false;

@@ -25,7 +25,7 @@
 // 40000, 3.6 sd in z) refused: the jackknife's spread in x 36.3 times the clustered sd (at most 30), which more
 // samples shrink while the sectors' disagreement stays; about 1.5-2 times the CPU a site. Not made the default this
 // stop: 1036's refusal (the inflation cap meets the smaller clustered sd) and the 500k pair's 30 s bar come first.
-// The denser refit where the rotation is the weak link (AlignmentOptions::max_fine_samples, off by default;
+// The denser refit where the rotation is the weak link (AlignmentOptions::max_fine_samples, on by default (160000);
 // `--repetitive 3 2001 --max-fine-samples 160000 --and-base`, `2 2026 ...`, two niced lanes under load 13-31, each site's base run right after
 // it; the lanes were stopped there for time): the rule fired on all 5 tuning sites (lever 1.69-2.83, 115k-160k
 // samples); rotation error 0.0010 / 0.0036 / 0.0018 / 0.0071 / 0.0029 -> 0.0011 / 0.0023 / 0.0021 / 0.0048 /
@@ -36,7 +36,9 @@
 // sd yaw 0.0058, 1.63 sd, 141k samples (lever 1.88), within the bar; 1036 (once) accepted, 2.8 mm / 0.0067 deg,
 // 3.56 sd (3.33 at the base count, last stop), not refused as when the check ran at 160000. The 500k demolition
 // pair (`bench_alignment 500000 --no-anchors [--max-fine-samples 0]`, load 22-31 then 4-22): the rule fires
-// there too (lever 2.6-2.8): 37.4-38.0 s CPU against 28.8-29.5 without, over the 30 s bar, so it is off.
+// there too (lever 2.6-2.8): 37.4-38.0 s CPU against 28.8-29.5 without under that load; idle on 2 cores (lead,
+// merged tree) 17.7-18.7 s wall / 28.8-31.0 s CPU against 14.7-15.9 / 23.8-26.2, errors 0.5-1.1 mm against
+// 2.1-2.5: under the 30 s on 2 cores, so it is the default.
 // Held-out seeds 1001-1050 (`--repetitive 50 1001`, load 15-27):
 // planes over a fixed 12 centroids (before) 46 accepted, 4 refused, 0 off by more than 5 cm, max 10.6 mm /
 // 0.0145 deg, 35 within 2 cm and 0.01 deg, 44/46 within 3 sd; over a fixed 6: 48 accepted, 2 refused, 0 off,

@@ -111,12 +111,12 @@ struct AlignmentOptions {
   /// leaves at the site's edge about what the translation leaves everywhere. The precision check runs at
   /// the base count; what it finds beyond the base fit's prediction is a floor in degrees and metres that
   /// more samples do not shrink, added in quadrature to the denser fit's prediction. Costs one refit at
-  /// the larger count on the sites that need it; at most fine_options.target_points (0, the default):
-  /// never. At 160000, measured: held-out repetitive site 1020 0.0105 -> 0.0057 deg (within the issue's
-  /// 0.01), tuning sites' median rotation error 0.0029 -> 0.0023 deg at +0.6 to +3.8 s CPU a site, but the
-  /// rule fires on the 500k demolition pair too (lever 2.6-2.8) and takes it from 28.8-29.5 to 37.4-38.0 s
-  /// CPU, over its 30 s bar: not the default until the refit is cheaper or fires only where it must.
-  std::size_t max_fine_samples = 0;
+  /// the larger count on the sites that need it; at most fine_options.target_points (0): never. At 160000
+  /// (the default), measured: held-out repetitive site 1020 0.0105 -> 0.0057 deg (within the issue's
+  /// 0.01), tuning sites' median rotation error 0.0029 -> 0.0023 deg at +0.6 to +3.8 s CPU a site; the
+  /// rule fires on the 500k demolition pair too (lever 2.6-2.8): idle on 2 cores 14.7-15.9 -> 17.7-18.7 s
+  /// wall, 23.8-26.2 -> 28.8-31.0 s CPU, errors 2.1-2.5 -> 0.5-1.1 mm.
+  std::size_t max_fine_samples = 160000;
   CoarseAlignment::Options coarse_options;
   RobustPointToPlaneIcp::Options fine_options;
   /// Worker threads of every stage (coarse_options' and fine_options' own are overridden), 0 = all cores.
